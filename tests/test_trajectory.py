@@ -1,0 +1,86 @@
+"""Waypoint trajectories: through every waypoint, C², at rest at both ends; variance and weights."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from vmwbc import VmwbcInputError
+from vmwbc.trajectory import WaypointTrajectory
+
+
+@st.composite
+def trajectories(draw):
+    n = draw(st.integers(2, 8))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    waypoints = rng.uniform(-0.5, 0.5, size=(n, 3))
+    times = np.concatenate([[rng.uniform(0, 1)], rng.uniform(0.3, 3.0, size=n - 1)]).cumsum()
+    return WaypointTrajectory(waypoints, times)
+
+
+@settings(max_examples=50, deadline=None)
+@given(trajectories())
+def test_passes_through_each_waypoint_at_its_time(trajectory):
+    sample = trajectory.sample(trajectory.times)
+    assert np.abs(sample.position - trajectory.waypoints).max() <= 1e-9
+    np.testing.assert_array_equal(trajectory.path[trajectory.waypoint_samples],
+                                  trajectory.waypoints)
+
+
+@settings(max_examples=50, deadline=None)
+@given(trajectories())
+def test_starts_and_ends_at_rest_and_clamps_outside(trajectory):
+    t = np.array([trajectory.start_time - 1.0, trajectory.start_time, trajectory.end_time,
+                  trajectory.end_time + 2.0])
+    sample = trajectory.sample(t)
+    assert np.abs(sample.velocity).max() <= 1e-12
+    assert np.abs(sample.acceleration).max() <= 1e-9
+    np.testing.assert_allclose(sample.position[-1], trajectory.goal)
+    np.testing.assert_allclose(sample.position[0], trajectory.waypoints[0])
+
+
+@settings(max_examples=30, deadline=None)
+@given(trajectories())
+def test_velocity_and_acceleration_are_continuous(trajectory):
+    """Across every waypoint, one-sided limits of v and a agree (C²)."""
+    eps = 1e-7
+    for t in trajectory.times:
+        before, after = trajectory.sample(t - eps), trajectory.sample(t + eps)
+        assert np.abs(before.velocity - after.velocity).max() <= 1e-5
+        assert np.abs(before.acceleration - after.acceleration).max() <= 1e-3
+
+
+def test_derivatives_are_consistent():
+    trajectory = WaypointTrajectory([[0, 0, 0], [0.2, -0.1, 0.3], [0.1, 0.1, 0.1]], [0, 1.5, 4])
+    t = np.linspace(0.05, 3.95, 400)
+    h = 1e-6
+    numeric_v = (trajectory.sample(t + h).position - trajectory.sample(t - h).position) / (2 * h)
+    numeric_a = (trajectory.sample(t + h).velocity - trajectory.sample(t - h).velocity) / (2 * h)
+    np.testing.assert_allclose(trajectory.sample(t).velocity, numeric_v, atol=1e-6)
+    np.testing.assert_allclose(trajectory.sample(t).acceleration, numeric_a, atol=1e-5)
+
+
+def test_variance_and_weights_at_any_time():
+    trajectory = WaypointTrajectory([[0, 0, 0], [0.2, -0.1, 0.3], [0.4, 0.2, 0.1]], [0, 2, 4])
+    at_waypoints = trajectory.weights(trajectory.times, beta=2.0)
+    np.testing.assert_allclose(at_waypoints, 0.5)
+    between = trajectory.weights(np.array([1.0, 3.0]), beta=2.0)
+    assert np.all(between < 0.5) and np.all(between >= 0.01 / 2.0)
+    assert trajectory.variance(1.0).shape == (3,)
+    assert trajectory.variance(10.0) == pytest.approx(np.zeros(3))
+
+
+@pytest.mark.parametrize(
+    ("waypoints", "times", "name"),
+    [
+        ([[0, 0, 0]], [0], "waypoints"),
+        ([[0, 0, 0], [1, 1, 1]], [1, 1], "times"),
+        ([[0, 0, 0], [1, 1, 1]], [0, 1, 2], "times"),
+        ([[0, 0, np.inf], [1, 1, 1]], [0, 1], "waypoints"),
+        ([[0, 0, 0], [1, 1, 1]], [0, np.nan], "times"),
+    ],
+)
+def test_bad_input_names_the_argument(waypoints, times, name):
+    with pytest.raises(VmwbcInputError, match=f"^{name}: got .*expected"):
+        WaypointTrajectory(waypoints, times)

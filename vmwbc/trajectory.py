@@ -1,0 +1,155 @@
+r"""Smooth trajectories through timed waypoints, with the variance and weights of §II (eqs. 5–13).
+
+A task trajectory Υ has a path (positions :math:`\mathbf{r}_i`) and a temporal evolution
+(§II-B). Here the path is made of minimum-jerk segments between consecutive waypoints, and the
+trajectory carries its Gaussian-process variance profile, so that a task can ask it for its
+reference *and* its weights at any instant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vmwbc.errors import VmwbcInputError, as_finite_array, check_positive, check_strictly_increasing
+from vmwbc.variance import waypoint_variance
+from vmwbc.weights import variance_to_weights
+
+
+@dataclass(frozen=True)
+class TrajectorySample:
+    """Position, velocity and acceleration of a trajectory at some instants, each (..., D)."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+
+def _minimum_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1] and its two derivatives."""
+    s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+    ds = 30.0 * tau**2 * (1.0 - tau) ** 2
+    dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)
+    return s, ds, dds
+
+
+class WaypointTrajectory:
+    r"""A C² trajectory through timed waypoints, with its variance profile (eqs. 7–13).
+
+    Between consecutive waypoints :math:`\lambda_j` and :math:`\lambda_{j+1}` (times
+    :math:`t_j`, :math:`t_{j+1}`, :math:`T = t_{j+1} - t_j`) the path is the minimum-jerk segment
+
+    .. math::  \mathbf{r}(t) = \lambda_j + (\lambda_{j+1} - \lambda_j)\, s(\tau),\quad
+               s(\tau) = 10\tau^3 - 15\tau^4 + 6\tau^5,\quad \tau = (t - t_j)/T.
+
+    Velocity and acceleration are zero at both ends of every segment, so the trajectory passes
+    exactly through each waypoint at its time, is continuous up to its acceleration (C²), and is
+    at rest at its start and end; it pauses at intermediate waypoints, where its variance (and
+    so its freedom to deviate) is zero. Before the first and after the last waypoint it stays
+    at that waypoint, at rest.
+
+    The variance profile is :func:`~vmwbc.variance.waypoint_variance` of the path sampled every
+    ``sample_period`` seconds, with each waypoint on a sample; the variance at any instant is
+    interpolated linearly between samples.
+
+    Args:
+        waypoints: (N_λ, D) positions, N_λ ≥ 2.
+        times: (N_λ,) strictly increasing times in seconds.
+        alpha_l: the length-scale coefficient α_l of eq. 13.
+        sample_period: the time between samples of the path for the variance profile.
+    """
+
+    def __init__(
+        self,
+        waypoints: np.ndarray,
+        times: np.ndarray,
+        alpha_l: float = 10.0,
+        sample_period: float = 0.01,
+    ) -> None:
+        self.waypoints = as_finite_array("waypoints", waypoints, ndim=2)
+        self.times = as_finite_array("times", times, ndim=1)
+        if self.waypoints.shape[0] < 2:
+            raise VmwbcInputError(
+                f"waypoints: got {self.waypoints.shape[0]} waypoint(s), expected at least 2 rows"
+            )
+        if self.times.shape[0] != self.waypoints.shape[0]:
+            raise VmwbcInputError(
+                f"times: got {self.times.shape[0]} times for {self.waypoints.shape[0]} waypoints, "
+                "expected one time per waypoint"
+            )
+        check_strictly_increasing("times", self.times)
+        self.alpha_l = check_positive("alpha_l", alpha_l)
+        self.sample_period = check_positive("sample_period", sample_period)
+
+        self.sample_times, self.waypoint_samples = self._sample_times()
+        self.path = self.sample(self.sample_times).position
+        self.variance_profile = waypoint_variance(self.path, self.waypoint_samples, self.alpha_l)
+        self.max_variance = float(self.variance_profile.max())
+
+    @property
+    def start_time(self) -> float:
+        """The time of the first waypoint."""
+        return float(self.times[0])
+
+    @property
+    def end_time(self) -> float:
+        """The time of the last waypoint (the goal)."""
+        return float(self.times[-1])
+
+    @property
+    def goal(self) -> np.ndarray:
+        """The last waypoint."""
+        return self.waypoints[-1]
+
+    def _sample_times(self) -> tuple[np.ndarray, np.ndarray]:
+        """Sample instants about ``sample_period`` apart with every waypoint time among them."""
+        pieces, waypoint_samples = [self.times[:1]], [0]
+        for t_a, t_b in zip(self.times[:-1], self.times[1:], strict=True):
+            n = max(1, round((t_b - t_a) / self.sample_period))
+            pieces.append(np.linspace(t_a, t_b, n + 1)[1:])
+            waypoint_samples.append(waypoint_samples[-1] + n)
+        return np.concatenate(pieces), np.array(waypoint_samples)
+
+    def sample(self, t: float | np.ndarray) -> TrajectorySample:
+        """Position, velocity and acceleration at time(s) ``t`` (scalar or 1-D array)."""
+        t = as_finite_array("t", t)
+        t_clamped = np.clip(t, self.times[0], self.times[-1])
+        segment = np.clip(np.searchsorted(self.times, t_clamped, side="right") - 1, 0,
+                          len(self.times) - 2)
+        t_a, t_b = self.times[segment], self.times[segment + 1]
+        duration = (t_b - t_a)[..., None]
+        tau = ((t_clamped - t_a) / (t_b - t_a))[..., None]
+        s, ds, dds = _minimum_jerk(tau)
+        outside = ((t < self.times[0]) | (t > self.times[-1]))[..., None]
+        delta = self.waypoints[segment + 1] - self.waypoints[segment]
+        return TrajectorySample(
+            position=self.waypoints[segment] + delta * s,
+            velocity=np.where(outside, 0.0, delta * ds / duration),
+            acceleration=np.where(outside, 0.0, delta * dds / duration**2),
+        )
+
+    def variance(self, t: float | np.ndarray) -> np.ndarray:
+        """The variance per DoF at time(s) ``t``, interpolated from the sampled profile."""
+        t = as_finite_array("t", t)
+        columns = [np.interp(t, self.sample_times, v) for v in self.variance_profile.T]
+        return np.stack(columns, axis=-1)
+
+    def weights(
+        self,
+        t: float | np.ndarray,
+        beta: float = 1.0,
+        max_scaled_variance: float = 0.99,
+        normalizer: float | None = None,
+    ) -> np.ndarray:
+        """The per-DoF weights of eq. 6 at time(s) ``t``.
+
+        The variance is normalised by this trajectory's largest variance, or by ``normalizer``
+        when several tasks are normalised together (eq. 5).
+        """
+        return variance_to_weights(
+            self.variance(t),
+            beta=beta,
+            max_scaled_variance=max_scaled_variance,
+            normalizer=self.max_variance if normalizer is None else normalizer,
+        )
