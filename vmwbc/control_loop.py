@@ -1,0 +1,50 @@
+"""The control loop: read the simulator's state, solve the QP, apply its torques, step physics."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import NamedTuple
+
+from vmwbc.controller import QPSolution, WholeBodyQP, check_control_rate
+from vmwbc.dynamics import DynamicsState
+from vmwbc.simulation import AppliedTorques, World
+
+
+class ControlStep(NamedTuple):
+    """One control step: the time, the model's state, the QP's solution, the torques applied."""
+
+    t: float
+    state: DynamicsState
+    solution: QPSolution
+    applied: AppliedTorques
+
+
+def run_controller(
+    world: World,
+    qp: WholeBodyQP,
+    duration: float,
+    control_rate: float = 1000.0,
+    on_step: Callable[[ControlStep], bool | None] | None = None,
+) -> int:
+    """Run ``qp`` on ``world`` for ``duration`` seconds of simulated time.
+
+    At each control step (``control_rate`` Hz, which must divide the physics rate) the state
+    (q, v) is read from the simulator, the model is updated, eq. 4 is solved and its torques are
+    applied for the physics steps until the next control step. ``on_step`` sees every control
+    step, after its physics steps; returning ``False`` stops the run early (a fall, say).
+
+    Returns:
+        The number of control steps run.
+    """
+    physics_per_control = check_control_rate(control_rate, 1.0 / world.time_step)
+    n_steps = round(duration * control_rate)
+    for step in range(n_steps):
+        t = world.time
+        state = qp.dynamics(*world.state())
+        solution = qp.solve(state, t)
+        for _ in range(physics_per_control):
+            applied = world.apply_torques(solution.tau)
+            world.step()
+        if on_step is not None and on_step(ControlStep(t, state, solution, applied)) is False:
+            return step + 1
+    return n_steps
