@@ -16,7 +16,7 @@ from vmwbc.dynamics import DynamicsState
 
 
 class ConstraintRows(NamedTuple):
-    r"""Rows :math:`\sum_b C_b \mathbb{X}_b = d` (``equality``) or :math:`\preceq d` over blocks b."""
+    r"""Rows :math:`\sum_b C_b \mathbb{X}_b = d` (``equality``) or :math:`\preceq d`, blocks b."""
 
     name: str
     blocks: dict[str, np.ndarray]
@@ -27,8 +27,9 @@ class ConstraintRows(NamedTuple):
 def equations_of_motion(
     state: DynamicsState, soles: tuple[str, ...], n_joints: int
 ) -> ConstraintRows:
-    r"""The dynamics :math:`M\ddot q + h = S^T\tau + J_c^T w_e` as :math:`M\ddot q - J_c^Tw_e - S^T\tau = -h`.
+    r"""The equations of motion :math:`M\ddot q + h = S^T\tau + J_c^T w_e`.
 
+    As rows: :math:`M\ddot q - J_c^T w_e - S^T\tau = -h`.
     :math:`J_c` stacks the soles' Jacobians in their own frames, matching their local wrenches;
     :math:`S = [0_{n_a \times 6}\; I]` selects the actuated joints.
     """

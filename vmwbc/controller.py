@@ -117,6 +117,11 @@ class WholeBodyQP:
     ) -> None:
         self.robot = robot
         self.tasks = list(tasks)
+        for task in self.tasks:
+            frame = getattr(task, "frame", None)
+            if frame is not None and frame not in robot.frame_ids:
+                known = ", ".join(robot.frame_ids)
+                raise VmwbcInputError(f"{task.name}: got frame {frame!r}, expected one of {known}")
         self.settings = settings or ControllerSettings()
         self.soles = soles
         self.layout = VariableLayout(nv=robot.nv, n_wrench=6 * len(soles), na=robot.na)

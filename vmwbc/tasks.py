@@ -169,8 +169,8 @@ class WaistHeightTask:
         frame = state.frames[self.frame]
         error = self.height - frame.placement.translation[2]
         xi_star = self.kp * error - self.kd * frame.velocity_world[2]
-        return TaskTerm("qdd", frame.jacobian_world[2:3], np.array([xi_star - frame.drift_world[2]]),
-                        np.array([self.weight]))
+        target = np.array([xi_star - frame.drift_world[2]])
+        return TaskTerm("qdd", frame.jacobian_world[2:3], target, np.array([self.weight]))
 
 
 def sole_wrench_to_world(state: DynamicsState, soles: tuple[str, ...]) -> np.ndarray:
@@ -261,7 +261,9 @@ class CoPTask:
 
 @dataclass
 class PostureTask:
-    r"""The joints stay near a reference posture: :math:`\ddot q_j^* = K_p (q_{ref} - q_j) - K_d \dot q_j`.
+    r"""The joints stay near a reference posture.
+
+    .. math::  \ddot q_j^* = K_p (q_{ref} - q_j) - K_d \dot q_j
 
     A small weight (1e-4 in the authors' code): it only decides what the other tasks leave free.
     """

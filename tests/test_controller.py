@@ -1,0 +1,202 @@
+"""The whole-body QP of eq. 4: it is DPP, satisfies its constraints, balances, reaches, trades."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from vmwbc import VmwbcInputError
+from vmwbc.control_loop import run_controller
+from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
+from vmwbc.robot import load_posture, load_robot
+from vmwbc.simulation import World
+from vmwbc.tasks import CoPTask, HandPositionTask, PostureTask, VarianceWeights, WaistHeightTask
+from vmwbc.trajectory import WaypointTrajectory
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot()
+
+
+def balance_tasks(robot, q):
+    """Waist height, CoP balancing at the initial CoP, posture: what keeps the iCub standing."""
+    com = robot.center_of_mass(q)
+    return [WaistHeightTask(robot.frame_position(q, "waist")[2]),
+            CoPTask(com[:2], robot.total_mass, com[2]),
+            PostureTask(q[7:])]
+
+
+def hand_task(robot, q, offset, duration=3.0, name="left_hand", frame="left_hand", beta=1.0,
+              variable=True):
+    start = robot.frame_position(q, frame)
+    trajectory = WaypointTrajectory([start, start + np.asarray(offset)], [0.0, duration])
+    weights = VarianceWeights(trajectory, beta=beta, variable=variable)
+    return HandPositionTask(name, frame, trajectory, weights)
+
+
+def tilt_deg(placement):
+    return np.degrees(np.arccos(np.clip(placement.rotation[2, 2], -1.0, 1.0)))
+
+
+def record(world, qp, duration):
+    """Run and keep, per control step, the model state and the solution."""
+    steps = []
+    run_controller(world, qp, duration, on_step=steps.append)
+    return steps
+
+
+@pytest.fixture(scope="module")
+def standing(robot):
+    with World(robot) as world:
+        q0, _ = world.state()
+        qp = WholeBodyQP(robot, balance_tasks(robot, q0))
+        return qp, record(world, qp, 10.0)
+
+
+@pytest.fixture(scope="module")
+def reaching(robot):
+    with World(robot) as world:
+        q0, _ = world.state()
+        task = hand_task(robot, q0, [0.15, 0.0, 0.10])
+        qp = WholeBodyQP(robot, [task, *balance_tasks(robot, q0)])
+        return qp, task, record(world, qp, 3.5)
+
+
+def test_problem_is_dpp(robot):
+    q = robot.standing_configuration(load_posture())
+    qp = WholeBodyQP(robot, [hand_task(robot, q, [0.1, 0, 0]), *balance_tasks(robot, q)])
+    assert qp.problem.is_dcp(dpp=True)
+
+
+def test_standing_for_10_s(standing):
+    qp, steps = standing
+    first, last = steps[0].state, steps[-1].state
+    assert len(steps) == 10_000 and qp.failures == 0
+    waist = [s.state.frames["waist"].placement.translation[2] for s in steps]
+    assert np.abs(np.array(waist) - waist[0]).max() <= 0.01
+    com_drift = [np.linalg.norm(s.state.com[:2] - first.com[:2]) for s in steps]
+    assert max(com_drift) <= 0.01
+    for sole in ("left_sole", "right_sole"):
+        slip = np.linalg.norm(last.frames[sole].placement.translation[:2]
+                              - first.frames[sole].placement.translation[:2])
+        assert slip <= 0.002
+        assert max(tilt_deg(s.state.frames[sole].placement) for s in steps) <= 1.0
+
+
+def test_reaching_a_goal_15_cm_forward_10_cm_up(reaching):
+    qp, task, steps = reaching
+    assert qp.failures == 0
+    assert task.distance_to_goal(steps[-1].state) <= 0.01  # 0.5 s after the trajectory ends
+    for sole in ("left_sole", "right_sole"):
+        assert max(tilt_deg(s.state.frames[sole].placement) for s in steps) <= 1.0
+    waist = [s.state.frames["waist"].placement.translation[2] for s in steps]
+    assert np.abs(np.array(waist) - waist[0]).max() <= 0.01
+
+
+def test_every_step_satisfies_the_constraints(robot, reaching):
+    """Over the first second of the reach: dynamics, friction cone, torque limits."""
+    qp, _, steps = reaching
+    mu = qp.settings.friction
+    for step in steps[:1000]:
+        state, solution = step.state, step.solution
+        contact_jacobian = np.vstack([state.frames[s].jacobian_local for s in qp.soles])
+        residual = (state.mass_matrix @ solution.qdd + state.nonlinear_effects
+                    - np.concatenate([np.zeros(6), solution.tau])
+                    - contact_jacobian.T @ solution.wrench)
+        assert np.abs(residual).max() <= 1e-6 * np.linalg.norm(state.nonlinear_effects)
+        for force in solution.wrench.reshape(-1, 6)[:, :3]:
+            assert force[2] >= qp.settings.min_normal_force - 1e-9
+            assert abs(force[0]) <= mu * force[2] + 1e-9
+            assert abs(force[1]) <= mu * force[2] + 1e-9
+        assert np.all(np.abs(solution.tau) <= robot.effort_limit + 1e-9)
+
+
+def test_cvxpy_and_dense_paths_agree(robot, reaching):
+    """The fast path solves the same QP as the cvxpy formulation (DESIGN: same terms, DAQP)."""
+    qp, _, steps = reaching
+    reference = WholeBodyQP(robot, qp.tasks, ControllerSettings(qp="cvxpy"))
+    for step in steps[::700]:
+        expected = reference.solve(step.state, step.t)
+        got = qp.solve(step.state, step.t)
+        assert expected.success and got.success
+        assert np.abs(got.tau - expected.tau).max() <= 1e-6 * np.linalg.norm(expected.tau)
+
+
+@pytest.fixture(scope="module")
+def conflict(robot):
+    """One QP, two tasks on the left hand that want it in two places 20 cm apart."""
+    q = robot.standing_configuration(load_posture())
+    first = hand_task(robot, q, [0.2, 0.0, 0.0], name="first", variable=False)
+    second = hand_task(robot, q, [0.0, 0.2, 0.0], name="second", variable=False)
+    qp = WholeBodyQP(robot, [first, second, *balance_tasks(robot, q)])
+    return qp, first, second, qp.dynamics(q, np.zeros(robot.nv))
+
+
+def task_error(task, state, solution, t):
+    term = task.term(state, t)
+    return np.linalg.norm(term.matrix @ solution.qdd - term.target)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(0.05, 5.0), st.floats(1.2, 10.0))
+def test_raising_a_weight_lowers_its_error_and_raises_the_others(conflict, weight, factor):
+    qp, first, second, state = conflict
+    errors = []
+    for w in (weight, weight * factor):
+        first.weighting.beta = 1.0 / w  # static weights: W = I/β
+        solution = qp.solve(state, 1.5)
+        assert solution.success
+        errors.append((task_error(first, state, solution, 1.5),
+                       task_error(second, state, solution, 1.5)))
+    (first_low, second_low), (first_high, second_high) = errors
+    assert first_high < first_low
+    assert second_high > second_low
+
+
+def test_a_deactivated_task_is_as_if_absent(robot):
+    q = robot.standing_configuration(load_posture())
+    state_tasks = balance_tasks(robot, q)
+    kept = hand_task(robot, q, [0.2, 0.0, 0.0])
+    dropped = hand_task(robot, q, [0.0, -0.2, 0.0], name="right_hand", frame="right_hand")
+    dropped.deactivate()
+    with_it = WholeBodyQP(robot, [kept, dropped, *state_tasks])
+    without = WholeBodyQP(robot, [kept, *state_tasks])
+    state = with_it.dynamics(q, np.zeros(robot.nv))
+    a, b = with_it.solve(state, 1.0), without.solve(state, 1.0)
+    assert np.abs(a.tau - b.tau).max() <= 1e-9 * np.linalg.norm(b.tau)
+    assert np.abs(a.qdd - b.qdd).max() <= 1e-9 * np.linalg.norm(b.qdd)
+
+
+def test_a_failed_solve_falls_back_and_is_counted(robot):
+    q = robot.standing_configuration(load_posture())
+    qp = WholeBodyQP(robot, balance_tasks(robot, q), ControllerSettings(min_normal_force=1e6))
+    state = qp.dynamics(q, np.zeros(robot.nv))
+    solution = qp.solve(state, 0.0)  # 1 MN under each foot cannot balance 33 kg: infeasible
+    assert not solution.success and qp.failures == 1
+    np.testing.assert_allclose(solution.tau, state.nonlinear_effects[6:])
+
+
+def on_frame(task, frame):
+    task.frame = frame
+    return task
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda r, q: WaistHeightTask(0.6, kp=-1.0), r"^kp: got -1"),
+        (lambda r, q: WaistHeightTask(0.6, kd=np.nan), r"^kd: got nan"),
+        (lambda r, q: PostureTask(q[7:], weight=-1e-4), r"^weight: got"),
+        (lambda r, q: hand_task(r, q, [0.1, 0, 0], beta=0.0), r"^beta: got 0"),
+        (lambda r, q: WholeBodyQP(r, [on_frame(hand_task(r, q, [0.1, 0, 0]), "nose")]),
+         r"^left_hand: got frame 'nose', expected one of left_hand"),
+        (lambda r, q: ControllerSettings(qp="fast"), r"^qp: got 'fast'"),
+        (lambda r, q: check_control_rate(300.0, 1000.0), r"^control_rate: got 300 Hz"),
+    ],
+)
+def test_bad_input_is_named(robot, make, message):
+    q = robot.standing_configuration(load_posture())
+    with pytest.raises(VmwbcInputError, match=message) as error:
+        make(robot, q)
+    assert "\n" not in str(error.value)
