@@ -8,23 +8,16 @@ from hypothesis import strategies as st
 from vmwbc import VmwbcInputError
 from vmwbc.control_loop import run_controller
 from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
+from vmwbc.demos import balance_tasks, run_demo
 from vmwbc.robot import load_posture, load_robot
 from vmwbc.simulation import World
-from vmwbc.tasks import CoPTask, HandPositionTask, PostureTask, VarianceWeights, WaistHeightTask
+from vmwbc.tasks import HandPositionTask, PostureTask, VarianceWeights, WaistHeightTask
 from vmwbc.trajectory import WaypointTrajectory
 
 
 @pytest.fixture(scope="module")
 def robot():
     return load_robot()
-
-
-def balance_tasks(robot, q):
-    """Waist height, CoP balancing at the initial CoP, posture: what keeps the iCub standing."""
-    com = robot.center_of_mass(q)
-    return [WaistHeightTask(robot.frame_position(q, "waist")[2]),
-            CoPTask(com[:2], robot.total_mass, com[2]),
-            PostureTask(q[7:])]
 
 
 def hand_task(robot, q, offset, duration=3.0, name="left_hand", frame="left_hand", beta=1.0,
@@ -61,6 +54,12 @@ def reaching(robot):
         task = hand_task(robot, q0, [0.15, 0.0, 0.10])
         qp = WholeBodyQP(robot, [task, *balance_tasks(robot, q0)])
         return qp, task, record(world, qp, 3.5)
+
+
+def test_demo_report_measures_the_run():
+    report = run_demo("reaching", duration=0.5, control_rate=100.0)
+    assert report.qp_steps == 50 and report.sim_time_s == pytest.approx(0.5)
+    assert report.qp_failures == 0 and report.final_goal_distance_m > 0.0
 
 
 def test_problem_is_dpp(robot):

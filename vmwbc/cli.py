@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -12,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vmwbc.errors import VmwbcInputError
+from vmwbc.errors import VmwbcInputError, check_positive
 
 EXIT_BAD_INPUT = 2
 
@@ -23,7 +24,7 @@ FIG1_WAYPOINTS = np.array(
 FIG1_TIMES = np.array([0.0, 2.0, 4.0, 6.0])
 
 
-def writable_directory(path: Path) -> Path:
+def writable_directory(path: Path, option: str = "--out") -> Path:
     """``path`` created if needed and checked writable, before any work starts."""
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -31,8 +32,17 @@ def writable_directory(path: Path) -> Path:
             pass
     except OSError as error:
         raise VmwbcInputError(
-            f"--out: cannot write into {str(path)!r} ({error.strerror}), expected a writable folder"
+            f"{option}: cannot write into {str(path)!r} ({error.strerror}), "
+            "expected a writable folder"
         ) from None
+    return path
+
+
+def writable_file(path: Path, option: str) -> Path:
+    """``path`` checked writable (its folder exists and takes files), before any work starts."""
+    writable_directory(path.parent, option)
+    if path.is_dir():
+        raise VmwbcInputError(f"{option}: got {str(path)!r}, a folder; expected a file path")
     return path
 
 
@@ -76,6 +86,22 @@ def reproduce(args: argparse.Namespace) -> None:
     )
 
 
+def demo(args: argparse.Namespace) -> None:
+    """Run a controller demo and print (and optionally save) its measurements."""
+    from vmwbc.demos import run_demo
+
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    if args.duration is not None:
+        check_positive("--duration", args.duration)
+    report = run_demo(args.name, args.duration, args.control_rate, args.qp).as_dict()
+    width = max(map(len, report))
+    for key, value in report.items():
+        shown = f"{value:.6g}" if isinstance(value, float) else str(value)
+        print(f"{key:<{width}}  {shown}")
+    if target is not None:
+        save_atomically(target, lambda path: path.write_text(json.dumps(report, indent=2)))
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``vmwbc`` and its sub-commands."""
     parser = argparse.ArgumentParser(
@@ -86,6 +112,14 @@ def build_parser() -> argparse.ArgumentParser:
     command = commands.add_parser("reproduce", help="reproduce the paper's results")
     command.add_argument("--out", default="results", help="output folder (default: results/)")
     command.set_defaults(handler=reproduce)
+    command = commands.add_parser("demo", help="run the controller standing or reaching")
+    command.add_argument("name", choices=("standing", "reaching"))
+    command.add_argument("--duration", type=float, help="simulated seconds (10 / 3.5 by default)")
+    command.add_argument("--control-rate", type=float, default=1000.0, help="Hz (default 1000)")
+    command.add_argument("--qp", choices=("dense", "cvxpy"), default="dense",
+                         help="the fast dense path (default) or the cvxpy reference")
+    command.add_argument("--json", help="also write the measurements to this JSON file")
+    command.set_defaults(handler=demo)
     return parser
 
 

@@ -18,19 +18,19 @@ Joint limits are enforced by PyBullet, torque limits by :meth:`World.apply_torqu
 
 from __future__ import annotations
 
-import contextlib
-import os
-import sys
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
 from scipy.spatial import ConvexHull
 
 from vmwbc.errors import check_positive
+from vmwbc.quiet import silenced_c_output
 from vmwbc.robot import Robot, as_sized_vector, load_posture
+
+with silenced_c_output():  # pybullet prints its build time from C when it is imported
+    import pybullet as p
 
 GRAVITY = 9.81
 """Gravitational acceleration, m/s², along −z."""
@@ -79,21 +79,6 @@ class FootContact(NamedTuple):
     normal_forces: np.ndarray
 
 
-@contextlib.contextmanager
-def _silenced_c_stdout() -> Iterator[None]:
-    """Send file descriptor 1 to /dev/null: PyBullet prints its warnings from C, not Python."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(devnull)
-        os.close(saved)
-
-
 class World:
     """A PyBullet world with the iCub standing on a ground plane, under torque control.
 
@@ -128,7 +113,7 @@ class World:
         self.standing_configuration = robot.standing_configuration(
             load_posture() if posture is None else posture
         )
-        with _silenced_c_stdout():
+        with silenced_c_output():
             self.client = p.connect(p.GUI if gui else p.DIRECT)
             self.body = p.loadURDF(
                 str(robot.simulation_urdf_path),
@@ -228,7 +213,7 @@ class World:
 
         The force acts at the frame's origin; like torques, it lasts one step.
         """
-        self.robot.frame_id(frame)
+        self.robot.frame_id(frame)  # refuses an unknown frame, listing the known ones
         force = as_sized_vector("force", force, 3, "a force in world axes, N")
         p.applyExternalForce(
             self.body,
