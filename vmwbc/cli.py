@@ -77,8 +77,9 @@ def reproduce(args: argparse.Namespace) -> None:
     target = out / "fig1_variance_and_weights.png"
     save_atomically(target, lambda path: figure.savefig(path, dpi=120))
     print(f"Fig. 1 (GP variance of a 4-waypoint trajectory and its weights): {target}")
-    largest = trajectory.variance_profile.max(axis=0) / trajectory.max_variance
-    print(f"  largest scaled variance per DoF between waypoints: {np.round(largest, 3).tolist()}")
+    sigma2 = np.var(trajectory.path, axis=0, ddof=1)  # σ_k² of eq. 12
+    largest = trajectory.variance_profile.max(axis=0) / sigma2
+    print(f"  largest var/σ_k² per DoF between waypoints: {np.round(largest, 3).tolist()}")
     print(
         "Not yet reproduced: the three scenarios of §III (constrained configuration, workspace "
         "violation, balance perturbation) need the iCub, the whole-body QP and the scenario "
