@@ -18,7 +18,7 @@ Every task returns its term; the controller only assembles them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -44,13 +44,12 @@ class TaskTerm(NamedTuple):
 
 
 class Task(Protocol):
-    """What the controller needs of a task: a name, a size, and its term at a state and time."""
+    """What the controller needs of a task: a name, and its term at a state and time.
+
+    The term's number of rows must stay the same for the whole run: the QP is built once.
+    """
 
     name: str
-
-    @property
-    def size(self) -> int:
-        """The number of rows of the task's term (fixed for the whole run)."""
 
     def term(self, state: DynamicsState, t: float) -> TaskTerm:
         """The task's term at ``state``, time ``t``."""
@@ -105,7 +104,6 @@ class HandPositionTask:
     kp: float = 40.0
     kd: float = 12.6
     active: bool = True
-    size: int = field(default=3, init=False)
 
     def __post_init__(self) -> None:
         self.kp, self.kd = _check_gains(self.kp, self.kd)
@@ -158,7 +156,6 @@ class WaistHeightTask:
     kd: float = 12.6
     weight: float = 1.0
     name: str = "waist_height"
-    size: int = field(default=1, init=False)
 
     def __post_init__(self) -> None:
         self.kp, self.kd = _check_gains(self.kp, self.kd)
@@ -225,7 +222,6 @@ class CoPTask:
     capture_point_gain: float = 2.0
     weight: float = 1.0
     name: str = "cop"
-    size: int = field(default=2, init=False)
 
     def __post_init__(self) -> None:
         self.reference = as_finite_array("reference", self.reference, ndim=1)
@@ -278,11 +274,6 @@ class PostureTask:
         self.reference = as_finite_array("reference", self.reference, ndim=1)
         self.kp, self.kd = _check_gains(self.kp, self.kd)
         self.weight = float(check_non_negative("weight", self.weight))
-
-    @property
-    def size(self) -> int:
-        """One row per joint."""
-        return self.reference.size
 
     def term(self, state: DynamicsState, t: float) -> TaskTerm:
         """PD on the joint positions, one row per joint on the joint part of q̈."""
