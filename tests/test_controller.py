@@ -190,6 +190,8 @@ def on_frame(task, frame):
         (lambda r, q: hand_task(r, q, [0.1, 0, 0], beta=0.0), r"^beta: got 0"),
         (lambda r, q: WholeBodyQP(r, [on_frame(hand_task(r, q, [0.1, 0, 0]), "nose")]),
          r"^left_hand: got frame 'nose', expected one of left_hand"),
+        (lambda r, q: WholeBodyQP(r, balance_tasks(r, q), soles=("left_sole", "l_foot")),
+         r"^soles: got frame 'l_foot', expected one of"),
         (lambda r, q: ControllerSettings(qp="fast"), r"^qp: got 'fast'"),
         (lambda r, q: check_control_rate(300.0, 1000.0), r"^control_rate: got 300 Hz"),
     ],

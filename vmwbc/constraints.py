@@ -13,6 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from vmwbc.dynamics import DynamicsState
+from vmwbc.layout import joint_selection
 
 
 class ConstraintRows(NamedTuple):
@@ -34,11 +35,10 @@ def equations_of_motion(
     :math:`S = [0_{n_a \times 6}\; I]` selects the actuated joints.
     """
     contact_jacobian = np.vstack([state.frames[s].jacobian_local for s in soles])
-    nv = state.v.size
-    selection_t = np.vstack([np.zeros((nv - n_joints, n_joints)), np.eye(n_joints)])
+    selection = joint_selection(state.v.size, n_joints)
     return ConstraintRows(
         "dynamics",
-        {"qdd": state.mass_matrix, "wrench": -contact_jacobian.T, "tau": -selection_t},
+        {"qdd": state.mass_matrix, "wrench": -contact_jacobian.T, "tau": -selection.T},
         -state.nonlinear_effects,
         equality=True,
     )
@@ -123,6 +123,6 @@ def joint_limits(
     q, v = state.q[-n:], state.v[-n:]
     upper_bound = 2.0 * (upper - q - v * horizon) / horizon**2
     lower_bound = 2.0 * (lower - q - v * horizon) / horizon**2
-    selection = np.hstack([np.zeros((n, state.v.size - n)), np.eye(n)])
+    selection = joint_selection(state.v.size, n)
     return ConstraintRows("joint_limits", {"qdd": np.vstack([selection, -selection])},
                           np.concatenate([upper_bound, -lower_bound]), equality=False)

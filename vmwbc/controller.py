@@ -117,19 +117,21 @@ class WholeBodyQP:
     ) -> None:
         self.robot = robot
         self.tasks = list(tasks)
-        for task in self.tasks:
-            frame = getattr(task, "frame", None)
+        named = [(task.name, getattr(task, "frame", None)) for task in self.tasks]
+        for owner, frame in [*named, *(("soles", sole) for sole in soles)]:
             if frame is not None and frame not in robot.frame_ids:
                 known = ", ".join(robot.frame_ids)
-                raise VmwbcInputError(f"{task.name}: got frame {frame!r}, expected one of {known}")
+                raise VmwbcInputError(f"{owner}: got frame {frame!r}, expected one of {known}")
         self.settings = settings or ControllerSettings()
         self.soles = soles
         self.layout = VariableLayout(nv=robot.nv, n_wrench=6 * len(soles), na=robot.na)
-        self.frames = tuple(dict.fromkeys([*soles, *robot.frame_ids]))
+        self.frames = tuple(robot.frame_ids)  # the soles, hands and waist
         self.failures = 0
         self._last_tau: np.ndarray | None = None
         self._dense_solver = dense_qp.DenseSolver()
         self._constant_rows = self._constant_constraints()
+        sizes = {b: self.layout.block_size(b) for b in BLOCKS}
+        self._regularization_terms = self.settings.regularization.terms(sizes)
         self._build(*self.terms(self.dynamics(pin.neutral(robot.model), np.zeros(robot.nv)), 0.0))
 
     def dynamics(self, q: np.ndarray, v: np.ndarray) -> DynamicsState:
@@ -153,9 +155,7 @@ class WholeBodyQP:
         self, state: DynamicsState, t: float
     ) -> tuple[list[TaskTerm], list[constraints.ConstraintRows]]:
         """Every cost term and every constraint's rows at ``state``, time ``t``: the QP's data."""
-        sizes = {b: self.layout.block_size(b) for b in BLOCKS}
-        costs = [task.term(state, t) for task in self.tasks]
-        costs += self.settings.regularization.terms(sizes)
+        costs = [task.term(state, t) for task in self.tasks] + self._regularization_terms
         rows = [
             constraints.equations_of_motion(state, self.soles, self.robot.na),
             constraints.rigid_contacts(state, self.soles, self.settings.contact_damping),

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
 
 #: The blocks of 𝕏, in order: joint-space accelerations, external (contact) wrenches, torques.
 BLOCKS = ("qdd", "wrench", "tau")
@@ -41,3 +44,15 @@ class VariableLayout:
         """The size of block ``name``."""
         block = self.block(name)
         return block.stop - block.start
+
+
+@cache
+def joint_selection(nv: int, n_joints: int) -> np.ndarray:
+    """S = [0 I], the (n_joints, nv) matrix that picks the joint part out of q̈ (or v).
+
+    The free-flyer's coordinates come first, the joints last. Built once per size and
+    read-only, since the control loop asks for it at every step.
+    """
+    selection = np.hstack([np.zeros((n_joints, nv - n_joints)), np.eye(n_joints)])
+    selection.flags.writeable = False
+    return selection

@@ -22,9 +22,11 @@ from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
 import numpy as np
+import pinocchio as pin
 
 from vmwbc.dynamics import DynamicsState
 from vmwbc.errors import VmwbcInputError, as_finite_array, check_non_negative, check_positive
+from vmwbc.layout import joint_selection
 from vmwbc.trajectory import TrajectorySample, WaypointTrajectory
 from vmwbc.weights import variance_to_weights
 
@@ -181,8 +183,7 @@ def sole_wrench_to_world(state: DynamicsState, soles: tuple[str, ...]) -> np.nda
     for sole in soles:
         placement = state.frames[sole].placement
         rotation, p = placement.rotation, placement.translation
-        skew = np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
-        blocks.append(np.block([[rotation, np.zeros((3, 3))], [skew @ rotation, rotation]]))
+        blocks.append(np.block([[rotation, np.zeros((3, 3))], [pin.skew(p) @ rotation, rotation]]))
     return np.hstack(blocks)
 
 
@@ -279,9 +280,9 @@ class PostureTask:
         """PD on the joint positions, one row per joint on the joint part of q̈."""
         n_joints = self.reference.size
         q_joints, v_joints = state.q[-n_joints:], state.v[-n_joints:]
-        selection = np.hstack([np.zeros((n_joints, state.v.size - n_joints)), np.eye(n_joints)])
         target = self.kp * (self.reference - q_joints) - self.kd * v_joints
-        return TaskTerm("qdd", selection, target, np.full(n_joints, self.weight))
+        return TaskTerm("qdd", joint_selection(state.v.size, n_joints), target,
+                        np.full(n_joints, self.weight))
 
 
 @dataclass
