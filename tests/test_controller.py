@@ -8,8 +8,9 @@ from hypothesis import strategies as st
 from vmwbc import VmwbcInputError
 from vmwbc.control_loop import run_controller
 from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
-from vmwbc.demos import balance_tasks, run_demo
+from vmwbc.demos import run_demo
 from vmwbc.robot import load_posture, load_robot
+from vmwbc.runner import balance_tasks
 from vmwbc.simulation import World
 from vmwbc.tasks import HandPositionTask, PostureTask, VarianceWeights, WaistHeightTask
 from vmwbc.trajectory import WaypointTrajectory

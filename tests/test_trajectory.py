@@ -84,3 +84,78 @@ def test_variance_and_weights_at_any_time():
 def test_bad_input_names_the_argument(waypoints, times, name):
     with pytest.raises(VmwbcInputError, match=f"^{name}: got .*expected"):
         WaypointTrajectory(waypoints, times)
+
+
+SWEEP_WAYPOINTS = np.array([[0.0, 0.0, 0.0], [0.3, 0.0, 0.1], [0.3, 0.3, 0.0]])
+SWEEP_TIMES = np.array([0.0, 2.0, 5.0])
+SWEEP_VIA = np.array([[0.15, 0.25, 0.05], [0.5, 0.1, -0.1]])
+
+
+def sweep():
+    return WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES, via=SWEEP_VIA)
+
+
+def test_sweep_passes_through_waypoints_at_rest():
+    trajectory = sweep()
+    sample = trajectory.sample(trajectory.times)
+    np.testing.assert_array_equal(sample.position, SWEEP_WAYPOINTS)
+    np.testing.assert_array_equal(trajectory.path[trajectory.waypoint_samples], SWEEP_WAYPOINTS)
+    assert np.abs(sample.velocity).max() <= 1e-12
+    assert np.abs(sample.acceleration).max() <= 1e-9
+
+
+def test_sweep_bulges_toward_its_control_point():
+    trajectory = sweep()
+    # The minimum-jerk profile is at s = 1/2 at the middle of each segment.
+    middles = (SWEEP_TIMES[:-1] + SWEEP_TIMES[1:]) / 2
+    expected = (SWEEP_WAYPOINTS[:-1] + 2 * SWEEP_VIA + SWEEP_WAYPOINTS[1:]) / 4
+    np.testing.assert_allclose(trajectory.sample(middles).position, expected, atol=1e-12)
+    straight = WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES).sample(middles).position
+    assert np.all(np.linalg.norm(expected - straight, axis=1) > 0.05)
+
+
+def test_sweep_derivatives_are_consistent():
+    trajectory = sweep()
+    t = np.linspace(0.05, 4.95, 400)
+    h = 1e-6
+    numeric_v = (trajectory.sample(t + h).position - trajectory.sample(t - h).position) / (2 * h)
+    numeric_a = (trajectory.sample(t + h).velocity - trajectory.sample(t - h).velocity) / (2 * h)
+    np.testing.assert_allclose(trajectory.sample(t).velocity, numeric_v, atol=1e-6)
+    np.testing.assert_allclose(trajectory.sample(t).acceleration, numeric_a, atol=1e-5)
+
+
+def test_sweep_variance_is_zero_only_at_waypoints():
+    trajectory = sweep()
+    np.testing.assert_allclose(trajectory.variance(trajectory.times), 0.0, atol=1e-12)
+    np.testing.assert_allclose(trajectory.weights(trajectory.times, beta=2.0), 0.5)
+    apex = trajectory.variance((SWEEP_TIMES[:-1] + SWEEP_TIMES[1:]) / 2)
+    assert np.all(apex.sum(axis=1) > 0.1 * trajectory.max_variance)
+
+
+def test_no_via_is_unchanged():
+    t = np.linspace(-1.0, 6.0, 300)
+    plain = WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES).sample(t)
+    explicit = WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES, via=None).sample(t)
+    for a, b in zip((plain.position, plain.velocity, plain.acceleration),
+                    (explicit.position, explicit.velocity, explicit.acceleration), strict=True):
+        np.testing.assert_array_equal(a, b)
+    # A control point at the chord's middle gives the same path (with a different speed law).
+    middle = (SWEEP_WAYPOINTS[:-1] + SWEEP_WAYPOINTS[1:]) / 2
+    on_chord = WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES, via=middle).sample(t)
+    np.testing.assert_allclose(on_chord.position, plain.position, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "via",
+    [
+        np.zeros((1, 3)),
+        np.zeros((2, 2)),
+        np.zeros(3),
+        [[0, 0, 0], [0, np.nan, 0]],
+        [[0, 0, 0], [np.inf, 0, 0]],
+        "sideways",
+    ],
+)
+def test_bad_via_is_rejected(via):
+    with pytest.raises(VmwbcInputError, match=r"^via: got .*expected"):
+        WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES, via=via)

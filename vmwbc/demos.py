@@ -14,28 +14,14 @@ import numpy as np
 from vmwbc.control_loop import ControlStep, run_controller
 from vmwbc.controller import ControllerSettings, WholeBodyQP
 from vmwbc.errors import VmwbcInputError
+from vmwbc.monitor import SOLES, foot_tilt_deg
 from vmwbc.robot import Robot, load_robot
+from vmwbc.runner import balance_tasks
 from vmwbc.simulation import World
-from vmwbc.tasks import (
-    CoPTask,
-    HandPositionTask,
-    PostureTask,
-    Task,
-    VarianceWeights,
-    WaistHeightTask,
-)
+from vmwbc.tasks import HandPositionTask, VarianceWeights
 from vmwbc.trajectory import WaypointTrajectory
 
 DEMOS = ("standing", "reaching")
-SOLES = ("left_sole", "right_sole")
-
-
-def balance_tasks(robot: Robot, q: np.ndarray) -> list[Task]:
-    """Waist height (§III-A), CoP balancing at the initial CoP (§III-C) and posture."""
-    com = robot.center_of_mass(q)
-    return [WaistHeightTask(robot.frame_position(q, "waist")[2]),
-            CoPTask(com[:2], robot.total_mass, com[2]),
-            PostureTask(q[7:])]
 
 
 def reaching_task(
@@ -67,12 +53,6 @@ class DemoReport:
     def as_dict(self) -> dict[str, object]:
         """The report as a JSON-ready dict."""
         return asdict(self)
-
-
-def foot_tilt_deg(step: ControlStep, sole: str) -> float:
-    """The angle between a sole's normal and the vertical, in degrees."""
-    return float(np.degrees(np.arccos(np.clip(step.state.frames[sole].placement.rotation[2, 2],
-                                              -1.0, 1.0))))
 
 
 def run_demo(
@@ -108,6 +88,7 @@ def run_demo(
         feet_slip_m=float(max(np.linalg.norm(last.frames[s].placement.translation[:2]
                                              - first.frames[s].placement.translation[:2])
                               for s in SOLES)),
-        max_foot_tilt_deg=max(foot_tilt_deg(step, sole) for step in steps for sole in SOLES),
+        max_foot_tilt_deg=max(foot_tilt_deg(step.state.frames[sole].placement.rotation)
+                              for step in steps for sole in SOLES),
         final_goal_distance_m=hand.distance_to_goal(last) if hand else None,
     )

@@ -294,11 +294,7 @@ class World:
         The normal-force-weighted mean of all foot contact points: the point of the ground
         where the ZMP balancing task of §III-C wants it; NaN when neither foot touches.
         """
-        contacts = self.foot_contacts().values()
-        return _center_of_pressure(
-            np.vstack([contact.points for contact in contacts]),
-            np.concatenate([contact.normal_forces for contact in contacts]),
-        )
+        return feet_center_of_pressure(self.foot_contacts())
 
     def support_polygon(self) -> np.ndarray:
         """The polygon of support: convex hull of both feet's contact points on the ground.
@@ -357,6 +353,14 @@ def _bullet_link(robot: Robot, frame_id: int, bullet_joints: dict[str, int]) -> 
     """
     joint = robot.model.frames[frame_id].parentJoint
     return -1 if joint == 1 else bullet_joints[robot.model.names[joint]]
+
+
+def feet_center_of_pressure(contacts: Mapping[str, FootContact]) -> np.ndarray:
+    """The centre of pressure of several feet's contacts together, in the world, shape (3,)."""
+    return _center_of_pressure(
+        np.vstack([contact.points for contact in contacts.values()]),
+        np.concatenate([contact.normal_forces for contact in contacts.values()]),
+    )
 
 
 def _center_of_pressure(points: np.ndarray, normal_forces: np.ndarray) -> np.ndarray:

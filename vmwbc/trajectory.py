@@ -49,6 +49,20 @@ class WaypointTrajectory:
     so its freedom to deviate) is zero. Before the first and after the last waypoint it stays
     at that waypoint, at rest.
 
+    A curved *sweep* is obtained by giving each segment a control point :math:`\mathbf{c}_j`
+    (``via``): the segment becomes the quadratic Bézier curve
+
+    .. math::  \mathbf{r}(s) = (1 - s)^2 \lambda_j + 2 s (1 - s)\, \mathbf{c}_j
+               + s^2 \lambda_{j+1},
+
+    with the same minimum-jerk time scaling :math:`s(\tau)`, so that
+    :math:`\dot{\mathbf{r}} = \frac{d\mathbf{r}}{ds}\dot{s}` and
+    :math:`\ddot{\mathbf{r}} = \frac{d^2\mathbf{r}}{ds^2}\dot{s}^2
+    + \frac{d\mathbf{r}}{ds}\ddot{s}`. The path still passes exactly through every waypoint
+    and is at rest there, and it bulges toward :math:`\mathbf{c}_j` (its midpoint is
+    :math:`(\lambda_j + 2\mathbf{c}_j + \lambda_{j+1})/4`). The control point is *not* a
+    waypoint: the variance stays zero only at the waypoints, and is high near the apex.
+
     The variance profile is :func:`~vmwbc.variance.waypoint_variance` of the path sampled every
     ``sample_period`` seconds, with each waypoint on a sample; the variance at any instant is
     interpolated linearly between samples.
@@ -58,6 +72,8 @@ class WaypointTrajectory:
         times: (N_λ,) strictly increasing times in seconds.
         alpha_l: the length-scale coefficient α_l of eq. 13.
         sample_period: the time between samples of the path for the variance profile.
+        via: optional (N_λ − 1, D) control points :math:`\mathbf{c}_j`, one per segment, that
+            curve each segment into a quadratic Bézier sweep; ``None`` gives straight segments.
     """
 
     def __init__(
@@ -66,6 +82,7 @@ class WaypointTrajectory:
         times: np.ndarray,
         alpha_l: float = 10.0,
         sample_period: float = 0.01,
+        via: np.ndarray | None = None,
     ) -> None:
         self.waypoints = as_finite_array("waypoints", waypoints, ndim=2)
         self.times = as_finite_array("times", times, ndim=1)
@@ -79,6 +96,13 @@ class WaypointTrajectory:
                 "expected one time per waypoint"
             )
         check_strictly_increasing("times", self.times)
+        self.via = None if via is None else as_finite_array("via", via, ndim=2)
+        expected_shape = (self.waypoints.shape[0] - 1, self.waypoints.shape[1])
+        if self.via is not None and self.via.shape != expected_shape:
+            raise VmwbcInputError(
+                f"via: got an array of shape {self.via.shape}, expected shape {expected_shape} "
+                "(one control point per segment)"
+            )
         self.alpha_l = check_positive("alpha_l", alpha_l)
         self.sample_period = check_positive("sample_period", sample_period)
 
@@ -122,11 +146,24 @@ class WaypointTrajectory:
         tau = ((t_clamped - t_a) / (t_b - t_a))[..., None]
         s, ds, dds = _minimum_jerk(tau)
         outside = ((t < self.times[0]) | (t > self.times[-1]))[..., None]
-        delta = self.waypoints[segment + 1] - self.waypoints[segment]
+        start, end = self.waypoints[segment], self.waypoints[segment + 1]
+        if self.via is None:
+            delta = end - start
+            return TrajectorySample(
+                position=start + delta * s,
+                velocity=np.where(outside, 0.0, delta * ds / duration),
+                acceleration=np.where(outside, 0.0, delta * dds / duration**2),
+            )
+        control = self.via[segment]
+        # Quadratic Bézier r(s) and its derivatives dr/ds, d²r/ds²; chain rule through s(τ(t)).
+        position = (1.0 - s) ** 2 * start + 2.0 * s * (1.0 - s) * control + s**2 * end
+        dr_ds = 2.0 * (1.0 - s) * (control - start) + 2.0 * s * (end - control)
+        d2r_ds2 = 2.0 * (start - 2.0 * control + end)
+        s_dot, s_ddot = ds / duration, dds / duration**2
         return TrajectorySample(
-            position=self.waypoints[segment] + delta * s,
-            velocity=np.where(outside, 0.0, delta * ds / duration),
-            acceleration=np.where(outside, 0.0, delta * dds / duration**2),
+            position=position,
+            velocity=np.where(outside, 0.0, dr_ds * s_dot),
+            acceleration=np.where(outside, 0.0, d2r_ds2 * s_dot**2 + dr_ds * s_ddot),
         )
 
     def variance(self, t: float | np.ndarray) -> np.ndarray:
