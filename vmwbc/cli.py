@@ -8,21 +8,12 @@ import os
 import sys
 import tempfile
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
-
-import numpy as np
 
 from vmwbc.errors import VmwbcInputError, check_positive
 
 EXIT_BAD_INPUT = 2
-
-#: Fig. 1 of the paper: a 3D trajectory through 4 waypoints (positions in m, times in s).
-FIG1_WAYPOINTS = np.array(
-    [[0.0, 0.0, 0.0], [0.10, 0.25, 0.10], [0.30, 0.15, 0.25], [0.45, 0.35, 0.05]]
-)
-FIG1_TIMES = np.array([0.0, 2.0, 4.0, 6.0])
-
 
 def writable_directory(path: Path, option: str = "--out") -> Path:
     """``path`` created if needed and checked writable, before any work starts."""
@@ -46,50 +37,43 @@ def writable_file(path: Path, option: str) -> Path:
     return path
 
 
-def save_atomically(path: Path, write: Callable[[Path], None]) -> None:
-    """Call ``write`` on a temporary file beside ``path``, then move it into place.
-
-    A run that fails half-way leaves no half-written output behind.
-    """
-    handle, temporary = tempfile.mkstemp(
-        dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix
-    )
-    os.close(handle)
-    try:
-        write(Path(temporary))
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-
-
 def reproduce(args: argparse.Namespace) -> None:
-    """Reproduce what exists of the paper's results into ``args.out``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from vmwbc.figures import fig1_variance_and_weights
-    from vmwbc.trajectory import WaypointTrajectory
+    """Reproduce the paper's results into ``args.out`` and print the claims table."""
+    from vmwbc.reproduce import reproduce as run_all
+    from vmwbc.reproduce import save_json
 
     out = writable_directory(Path(args.out))
-    trajectory = WaypointTrajectory(FIG1_WAYPOINTS, FIG1_TIMES)
-    figure = fig1_variance_and_weights(trajectory)
-    target = out / "fig1_variance_and_weights.png"
-    save_atomically(target, lambda path: figure.savefig(path, dpi=120))
-    print(f"Fig. 1 (GP variance of a 4-waypoint trajectory and its weights): {target}")
-    sigma2 = np.var(trajectory.path, axis=0, ddof=1)  # σ_k² of eq. 12
-    largest = trajectory.variance_profile.max(axis=0) / sigma2
-    print(f"  largest var/σ_k² per DoF between waypoints: {np.round(largest, 3).tolist()}")
-    print(
-        "Not yet reproduced: the three scenarios of §III (constrained configuration, workspace "
-        "violation, balance perturbation) need the iCub, the whole-body QP and the scenario "
-        "runner, which are still being built."
-    )
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    report = run_all(out, qp=args.qp, jobs=args.jobs)
+    print()
+    print(report["table"])
+    print(f"Results table: {out / 'results.md'}")
+    if target is not None:
+        save_json(target, {"runs": report["runs"], "claims": report["claims"]})
+
+
+def run(args: argparse.Namespace) -> None:
+    """Run one scenario with static or variable weights and print its metrics."""
+    from vmwbc.reproduce import save_json
+    from vmwbc.runner import check_weights, run_scenario
+    from vmwbc.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    check_weights(args.weights)
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    if args.duration is not None:
+        check_positive("--duration", args.duration)
+    result = run_scenario(scenario, args.weights, qp=args.qp, duration=args.duration,
+                          control_rate=args.control_rate)
+    print(json.dumps(result.metrics, indent=2))
+    if target is not None:
+        save_json(target, result.metrics)
 
 
 def demo(args: argparse.Namespace) -> None:
     """Run a controller demo and print (and optionally save) its measurements."""
     from vmwbc.demos import run_demo
+    from vmwbc.reproduce import save_json
 
     target = writable_file(Path(args.json), "--json") if args.json else None
     if args.duration is not None:
@@ -100,7 +84,13 @@ def demo(args: argparse.Namespace) -> None:
         shown = f"{value:.6g}" if isinstance(value, float) else str(value)
         print(f"{key:<{width}}  {shown}")
     if target is not None:
-        save_atomically(target, lambda path: path.write_text(json.dumps(report, indent=2)))
+        save_json(target, report)
+
+
+def add_qp_argument(command: argparse.ArgumentParser) -> None:
+    """The ``--qp`` option: which path solves the QP."""
+    command.add_argument("--qp", choices=("dense", "cvxpy"), default="dense",
+                         help="the fast dense path (default) or the cvxpy reference")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -112,13 +102,25 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
     command = commands.add_parser("reproduce", help="reproduce the paper's results")
     command.add_argument("--out", default="results", help="output folder (default: results/)")
+    command.add_argument("--json", help="also write all runs' metrics and the claims here")
+    command.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                         help="runs in parallel (default: 2 or the number of cores)")
+    add_qp_argument(command)
     command.set_defaults(handler=reproduce)
+    command = commands.add_parser("run", help="run one scenario with static or variable weights")
+    command.add_argument("scenario", help="a name in data/scenarios/ or a path to a TOML file")
+    command.add_argument("--weights", required=True, help="static or variable")
+    command.add_argument("--json", help="also write the run's metrics to this JSON file")
+    command.add_argument("--duration", type=float, help="simulated seconds (default: the "
+                         "longest trajectory plus the scenario's extra_time)")
+    command.add_argument("--control-rate", type=float, help="Hz (default: the scenario's)")
+    add_qp_argument(command)
+    command.set_defaults(handler=run)
     command = commands.add_parser("demo", help="run the controller standing or reaching")
     command.add_argument("name", choices=("standing", "reaching"))
     command.add_argument("--duration", type=float, help="simulated seconds (10 / 3.5 by default)")
     command.add_argument("--control-rate", type=float, default=1000.0, help="Hz (default 1000)")
-    command.add_argument("--qp", choices=("dense", "cvxpy"), default="dense",
-                         help="the fast dense path (default) or the cvxpy reference")
+    add_qp_argument(command)
     command.add_argument("--json", help="also write the measurements to this JSON file")
     command.set_defaults(handler=demo)
     return parser

@@ -28,6 +28,8 @@ SOLES = ("left_sole", "right_sole")
 MAX_FOOT_TILT_DEG = 5.0
 #: … or when the waist drops more than this, m.
 MAX_WAIST_DROP_M = 0.05
+#: The left-arm joints of Fig. 3(c), watched against their limits.
+LEFT_ARM_JOINTS = ("l_shoulder_pitch", "l_shoulder_roll", "l_shoulder_yaw", "l_elbow")
 
 
 @dataclass(frozen=True)
@@ -117,9 +119,22 @@ class RunMonitor:
     min_cop_margin_m: float = math.inf
     solve_times_s: list[float] = field(default_factory=list)
     failures: int = 0
+    joints: tuple[str, ...] = LEFT_ARM_JOINTS
+    min_limit_distance: np.ndarray = field(init=False)
+    final_limit_distance: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
         self.hands = {task.name: HandRecord() for task in self.hand_tasks}
+        self._joint_index = [self.robot.joint_names.index(name) for name in self.joints]
+        self.min_limit_distance = np.full(len(self.joints), np.inf)
+        self.final_limit_distance = np.full(len(self.joints), np.inf)
+
+    def limit_distance(self, q: np.ndarray) -> np.ndarray:
+        """How far each watched joint is from its nearer limit, rad."""
+        i = self._joint_index
+        joints = q[7:][i]
+        return np.minimum(joints - self.robot.position_lower[i],
+                          self.robot.position_upper[i] - joints)
 
     def observe(self, step: ControlStep, measured_cop: np.ndarray) -> StepSample:
         """Measure one control step and fold it into the run's metrics."""
@@ -146,6 +161,8 @@ class RunMonitor:
         self.max_foot_tilt_deg = max(self.max_foot_tilt_deg, tilt)
         self.max_waist_drop_m = max(self.max_waist_drop_m, drop)
         self.min_cop_margin_m = min(self.min_cop_margin_m, margin)
+        self.final_limit_distance = self.limit_distance(state.q)
+        self.min_limit_distance = np.minimum(self.min_limit_distance, self.final_limit_distance)
         self.solve_times_s.append(step.solution.solve_time_s)
         self.failures += not step.solution.success
         return StepSample(
@@ -175,6 +192,10 @@ class RunMonitor:
                         "cop_outside_support": bool(self.min_cop_margin_m < 0.0),
                         "min_cop_margin_m": self.min_cop_margin_m
                         if math.isfinite(self.min_cop_margin_m) else None},
+            "joints": {name: {"min_limit_distance_deg": float(np.degrees(least)),
+                              "final_limit_distance_deg": float(np.degrees(final))}
+                       for name, least, final in zip(self.joints, self.min_limit_distance,
+                                                     self.final_limit_distance, strict=True)},
             "qp": {"steps": len(self.solve_times_s), "failures": self.failures,
                    "median_solve_ms": float(np.median(self.solve_times_s) * 1e3)
                    if self.solve_times_s else 0.0},

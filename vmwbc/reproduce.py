@@ -1,0 +1,131 @@
+"""``vmwbc reproduce``: the paper's results, from Fig. 1 to the three scenarios of §IV.
+
+Each scenario of ``data/scenarios/`` runs with static and with variable weights; each run's
+metrics are written as JSON, each scenario's runs as a figure in the layout of Figs. 3(c)–5(c),
+and the claims of §IV, checked against the metrics, as a Markdown table. Runs go in parallel on
+the machine's cores; every output is written to a temporary name and moved into place, so a
+failed or interrupted reproduction leaves no half-written file.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+from tqdm import tqdm
+
+from vmwbc.claims import check_claims, results_table
+from vmwbc.runner import WEIGHTINGS, RunResult, run_scenario
+from vmwbc.scenario import Scenario, load_scenario
+from vmwbc.trajectory import WaypointTrajectory
+
+#: Fig. 1 of the paper: a 3D trajectory through 4 waypoints (positions in m, times in s).
+FIG1_WAYPOINTS = np.array(
+    [[0.0, 0.0, 0.0], [0.10, 0.25, 0.10], [0.30, 0.15, 0.25], [0.45, 0.35, 0.05]]
+)
+FIG1_TIMES = np.array([0.0, 2.0, 4.0, 6.0])
+#: The scenarios of §III, in the paper's order.
+PAPER_SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
+
+
+def save_atomically(path: Path, write: Callable[[Path], None]) -> None:
+    """Call ``write`` on a temporary file beside ``path``, then move it into place."""
+    temporary = path.with_name(f".{path.stem}-{os.getpid()}.tmp{path.suffix}")
+    try:
+        write(temporary)
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)
+
+
+def save_json(path: Path, data: object) -> None:
+    """``data`` as indented JSON at ``path``, atomically."""
+    save_atomically(path, lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
+
+
+@dataclass(frozen=True)
+class RunJob:
+    """One run of a reproduction: a scenario, a weighting, where its outputs go."""
+
+    scenario: Scenario
+    weights: str
+    out: Path
+    qp: str
+
+    @property
+    def stem(self) -> str:
+        """The run's file name without suffix, e.g. ``workspace_violation_static``."""
+        return f"{self.scenario.name}_{self.weights}"
+
+
+def run_job(job: RunJob) -> RunResult:
+    """Run one job and write its metrics JSON (the function the worker processes call)."""
+    result = run_scenario(job.scenario, job.weights, qp=job.qp)
+    save_json(job.out / f"{job.stem}.json", result.metrics)
+    return result
+
+
+def fig1(out: Path) -> Path:
+    """Fig. 1 of the paper, the GP variance of a 4-waypoint trajectory and its weights."""
+    from vmwbc.figures import fig1_variance_and_weights
+
+    target = out / "fig1_variance_and_weights.png"
+    figure = fig1_variance_and_weights(WaypointTrajectory(FIG1_WAYPOINTS, FIG1_TIMES))
+    save_atomically(target, lambda path: figure.savefig(path, dpi=120))
+    return target
+
+
+def scenario_figure(scenario: Scenario, results: dict[str, RunResult], out: Path) -> Path:
+    """The scenario's figure in the layout of Figs. 3(c)–5(c), static beside variable."""
+    from vmwbc.figures import scenario_figure as draw
+    from vmwbc.robot import load_robot
+
+    figure = draw(scenario.title, {w: results[w].samples for w in WEIGHTINGS},
+                  scenario.goal_margin,
+                  robot=load_robot() if scenario.name == "constrained_configuration" else None,
+                  cop=not scenario.balance.cop_limits)
+    target = out / f"{scenario.name}.png"
+    save_atomically(target, lambda path: figure.savefig(path, dpi=100))
+    return target
+
+
+def reproduce(
+    out: Path,
+    scenarios: Sequence[str] | None = None,
+    qp: str = "dense",
+    jobs: int = 2,
+    progress: Callable[[str], None] = print,
+) -> dict[str, object]:
+    """Run every scenario both ways and write the runs, figures and claims table into ``out``.
+
+    Returns:
+        ``{"runs": [metrics, ...], "claims": [{"scenario", "claim", "holds"}, ...]}``.
+    """
+    matplotlib.use("Agg")
+    loaded = [load_scenario(name) for name in (scenarios or PAPER_SCENARIOS)]
+    progress(f"Fig. 1: {fig1(out)}")
+    work = [RunJob(scenario, weights, out, qp) for scenario in loaded for weights in WEIGHTINGS]
+    results: dict[tuple[str, str], RunResult] = {}
+    with (ProcessPoolExecutor(max_workers=max(1, jobs)) as pool,
+          tqdm(total=len(work), desc="scenario runs", unit="run") as bar):
+        futures = {pool.submit(run_job, job): job for job in work}
+        for future in as_completed(futures):
+            job, result = futures[future], future.result()
+            results[job.scenario.name, job.weights] = result
+            bar.update()
+            bar.write(f"{job.stem}: {result.metrics['status']} in "
+                      f"{result.metrics['wall_time_s']:.1f} s")
+    for scenario in loaded:
+        by_weights = {w: results[scenario.name, w] for w in WEIGHTINGS}
+        progress(f"{scenario.title}: {scenario_figure(scenario, by_weights, out)}")
+    runs = [results[job.scenario.name, job.weights].metrics for job in work]
+    claims = check_claims(runs)
+    table = results_table(runs, claims)
+    save_atomically(out / "results.md", lambda path: path.write_text(table))
+    return {"runs": runs, "claims": claims, "table": table}
