@@ -14,6 +14,7 @@ from pathlib import Path
 from vmwbc.errors import VmwbcInputError, check_positive
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report Ctrl-C
 
 def writable_directory(path: Path, option: str = "--out") -> Path:
     """``path`` created if needed and checked writable, before any work starts."""
@@ -52,22 +53,31 @@ def reproduce(args: argparse.Namespace) -> None:
         save_json(target, {"runs": report["runs"], "claims": report["claims"]})
 
 
-def run(args: argparse.Namespace) -> None:
+def run(args: argparse.Namespace) -> int:
     """Run one scenario with static or variable weights and print its metrics."""
+    from vmwbc.controller import check_control_rate
+    from vmwbc.pushes import parse_push
     from vmwbc.reproduce import save_json
     from vmwbc.runner import check_weights, run_scenario
     from vmwbc.scenario import load_scenario
+    from vmwbc.simulation import TIME_STEP
 
     scenario = load_scenario(args.scenario)
     check_weights(args.weights)
     target = writable_file(Path(args.json), "--json") if args.json else None
     if args.duration is not None:
         check_positive("--duration", args.duration)
+    pushes = [parse_push(text) for text in args.push]
+    check_control_rate(scenario.control_rate if args.control_rate is None else args.control_rate,
+                       1.0 / TIME_STEP)
+    print(f"vmwbc: running {scenario.name} with {args.weights} weights (Ctrl-C stops it)",
+          file=sys.stderr, flush=True)
     result = run_scenario(scenario, args.weights, qp=args.qp, duration=args.duration,
-                          control_rate=args.control_rate)
+                          control_rate=args.control_rate, pushes=pushes)
     print(json.dumps(result.metrics, indent=2))
     if target is not None:
         save_json(target, result.metrics)
+    return EXIT_INTERRUPTED if result.metrics["status"] == "interrupted" else 0
 
 
 def demo(args: argparse.Namespace) -> None:
@@ -114,6 +124,9 @@ def build_parser() -> argparse.ArgumentParser:
     command.add_argument("--duration", type=float, help="simulated seconds (default: the "
                          "longest trajectory plus the scenario's extra_time)")
     command.add_argument("--control-rate", type=float, help="Hz (default: the scenario's)")
+    command.add_argument("--push", action="append", default=[], metavar="SPEC",
+                         help='push the chest, e.g. "t=3.0,force=40,axis=y,duration=0.1" '
+                              "(repeatable)")
     add_qp_argument(command)
     command.set_defaults(handler=run)
     command = commands.add_parser("demo", help="run the controller standing or reaching")
@@ -127,16 +140,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``vmwbc``; bad input gives one line on stderr and exit code 2."""
+    """Run ``vmwbc``; bad input gives one line on stderr and exit code 2, Ctrl-C 130."""
     args = build_parser().parse_args(argv)
     try:
-        args.handler(args)
+        return args.handler(args) or 0
     except VmwbcInputError as error:
         if args.debug:
             traceback.print_exc()
         print(f"vmwbc: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    return 0
+    except KeyboardInterrupt:
+        print("vmwbc: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

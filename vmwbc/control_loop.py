@@ -25,6 +25,7 @@ def run_controller(
     duration: float,
     control_rate: float = 1000.0,
     on_step: Callable[[ControlStep], bool | None] | None = None,
+    before_physics: Callable[[], None] | None = None,
 ) -> int:
     """Run ``qp`` on ``world`` for ``duration`` seconds of simulated time.
 
@@ -32,6 +33,7 @@ def run_controller(
     (q, v) is read from the simulator, the model is updated, eq. 4 is solved and its torques are
     applied for the physics steps until the next control step. ``on_step`` sees every control
     step, after its physics steps; returning ``False`` stops the run early (a fall, say).
+    ``before_physics`` is called before every physics step (to push the robot, say).
 
     Returns:
         The number of control steps run.
@@ -44,6 +46,8 @@ def run_controller(
         solution = qp.solve(state, t)
         for _ in range(physics_per_control):
             applied = world.apply_torques(solution.tau)
+            if before_physics is not None:
+                before_physics()
             world.step()
         if on_step is not None and on_step(ControlStep(t, state, solution, applied)) is False:
             return step + 1

@@ -54,12 +54,14 @@ URDF_FRAMES = {
     "left_sole": "l_sole",
     "right_sole": "r_sole",
     "waist": "root_link",
+    "chest": "chest",
 }
 """The URDF frame each operational frame is attached to (paper name -> URDF link).
 
-``waist`` is the root link frame itself; ``left_hand`` and ``right_hand`` are the palm centres
-of :data:`PALM_CENTRE_OFFSETS`; ``left_sole`` and ``right_sole`` are ``l_sole`` and ``r_sole``
-moved 10.5 mm down their z axis, onto the face of the foot that touches the ground (see
+``waist`` is the root link frame itself and ``chest`` the chest link's (where pushes land);
+``left_hand`` and ``right_hand`` are the palm centres of :data:`PALM_CENTRE_OFFSETS`;
+``left_sole`` and ``right_sole`` are ``l_sole`` and ``r_sole`` moved 10.5 mm down their z axis,
+onto the face of the foot that touches the ground (see
 :attr:`Robot.sole_corners`).
 """
 

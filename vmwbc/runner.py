@@ -21,9 +21,10 @@ from vmwbc.control_loop import ControlStep, run_controller
 from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
 from vmwbc.errors import VmwbcInputError, check_positive
 from vmwbc.monitor import RunMonitor, StepSample
+from vmwbc.pushes import Push
 from vmwbc.robot import Robot, load_robot
 from vmwbc.scenario import Scenario
-from vmwbc.simulation import World, feet_center_of_pressure
+from vmwbc.simulation import TIME_STEP, World, feet_center_of_pressure
 from vmwbc.tasks import (
     CoPTask,
     HandPositionTask,
@@ -120,6 +121,7 @@ def run_scenario(
     duration: float | None = None,
     control_rate: float | None = None,
     observers: Sequence[RunObserver] = (),
+    pushes: Sequence[Push] = (),
 ) -> RunResult:
     """Run ``scenario`` with ``weights`` ('static' or 'variable') and measure it.
 
@@ -130,14 +132,15 @@ def run_scenario(
         duration: simulated seconds; by default the scenario's.
         control_rate: Hz; by default the scenario's.
         observers: followers of the run (see :class:`RunObserver`).
+        pushes: external forces on the chest during the run (beyond the paper).
     """
     check_weights(weights)
     duration = scenario.duration if duration is None else check_positive("--duration", duration)
     control_rate = scenario.control_rate if control_rate is None else control_rate
+    check_control_rate(control_rate, 1.0 / TIME_STEP)
     settings = ControllerSettings(cop_limits=scenario.balance.cop_limits, qp=qp)
     robot = load_robot()
     with World(robot) as world:
-        check_control_rate(control_rate, 1.0 / world.time_step)
         q0, _ = world.state()
         hands = hand_tasks(scenario, robot, q0, weights)
         balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
@@ -172,10 +175,19 @@ def run_scenario(
                                       "of its goal: task deactivated")
             return not monitor.balance_lost
 
+        def push() -> None:
+            for each in pushes:
+                force = each.force_at(world.time)
+                if force is not None:
+                    world.apply_external_force(each.frame, force)
+
+        for each in pushes:
+            event(each.t, f"push of {each.force:g} N along {each.axis} for {each.duration:g} s")
         status = "error"  # until the loop ends; an unexpected exception still closes the run
         start = time.perf_counter()
         try:
-            run_controller(world, controller, duration, control_rate, on_step)
+            run_controller(world, controller, duration, control_rate, on_step,
+                           push if pushes else None)
             status = "fell" if monitor.balance_lost else "completed"
             if monitor.balance_lost:
                 event(world.time, "balance lost (a foot tilted > 5° or the waist dropped > 5 cm)")

@@ -39,6 +39,9 @@ SOLES = ("left_sole", "right_sole")
 """The operational frames of the feet, in the order results are given."""
 
 
+#: The physics step, s (1 kHz).
+TIME_STEP = 1e-3
+
 class AppliedTorques(NamedTuple):
     """The joint torques sent to the simulator after clipping to the effort limits.
 
@@ -104,7 +107,7 @@ class World:
         *,
         gui: bool = False,
         fixed_base: bool = False,
-        time_step: float = 1e-3,
+        time_step: float = TIME_STEP,
         friction: float = 1.0,
     ) -> None:
         self.robot = robot

@@ -1,0 +1,96 @@
+"""Scenario runs: repeatable, and complete even when the QP fails, the robot falls or Ctrl-C."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vmwbc.pushes import PushError, parse_push
+from vmwbc.runner import run_scenario
+from vmwbc.scenario import load_scenario
+
+TIMING = ("wall_time_s", "median_solve_ms")
+KEYS = {"scenario", "weights", "status", "sim_time_s", "wall_time_s", "tasks", "balance", "qp"}
+
+
+def without_timing(metrics):
+    """The metrics with the fields that measure the machine, not the run, taken out."""
+    if isinstance(metrics, dict):
+        return {k: without_timing(v) for k, v in metrics.items() if k not in TIMING}
+    return metrics
+
+
+def test_the_same_run_twice_gives_identical_metrics():
+    scenario = load_scenario("workspace_violation")
+    first = run_scenario(scenario, "variable", duration=1.5).metrics
+    second = run_scenario(scenario, "variable", duration=1.5).metrics
+    assert KEYS <= set(first) and first["status"] == "completed"
+    assert json.dumps(without_timing(first)) == json.dumps(without_timing(second))
+    assert first["qp"]["steps"] == 1.5 * scenario.control_rate
+
+
+def test_a_push_that_topples_the_robot_ends_the_run_as_fell():
+    scenario = load_scenario("balance_perturbation")
+    push = parse_push("t=0.5,force=300,axis=y,duration=0.2")
+    result = run_scenario(scenario, "variable", duration=4.0, pushes=[push])
+    assert result.metrics["status"] == "fell" and result.metrics["balance"]["lost"]
+    assert result.metrics["sim_time_s"] < 4.0
+    assert "balance lost" in result.events[-2][1] and "fell" in result.events[-1][1]
+    json.dumps(result.metrics, allow_nan=False)  # complete, valid JSON
+
+
+def test_an_unreachable_goal_with_huge_gains_is_handled_by_the_fallback(tmp_path):
+    text = load_scenario("balance_perturbation").path.read_text()
+    for old, new in [("kp = 40.0", "kp = 1.0e5"), ("kd = 12.6", "kd = 600.0"),
+                     ("times = [0.0, 8.6]", "times = [0.0, 1.0]")]:
+        text = text.replace(old, new)
+    hand = next(line for line in text.splitlines() if line.startswith("waypoints"))
+    path = tmp_path / "unreachable.toml"
+    path.write_text(text.replace(hand, "waypoints = [[1.5, -0.40, 0.60]]"))
+    result = run_scenario(load_scenario(str(path)), "static", duration=2.0)
+    metrics = result.metrics
+    assert metrics["qp"]["failures"] >= 1
+    assert any("fallback" in text for _, text in result.events)
+    assert metrics["status"] in ("completed", "fell")
+    json.dumps(metrics, allow_nan=False)
+
+
+@pytest.mark.parametrize("text", [
+    "t=3.0,force=40,axis=w,duration=0.1", "t=3.0,force=40,axis=y", "force=40",
+    "t=-1,force=40,axis=y,duration=0.1", "t=3,force=nan,axis=y,duration=0.1",
+    "t=3,force=40,axis=y,duration=0.1,colour=red", "t=3;force=40",
+])
+def test_a_bad_push_is_refused(text):
+    with pytest.raises(PushError, match="--push"):
+        parse_push(text)
+
+
+def test_a_push_acts_only_during_its_duration():
+    push = parse_push("t=3.0,force=-40,axis=y,duration=0.1")
+    assert push.force_at(2.999) is None and push.force_at(3.1) is None
+    np.testing.assert_array_equal(push.force_at(3.05), [0.0, -40.0, 0.0])
+
+
+def test_ctrl_c_ends_a_run_as_interrupted_with_its_metrics_written(tmp_path):
+    target = tmp_path / "metrics.json"
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    process = subprocess.Popen(
+        [sys.executable, "-m", "vmwbc.cli", "run", "workspace_violation", "--weights", "static",
+         "--duration", "60", "--json", str(target)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    assert "running workspace_violation" in process.stderr.readline()  # the loop is starting
+    try:
+        process.wait(timeout=3.0)
+    except subprocess.TimeoutExpired:
+        process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    metrics = json.loads(Path(target).read_text())
+    assert metrics["status"] == "interrupted" and 0 < metrics["sim_time_s"] < 60
+    assert json.loads(out) == metrics
+    assert [p.name for p in tmp_path.iterdir()] == ["metrics.json"]  # no temporary left
