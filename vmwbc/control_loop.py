@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -11,12 +12,18 @@ from vmwbc.simulation import AppliedTorques, World
 
 
 class ControlStep(NamedTuple):
-    """One control step: the time, the model's state, the QP's solution, the torques applied."""
+    """One control step: the time, the model's state, the QP's solution, the torques applied.
+
+    ``model_time_s`` is the wall time of reading the state and updating the model,
+    ``physics_time_s`` that of the physics steps until the next control step.
+    """
 
     t: float
     state: DynamicsState
     solution: QPSolution
     applied: AppliedTorques
+    model_time_s: float
+    physics_time_s: float
 
 
 def run_controller(
@@ -42,13 +49,18 @@ def run_controller(
     n_steps = round(duration * control_rate)
     for step in range(n_steps):
         t = world.time
+        start = time.perf_counter()
         state = qp.dynamics(*world.state())
+        model_time = time.perf_counter() - start
         solution = qp.solve(state, t)
+        start = time.perf_counter()
         for _ in range(physics_per_control):
             applied = world.apply_torques(solution.tau)
             if before_physics is not None:
                 before_physics()
             world.step()
-        if on_step is not None and on_step(ControlStep(t, state, solution, applied)) is False:
+        step_record = ControlStep(t, state, solution, applied, model_time,
+                                  time.perf_counter() - start)
+        if on_step is not None and on_step(step_record) is False:
             return step + 1
     return n_steps

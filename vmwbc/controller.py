@@ -82,7 +82,10 @@ class QPSolution:
         qdd, wrench, tau: the blocks of 𝕏 (the fallback's τ when the solver failed).
         status: the solver's status ('optimal' on success).
         success: whether the QP was solved; if not, ``tau`` is the fallback.
-        solve_time_s: wall time of the solve.
+        assembly_time_s: wall time spent building the QP's data (task terms, constraint rows and
+            the dense matrices, or cvxpy's parameter values).
+        solve_time_s: wall time of the solver call (on the cvxpy path it includes cvxpy's
+            canonicalisation, which is most of it).
     """
 
     qdd: np.ndarray
@@ -90,6 +93,7 @@ class QPSolution:
     tau: np.ndarray
     status: str
     success: bool
+    assembly_time_s: float
     solve_time_s: float
 
 
@@ -200,24 +204,27 @@ class WholeBodyQP:
 
     def solve(self, state: DynamicsState, t: float) -> QPSolution:
         """Solve eq. 4 at ``state``, time ``t``; on failure return the fallback (never raise)."""
-        costs, rows = self.terms(state, t)
         start = time.perf_counter()
-        solve = self._solve_cvxpy if self.settings.qp == "cvxpy" else self._solve_dense
-        blocks, status = solve(costs, rows)
-        elapsed = time.perf_counter() - start
+        costs, rows = self.terms(state, t)
+        if self.settings.qp == "cvxpy":
+            self._assign(costs, rows)
+            assembled = time.perf_counter()
+            blocks, status = self._solve_cvxpy()
+        else:
+            problem = dense_qp.assemble(self.layout, costs, rows)
+            assembled = time.perf_counter()
+            blocks, status = self._solve_dense(problem)
+        timings = (assembled - start, time.perf_counter() - assembled)
         if blocks is not None:
             self._last_tau = blocks["tau"]
             return QPSolution(blocks["qdd"], blocks["wrench"], blocks["tau"], status, True,
-                              elapsed)
+                              *timings)
         self.failures += 1
         return QPSolution(np.full(self.layout.nv, np.nan), np.full(self.layout.n_wrench, np.nan),
-                          self.fallback_torques(state), status, False, elapsed)
+                          self.fallback_torques(state), status, False, *timings)
 
-    def _solve_cvxpy(
-        self, costs: list[TaskTerm], rows: list[constraints.ConstraintRows]
-    ) -> tuple[dict[str, np.ndarray] | None, str]:
-        """The reference path: assign the parameters and let cvxpy solve."""
-        self._assign(costs, rows)
+    def _solve_cvxpy(self) -> tuple[dict[str, np.ndarray] | None, str]:
+        """The reference path: cvxpy solves the problem with the parameters assigned."""
         try:
             self.problem.solve(solver=self.settings.solver, warm_start=True)
         except cp.error.SolverError as error:
@@ -226,11 +233,9 @@ class WholeBodyQP:
             return None, str(self.problem.status)
         return {b: self.x[b].value.copy() for b in BLOCKS}, self.problem.status
 
-    def _solve_dense(
-        self, costs: list[TaskTerm], rows: list[constraints.ConstraintRows]
-    ) -> tuple[dict[str, np.ndarray] | None, str]:
+    def _solve_dense(self, problem: dense_qp.DenseQP) -> tuple[dict[str, np.ndarray] | None, str]:
         """The fast path: the same terms as dense matrices, solved by DAQP."""
-        x, status = self._dense_solver.solve(dense_qp.assemble(self.layout, costs, rows))
+        x, status = self._dense_solver.solve(problem)
         if x is None:
             return None, status
         return {b: x[self.layout.block(b)] for b in BLOCKS}, status

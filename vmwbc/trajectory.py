@@ -147,14 +147,8 @@ class WaypointTrajectory:
         s, ds, dds = _minimum_jerk(tau)
         outside = ((t < self.times[0]) | (t > self.times[-1]))[..., None]
         start, end = self.waypoints[segment], self.waypoints[segment + 1]
-        if self.via is None:
-            delta = end - start
-            return TrajectorySample(
-                position=start + delta * s,
-                velocity=np.where(outside, 0.0, delta * ds / duration),
-                acceleration=np.where(outside, 0.0, delta * dds / duration**2),
-            )
-        control = self.via[segment]
+        # A straight segment is the Bézier curve whose control point is the chord's midpoint.
+        control = (start + end) / 2.0 if self.via is None else self.via[segment]
         # Quadratic Bézier r(s) and its derivatives dr/ds, d²r/ds²; chain rule through s(τ(t)).
         position = (1.0 - s) ** 2 * start + 2.0 * s * (1.0 - s) * control + s**2 * end
         dr_ds = 2.0 * (1.0 - s) * (control - start) + 2.0 * s * (end - control)
