@@ -12,9 +12,12 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from vmwbc.errors import VmwbcInputError, check_positive
+from vmwbc.scenario import known_scenarios
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report Ctrl-C
+#: The scenarios ``vmwbc bench`` times: a two-hand one and the balance perturbation.
+BENCH_SCENARIOS = ("constrained_configuration", "balance_perturbation")
 
 def writable_directory(path: Path, option: str = "--out") -> Path:
     """``path`` created if needed and checked writable, before any work starts."""
@@ -80,6 +83,21 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if result.metrics["status"] == "interrupted" else 0
 
 
+def bench(args: argparse.Namespace) -> None:
+    """Time the fast and the cvxpy paths side by side and print the table of figures."""
+    from vmwbc.bench import bench_scenario, report
+    from vmwbc.reproduce import save_json
+
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    results = []
+    for name in args.scenarios:
+        print(f"vmwbc bench: {name} ...", file=sys.stderr, flush=True)
+        results.append(bench_scenario(name))
+    print(report(results))
+    if target is not None:
+        save_json(target, results)
+
+
 def demo(args: argparse.Namespace) -> None:
     """Run a controller demo and print (and optionally save) its measurements."""
     from vmwbc.demos import run_demo
@@ -129,6 +147,11 @@ def build_parser() -> argparse.ArgumentParser:
                               "(repeatable)")
     add_qp_argument(command)
     command.set_defaults(handler=run)
+    command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
+    command.add_argument("--json", help="also write the figures to this JSON file")
+    command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),
+                         choices=known_scenarios(), help="default: %(default)s")
+    command.set_defaults(handler=bench)
     command = commands.add_parser("demo", help="run the controller standing or reaching")
     command.add_argument("name", choices=("standing", "reaching"))
     command.add_argument("--duration", type=float, help="simulated seconds (10 / 3.5 by default)")

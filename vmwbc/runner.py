@@ -40,7 +40,7 @@ WEIGHTINGS = ("static", "variable")
 
 @dataclass(frozen=True)
 class RunSetup:
-    """What a run is made of, for observers that draw it: the robot, its start, its tasks."""
+    """What a run is made of, for observers: the robot, its start, its tasks, its controller."""
 
     scenario: Scenario
     weights: str
@@ -49,6 +49,7 @@ class RunSetup:
     hand_tasks: list[HandPositionTask]
     control_rate: float
     duration: float
+    controller: WholeBodyQP
 
 
 class RunObserver(Protocol):
@@ -149,7 +150,7 @@ def run_scenario(
         monitor = RunMonitor(robot, hands, balance[1], robot.frame_position(q0, "waist")[2],
                              scenario.goal_margin)
         result = RunResult(metrics={})
-        setup = RunSetup(scenario, weights, robot, q0, hands, control_rate, duration)
+        setup = RunSetup(scenario, weights, robot, q0, hands, control_rate, duration, controller)
         for observer in observers:
             observer.start(setup)
 
