@@ -129,14 +129,23 @@ class WholeBodyQP:
         self.settings = settings or ControllerSettings()
         self.soles = soles
         self.layout = VariableLayout(nv=robot.nv, n_wrench=6 * len(soles), na=robot.na)
-        self.frames = tuple(robot.frame_ids)  # the soles, hands and waist
+        # The frames the model update computes: the soles, the waist, the tasks' frames.
+        self.frames = tuple(dict.fromkeys([*soles, "waist", *(f for _, f in named if f)]))
         self.failures = 0
         self._last_tau: np.ndarray | None = None
         self._dense_solver = dense_qp.DenseSolver()
         self._constant_rows = self._constant_constraints()
         sizes = {b: self.layout.block_size(b) for b in BLOCKS}
         self._regularization_terms = self.settings.regularization.terms(sizes)
-        self._build(*self.terms(self.dynamics(pin.neutral(robot.model), np.zeros(robot.nv)), 0.0))
+        self._problem: cp.Problem | None = None
+
+    @property
+    def problem(self) -> cp.Problem:
+        """The cvxpy formulation of eq. 4 (built on first use: the fast path does not need it)."""
+        if self._problem is None:
+            neutral = self.dynamics(pin.neutral(self.robot.model), np.zeros(self.robot.nv))
+            self._build(*self.terms(neutral, 0.0))
+        return self._problem
 
     def dynamics(self, q: np.ndarray, v: np.ndarray) -> DynamicsState:
         """The model update: M, h and the kinematics of every frame the tasks and soles use."""
@@ -189,7 +198,7 @@ class WholeBodyQP:
             self._row_parameters.append((blocks, bound))
             lhs = sum(blocks[name] @ self.x[name] for name in blocks)
             constraint_list.append(lhs == bound if row.equality else lhs <= bound)
-        self.problem = cp.Problem(cp.Minimize(objective), constraint_list)
+        self._problem = cp.Problem(cp.Minimize(objective), constraint_list)
 
     def _assign(self, costs: list[TaskTerm], rows: list[constraints.ConstraintRows]) -> None:
         """Give the parameters this step's values, the weights folded in (√W A, √W b)."""
@@ -207,9 +216,10 @@ class WholeBodyQP:
         start = time.perf_counter()
         costs, rows = self.terms(state, t)
         if self.settings.qp == "cvxpy":
+            problem = self.problem
             self._assign(costs, rows)
             assembled = time.perf_counter()
-            blocks, status = self._solve_cvxpy()
+            blocks, status = self._solve_cvxpy(problem)
         else:
             problem = dense_qp.assemble(self.layout, costs, rows)
             assembled = time.perf_counter()
@@ -223,15 +233,15 @@ class WholeBodyQP:
         return QPSolution(np.full(self.layout.nv, np.nan), np.full(self.layout.n_wrench, np.nan),
                           self.fallback_torques(state), status, False, *timings)
 
-    def _solve_cvxpy(self) -> tuple[dict[str, np.ndarray] | None, str]:
+    def _solve_cvxpy(self, problem: cp.Problem) -> tuple[dict[str, np.ndarray] | None, str]:
         """The reference path: cvxpy solves the problem with the parameters assigned."""
         try:
-            self.problem.solve(solver=self.settings.solver, warm_start=True)
+            problem.solve(solver=self.settings.solver, warm_start=True)
         except cp.error.SolverError as error:
             return None, f"solver error: {error}".splitlines()[0]
-        if self.problem.status != cp.OPTIMAL:
-            return None, str(self.problem.status)
-        return {b: self.x[b].value.copy() for b in BLOCKS}, self.problem.status
+        if problem.status != cp.OPTIMAL:
+            return None, str(problem.status)
+        return {b: self.x[b].value.copy() for b in BLOCKS}, problem.status
 
     def _solve_dense(self, problem: dense_qp.DenseQP) -> tuple[dict[str, np.ndarray] | None, str]:
         """The fast path: the same terms as dense matrices, solved by DAQP."""
