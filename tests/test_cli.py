@@ -61,3 +61,15 @@ def test_the_installed_command_gives_one_line_and_exit_code_2(tmp_path):
     assert done.returncode == EXIT_BAD_INPUT
     assert done.stderr.count("\n") == 1 and str(bad) in done.stderr
     assert "not valid TOML" in done.stderr and done.stdout == ""
+
+
+@pytest.mark.parametrize("argv", [
+    ["run"], ["run", "workspace_violation"], ["frobnicate"], ["reproduce", "--jobs", "0"],
+    ["run", "workspace_violation", "--weights", "static", "--control-rate", "abc"],
+])
+def test_usage_errors_are_one_line_too(capsys, argv):
+    with pytest.raises(SystemExit) as exit_:
+        main(argv)
+    assert exit_.value.code == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "error:" in err and "--help" in err

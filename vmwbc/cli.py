@@ -10,6 +10,7 @@ import tempfile
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 from vmwbc.errors import VmwbcInputError, check_positive
 from vmwbc.scenario import known_scenarios
@@ -83,6 +84,19 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if result.metrics["status"] == "interrupted" else 0
 
 
+def robustness(args: argparse.Namespace) -> None:
+    """Run the paper's scenarios with their goals moved by 2 cm, count where each claim holds."""
+    from vmwbc.reproduce import save_json
+    from vmwbc.robustness import counts_table
+    from vmwbc.robustness import robustness as run_variants
+
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    report = run_variants(jobs=args.jobs)
+    print(counts_table(report["counts"]))
+    if target is not None:
+        save_json(target, report)
+
+
 def bench(args: argparse.Namespace) -> None:
     """Time the fast and the cvxpy paths side by side and print the table of figures."""
     from vmwbc.bench import bench_scenario, report
@@ -121,9 +135,29 @@ def add_qp_argument(command: argparse.ArgumentParser) -> None:
                          help="the fast dense path (default) or the cvxpy reference")
 
 
+def add_jobs_argument(command: argparse.ArgumentParser) -> None:
+    """The ``--jobs`` option: how many runs go in parallel."""
+    command.add_argument("--jobs", type=positive_int, default=min(2, os.cpu_count() or 1),
+                         help="runs in parallel (default: 2, or 1 on a single core)")
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number ≥ 1."""
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a whole number ≥ 1")
+    return int(text)
+
+
+class OneLineErrors(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr, exit code 2, no usage dump."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``vmwbc`` and its sub-commands."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrors(
         prog="vmwbc", description="Variance Modulated Task Prioritization in Whole-Body Control."
     )
     parser.add_argument("--debug", action="store_true", help="show a traceback on errors")
@@ -131,8 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     command = commands.add_parser("reproduce", help="reproduce the paper's results")
     command.add_argument("--out", default="results", help="output folder (default: results/)")
     command.add_argument("--json", help="also write all runs' metrics and the claims here")
-    command.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                         help="runs in parallel (default: 2 or the number of cores)")
+    add_jobs_argument(command)
     add_qp_argument(command)
     command.set_defaults(handler=reproduce)
     command = commands.add_parser("run", help="run one scenario with static or variable weights")
@@ -147,6 +180,11 @@ def build_parser() -> argparse.ArgumentParser:
                               "(repeatable)")
     add_qp_argument(command)
     command.set_defaults(handler=run)
+    command = commands.add_parser("robustness", help="the claims with goals moved by 2 cm")
+    command.add_argument("--json", help="also write every variant's runs and claims here "
+                         "(the README's figures come from data/robustness.json)")
+    add_jobs_argument(command)
+    command.set_defaults(handler=robustness)
     command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
     command.add_argument("--json", help="also write the figures to this JSON file")
     command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),

@@ -51,12 +51,12 @@ def save_json(path: Path, data: object) -> None:
 
 @dataclass(frozen=True)
 class RunJob:
-    """One run of a reproduction: a scenario, a weighting, where its outputs go."""
+    """One run of a reproduction: a scenario, a weighting, where its outputs go (if anywhere)."""
 
     scenario: Scenario
     weights: str
-    out: Path
-    qp: str
+    out: Path | None
+    qp: str = "dense"
 
     @property
     def stem(self) -> str:
@@ -67,8 +67,24 @@ class RunJob:
 def run_job(job: RunJob) -> RunResult:
     """Run one job and write its metrics JSON (the function the worker processes call)."""
     result = run_scenario(job.scenario, job.weights, qp=job.qp)
-    save_json(job.out / f"{job.stem}.json", result.metrics)
+    if job.out is not None:
+        save_json(job.out / f"{job.stem}.json", result.metrics)
     return result
+
+
+def run_jobs(work: Sequence[RunJob], jobs: int, description: str) -> list[RunResult]:
+    """Run ``work`` on ``jobs`` processes with a progress bar; the results in ``work``'s order."""
+    results: dict[int, RunResult] = {}
+    with (ProcessPoolExecutor(max_workers=max(1, jobs)) as pool,
+          tqdm(total=len(work), desc=description, unit="run") as bar):
+        futures = {pool.submit(run_job, job): i for i, job in enumerate(work)}
+        for future in as_completed(futures):
+            i = futures[future]
+            results[i] = future.result()
+            bar.update()
+            bar.write(f"{work[i].stem}: {results[i].metrics['status']} in "
+                      f"{results[i].metrics['wall_time_s']:.1f} s")
+    return [results[i] for i in range(len(work))]
 
 
 def fig1(out: Path) -> Path:
@@ -111,16 +127,8 @@ def reproduce(
     loaded = [load_scenario(name) for name in (scenarios or PAPER_SCENARIOS)]
     progress(f"Fig. 1: {fig1(out)}")
     work = [RunJob(scenario, weights, out, qp) for scenario in loaded for weights in WEIGHTINGS]
-    results: dict[tuple[str, str], RunResult] = {}
-    with (ProcessPoolExecutor(max_workers=max(1, jobs)) as pool,
-          tqdm(total=len(work), desc="scenario runs", unit="run") as bar):
-        futures = {pool.submit(run_job, job): job for job in work}
-        for future in as_completed(futures):
-            job, result = futures[future], future.result()
-            results[job.scenario.name, job.weights] = result
-            bar.update()
-            bar.write(f"{job.stem}: {result.metrics['status']} in "
-                      f"{result.metrics['wall_time_s']:.1f} s")
+    results = {(job.scenario.name, job.weights): result
+               for job, result in zip(work, run_jobs(work, jobs, "scenario runs"), strict=True)}
     for scenario in loaded:
         by_weights = {w: results[scenario.name, w] for w in WEIGHTINGS}
         progress(f"{scenario.title}: {scenario_figure(scenario, by_weights, out)}")
