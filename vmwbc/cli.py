@@ -61,6 +61,7 @@ def run(args: argparse.Namespace) -> int:
     """Run one scenario with static or variable weights and print its metrics."""
     from vmwbc.controller import check_control_rate
     from vmwbc.pushes import parse_push
+    from vmwbc.recording import Recorder, file_recording, spawned_recording
     from vmwbc.reproduce import save_json
     from vmwbc.runner import check_weights, run_scenario
     from vmwbc.scenario import load_scenario
@@ -71,14 +72,21 @@ def run(args: argparse.Namespace) -> int:
     target = writable_file(Path(args.json), "--json") if args.json else None
     if args.duration is not None:
         check_positive("--duration", args.duration)
+    rrd = writable_file(Path(args.rrd), "--rrd") if args.rrd else None
     pushes = [parse_push(text) for text in args.push]
     check_control_rate(scenario.control_rate if args.control_rate is None else args.control_rate,
                        1.0 / TIME_STEP)
     print(f"vmwbc: running {scenario.name} with {args.weights} weights (Ctrl-C stops it)",
           file=sys.stderr, flush=True)
+    name = f"{scenario.name}_{args.weights}"
+    streams = ([file_recording(rrd, recording_name=name)] if rrd else []) + (
+        [spawned_recording(recording_name=name)] if args.spawn else [])
     result = run_scenario(scenario, args.weights, qp=args.qp, duration=args.duration,
-                          control_rate=args.control_rate, pushes=pushes)
+                          control_rate=args.control_rate, pushes=pushes,
+                          observers=[Recorder(stream) for stream in streams])
     print(json.dumps(result.metrics, indent=2))
+    if rrd:
+        print(f"Recording: {rrd} (open it with: rerun {rrd})", file=sys.stderr)
     if target is not None:
         save_json(target, result.metrics)
     return EXIT_INTERRUPTED if result.metrics["status"] == "interrupted" else 0
@@ -175,6 +183,9 @@ def build_parser() -> argparse.ArgumentParser:
     command.add_argument("--duration", type=float, help="simulated seconds (default: the "
                          "longest trajectory plus the scenario's extra_time)")
     command.add_argument("--control-rate", type=float, help="Hz (default: the scenario's)")
+    command.add_argument("--rrd", help="write a Rerun recording of every control step here")
+    command.add_argument("--spawn", action="store_true",
+                         help="stream the run live to a Rerun viewer (needs a display)")
     command.add_argument("--push", action="append", default=[], metavar="SPEC",
                          help='push the chest, e.g. "t=3.0,force=40,axis=y,duration=0.1" '
                               "(repeatable)")

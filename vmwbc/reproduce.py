@@ -1,10 +1,11 @@
 """``vmwbc reproduce``: the paper's results, from Fig. 1 to the three scenarios of §IV.
 
-Each scenario of ``data/scenarios/`` runs with static and with variable weights; each run's
-metrics are written as JSON, each scenario's runs as a figure in the layout of Figs. 3(c)–5(c),
-and the claims of §IV, checked against the metrics, as a Markdown table. Runs go in parallel on
-the machine's cores; every output is written to a temporary name and moved into place, so a
-failed or interrupted reproduction leaves no half-written file.
+Each scenario of §III runs with static and with variable weights. Each run's metrics are
+written as JSON and its every control step as a Rerun recording (``.rrd``); each scenario's two
+runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV, checked against
+the metrics, make a Markdown table. Runs go in parallel on the machine's cores; every output is
+written to a temporary name and moved into place, so a failed or interrupted reproduction leaves
+no half-written file.
 """
 
 from __future__ import annotations
@@ -65,10 +66,15 @@ class RunJob:
 
 
 def run_job(job: RunJob) -> RunResult:
-    """Run one job and write its metrics JSON (the function the worker processes call)."""
-    result = run_scenario(job.scenario, job.weights, qp=job.qp)
-    if job.out is not None:
-        save_json(job.out / f"{job.stem}.json", result.metrics)
+    """Run one job; with an output folder, write its metrics JSON and its Rerun recording."""
+    if job.out is None:
+        return run_scenario(job.scenario, job.weights, qp=job.qp)
+    from vmwbc.recording import Recorder, file_recording
+
+    recording = file_recording(job.out / f"{job.stem}.rrd", recording_name=job.stem)
+    result = run_scenario(job.scenario, job.weights, qp=job.qp,
+                          observers=[Recorder(recording)])
+    save_json(job.out / f"{job.stem}.json", result.metrics)
     return result
 
 

@@ -151,8 +151,6 @@ def run_scenario(
                              scenario.goal_margin)
         result = RunResult(metrics={})
         setup = RunSetup(scenario, weights, robot, q0, hands, control_rate, duration, controller)
-        for observer in observers:
-            observer.start(setup)
 
         def event(t: float, text: str) -> None:
             result.events.append((t, text))
@@ -187,6 +185,8 @@ def run_scenario(
         status = "error"  # until the loop ends; an unexpected exception still closes the run
         start = time.perf_counter()
         try:
+            for observer in observers:
+                observer.start(setup)
             run_controller(world, controller, duration, control_rate, on_step,
                            push if pushes else None)
             status = "fell" if monitor.balance_lost else "completed"

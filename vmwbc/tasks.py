@@ -25,10 +25,16 @@ import numpy as np
 import pinocchio as pin
 
 from vmwbc.dynamics import DynamicsState
-from vmwbc.errors import VmwbcInputError, as_finite_array, check_non_negative, check_positive
+from vmwbc.errors import (
+    VmwbcInputError,
+    as_finite_array,
+    check_non_negative,
+    check_open_unit_interval,
+    check_positive,
+)
 from vmwbc.layout import joint_selection
 from vmwbc.trajectory import TrajectorySample, WaypointTrajectory
-from vmwbc.weights import variance_to_weights
+from vmwbc.weights import checked_variance_to_weights
 
 GRAVITY = 9.81
 
@@ -79,14 +85,19 @@ class VarianceWeights:
     ) -> None:
         self.trajectory = trajectory
         self.beta = check_positive("beta", beta)
-        self.max_scaled_variance = max_scaled_variance
-        self.normalizer = trajectory.max_variance if normalizer is None else normalizer
+        self.max_scaled_variance = check_open_unit_interval("max_scaled_variance",
+                                                            max_scaled_variance)
+        normalizer = trajectory.max_variance if normalizer is None else normalizer
+        self.normalizer = check_non_negative("normalizer", normalizer)
         self.variable = variable
+        self._static = np.full(trajectory.waypoints.shape[1], 1.0 / self.beta)
 
     def __call__(self, t: float) -> np.ndarray:
         """The diagonal of W at time ``t``."""
-        variance = self.trajectory.variance(t) if self.variable else np.zeros(3)
-        return variance_to_weights(variance, self.beta, self.max_scaled_variance, self.normalizer)
+        if not self.variable:
+            return self._static.copy()
+        return checked_variance_to_weights(self.trajectory.variance(t), self.beta,
+                                           self.max_scaled_variance, self.normalizer)
 
 
 @dataclass

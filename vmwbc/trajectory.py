@@ -162,9 +162,12 @@ class WaypointTrajectory:
 
     def variance(self, t: float | np.ndarray) -> np.ndarray:
         """The variance per DoF at time(s) ``t``, interpolated from the sampled profile."""
-        t = as_finite_array("t", t)
-        columns = [np.interp(t, self.sample_times, v) for v in self.variance_profile.T]
-        return np.stack(columns, axis=-1)
+        t = np.clip(as_finite_array("t", t), self.sample_times[0], self.sample_times[-1])
+        after = np.clip(np.searchsorted(self.sample_times, t), 1, len(self.sample_times) - 1)
+        t_a, t_b = self.sample_times[after - 1], self.sample_times[after]
+        fraction = ((t - t_a) / (t_b - t_a))[..., None]
+        return (1.0 - fraction) * self.variance_profile[after - 1] + (
+            fraction * self.variance_profile[after])
 
     def weights(
         self,

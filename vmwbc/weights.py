@@ -59,7 +59,18 @@ def variance_to_weights(
         normalizer = float(variance.max(initial=0.0))
     elif normalizer != 0.0:
         normalizer = check_positive("normalizer", normalizer)
+    return checked_variance_to_weights(variance, beta, clamp, normalizer)
+
+
+def checked_variance_to_weights(
+    variance: np.ndarray, beta: float, max_scaled_variance: float, normalizer: float
+) -> np.ndarray:
+    """Eqs. 5–6 as :func:`variance_to_weights`, on arguments already checked.
+
+    The control loop calls this at every step, its arguments having been checked once when the
+    task was built.
+    """
     if normalizer == 0.0:  # a trajectory that never varies: every weight at its maximum
         return np.full_like(variance, 1.0 / beta)
-    scaled = np.minimum(variance / normalizer, clamp)  # eq. 5 and the 0.99 bound
+    scaled = np.minimum(variance / normalizer, max_scaled_variance)  # eq. 5 and the 0.99 bound
     return (1.0 - scaled) / beta  # eq. 6
