@@ -221,9 +221,9 @@ class WholeBodyQP:
             assembled = time.perf_counter()
             blocks, status = self._solve_cvxpy(problem)
         else:
-            problem = dense_qp.assemble(self.layout, costs, rows)
+            problem, torques = dense_qp.assemble(self.layout, costs, rows)
             assembled = time.perf_counter()
-            blocks, status = self._solve_dense(problem)
+            blocks, status = self._solve_dense(problem, torques)
         timings = (assembled - start, time.perf_counter() - assembled)
         if blocks is not None:
             self._last_tau = blocks["tau"]
@@ -243,12 +243,15 @@ class WholeBodyQP:
             return None, str(problem.status)
         return {b: self.x[b].value.copy() for b in BLOCKS}, problem.status
 
-    def _solve_dense(self, problem: dense_qp.DenseQP) -> tuple[dict[str, np.ndarray] | None, str]:
-        """The fast path: the same terms as dense matrices, solved by DAQP."""
-        x, status = self._dense_solver.solve(problem)
-        if x is None:
+    def _solve_dense(
+        self, problem: dense_qp.DenseQP, torques: dense_qp.TorqueMap
+    ) -> tuple[dict[str, np.ndarray] | None, str]:
+        """The fast path: the same terms as dense matrices, τ eliminated, solved by DAQP."""
+        y, status = self._dense_solver.solve(problem)
+        if y is None:
             return None, status
-        return {b: x[self.layout.block(b)] for b in BLOCKS}, status
+        return {"qdd": y[self.layout.block("qdd")], "wrench": y[self.layout.block("wrench")],
+                "tau": torques.torques(y)}, status
 
     def fallback_torques(self, state: DynamicsState) -> np.ndarray:
         """The last successful torques, or the joint part of h(q, v) before any success."""

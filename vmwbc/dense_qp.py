@@ -2,16 +2,28 @@ r"""The QP of eq. 4 as dense matrices, solved by a dual active-set solver (DAQP)
 
 The cvxpy problem of :mod:`vmwbc.controller` is the readable specification; this module computes
 the *same* solution from the *same* task terms and constraint rows, without cvxpy's
-canonicalisation. A term :math:`\tfrac12 (A x_b - b)^T W (A x_b - b)` on the block :math:`x_b` of
-:math:`\mathbb{X}` adds :math:`A^T W A` to the Hessian :math:`H` and :math:`-A^T W b` to the
-gradient :math:`f` at the rows and columns of that block, so the problem is
+canonicalisation, and with the torques eliminated.
 
-.. math::  \min_{\mathbb{X}} \tfrac12 \mathbb{X}^T H \mathbb{X} + f^T\mathbb{X}
-           \quad\text{s.t.}\quad A\mathbb{X} = b,\quad G\mathbb{X} \preceq h.
+**Eliminating τ.** The actuated rows of the equations of motion,
+:math:`M_a\ddot q - J_{c,a}^T w_e - \tau = -h_a`, give the torques as an affine function of
+:math:`y = [\ddot q;\ w_e]`:
+
+.. math::  \tau = T y + t_0,\qquad T = [M_a,\ -J_{c,a}^T],\quad t_0 = h_a.
+
+Substituting it everywhere τ appears (its regularisation in :math:`T_0`, the torque limits) leaves
+a QP in :math:`y` alone, 50 variables instead of 82, whose minimiser, with :math:`\tau = Ty+t_0`,
+is the minimiser of eq. 4: the same problem, written in fewer unknowns. The base rows of the
+equations of motion and the contact rows stay as equalities.
+
+**Assembly.** A term :math:`\tfrac12 (A x_b - b)^T W (A x_b - b)` on the block :math:`x_b` adds
+:math:`A^T W A` to the Hessian :math:`H` and :math:`-A^T W b` to the gradient :math:`f` (on τ,
+with :math:`A T` for :math:`A` and :math:`b - A t_0` for :math:`b`), so the problem is
+
+.. math::  \min_{y} \tfrac12 y^T H y + f^T y
+           \quad\text{s.t.}\quad A y = b,\quad G y \preceq h.
 
 The regularisation :math:`T_0` makes :math:`H` positive definite, as DAQP requires. The solver is
-warm-started from the previous step's active set, which changes little from one millisecond to
-the next.
+warm-started from the previous step's active set, which changes little from one step to the next.
 """
 
 from __future__ import annotations
@@ -32,7 +44,7 @@ SOLVED = (1, 2)
 
 
 class DenseQP(NamedTuple):
-    """min ½ xᵀHx + fᵀx s.t. A x = b, G x ≤ h, all dense."""
+    """min ½ yᵀHy + fᵀy s.t. A y = b, G y ≤ h, all dense, in y = [q̈; w_e]."""
 
     hessian: np.ndarray
     gradient: np.ndarray
@@ -42,27 +54,65 @@ class DenseQP(NamedTuple):
     ineq_bound: np.ndarray
 
 
-def assemble(layout: VariableLayout, costs: list[TaskTerm], rows: list[ConstraintRows]) -> DenseQP:
-    """Stack the task terms into (H, f) and the constraint rows into (A, b) and (G, h)."""
-    hessian = np.zeros((layout.size, layout.size))
-    gradient = np.zeros(layout.size)
+class TorqueMap(NamedTuple):
+    """τ = T y + t₀: the torques as a function of y = [q̈; w_e]."""
+
+    matrix: np.ndarray
+    offset: np.ndarray
+
+    def torques(self, y: np.ndarray) -> np.ndarray:
+        """τ at ``y``."""
+        return self.matrix @ y + self.offset
+
+
+def torque_map(layout: VariableLayout, dynamics: ConstraintRows) -> TorqueMap:
+    """τ = T y + t₀ from the actuated rows of the dynamics, ``M q̈ − J_cᵀ w − Sᵀτ = −h``."""
+    actuated = slice(layout.nv - layout.na, layout.nv)
+    matrix = np.hstack([dynamics.blocks["qdd"][actuated], dynamics.blocks["wrench"][actuated]])
+    return TorqueMap(matrix, -dynamics.bound[actuated])
+
+
+def assemble(
+    layout: VariableLayout, costs: list[TaskTerm], rows: list[ConstraintRows]
+) -> tuple[DenseQP, TorqueMap]:
+    """Stack the task terms into (H, f) and the constraint rows into (A, b) and (G, h), in y."""
+    (dynamics,) = [row for row in rows if row.name == "dynamics"]
+    torques = torque_map(layout, dynamics)
+    n = layout.nv + layout.n_wrench
+    hessian, gradient = np.zeros((n, n)), np.zeros(n)
     for term in costs:
-        block = layout.block(term.block)
-        weighted = term.weights[:, None] * term.matrix
-        hessian[block, block] += term.matrix.T @ weighted
-        gradient[block] -= weighted.T @ term.target
+        if term.block == "tau":
+            matrix = term.matrix @ torques.matrix
+            weighted = term.weights[:, None] * matrix
+            hessian += matrix.T @ weighted
+            gradient -= weighted.T @ (term.target - term.matrix @ torques.offset)
+        else:
+            block = layout.block(term.block)
+            weighted = term.weights[:, None] * term.matrix
+            hessian[block, block] += term.matrix.T @ weighted
+            gradient[block] -= weighted.T @ term.target
+    base = slice(0, layout.nv - layout.na)  # the rows of the dynamics that τ does not enter
+    rows = [ConstraintRows(dynamics.name, {b: m[base] for b, m in dynamics.blocks.items()},
+                           dynamics.bound[base], True) if row is dynamics else row
+            for row in rows]
 
     def stacked(equality: bool) -> tuple[np.ndarray, np.ndarray]:
         chosen = [row for row in rows if row.equality == equality]
-        matrix = np.zeros((sum(row.bound.size for row in chosen), layout.size))
+        matrix = np.zeros((sum(row.bound.size for row in chosen), n))
+        bound = np.concatenate([row.bound for row in chosen])
         start = 0
         for row in chosen:
+            lines = slice(start, start + row.bound.size)
             for name, block_matrix in row.blocks.items():
-                matrix[start:start + row.bound.size, layout.block(name)] = block_matrix
+                if name == "tau":
+                    matrix[lines] += block_matrix @ torques.matrix
+                    bound[lines] -= block_matrix @ torques.offset
+                else:
+                    matrix[lines, layout.block(name)] = block_matrix
             start += row.bound.size
-        return matrix, np.concatenate([row.bound for row in chosen])
+        return matrix, bound
 
-    return DenseQP(hessian, gradient, *stacked(True), *stacked(False))
+    return DenseQP(hessian, gradient, *stacked(True), *stacked(False)), torques
 
 
 class DenseSolver:

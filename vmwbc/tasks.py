@@ -18,7 +18,7 @@ Every task returns its term; the controller only assembles them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -90,12 +90,11 @@ class VarianceWeights:
         normalizer = trajectory.max_variance if normalizer is None else normalizer
         self.normalizer = check_non_negative("normalizer", normalizer)
         self.variable = variable
-        self._static = np.full(trajectory.waypoints.shape[1], 1.0 / self.beta)
 
     def __call__(self, t: float) -> np.ndarray:
         """The diagonal of W at time ``t``."""
         if not self.variable:
-            return self._static.copy()
+            return np.full(self.trajectory.waypoints.shape[1], 1.0 / self.beta)
         return checked_variance_to_weights(self.trajectory.variance(t), self.beta,
                                            self.max_scaled_variance, self.normalizer)
 
@@ -117,6 +116,9 @@ class HandPositionTask:
     kp: float = 40.0
     kd: float = 12.6
     active: bool = True
+    #: The last instant's reference: the controller and the monitor of a run both ask for it at
+    #: every control step, and it is computed once.
+    _last: tuple[float, TrajectorySample] | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.kp, self.kd = _check_gains(self.kp, self.kd)
@@ -135,7 +137,9 @@ class HandPositionTask:
 
     def reference(self, t: float) -> TrajectorySample:
         """The desired position, velocity and acceleration at ``t``."""
-        return self.trajectory.sample(t)
+        if self._last is None or self._last[0] != t:
+            self._last = (t, self.trajectory.sample(t))
+        return self._last[1]
 
     def error(self, state: DynamicsState, t: float) -> np.ndarray:
         """The position error ε_i = r_des(t) − p(q)."""
@@ -190,12 +194,14 @@ def sole_wrench_to_world(state: DynamicsState, soles: tuple[str, ...]) -> np.nda
     origin) adds :math:`F = R f` and :math:`\tau_O = p \times R f + R m` to the net wrench
     :math:`[F; \tau_O]`, expressed in the world at its origin.
     """
-    blocks = []
-    for sole in soles:
+    to_world = np.zeros((6, 6 * len(soles)))
+    for k, sole in enumerate(soles):
         placement = state.frames[sole].placement
         rotation, p = placement.rotation, placement.translation
-        blocks.append(np.block([[rotation, np.zeros((3, 3))], [pin.skew(p) @ rotation, rotation]]))
-    return np.hstack(blocks)
+        to_world[:3, 6 * k:6 * k + 3] = rotation
+        to_world[3:, 6 * k:6 * k + 3] = pin.skew(p) @ rotation
+        to_world[3:, 6 * k + 3:6 * k + 6] = rotation
+    return to_world
 
 
 @dataclass
