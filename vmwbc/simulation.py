@@ -204,7 +204,7 @@ class World:
         """
         tau = self.robot.as_torques(tau)
         limit = self.robot.effort_limit
-        applied = np.clip(tau, -limit, limit)
+        applied = np.minimum(np.maximum(tau, -limit), limit)
         p.setJointMotorControlArray(
             self.body, self._joints, p.TORQUE_CONTROL, forces=applied, physicsClientId=self.client
         )

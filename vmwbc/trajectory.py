@@ -26,6 +26,11 @@ class TrajectorySample:
     acceleration: np.ndarray
 
 
+def _clamp(x: np.ndarray, low: float, high: float) -> np.ndarray:
+    """``x`` limited to [low, high] (np.clip, without its overhead on the scalars of a step)."""
+    return np.minimum(np.maximum(x, low), high)
+
+
 def _minimum_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1] and its two derivatives."""
     s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
@@ -138,9 +143,9 @@ class WaypointTrajectory:
     def sample(self, t: float | np.ndarray) -> TrajectorySample:
         """Position, velocity and acceleration at time(s) ``t`` (scalar or 1-D array)."""
         t = as_finite_array("t", t)
-        t_clamped = np.clip(t, self.times[0], self.times[-1])
-        segment = np.clip(np.searchsorted(self.times, t_clamped, side="right") - 1, 0,
-                          len(self.times) - 2)
+        t_clamped = _clamp(t, self.times[0], self.times[-1])
+        segment = _clamp(np.searchsorted(self.times, t_clamped, side="right") - 1, 0,
+                         len(self.times) - 2)
         t_a, t_b = self.times[segment], self.times[segment + 1]
         duration = (t_b - t_a)[..., None]
         tau = ((t_clamped - t_a) / (t_b - t_a))[..., None]
@@ -162,8 +167,8 @@ class WaypointTrajectory:
 
     def variance(self, t: float | np.ndarray) -> np.ndarray:
         """The variance per DoF at time(s) ``t``, interpolated from the sampled profile."""
-        t = np.clip(as_finite_array("t", t), self.sample_times[0], self.sample_times[-1])
-        after = np.clip(np.searchsorted(self.sample_times, t), 1, len(self.sample_times) - 1)
+        t = _clamp(as_finite_array("t", t), self.sample_times[0], self.sample_times[-1])
+        after = _clamp(np.searchsorted(self.sample_times, t), 1, len(self.sample_times) - 1)
         t_a, t_b = self.sample_times[after - 1], self.sample_times[after]
         fraction = ((t - t_a) / (t_b - t_a))[..., None]
         return (1.0 - fraction) * self.variance_profile[after - 1] + (
