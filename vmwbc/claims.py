@@ -81,14 +81,20 @@ CLAIMS = (
 
 
 def check_claims(runs: Sequence[Metrics]) -> list[dict[str, object]]:
-    """Each claim whose scenario was run both ways, with whether it holds."""
+    """Each claim of every scenario run both ways, with whether it holds.
+
+    A scenario is judged by the claims of the paper's scenario named in its runs' ``claims``
+    (its own name for the three of §III).
+    """
     by_key = {(run["scenario"], run["weights"]): run for run in runs}
+    scenarios = dict.fromkeys(run["scenario"] for run in runs)
+    judged_by = {run["scenario"]: run.get("claims", run["scenario"]) for run in runs}
     return [
-        {"scenario": claim.scenario, "claim": claim.text,
-         "holds": claim.test(by_key[claim.scenario, "static"],
-                             by_key[claim.scenario, "variable"])}
-        for claim in CLAIMS
-        if (claim.scenario, "static") in by_key and (claim.scenario, "variable") in by_key
+        {"scenario": scenario, "claim": claim.text,
+         "holds": claim.test(by_key[scenario, "static"], by_key[scenario, "variable"])}
+        for scenario in scenarios
+        if (scenario, "static") in by_key and (scenario, "variable") in by_key
+        for claim in CLAIMS if claim.scenario == judged_by[scenario]
     ]
 
 

@@ -105,6 +105,18 @@ def robustness(args: argparse.Namespace) -> None:
         save_json(target, report)
 
 
+def pushes(args: argparse.Namespace) -> None:
+    """Push the robot harder and harder during the balance perturbation, both weightings."""
+    from vmwbc.push_sweep import push_sweep, push_table
+    from vmwbc.reproduce import save_json
+
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    results = push_sweep(jobs=args.jobs)
+    print(push_table(results))
+    if target is not None:
+        save_json(target, results)
+
+
 def bench(args: argparse.Namespace) -> None:
     """Time the fast and the cvxpy paths side by side and print the table of figures."""
     from vmwbc.bench import bench_scenario, report
@@ -196,6 +208,10 @@ def build_parser() -> argparse.ArgumentParser:
                          "(the README's figures come from data/robustness.json)")
     add_jobs_argument(command)
     command.set_defaults(handler=robustness)
+    command = commands.add_parser("pushes", help="the largest push survived, both weightings")
+    command.add_argument("--json", help="also write the figures to this JSON file")
+    add_jobs_argument(command)
+    command.set_defaults(handler=pushes)
     command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
     command.add_argument("--json", help="also write the figures to this JSON file")
     command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),

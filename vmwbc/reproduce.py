@@ -33,6 +33,9 @@ FIG1_WAYPOINTS = np.array(
 FIG1_TIMES = np.array([0.0, 2.0, 4.0, 6.0])
 #: The scenarios of §III, in the paper's order.
 PAPER_SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
+#: What ``vmwbc reproduce`` runs: the paper's scenarios, and the balance perturbation with hard
+#: CoP limits, the controller option that DESIGN.md §3 asks to report beside it.
+REPRODUCED = (*PAPER_SCENARIOS, "balance_perturbation_cop_limits")
 
 
 def save_atomically(path: Path, write: Callable[[Path], None]) -> None:
@@ -110,8 +113,8 @@ def scenario_figure(scenario: Scenario, results: dict[str, RunResult], out: Path
 
     figure = draw(scenario.title, {w: results[w].samples for w in WEIGHTINGS},
                   scenario.goal_margin,
-                  robot=load_robot() if scenario.name == "constrained_configuration" else None,
-                  cop=not scenario.balance.cop_limits)
+                  robot=load_robot() if scenario.claims == "constrained_configuration" else None,
+                  cop=scenario.claims == "balance_perturbation")
     target = out / f"{scenario.name}.png"
     save_atomically(target, lambda path: figure.savefig(path, dpi=100))
     return target
@@ -124,13 +127,14 @@ def reproduce(
     jobs: int = 2,
     progress: Callable[[str], None] = print,
 ) -> dict[str, object]:
-    """Run every scenario both ways and write the runs, figures and claims table into ``out``.
+    """Run the scenarios (:data:`REPRODUCED` by default) both ways; write the runs, figures and
+    claims table into ``out``.
 
     Returns:
         ``{"runs": [metrics, ...], "claims": [{"scenario", "claim", "holds"}, ...]}``.
     """
     matplotlib.use("Agg")
-    loaded = [load_scenario(name) for name in (scenarios or PAPER_SCENARIOS)]
+    loaded = [load_scenario(name) for name in (scenarios or REPRODUCED)]
     progress(f"Fig. 1: {fig1(out)}")
     work = [RunJob(scenario, weights, out, qp) for scenario in loaded for weights in WEIGHTINGS]
     results = {(job.scenario.name, job.weights): result

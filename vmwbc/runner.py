@@ -198,7 +198,8 @@ def run_scenario(
         finally:
             wall = time.perf_counter() - start
             result.metrics = {
-                "scenario": scenario.name, "weights": weights, "status": status,
+                "scenario": scenario.name, "claims": scenario.claims, "weights": weights,
+                "status": status,
                 "sim_time_s": round(len(result.samples) / control_rate, 9),
                 "wall_time_s": wall, **monitor.metrics()}
             event(world.time, f"run {status} after {result.metrics['sim_time_s']:g} s")

@@ -67,10 +67,15 @@ class BalanceSpec:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A scenario of §III, as read from its file."""
+    """A scenario of §III, as read from its file.
+
+    ``claims`` names the scenario of §III whose claims (:mod:`vmwbc.claims`) this one is judged
+    by: its own name, or the paper's scenario that it varies.
+    """
 
     name: str
     title: str
+    claims: str
     path: Path
     hands: tuple[HandTaskSpec, ...]
     balance: BalanceSpec
@@ -131,9 +136,11 @@ def load_scenario(name_or_path: str) -> Scenario:
 def _parse(top: _Table, path: Path) -> Scenario:
     balance = top.table("balance")
     hands = top.table("tasks")
+    name = top.string("name")
     scenario = Scenario(
-        name=top.string("name"),
+        name=name,
         title=top.string("title"),
+        claims=top.string("claims") if "claims" in top else name,
         path=path,
         hands=tuple(_hand(hands.table(name), name) for name in hands.keys(HANDS)),
         balance=BalanceSpec(
