@@ -34,7 +34,8 @@ def corrupted(draw):
     return text[:cut] + draw(st.text(min_size=1, max_size=5)) + text[cut:]
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(text=corrupted())
 def test_a_corrupted_scenario_runs_or_fails_in_one_line(tmp_path, capsys, text):
     path = tmp_path / "fuzzed.toml"

@@ -1,0 +1,135 @@
+r"""Exercise 6: the effect of β, the maximum weight factor of eq. 6.
+
+Two graders. :func:`grade_weight_bounds`: the range of a task's weight as a function of β,
+:math:`[(1 - 0.99)/\beta,\ 1/\beta]`. :func:`grade_trade_off`: a one-DoF conflict between a hand
+task :math:`x = a` of weight :math:`1/\beta` (its variance at zero) and a balance task
+:math:`x = b` of weight :math:`w_b`; the weighted least-squares compromise
+
+.. math::  x^* = \arg\min_x\ \tfrac{1}{\beta}(x - a)^2 + w_b (x - b)^2
+           = \frac{a/\beta + w_b\, b}{1/\beta + w_b}
+
+gives the hand the share :math:`(x^* - b)/(a - b) = 1 / (1 + \beta w_b)` of the conflict, which
+falls as β grows: β divides.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from vmwbc.course.feedback import Failed, Feedback, call, describe_type, fmt, grade
+from vmwbc.weights import variance_to_weights
+
+BOUNDS = "Exercise 6a"
+TRADE_OFF = "Exercise 6b"
+
+BETAS = (0.1, 0.5, 1.0, 2.5, 10.0)
+
+
+def reference_bounds(beta: float, max_scaled_variance: float = 0.99) -> tuple[float, float]:
+    """(smallest, largest) weight of eq. 6, from the library's map."""
+    low, high = variance_to_weights(np.array([1.0, 0.0]), beta, max_scaled_variance)
+    return float(low), float(high)
+
+
+def reference_trade_off(beta: float, hand_target: float, balance_target: float,
+                        balance_weight: float = 1.0) -> float:
+    """The 1-DoF weighted least-squares compromise x*."""
+    hand_weight = 1.0 / beta
+    return (hand_weight * hand_target + balance_weight * balance_target) / (
+        hand_weight + balance_weight)
+
+
+def _number(value: Any, what: str) -> float:
+    if value is None:
+        raise Failed(f"{what} is None: did you forget a `return`?")
+    if isinstance(value, str | bytes):
+        raise Failed(f"{what} is a string, expected a number")
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise Failed(f"{what} is {describe_type(value)}, expected a number") from None
+    if array.size != 1:
+        raise Failed(f"{what} has shape {array.shape}, expected one number")
+    number = float(array.reshape(()))
+    if not np.isfinite(number):
+        raise Failed(f"{what} is {number}, expected a finite number")
+    return number
+
+
+def _check_bounds(bounds: Any) -> str:
+    for clamp in (0.99, 0.8):
+        for beta in BETAS:
+            what = f"weight_bounds({beta:g}, {clamp:g})"
+            result = call(bounds, what, beta, clamp)
+            if not isinstance(result, tuple | list | np.ndarray) or len(result) != 2:
+                raise Failed(f"{what} returned {describe_type(result)}, expected two numbers: "
+                             "(smallest weight, largest weight)")
+            low, high = (_number(x, f"the {name} weight from {what}")
+                         for x, name in zip(result, ("smallest", "largest"), strict=True))
+            exp_low, exp_high = reference_bounds(beta, clamp)
+            if np.isclose(low, exp_high) and np.isclose(high, exp_low):
+                raise Failed(f"{what} returned ({fmt(low)}, {fmt(high)}): the smallest weight "
+                             "comes first")
+            if np.isclose(high, beta) and beta != 1.0:
+                raise Failed(f"with β = {beta:g} the largest weight is {fmt(high)}, expected "
+                             f"1/β = {fmt(exp_high)} — β divides (eq. 6)")
+            if not np.isclose(high, exp_high):
+                raise Failed(f"with β = {beta:g} the largest weight (zero variance) is "
+                             f"{fmt(high)}, expected 1/β = {fmt(exp_high)}")
+            if not np.isclose(low, exp_low):
+                hint = (" — the scaled variance is clamped, so the weight never reaches 0"
+                        if np.isclose(low, 0.0) else "")
+                raise Failed(f"with β = {beta:g} and the clamp {clamp:g} the smallest weight is "
+                             f"{fmt(low)}, expected (1 − {clamp:g})/β = {fmt(exp_low)}{hint}")
+    return "the weights lie in [(1 − clamp)/β, 1/β] for 5 values of β and 2 clamps"
+
+
+#: (hand target a, balance target b, balance weight w_b) of the checks.
+TRADE_CASES = ((0.10, 0.0, 1.0), (-0.3, 0.2, 4.0), (1.0, 2.0, 0.25))
+
+
+def _check_trade_off(trade_off: Any) -> str:
+    for a, b, w_b in TRADE_CASES:
+        shares = []
+        for beta in BETAS:
+            what = f"trade_off(beta={beta:g}, hand_target={a:g}, balance_target={b:g}, " \
+                   f"balance_weight={w_b:g})"
+            x = _number(call(trade_off, what, beta, a, b, w_b), f"the result of {what}")
+            expected = reference_trade_off(beta, a, b, w_b)
+            if not np.isclose(x, expected, rtol=1e-6, atol=1e-9):
+                share = (x - b) / (a - b)
+                slips = {
+                    "β must divide the hand's weight (w = 1/β), not multiply it":
+                        reference_trade_off(1.0 / beta, a, b, w_b),
+                    "the weights enter once: scale each row of the least-squares problem by √w, "
+                    "not by w (that squares the weights)":
+                        reference_trade_off(beta**2, a, b, w_b**2),
+                    "the compromise depends on the weights: it is not the plain mean of the "
+                    "targets": (a + b) / 2.0,
+                    "return the compromise x* itself, not the hand's share of the conflict":
+                        1.0 / (1.0 + beta * w_b),
+                }
+                hint = next((f" — {h}" for h, v in slips.items() if np.isclose(x, v)), "")
+                raise Failed(f"{what} is {fmt(x)}, expected {fmt(expected)} (the hand would get "
+                             f"{fmt(share, 3)} of the conflict, expected "
+                             f"{fmt(1.0 / (1.0 + beta * w_b), 3)}){hint}")
+            shares.append((x - b) / (a - b))
+        if np.any(np.diff(shares) >= 0):
+            raise Failed("the hand's share of the conflict must fall as β grows")
+    return ("x* = (a/β + w_b b)/(1/β + w_b): the hand's share of the conflict, 1/(1 + β w_b), "
+            "falls as β grows")
+
+
+def grade_weight_bounds(answer: Any) -> Feedback:
+    """Exercise 6a: ``answer(beta, max_scaled_variance)`` returns (smallest, largest) weight."""
+    return grade(BOUNDS, answer, "a function weight_bounds(beta, max_scaled_variance)",
+                 _check_bounds)
+
+
+def grade_trade_off(answer: Any) -> Feedback:
+    """Exercise 6b: ``answer(beta, hand_target, balance_target, balance_weight)`` returns x*."""
+    return grade(TRADE_OFF, answer,
+                 "a function trade_off(beta, hand_target, balance_target, balance_weight)",
+                 _check_trade_off)

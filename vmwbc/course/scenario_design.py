@@ -1,0 +1,101 @@
+"""Exercise 5: design a scenario where static weights fail and variable weights succeed.
+
+The student's answer is the text of a scenario file (the TOML of ``data/scenarios/``). The grader
+writes it to a temporary file, reads it with :func:`vmwbc.scenario.load_scenario` (so a bad
+value is reported as the scenario loader words it), refuses runs longer than
+:data:`MAX_DURATION`, then runs it with static weights and, if those fail, with variable
+weights, and judges both with the checks of :mod:`vmwbc.claims`: a run *succeeds* when every
+hand reaches its goal and balance is kept (no fall, the CoP never left the support).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from vmwbc.claims import balanced, reached
+from vmwbc.course.feedback import Feedback, correct, describe_type, not_solved, not_yet
+from vmwbc.runner import run_scenario
+from vmwbc.scenario import Scenario, ScenarioError, load_scenario
+
+EXERCISE = "Exercise 5"
+#: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).
+MAX_DURATION = 8.0
+
+Metrics = dict[str, Any]
+Runner = Callable[[Scenario, str], Metrics]
+
+
+def run_metrics(scenario: Scenario, weights: str) -> Metrics:
+    """The metrics of one run of ``scenario`` (what ``vmwbc run --json`` writes)."""
+    return run_scenario(scenario, weights).metrics
+
+
+def succeeded(run: Metrics) -> bool:
+    """Every hand reached its goal and balance was kept."""
+    return all(reached(run, hand) for hand in run["tasks"]) and balanced(run)
+
+
+def summary(run: Metrics) -> str:
+    """One run in words: its hands' closest approach, its balance."""
+    hands = []
+    for hand, task in run["tasks"].items():
+        side = hand.split("_")[0]
+        if task["goal_reached"]:
+            hands.append(f"{side} hand reached its goal at {task['reached_at_s']:.1f} s")
+        else:
+            hands.append(f"{side} hand missed its goal (closest "
+                         f"{100 * task['min_goal_distance_m']:.0f} cm)")
+    balance = run["balance"]
+    if balance["lost"]:
+        hands.append(f"balance lost: the robot fell at {run['sim_time_s']:.1f} s")
+    elif balance["cop_outside_support"]:
+        hands.append("balance lost: the CoP left the polygon of support")
+    else:
+        hands.append("balance kept")
+    return ", ".join(hands)
+
+
+def grade_scenario(answer: Any, run: Runner = run_metrics) -> Feedback:
+    """Exercise 5: ``answer`` is a scenario's TOML text; static must fail and variable succeed.
+
+    Args:
+        answer: the text of the scenario file.
+        run: how a run is made, ``run(scenario, weights) -> metrics``; the default simulates it
+            (tests pass a stand-in).
+    """
+    if answer is None:
+        return not_solved(EXERCISE)
+    if not isinstance(answer, str):
+        return not_yet(EXERCISE, f"`answer` is {describe_type(answer)}, expected the text of a "
+                                 "scenario file as a string (a TOML document in triple quotes)")
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "your_scenario.toml"
+        path.write_text(answer, encoding="utf-8")
+        try:
+            scenario = load_scenario(str(path))
+        except ScenarioError as error:
+            text = str(error).replace(str(path), "your scenario")
+            return not_yet(EXERCISE, f"the scenario cannot be read — {text}")
+    if scenario.duration > MAX_DURATION:
+        return not_yet(EXERCISE, f"the scenario lasts {scenario.duration:g} s (its longest "
+                                 f"trajectory plus extra_time), keep it ≤ {MAX_DURATION:g} s so "
+                                 "that it runs quickly: shorten the times or extra_time")
+    try:
+        static = run(scenario, "static")
+        if succeeded(static):
+            return not_yet(EXERCISE, f"static weights already succeed ({summary(static)}): the "
+                                     "tasks do not conflict — make the path between the "
+                                     "waypoints demand what the robot cannot give")
+        variable = run(scenario, "variable")
+    except Exception as error:  # a run that cannot even start says so, it does not raise
+        return not_yet(EXERCISE, f"the run failed: {type(error).__name__}: {error}")
+    if not succeeded(variable):
+        return not_yet(EXERCISE, f"static weights fail ({summary(static)}), but variable "
+                                 f"weights fail too ({summary(variable)}): the goals and the "
+                                 "waypoints themselves must stay reachable, only the path "
+                                 "between them may be hard")
+    return correct(EXERCISE, f"static weights fail ({summary(static)}); variable weights "
+                             f"succeed ({summary(variable)})")

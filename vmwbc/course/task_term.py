@@ -1,0 +1,139 @@
+r"""Exercise 3: the cost term of one hand task (eqs. 2–3).
+
+The student writes ``term(task, state, t)`` that returns :math:`(A, b, w)` of the task's term
+:math:`(A\ddot q - b)^T \mathrm{diag}(w) (A\ddot q - b)`, with :math:`A = J_p`,
+:math:`b = \xi^* - \dot J_p \dot q` and :math:`\xi^*` of eq. 3. The grader compares it with
+:meth:`vmwbc.tasks.HandPositionTask.term` on made-up states (random Jacobians and velocities,
+fixed seed: no robot needed) at instants where the weights differ.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from vmwbc.course.feedback import Failed, Feedback, as_array, call, describe_type, fmt, grade
+from vmwbc.dynamics import DynamicsState, FrameKinematics
+from vmwbc.tasks import HandPositionTask, VarianceWeights
+from vmwbc.trajectory import WaypointTrajectory
+
+EXERCISE = "Exercise 3"
+FRAME = "left_hand"
+
+
+def example_task(beta: float = 1.0) -> HandPositionTask:
+    """A left-hand task through three waypoints, variable weights."""
+    trajectory = WaypointTrajectory(
+        np.array([[0.10, 0.15, 0.60], [0.25, 0.20, 0.70], [0.35, 0.10, 0.65]]),
+        np.array([0.0, 1.5, 3.0]))
+    return HandPositionTask(FRAME, FRAME, trajectory, VarianceWeights(trajectory, beta))
+
+
+def example_state(seed: int = 0, nv: int = 9) -> DynamicsState:
+    """A made-up state: the hand frame somewhere, random Jacobian, velocity and drift."""
+    rng = np.random.default_rng(seed)
+    rotation = pin.exp3(rng.normal(size=3))
+    placement = pin.SE3(rotation, np.array([0.2, 0.15, 0.6]) + 0.05 * rng.normal(size=3))
+    jacobian = rng.normal(size=(6, nv))
+    v = rng.normal(size=nv)
+    frame = FrameKinematics(
+        placement=placement,
+        velocity_world=jacobian @ v,
+        jacobian_world=jacobian,
+        drift_world=rng.normal(size=6),
+        jacobian_local=rng.normal(size=(6, nv)),
+        drift_local=rng.normal(size=6),
+    )
+    return DynamicsState(q=rng.normal(size=nv + 1), v=v, mass_matrix=np.eye(nv),
+                         nonlinear_effects=np.zeros(nv), frames={FRAME: frame},
+                         com=np.zeros(3), com_velocity=np.zeros(3))
+
+
+#: (seed, t) of the checks: during a segment, at the middle waypoint, in the second segment.
+CASES = ((0, 0.6), (1, 1.5), (2, 2.2))
+
+
+def _split(result: Any, what: str) -> tuple[Any, Any, Any]:
+    """(A, b, w) from a tuple of 3, or from a TaskTerm (block, A, b, w)."""
+    if isinstance(result, tuple | list) and len(result) == 4 and isinstance(result[0], str):
+        result = result[1:]
+    if not isinstance(result, tuple | list) or len(result) != 3:
+        kind = f"{len(result)} values" if isinstance(result, tuple | list) else \
+            describe_type(result)
+        raise Failed(f"{what} returned {kind}, expected three: A, b, w "
+                     "(write `return A, b, w`)")
+    return result[0], result[1], result[2]
+
+
+def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsState,
+                      t: float) -> str:
+    frame = state.frames[task.frame]
+    desired = task.reference(t)
+    error = desired.position - frame.placement.translation
+    error_rate = desired.velocity - frame.velocity_world[:3]
+    drift = frame.drift_world[:3]
+    kp, kd, ff = task.kp, task.kd, desired.acceleration
+    slips = {
+        "b must subtract the drift J̇q̇ (frame.drift_world[:3]): b = ξ* − J̇q̇":
+            ff + kp * error + kd * error_rate,
+        "b = ξ* − J̇q̇, not ξ* + J̇q̇": ff + kp * error + kd * error_rate + drift,
+        "the error is ε = r_des − p (desired minus measured), not p − r_des":
+            ff - kp * error - kd * error_rate - drift,
+        "ξ* starts with the trajectory's acceleration (the feedforward ξ_des of eq. 3)":
+            kp * error + kd * error_rate - drift,
+        "ξ* has a damping term K_d ε̇, with ε̇ = ṙ_des − J_p q̇ (frame.velocity_world[:3])":
+            ff + kp * error - drift,
+        "ε̇ = ṙ_des − J_p q̇: the hand's velocity is frame.velocity_world[:3]":
+            ff + kp * error + kd * desired.velocity - drift,
+        "K_p multiplies the position error and K_d its rate, not the other way round":
+            ff + kd * error + kp * error_rate - drift,
+    }
+    for hint, value in slips.items():
+        if np.allclose(got, value, rtol=1e-6, atol=1e-9):
+            return f" — {hint}"
+    return ""
+
+
+def _check_term(term: Any) -> str:
+    task = example_task()
+    for seed, t in CASES:
+        state = example_state(seed)
+        nv = state.v.size
+        what = f"term(task, state, t={t:g})"
+        a, b, w = _split(call(term, what, task, state, t), what)
+        reference = task.term(state, t)
+        a = as_array(a, f"A at t = {t:g} s", (3, nv),
+                     f"3 rows, x y z of the hand; one column per entry of q̈ (n_v = {nv})")
+        b = as_array(b, f"b at t = {t:g} s", (3,), "one target per DoF x, y, z")
+        w = as_array(w, f"w at t = {t:g} s", (3,), "the diagonal of W, one weight per DoF")
+        jacobian = state.frames[FRAME].jacobian_world
+        if not np.allclose(a, reference.matrix):
+            hint = (" — the position task uses the linear rows of the Jacobian, "
+                    "jacobian_world[:3]; rows 3 to 5 are the angular part"
+                    if np.allclose(a, jacobian[3:]) else
+                    " — A is the hand's position Jacobian in world axes, "
+                    "frame.jacobian_world[:3]")
+            raise Failed(f"at t = {t:g} s, A is not J_p{hint}")
+        expected_w = reference.weights
+        if not np.allclose(w, expected_w, rtol=1e-9, atol=1e-12):
+            hint = ""
+            if np.allclose(w, expected_w**2):
+                hint = " — the weights enter once (W, not W²)"
+            elif np.allclose(w, np.sqrt(expected_w)):
+                hint = " — w is the diagonal of W itself, not its square root"
+            elif np.allclose(w, np.full(3, 1.0 / task.weighting.beta)):
+                hint = " — these are the static weights 1/β: use the variable ones, task.weights(t)"
+            raise Failed(f"at t = {t:g} s the weights are {fmt(w)}, expected task.weights(t) = "
+                         f"{fmt(expected_w)}{hint}")
+        if not np.allclose(b, reference.target, rtol=1e-6, atol=1e-9):
+            raise Failed(f"at t = {t:g} s the target b is {fmt(b)}, expected "
+                         f"{fmt(reference.target)}" + _target_diagnosis(b, task, state, t))
+    return ("A = J_p, b = ξ* − J̇q̇ with ξ* = r̈_des + K_p ε + K_d ε̇, w = task.weights(t): "
+            "the same term as HandPositionTask.term on 3 states")
+
+
+def grade_task_term(answer: Any) -> Feedback:
+    """Exercise 3: ``answer(task, state, t)`` returns (A, b, w) of the hand task's term."""
+    return grade(EXERCISE, answer, "a function term(task, state, t)", _check_term)
