@@ -98,6 +98,8 @@ class World:
         time_step: physics step, s.
         friction: Coulomb friction coefficient μ between the soles and the ground (PyBullet
             multiplies the coefficients of the two bodies; the ground's is 1).
+        feet_only_contact: only the feet collide with the ground (the default, twice as fast);
+            ``False`` lets every link hit it, to watch a fall to the end.
     """
 
     def __init__(
@@ -109,6 +111,7 @@ class World:
         fixed_base: bool = False,
         time_step: float = TIME_STEP,
         friction: float = 1.0,
+        feet_only_contact: bool = True,
     ) -> None:
         self.robot = robot
         self.time_step = check_positive("time_step", time_step)
@@ -157,6 +160,14 @@ class World:
                 lateralFriction=friction,
                 physicsClientId=self.client,
             )
+        # Only the feet touch the ground (by default): a run stops when a foot tilts 5°, long
+        # before any other link could reach the ground, and testing the other 31 links against it
+        # costs almost half of every physics step.
+        feet = {self._frame_links[sole] for sole in SOLES}
+        for link in [-1, *self._joints] if feet_only_contact else []:
+            if link not in feet:
+                p.setCollisionFilterPair(self.body, self.ground, link, -1, enableCollision=0,
+                                         physicsClientId=self.client)
         p.setJointMotorControlArray(
             self.body,
             self._joints,
