@@ -346,10 +346,11 @@ class Recorder:
 
     Args:
         stream: where the recording goes (:func:`file_recording`, :func:`spawned_recording`…).
-        chunk_steps: how many control steps are buffered before they are sent as columns.
+        chunk_steps: how many control steps are buffered before they are sent as columns (2000,
+            10 s at 200 Hz: few, large chunks, which the viewer loads fastest).
     """
 
-    def __init__(self, stream: rr.RecordingStream, chunk_steps: int = 400) -> None:
+    def __init__(self, stream: rr.RecordingStream, chunk_steps: int = 2000) -> None:
         self.stream = stream
         self.chunk_steps = int(chunk_steps)
         self.steps = 0
