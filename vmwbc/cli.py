@@ -117,6 +117,18 @@ def pushes(args: argparse.Namespace) -> None:
         save_json(target, results)
 
 
+def sensitivity(args: argparse.Namespace) -> None:
+    """β and α_l in the balance perturbation, and the synchronised conflict (notebook 07)."""
+    from vmwbc.reproduce import save_json
+    from vmwbc.sensitivity import sensitivity_report, sensitivity_table
+
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    report = sensitivity_report(jobs=args.jobs)
+    print(sensitivity_table(report))
+    if target is not None:
+        save_json(target, report)
+
+
 def bench(args: argparse.Namespace) -> None:
     """Time the fast and the cvxpy paths side by side and print the table of figures."""
     from vmwbc.bench import bench_scenario, report
@@ -212,6 +224,11 @@ def build_parser() -> argparse.ArgumentParser:
     command.add_argument("--json", help="also write the figures to this JSON file")
     add_jobs_argument(command)
     command.set_defaults(handler=pushes)
+    command = commands.add_parser("sensitivity", help="β, α_l and the synchronised conflict")
+    command.add_argument("--json", help="also write the runs here (notebook 07 reads "
+                         "data/sensitivity.json)")
+    add_jobs_argument(command)
+    command.set_defaults(handler=sensitivity)
     command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
     command.add_argument("--json", help="also write the figures to this JSON file")
     command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),

@@ -91,7 +91,7 @@ def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
     trajectories = {
         spec.name: WaypointTrajectory(
             np.vstack([robot.frame_position(q0, spec.name), spec.waypoints]), spec.times,
-            **({"via": spec.via} if spec.via is not None else {}))
+            alpha_l=spec.alpha_l, via=spec.via)
         for spec in scenario.hands
     }
     # Eq. 5's one scalar: the largest variance of all the scenario's hands (DESIGN.md §3).

@@ -39,6 +39,7 @@ class HandTaskSpec:
         via: (N_λ − 1, 3) a sweep's control point per segment, or None for straight segments.
         beta: β of eq. 6.
         kp, kd: the gains of eq. 3.
+        alpha_l: α_l of eq. 13 (optional in the file; the paper's 10 by default).
     """
 
     name: str
@@ -48,6 +49,7 @@ class HandTaskSpec:
     beta: float
     kp: float
     kd: float
+    alpha_l: float = 10.0
 
     @property
     def goal(self) -> np.ndarray:
@@ -182,6 +184,7 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
         name=name, times=times, waypoints=waypoints, via=via,
         beta=table.number("beta", minimum=0.0, strict=True),
         kp=table.number("kp", minimum=0.0), kd=table.number("kd", minimum=0.0),
+        alpha_l=table.number("alpha_l", minimum=0.0, strict=True) if "alpha_l" in table else 10.0,
     )
     table.done()
     return spec
