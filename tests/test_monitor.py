@@ -1,9 +1,12 @@
-"""The run's metrics: the polygon of support and the CoP margin, foot tilt."""
+"""The run's metrics: the polygon of support (a convex hull), the CoP margin, foot tilt."""
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial import ConvexHull, QhullError
 
-from vmwbc.monitor import foot_tilt_deg, polygon_margin
+from vmwbc.monitor import convex_hull, foot_tilt_deg, polygon_margin
 
 SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])  # counter-clockwise
 
@@ -26,3 +29,18 @@ def test_foot_tilt():
                          [0, np.sin(angle), np.cos(angle)]])
     assert foot_tilt_deg(rotation) == pytest.approx(7.0)
     assert foot_tilt_deg(np.eye(3)) == 0.0
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(st.integers(-50, 50), st.integers(-50, 50)), min_size=3, max_size=12,
+                unique=True))
+def test_the_convex_hull_is_scipys_counter_clockwise(points):
+    points = np.array(points) / 100.0  # on a cm grid: no points a rounding error off an edge
+    try:
+        expected = points[ConvexHull(points).vertices]
+    except QhullError:  # collinear or coincident points have no 2D hull
+        return
+    hull = convex_hull(points)
+    assert {tuple(p) for p in hull} == {tuple(p) for p in expected}
+    x, y = hull[:, 0], hull[:, 1]
+    assert (x * np.roll(y, -1) - np.roll(x, -1) * y).sum() > 0  # counter-clockwise

@@ -17,7 +17,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import ConvexHull
 
 from vmwbc.control_loop import ControlStep
 from vmwbc.robot import Robot
@@ -74,7 +73,28 @@ def support_polygon(robot: Robot, step: ControlStep) -> np.ndarray:
         + step.state.frames[sole].placement.translation
         for sole in SOLES
     ])[:, :2]
-    return corners[ConvexHull(corners).vertices]
+    return convex_hull(corners)
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """The convex hull of a few 2D points, counter-clockwise (Andrew's monotone chain).
+
+    For the 8 corners of two soles this is several times cheaper than a general hull routine,
+    which matters at every control step.
+    """
+    ordered = sorted(map(tuple, points))
+
+    def half(chain_points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        chain: list[tuple[float, float]] = []
+        for point in chain_points:
+            while len(chain) >= 2 and ((chain[-1][0] - chain[-2][0]) * (point[1] - chain[-2][1])
+                                       - (chain[-1][1] - chain[-2][1]) * (point[0] - chain[-2][0])
+                                       ) <= 0.0:
+                chain.pop()
+            chain.append(point)
+        return chain[:-1]
+
+    return np.array(half(ordered) + half(ordered[::-1]))
 
 
 def polygon_margin(polygon: np.ndarray, point: np.ndarray) -> float:

@@ -350,10 +350,14 @@ class World:
                 for contact in contacts
             ]
         ).reshape(-1, 3)
-        origin = self._frame_placement(sole).translation
+        r = points - self._frame_placement(sole).translation
+        # Σ r_i × f_i, written out: np.cross costs more than the rest of this method on 4 points.
+        moment = np.array([r[:, 1] @ forces[:, 2] - r[:, 2] @ forces[:, 1],
+                           r[:, 2] @ forces[:, 0] - r[:, 0] @ forces[:, 2],
+                           r[:, 0] @ forces[:, 1] - r[:, 1] @ forces[:, 0]])
         return FootContact(
             force=forces.sum(axis=0),
-            moment=np.cross(points - origin, forces).sum(axis=0),
+            moment=moment,
             center_of_pressure=_center_of_pressure(points, normal_forces),
             points=points,
             normal_forces=normal_forces,
