@@ -98,7 +98,9 @@ def scenario_figure(
             active = _hand_series(samples, hand, "active")
             ax_d.plot(t, distance * 100, style, color="k", label=hand.replace("_", " "))
             if not active.all():
-                off = int(np.argmin(active))
+                # deactivated at the step before the first inactive sample (the runner
+                # deactivates a task after measuring the step that brought it within the margin)
+                off = int(np.argmin(active)) - 1
                 ax_d.plot(t[off], distance[off] * 100, "o", color="tab:orange")
         ax_d.axhline(goal_margin * 100, color="tab:orange", lw=0.8, label="goal margin")
         ax_w.set(ylabel="weight $w$")
