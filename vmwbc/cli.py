@@ -8,9 +8,9 @@ import os
 import sys
 import tempfile
 import traceback
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from vmwbc.errors import VmwbcInputError, check_positive
 from vmwbc.scenario import known_scenarios
@@ -92,56 +92,53 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if result.metrics["status"] == "interrupted" else 0
 
 
+def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
+                   table: Callable[[Any], str]) -> None:
+    """Check ``--json`` first, run ``compute``, print its ``table``, save it as JSON if asked."""
+    from vmwbc.reproduce import save_json
+
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    report = compute()
+    print(table(report))
+    if target is not None:
+        save_json(target, report)
+
+
 def robustness(args: argparse.Namespace) -> None:
     """Run the paper's scenarios with their goals moved by 2 cm, count where each claim holds."""
-    from vmwbc.reproduce import save_json
     from vmwbc.robustness import counts_table
     from vmwbc.robustness import robustness as run_variants
 
-    target = writable_file(Path(args.json), "--json") if args.json else None
-    report = run_variants(jobs=args.jobs)
-    print(counts_table(report["counts"]))
-    if target is not None:
-        save_json(target, report)
+    print_and_save(args, lambda: run_variants(jobs=args.jobs),
+                   lambda report: counts_table(report["counts"]))
 
 
 def pushes(args: argparse.Namespace) -> None:
     """Push the robot harder and harder during the balance perturbation, both weightings."""
     from vmwbc.push_sweep import push_sweep, push_table
-    from vmwbc.reproduce import save_json
 
-    target = writable_file(Path(args.json), "--json") if args.json else None
-    results = push_sweep(jobs=args.jobs)
-    print(push_table(results))
-    if target is not None:
-        save_json(target, results)
+    print_and_save(args, lambda: push_sweep(jobs=args.jobs), push_table)
 
 
 def sensitivity(args: argparse.Namespace) -> None:
     """β and α_l in the balance perturbation, and the synchronised conflict (notebook 07)."""
-    from vmwbc.reproduce import save_json
     from vmwbc.sensitivity import sensitivity_report, sensitivity_table
 
-    target = writable_file(Path(args.json), "--json") if args.json else None
-    report = sensitivity_report(jobs=args.jobs)
-    print(sensitivity_table(report))
-    if target is not None:
-        save_json(target, report)
+    print_and_save(args, lambda: sensitivity_report(jobs=args.jobs), sensitivity_table)
 
 
 def bench(args: argparse.Namespace) -> None:
     """Time the fast and the cvxpy paths side by side and print the table of figures."""
     from vmwbc.bench import bench_scenario, report
-    from vmwbc.reproduce import save_json
 
-    target = writable_file(Path(args.json), "--json") if args.json else None
-    results = []
-    for name in args.scenarios:
-        print(f"vmwbc bench: {name} ...", file=sys.stderr, flush=True)
-        results.append(bench_scenario(name))
-    print(report(results))
-    if target is not None:
-        save_json(target, results)
+    def run_all() -> list[dict[str, object]]:
+        results = []
+        for name in args.scenarios:
+            print(f"vmwbc bench: {name} ...", file=sys.stderr, flush=True)
+            results.append(bench_scenario(name))
+        return results
+
+    print_and_save(args, run_all, report)
 
 
 def demo(args: argparse.Namespace) -> None:
