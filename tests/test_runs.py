@@ -11,8 +11,19 @@ import numpy as np
 import pytest
 
 from vmwbc.pushes import PushError, parse_push
+from vmwbc.recording import Recorder, file_recording
 from vmwbc.runner import run_scenario
 from vmwbc.scenario import load_scenario
+
+RERUN = Path(sys.executable).parent / "rerun"
+
+
+def verify(recording: Path) -> None:
+    """`rerun rrd verify` passes on a recording, and no temporary file is left beside it."""
+    done = subprocess.run([str(RERUN), "rrd", "verify", str(recording)], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert not list(recording.parent.glob("*.partial"))
 
 TIMING = ("wall_time_s", "median_solve_ms")
 KEYS = {"scenario", "weights", "status", "sim_time_s", "wall_time_s", "tasks", "balance", "qp"}
@@ -34,10 +45,13 @@ def test_the_same_run_twice_gives_identical_metrics():
     assert first["qp"]["steps"] == 1.5 * scenario.control_rate
 
 
-def test_a_push_that_topples_the_robot_ends_the_run_as_fell():
+def test_a_push_that_topples_the_robot_ends_the_run_as_fell(tmp_path):
     scenario = load_scenario("balance_perturbation")
     push = parse_push("t=0.5,force=300,axis=y,duration=0.2")
-    result = run_scenario(scenario, "variable", duration=4.0, pushes=[push])
+    recording = tmp_path / "fell.rrd"
+    result = run_scenario(scenario, "variable", duration=4.0, pushes=[push],
+                          observers=[Recorder(file_recording(recording))])
+    verify(recording)
     assert result.metrics["status"] == "fell" and result.metrics["balance"]["lost"]
     assert result.metrics["sim_time_s"] < 4.0
     assert "balance lost" in result.events[-2][1] and "fell" in result.events[-1][1]
@@ -52,7 +66,10 @@ def test_an_unreachable_goal_with_huge_gains_is_handled_by_the_fallback(tmp_path
     hand = next(line for line in text.splitlines() if line.startswith("waypoints"))
     path = tmp_path / "unreachable.toml"
     path.write_text(text.replace(hand, "waypoints = [[1.5, -0.40, 0.60]]"))
-    result = run_scenario(load_scenario(str(path)), "static", duration=2.0)
+    recording = tmp_path / "fallback.rrd"
+    result = run_scenario(load_scenario(str(path)), "static", duration=2.0,
+                          observers=[Recorder(file_recording(recording))])
+    verify(recording)
     metrics = result.metrics
     assert metrics["qp"]["failures"] >= 1
     assert any("fallback" in text for _, text in result.events)
@@ -76,12 +93,12 @@ def test_a_push_acts_only_during_its_duration():
     np.testing.assert_array_equal(push.force_at(3.05), [0.0, -40.0, 0.0])
 
 
-def test_ctrl_c_ends_a_run_as_interrupted_with_its_metrics_written(tmp_path):
-    target = tmp_path / "metrics.json"
+def test_ctrl_c_ends_a_run_as_interrupted_with_its_metrics_and_recording(tmp_path):
+    target, recording = tmp_path / "metrics.json", tmp_path / "run.rrd"
     env = dict(os.environ, OMP_NUM_THREADS="1")
     process = subprocess.Popen(
         [sys.executable, "-m", "vmwbc.cli", "run", "workspace_violation", "--weights", "static",
-         "--duration", "60", "--json", str(target)],
+         "--duration", "60", "--json", str(target), "--rrd", str(recording)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     assert "running workspace_violation" in process.stderr.readline()  # the loop is starting
     try:
@@ -93,4 +110,5 @@ def test_ctrl_c_ends_a_run_as_interrupted_with_its_metrics_written(tmp_path):
     metrics = json.loads(Path(target).read_text())
     assert metrics["status"] == "interrupted" and 0 < metrics["sim_time_s"] < 60
     assert json.loads(out) == metrics
-    assert [p.name for p in tmp_path.iterdir()] == ["metrics.json"]  # no temporary left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "run.rrd"]
+    verify(recording)

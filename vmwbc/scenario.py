@@ -8,6 +8,7 @@ before anything is simulated, and a bad one is reported as ``file: key: got …,
 
 from __future__ import annotations
 
+import difflib
 import math
 import tomllib
 from dataclasses import dataclass, replace
@@ -207,7 +208,10 @@ class _Table:
 
     def get(self, key: str) -> Any:
         if key not in self.data:
-            raise ScenarioError(f"{self.file}: {self.prefix}{key}: missing, expected it to be set")
+            typo = difflib.get_close_matches(key, [k for k in self.data if k not in self.used], 1)
+            hint = f" (is {typo[0]!r} a typo for it?)" if typo else ""
+            raise ScenarioError(
+                f"{self.file}: {self.prefix}{key}: missing, expected it to be set{hint}")
         self.used.add(key)
         return self.data[key]
 
