@@ -24,9 +24,10 @@ from vmwbc.scenario import load_scenario
 
 #: The targets of issue 8: fast control step (model + assembly + solve) median, ms; the least
 #: ratio of the cvxpy path's control step to the fast one's; the largest relative τ difference;
-#: the least real-time factor of a run with recording.
+#: the least real-time factor of a run with recording (issue 8), and the most wall time a
+#: recording may add (issue 6).
 TARGETS = {"fast_control_step_ms": 0.3, "speedup": 6.0, "tau_difference": 1e-6,
-           "real_time_factor": 2.0}
+           "real_time_factor": 2.0, "recording_overhead": 1.25}
 
 
 @dataclass
@@ -147,6 +148,9 @@ def targets_met(result: dict[str, object]) -> dict[str, bool]:
         "τ difference ≤ 1e-6 ‖τ‖": result["tau_difference"] <= TARGETS["tau_difference"],
         "real time ≥ 2× with recording":
             result["real_time_factor"]["with_recording"] >= TARGETS["real_time_factor"],
+        "recording costs ≤ 1.25× the wall time":
+            result["real_time_factor"]["without_recording"]
+            <= TARGETS["recording_overhead"] * result["real_time_factor"]["with_recording"],
     }
 
 
@@ -171,7 +175,8 @@ def report(results: list[dict[str, object]]) -> str:
             f"- largest ‖τ_cvxpy − τ_fast‖ / ‖τ_fast‖ over the run: "
             f"**{result['tau_difference']:.1e}**",
             f"- real-time factor: {rtf['without_recording']:.2f}× without recording, "
-            f"{rtf['with_recording']:.2f}× with", ""]
+            f"{rtf['with_recording']:.2f}× with (a run with recording takes "
+            f"{rtf['without_recording'] / rtf['with_recording']:.2f}× the wall time)", ""]
         lines += [f"- target {name}: {'met' if met else '**not met**'}"
                   for name, met in targets_met(result).items()]
         lines.append("")
