@@ -24,7 +24,7 @@ from vmwbc.monitor import RunMonitor, StepSample
 from vmwbc.pushes import Push
 from vmwbc.robot import Robot, load_robot
 from vmwbc.scenario import Scenario
-from vmwbc.simulation import TIME_STEP, World, feet_center_of_pressure
+from vmwbc.simulation import TIME_STEP, World
 from vmwbc.tasks import (
     CoPTask,
     HandPositionTask,
@@ -158,7 +158,7 @@ def run_scenario(
                 observer.event(t, text)
 
         def on_step(step: ControlStep) -> bool:
-            sample = monitor.observe(step, feet_center_of_pressure(world.foot_contacts()))
+            sample = monitor.observe(step, world.center_of_pressure())
             result.samples.append(sample)
             for observer in observers:
                 observer.step(sample, step)

@@ -265,7 +265,7 @@ class World:
         q[:3] = np.array(com_position) - com_offset
         q[3:7] = orientation.coeffs()
         q[7:] = [joint[0] for joint in joints]
-        v[:3] = rotation.T @ (np.array(com_velocity) - np.cross(omega, com_offset))
+        v[:3] = rotation.T @ (np.array(com_velocity) - pin.skew(omega) @ com_offset)
         v[3:6] = rotation.T @ omega
         v[6:] = [joint[1] for joint in joints]
         return q, v
@@ -308,7 +308,17 @@ class World:
         The normal-force-weighted mean of all foot contact points: the point of the ground
         where the ZMP balancing task of §III-C wants it; NaN when neither foot touches.
         """
-        return feet_center_of_pressure(self.foot_contacts())
+        contacts = [self._contact_points(sole) for sole in SOLES]
+        return _center_of_pressure(np.vstack([points for points, _ in contacts]),
+                                   np.concatenate([normal for _, normal in contacts]))
+
+    def _contact_points(self, sole: str) -> tuple[np.ndarray, np.ndarray]:
+        """One foot's contact points on the ground, (K, 3), and their normal forces, (K,)."""
+        contacts = p.getContactPoints(
+            self.body, self.ground, self._frame_links[sole], physicsClientId=self.client
+        )
+        return (np.array([contact[6] for contact in contacts]).reshape(-1, 3),
+                np.array([contact[9] for contact in contacts]))
 
     def support_polygon(self) -> np.ndarray:
         """The polygon of support: convex hull of both feet's contact points on the ground.
@@ -371,14 +381,6 @@ def _bullet_link(robot: Robot, frame_id: int, bullet_joints: dict[str, int]) -> 
     """
     joint = robot.model.frames[frame_id].parentJoint
     return -1 if joint == 1 else bullet_joints[robot.model.names[joint]]
-
-
-def feet_center_of_pressure(contacts: Mapping[str, FootContact]) -> np.ndarray:
-    """The centre of pressure of several feet's contacts together, in the world, shape (3,)."""
-    return _center_of_pressure(
-        np.vstack([contact.points for contact in contacts.values()]),
-        np.concatenate([contact.normal_forces for contact in contacts.values()]),
-    )
 
 
 def _center_of_pressure(points: np.ndarray, normal_forces: np.ndarray) -> np.ndarray:
