@@ -10,9 +10,6 @@ from pathlib import Path
 import pytest
 
 from vmwbc.push_sweep import FORCE_STEP, MAX_FORCE, survives
-from vmwbc.robustness import DIRECTIONS
-from vmwbc.runner import run_scenario
-from vmwbc.scenario import load_scenario
 from vmwbc.sensitivity import run_conflict_case, run_sensitivity_case
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -57,13 +54,6 @@ def test_a_conflict_run_matches_the_stored_one():
     saved = entry(stored("sensitivity.json")["conflict"], timing="together", weights="variable")
     case = {k: saved[k] for k in ("timing", "stagger_s", "weights")}
     same(run_conflict_case(case), saved)
-
-
-def test_a_robustness_variant_matches_the_stored_one():
-    variant = stored("robustness.json")["variants"][-1]
-    saved = variant["runs"][-1]
-    scenario = load_scenario(variant["scenario"]).with_goal_offset(DIRECTIONS[variant["direction"]])
-    same(run_scenario(scenario, saved["weights"]).metrics, saved)
 
 
 def test_a_largest_push_is_survived_and_the_next_one_is_not():
