@@ -1,4 +1,5 @@
-"""The data notebook 07 loads: re-run a sample of each file in data/ and check that it matches.
+"""The data notebook 07 loads: re-run a sample of sensitivity.json and pushes.json and check
+that it matches (robustness.json is re-run whole by test_robustness.py).
 
 Each file is written by a documented command (see the notebook's table and data/README.md).
 Timing fields measure the machine, not the run, and are left out.
