@@ -31,7 +31,7 @@ def as_finite_array(name: str, value: object, ndim: int | None = None) -> np.nda
         raise VmwbcInputError(
             f"{name}: got an array of shape {array.shape}, expected {ndim} dimension(s)"
         )
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise VmwbcInputError(
             f"{name}: got {_show(array)}, expected finite numbers (no NaN or inf)"
         )

@@ -101,9 +101,9 @@ def polygon_margin(polygon: np.ndarray, point: np.ndarray) -> float:
     """The signed distance from ``point`` to the edges of a convex CCW ``polygon`` (> 0 inside)."""
     if not np.all(np.isfinite(point)):
         return -math.inf
-    edges = np.roll(polygon, -1, axis=0) - polygon
+    edges = np.vstack([polygon[1:], polygon[:1]]) - polygon  # from each vertex to the next
     inward = np.column_stack([-edges[:, 1], edges[:, 0]]) / np.linalg.norm(edges, axis=1)[:, None]
-    return float(np.min(np.einsum("ij,ij->i", inward, point - polygon)))
+    return float(((point - polygon) * inward).sum(axis=1).min())
 
 
 @dataclass

@@ -90,13 +90,20 @@ class VarianceWeights:
         normalizer = trajectory.max_variance if normalizer is None else normalizer
         self.normalizer = check_non_negative("normalizer", normalizer)
         self.variable = variable
+        self._last: tuple[tuple[float, ...], np.ndarray] | None = None
 
     def __call__(self, t: float) -> np.ndarray:
         """The diagonal of W at time ``t``."""
         if not self.variable:
             return np.full(self.trajectory.waypoints.shape[1], 1.0 / self.beta)
-        return checked_variance_to_weights(self.trajectory.variance(t), self.beta,
-                                           self.max_scaled_variance, self.normalizer)
+        # The controller and the monitor of a run both ask at every step: compute once per
+        # instant (and per parameters, which a notebook may change between two calls).
+        key = (t, self.beta, self.max_scaled_variance, self.normalizer)
+        if self._last is None or self._last[0] != key:
+            self._last = (key, checked_variance_to_weights(
+                self.trajectory.variance(t), self.beta, self.max_scaled_variance,
+                self.normalizer))
+        return self._last[1].copy()
 
 
 @dataclass
