@@ -102,7 +102,7 @@ def test_ctrl_c_ends_a_run_as_interrupted_with_its_metrics_and_recording(tmp_pat
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     assert "running workspace_violation" in process.stderr.readline()  # the loop is starting
     try:
-        process.wait(timeout=3.0)
+        process.wait(timeout=1.5)
     except subprocess.TimeoutExpired:
         process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=60)

@@ -72,3 +72,21 @@ def test_shared_normalizer():
 def test_bad_input_names_the_argument(kwargs, name):
     with pytest.raises(VmwbcInputError, match=f"^{name}: got .* expected"):
         variance_to_weights(**kwargs)
+
+
+def test_a_task_weighting_gives_the_same_weights_one_instant_at_a_time_or_as_a_profile():
+    from vmwbc.tasks import VarianceWeights
+    from vmwbc.trajectory import WaypointTrajectory
+
+    trajectory = WaypointTrajectory(np.array([[0, 0, 0], [0.1, 0.2, 0.3], [0.3, 0.1, 0.2]]),
+                                    np.array([0.0, 1.0, 2.0]))
+    weighting = VarianceWeights(trajectory, beta=2.0)
+    times = np.linspace(0.0, 2.0, 21)
+    profile = weighting(times)
+    assert profile.shape == (21, 3)
+    np.testing.assert_array_equal(profile, [weighting(t) for t in times])
+    before = weighting(0.5)
+    weighting.beta = 4.0  # a notebook changes β: the weights of the same instant follow
+    np.testing.assert_allclose(weighting(0.5), before / 2.0)
+    static = VarianceWeights(trajectory, beta=2.0, variable=False)
+    assert static(times).shape == (21, 3) and np.all(static(times) == 0.5)

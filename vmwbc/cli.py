@@ -57,6 +57,26 @@ def reproduce(args: argparse.Namespace) -> None:
         save_json(target, {"runs": report["runs"], "claims": report["claims"]})
 
 
+class Announce:
+    """A run observer that says on stderr when the simulation starts: Ctrl-C stops it from then."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def start(self, setup: object) -> None:
+        """Print the line."""
+        print(self.text, file=sys.stderr, flush=True)
+
+    def step(self, sample: object, step: object) -> None:
+        """Nothing per step."""
+
+    def event(self, t: float, text: str) -> None:
+        """Nothing per event."""
+
+    def finish(self, metrics: dict[str, object]) -> None:
+        """Nothing at the end."""
+
+
 def run(args: argparse.Namespace) -> int:
     """Run one scenario with static or variable weights and print its metrics."""
     from vmwbc.controller import check_control_rate
@@ -76,14 +96,14 @@ def run(args: argparse.Namespace) -> int:
     pushes = [parse_push(text) for text in args.push]
     check_control_rate(scenario.control_rate if args.control_rate is None else args.control_rate,
                        1.0 / TIME_STEP)
-    print(f"vmwbc: running {scenario.name} with {args.weights} weights (Ctrl-C stops it)",
-          file=sys.stderr, flush=True)
     name = f"{scenario.name}_{args.weights}"
     streams = ([file_recording(rrd, recording_name=name)] if rrd else []) + (
         [spawned_recording(recording_name=name)] if args.spawn else [])
+    announce = Announce(f"vmwbc: running {scenario.name} with {args.weights} weights "
+                        "(Ctrl-C stops it)")
     result = run_scenario(scenario, args.weights, qp=args.qp, duration=args.duration,
                           control_rate=args.control_rate, pushes=pushes,
-                          observers=[Recorder(stream) for stream in streams])
+                          observers=[announce, *(Recorder(stream) for stream in streams)])
     print(json.dumps(result.metrics, indent=2))
     if rrd:
         print(f"Recording: {rrd} (open it with: rerun {rrd})", file=sys.stderr)

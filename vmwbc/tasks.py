@@ -92,18 +92,22 @@ class VarianceWeights:
         self.variable = variable
         self._last: tuple[tuple[float, ...], np.ndarray] | None = None
 
-    def __call__(self, t: float) -> np.ndarray:
-        """The diagonal of W at time ``t``."""
+    def __call__(self, t: float | np.ndarray) -> np.ndarray:
+        """The diagonal of W at time ``t`` (a scalar, or an array of instants for a profile)."""
         if not self.variable:
-            return np.full(self.trajectory.waypoints.shape[1], 1.0 / self.beta)
+            return np.full((*np.shape(t), self.trajectory.waypoints.shape[1]), 1.0 / self.beta)
+        if np.ndim(t) != 0:
+            return self._weights(t)
         # The controller and the monitor of a run both ask at every step: compute once per
         # instant (and per parameters, which a notebook may change between two calls).
-        key = (t, self.beta, self.max_scaled_variance, self.normalizer)
+        key = (float(t), self.beta, self.max_scaled_variance, self.normalizer)
         if self._last is None or self._last[0] != key:
-            self._last = (key, checked_variance_to_weights(
-                self.trajectory.variance(t), self.beta, self.max_scaled_variance,
-                self.normalizer))
+            self._last = (key, self._weights(t))
         return self._last[1].copy()
+
+    def _weights(self, t: float | np.ndarray) -> np.ndarray:
+        return checked_variance_to_weights(self.trajectory.variance(t), self.beta,
+                                           self.max_scaled_variance, self.normalizer)
 
 
 @dataclass
