@@ -94,6 +94,8 @@ def run(args: argparse.Namespace) -> int:
         check_positive("--duration", args.duration)
     rrd = writable_file(Path(args.rrd), "--rrd") if args.rrd else None
     pushes = [parse_push(text) for text in args.push]
+    # run_scenario checks these too, but only after the recording streams below exist: checked
+    # here, bad input leaves no recording file behind.
     check_control_rate(scenario.control_rate if args.control_rate is None else args.control_rate,
                        1.0 / TIME_STEP)
     name = f"{scenario.name}_{args.weights}"
@@ -232,20 +234,18 @@ def build_parser() -> argparse.ArgumentParser:
                               "(repeatable)")
     add_qp_argument(command)
     command.set_defaults(handler=run)
-    command = commands.add_parser("robustness", help="the claims with goals moved by 2 cm")
-    command.add_argument("--json", help="also write every variant's runs and claims here "
-                         "(the README's figures come from data/robustness.json)")
-    add_jobs_argument(command)
-    command.set_defaults(handler=robustness)
-    command = commands.add_parser("pushes", help="the largest push survived, both weightings")
-    command.add_argument("--json", help="also write the figures to this JSON file")
-    add_jobs_argument(command)
-    command.set_defaults(handler=pushes)
-    command = commands.add_parser("sensitivity", help="β, α_l and the synchronised conflict")
-    command.add_argument("--json", help="also write the runs here (notebook 07 reads "
-                         "data/sensitivity.json)")
-    add_jobs_argument(command)
-    command.set_defaults(handler=sensitivity)
+    for name, handler, what, json_help in [
+        ("robustness", robustness, "the claims with goals moved by 2 cm",
+         "every variant's runs and claims (the README's figures come from data/robustness.json)"),
+        ("pushes", pushes, "the largest push survived, both weightings",
+         "the figures (notebook 07 reads data/pushes.json)"),
+        ("sensitivity", sensitivity, "β, α_l and the synchronised conflict",
+         "the runs (notebook 07 reads data/sensitivity.json)"),
+    ]:
+        command = commands.add_parser(name, help=what)
+        command.add_argument("--json", help=f"also write {json_help} to this JSON file")
+        add_jobs_argument(command)
+        command.set_defaults(handler=handler)
     command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
     command.add_argument("--json", help="also write the figures to this JSON file")
     command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),

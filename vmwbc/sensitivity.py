@@ -140,16 +140,6 @@ def sensitivity_report(jobs: int = 2, sensitivity: Sequence[dict[str, object]] |
             "sensitivity": results[:len(sensitivity)], "conflict": results[len(sensitivity):]}
 
 
-def write_sensitivity(path: Path | str = "data/sensitivity.json", jobs: int = 2
-                      ) -> dict[str, object]:
-    """Run :func:`sensitivity_report` and write it to ``path`` as JSON (atomically)."""
-    from vmwbc.reproduce import save_json
-
-    report = sensitivity_report(jobs)
-    save_json(Path(path), report)
-    return report
-
-
 def sensitivity_table(report: dict[str, object]) -> str:
     """The report as Markdown, one line per run."""
     lines = ["| Run | Weights | β | α_l | Reached | Min distance (cm) | Fell "
