@@ -8,6 +8,7 @@ A sole's wrench :math:`w = [f; m]` is expressed in the sole frame at its origin 
 
 from __future__ import annotations
 
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -123,6 +124,14 @@ def joint_limits(
     q, v = state.q[-n:], state.v[-n:]
     upper_bound = 2.0 * (upper - q - v * horizon) / horizon**2
     lower_bound = 2.0 * (lower - q - v * horizon) / horizon**2
-    selection = joint_selection(state.v.size, n)
-    return ConstraintRows("joint_limits", {"qdd": np.vstack([selection, -selection])},
+    return ConstraintRows("joint_limits", {"qdd": _upper_and_lower(state.v.size, n)},
                           np.concatenate([upper_bound, -lower_bound]), equality=False)
+
+
+@cache
+def _upper_and_lower(nv: int, n_joints: int) -> np.ndarray:
+    """[S; −S]: the rows of the joint-limit bounds, built once per size and read-only."""
+    selection = joint_selection(nv, n_joints)
+    rows = np.vstack([selection, -selection])
+    rows.flags.writeable = False
+    return rows

@@ -54,8 +54,8 @@ def run_controller(
         model_time = time.perf_counter() - start
         solution = qp.solve(state, t)
         start = time.perf_counter()
+        applied = world.apply_torques(solution.tau)  # held for the physics steps that follow
         for _ in range(physics_per_control):
-            applied = world.apply_torques(solution.tau)
             if before_physics is not None:
                 before_physics()
             world.step()

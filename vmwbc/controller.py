@@ -134,6 +134,7 @@ class WholeBodyQP:
         self.failures = 0
         self._last_tau: np.ndarray | None = None
         self._dense_solver = dense_qp.DenseSolver()
+        self._assembler: dense_qp.DenseAssembler | None = None
         self._constant_rows = self._constant_constraints()
         sizes = {b: self.layout.block_size(b) for b in BLOCKS}
         self._regularization_terms = self.settings.regularization.terms(sizes)
@@ -221,7 +222,9 @@ class WholeBodyQP:
             assembled = time.perf_counter()
             blocks, status = self._solve_cvxpy(problem)
         else:
-            problem, torques = dense_qp.assemble(self.layout, costs, rows)
+            if self._assembler is None:
+                self._assembler = dense_qp.DenseAssembler(self.layout, costs, rows)
+            problem, torques = self._assembler.assemble(costs, rows)
             assembled = time.perf_counter()
             blocks, status = self._solve_dense(problem, torques)
         timings = (assembled - start, time.perf_counter() - assembled)

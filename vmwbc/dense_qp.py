@@ -24,6 +24,11 @@ with :math:`A T` for :math:`A` and :math:`b - A t_0` for :math:`b`), so the prob
 
 The regularisation :math:`T_0` makes :math:`H` positive definite, as DAQP requires. The solver is
 warm-started from the previous step's active set, which changes little from one step to the next.
+
+**Speed.** The QP has the same shape at every step, so :class:`DenseAssembler` allocates its
+matrices once and each step only writes the new numbers into them; the terms of one block are
+stacked and multiplied once (:math:`H_{bb} = A_b^T W_b A_b` with every term's rows in
+:math:`A_b`), rather than one product per term.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ import daqp
 import numpy as np
 
 from vmwbc.constraints import ConstraintRows
-from vmwbc.layout import VariableLayout
+from vmwbc.layout import BLOCKS, VariableLayout
 from vmwbc.tasks import TaskTerm
 
 #: DAQP's constraint senses: an inequality, an inequality active at the start, an equality.
@@ -44,14 +49,38 @@ SOLVED = (1, 2)
 
 
 class DenseQP(NamedTuple):
-    """min ½ yᵀHy + fᵀy s.t. A y = b, G y ≤ h, all dense, in y = [q̈; w_e]."""
+    """min ½ yᵀHy + fᵀy s.t. lower ≤ C y ≤ upper, in y = [q̈; w_e], all dense.
+
+    The first ``n_eq`` rows of C are the equalities A y = b (there lower = upper = b), the rest the
+    inequalities G y ≤ h (lower = −∞): the stacked form that DAQP takes.
+    """
 
     hessian: np.ndarray
     gradient: np.ndarray
-    eq_matrix: np.ndarray
-    eq_bound: np.ndarray
-    ineq_matrix: np.ndarray
-    ineq_bound: np.ndarray
+    constraint_matrix: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    n_eq: int
+
+    @property
+    def eq_matrix(self) -> np.ndarray:
+        """A of A y = b."""
+        return self.constraint_matrix[:self.n_eq]
+
+    @property
+    def eq_bound(self) -> np.ndarray:
+        """b of A y = b."""
+        return self.upper[:self.n_eq]
+
+    @property
+    def ineq_matrix(self) -> np.ndarray:
+        """G of G y ≤ h."""
+        return self.constraint_matrix[self.n_eq:]
+
+    @property
+    def ineq_bound(self) -> np.ndarray:
+        """h of G y ≤ h."""
+        return self.upper[self.n_eq:]
 
 
 class TorqueMap(NamedTuple):
@@ -65,54 +94,112 @@ class TorqueMap(NamedTuple):
         return self.matrix @ y + self.offset
 
 
-def torque_map(layout: VariableLayout, dynamics: ConstraintRows) -> TorqueMap:
-    """τ = T y + t₀ from the actuated rows of the dynamics, ``M q̈ − J_cᵀ w − Sᵀτ = −h``."""
-    actuated = slice(layout.nv - layout.na, layout.nv)
-    matrix = np.hstack([dynamics.blocks["qdd"][actuated], dynamics.blocks["wrench"][actuated]])
-    return TorqueMap(matrix, -dynamics.bound[actuated])
+#: DAQP's −∞, the lower bound of an inequality row.
+MINUS_INFINITY = -1e30
+
+
+class DenseAssembler:
+    """Writes each step's task terms and constraint rows into the dense QP, allocated once.
+
+    The terms and rows must keep their sizes and order from step to step (they do: the QP of a
+    run has a fixed shape). A :class:`DenseQP` returned by :meth:`assemble` is overwritten by the
+    next call.
+
+    Args:
+        layout: the blocks of 𝕏.
+        costs, rows: one step's terms and rows, for their shapes.
+    """
+
+    def __init__(
+        self, layout: VariableLayout, costs: list[TaskTerm], rows: list[ConstraintRows]
+    ) -> None:
+        self.layout = layout
+        self.columns = {name: layout.block(name) for name in BLOCKS}
+        n = layout.nv + layout.n_wrench
+        self._actuated = slice(layout.nv - layout.na, layout.nv)
+        # The base rows of the dynamics, which τ does not enter (Sᵀ is 0 there), are equalities;
+        # its actuated rows become the torque map.
+        self._base = slice(0, layout.nv - layout.na)
+        (self._dynamics,) = [k for k, row in enumerate(rows) if row.name == "dynamics"]
+        self._order = sorted(range(len(rows)), key=lambda k: not rows[k].equality)
+        sizes = [self._base.stop if k == self._dynamics else rows[k].bound.size
+                 for k in self._order]
+        ends = np.cumsum(sizes)
+        self._lines = [slice(end - size, end) for end, size in zip(ends, sizes, strict=True)]
+        n_eq = sum(size for k, size in zip(self._order, sizes, strict=True) if rows[k].equality)
+        self._terms_of = {block: [k for k, term in enumerate(costs) if term.block == block]
+                          for block in BLOCKS}
+        self._torques = TorqueMap(np.zeros((layout.na, n)), np.zeros(layout.na))
+        self._problem = DenseQP(np.zeros((n, n)), np.zeros(n), np.zeros((int(ends[-1]), n)),
+                                np.full(int(ends[-1]), MINUS_INFINITY),
+                                np.zeros(int(ends[-1])), n_eq)
+
+    def assemble(
+        self, costs: list[TaskTerm], rows: list[ConstraintRows]
+    ) -> tuple[DenseQP, TorqueMap]:
+        """Stack the task terms into (H, f) and the constraint rows into C and its bounds, in y."""
+        torques = self._torque_map(rows[self._dynamics])
+        self._cost(costs, torques)
+        problem = self._problem
+        for k, lines in zip(self._order, self._lines, strict=True):
+            row = rows[k]
+            if k == self._dynamics:
+                row = ConstraintRows(row.name, {name: row.blocks[name][self._base]
+                                                for name in ("qdd", "wrench")},
+                                     row.bound[self._base], True)
+            self._write_row(row, lines, torques)
+            if row.equality:
+                problem.lower[lines] = problem.upper[lines]
+        return problem, torques
+
+    def _torque_map(self, dynamics: ConstraintRows) -> TorqueMap:
+        """τ = T y + t₀ from the actuated rows of ``M q̈ − J_cᵀ w − Sᵀτ = −h``."""
+        matrix, offset = self._torques
+        matrix[:, self.columns["qdd"]] = dynamics.blocks["qdd"][self._actuated]
+        matrix[:, self.columns["wrench"]] = dynamics.blocks["wrench"][self._actuated]
+        offset[:] = -dynamics.bound[self._actuated]
+        return self._torques
+
+    def _cost(self, costs: list[TaskTerm], torques: TorqueMap) -> None:
+        """H and f: per block b, the terms' rows stacked in A_b, H_bb += A_bᵀ W_b A_b."""
+        hessian, gradient = self._problem.hessian, self._problem.gradient
+        hessian[:] = 0.0
+        gradient[:] = 0.0
+        for block, indices in self._terms_of.items():
+            if not indices:
+                continue
+            matrix = np.concatenate([costs[k].matrix for k in indices])
+            target = np.concatenate([costs[k].target for k in indices])
+            weights = np.concatenate([costs[k].weights for k in indices])
+            columns = self.columns[block]
+            if block == "tau":  # A τ − b = (A T) y − (b − A t₀)
+                target = target - matrix @ torques.offset
+                matrix = matrix @ torques.matrix
+                columns = slice(None)
+            weighted = weights[:, None] * matrix
+            hessian[columns, columns] += matrix.T @ weighted
+            gradient[columns] -= weighted.T @ target
+
+    def _write_row(self, row: ConstraintRows, lines: slice, torques: TorqueMap) -> None:
+        """Write one constraint's rows into C and its bound, τ replaced by T y + t₀."""
+        matrix, bound = self._problem.constraint_matrix, self._problem.upper
+        if "tau" in row.blocks:
+            np.matmul(row.blocks["tau"], torques.matrix, out=matrix[lines])
+            bound[lines] = row.bound - row.blocks["tau"] @ torques.offset
+            for name, block_matrix in row.blocks.items():
+                if name != "tau":
+                    matrix[lines, self.columns[name]] += block_matrix
+        else:
+            for name, block_matrix in row.blocks.items():
+                matrix[lines, self.columns[name]] = block_matrix
+            bound[lines] = row.bound
 
 
 def assemble(
     layout: VariableLayout, costs: list[TaskTerm], rows: list[ConstraintRows]
 ) -> tuple[DenseQP, TorqueMap]:
-    """Stack the task terms into (H, f) and the constraint rows into (A, b) and (G, h), in y."""
-    (dynamics,) = [row for row in rows if row.name == "dynamics"]
-    torques = torque_map(layout, dynamics)
-    n = layout.nv + layout.n_wrench
-    hessian, gradient = np.zeros((n, n)), np.zeros(n)
-    for term in costs:
-        if term.block == "tau":
-            matrix = term.matrix @ torques.matrix
-            weighted = term.weights[:, None] * matrix
-            hessian += matrix.T @ weighted
-            gradient -= weighted.T @ (term.target - term.matrix @ torques.offset)
-        else:
-            block = layout.block(term.block)
-            weighted = term.weights[:, None] * term.matrix
-            hessian[block, block] += term.matrix.T @ weighted
-            gradient[block] -= weighted.T @ term.target
-    base = slice(0, layout.nv - layout.na)  # the rows of the dynamics that τ does not enter
-    rows = [ConstraintRows(dynamics.name, {b: m[base] for b, m in dynamics.blocks.items()},
-                           dynamics.bound[base], True) if row is dynamics else row
-            for row in rows]
-
-    def stacked(equality: bool) -> tuple[np.ndarray, np.ndarray]:
-        chosen = [row for row in rows if row.equality == equality]
-        matrix = np.zeros((sum(row.bound.size for row in chosen), n))
-        bound = np.concatenate([row.bound for row in chosen])
-        start = 0
-        for row in chosen:
-            lines = slice(start, start + row.bound.size)
-            for name, block_matrix in row.blocks.items():
-                if name == "tau":
-                    matrix[lines] += block_matrix @ torques.matrix
-                    bound[lines] -= block_matrix @ torques.offset
-                else:
-                    matrix[lines, layout.block(name)] = block_matrix
-            start += row.bound.size
-        return matrix, bound
-
-    return DenseQP(hessian, gradient, *stacked(True), *stacked(False)), torques
+    """The dense QP of one step's terms and rows, in matrices of its own."""
+    return DenseAssembler(layout, costs, rows).assemble(costs, rows)
 
 
 class DenseSolver:
@@ -123,18 +210,16 @@ class DenseSolver:
 
     def solve(self, problem: DenseQP) -> tuple[np.ndarray | None, str]:
         """The minimiser (or None) and a status: 'optimal' or DAQP's exit flag."""
-        n_eq, n_ineq = problem.eq_bound.size, problem.ineq_bound.size
-        matrix = np.vstack([problem.eq_matrix, problem.ineq_matrix])
-        upper = np.concatenate([problem.eq_bound, problem.ineq_bound])
-        lower = np.concatenate([problem.eq_bound, np.full(n_ineq, -1e30)])
-        sense = np.concatenate([np.full(n_eq, EQUALITY), np.full(n_ineq, INEQUALITY)])
-        if self._sense is not None and self._sense.size == sense.size:
-            sense[n_eq:] = self._sense[n_eq:] & ACTIVE
-        x, _, exitflag, info = daqp.solve(problem.hessian, problem.gradient, matrix, upper, lower,
-                                          sense.astype(np.int32))
+        if self._sense is None or self._sense.size != problem.upper.size:
+            self._sense = np.full(problem.upper.size, INEQUALITY, dtype=np.int32)
+            self._sense[:problem.n_eq] = EQUALITY
+        x, _, exitflag, info = daqp.solve(problem.hessian, problem.gradient,
+                                          problem.constraint_matrix, problem.upper,
+                                          problem.lower, self._sense)
         if exitflag not in SOLVED:
             self._sense = None
             return None, f"daqp exit flag {exitflag}"
-        self._sense = np.concatenate([np.full(n_eq, EQUALITY),
-                                      (np.asarray(info["lam"])[n_eq:] != 0).astype(int)])
+        # The next solve starts from this one's active inequalities (multiplier ≠ 0).
+        multipliers = np.asarray(info["lam"])[problem.n_eq:]
+        self._sense[problem.n_eq:] = np.where(multipliers != 0, ACTIVE, INEQUALITY)
         return np.asarray(x), "optimal"

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -12,8 +13,7 @@ LOCAL = pin.ReferenceFrame.LOCAL
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-@dataclass(frozen=True)
-class FrameKinematics:
+class FrameKinematics(NamedTuple):
     """One frame at the current state.
 
     The Jacobian and the drift are of the frame's spatial velocity ``[linear; angular]``: the
@@ -35,8 +35,7 @@ class FrameKinematics:
     drift_local: np.ndarray
 
 
-@dataclass(frozen=True)
-class DynamicsState:
+class DynamicsState(NamedTuple):
     r"""The equations of motion :math:`M(q)\ddot q + h(q, \dot q) = S^T\tau + J_c^T w_e` at (q, v).
 
     Attributes:
@@ -57,18 +56,30 @@ class DynamicsState:
     com_velocity: np.ndarray
 
 
+@cache
+def _upper_triangle(n: int) -> np.ndarray:
+    """The (n, n) mask of the upper triangle, diagonal included (built once per size)."""
+    mask = np.triu(np.ones((n, n), dtype=bool))
+    mask.flags.writeable = False
+    return mask
+
+
 def compute_dynamics(
     model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, frame_ids: dict[str, int],
     frames: Iterable[str],
 ) -> DynamicsState:
-    """Run Pinocchio once at (q, v) and gather M, h, the CoM and each frame in ``frames``."""
+    """Run Pinocchio once at (q, v) and gather M, h, the CoM and each frame in ``frames``.
+
+    ``computeAllTerms`` runs the kinematics at (q, v, q̈ = 0) on its way to M and h, so the
+    accelerations it leaves are the drifts J̇q̇ that the tasks and contacts need.
+    """
     pin.computeAllTerms(model, data, q, v)
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))  # accelerations at q̈ = 0
-    pin.updateFramePlacements(model, data)
-    mass_matrix = np.triu(data.M) + np.triu(data.M, 1).T  # Pinocchio fills the upper triangle
+    # Pinocchio fills the upper triangle of M only: mirror it.
+    mass_matrix = np.where(_upper_triangle(model.nv), data.M, data.M.T)
     kinematics = {}
     for name in frames:
         fid = frame_ids[name]
+        pin.updateFramePlacement(model, data, fid)  # only the frames asked for
         velocity = pin.getFrameVelocity(model, data, fid, WORLD_ALIGNED)
         kinematics[name] = FrameKinematics(
             placement=data.oMf[fid].copy(),

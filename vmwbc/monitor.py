@@ -63,7 +63,7 @@ class StepSample:
 
 def foot_tilt_deg(rotation: np.ndarray) -> float:
     """The angle between a sole's normal (its z axis) and the vertical, in degrees."""
-    return float(np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0))))
+    return math.degrees(math.acos(max(-1.0, min(1.0, float(rotation[2, 2])))))
 
 
 def support_polygon(robot: Robot, step: ControlStep) -> np.ndarray:
@@ -98,12 +98,21 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
 
 
 def polygon_margin(polygon: np.ndarray, point: np.ndarray) -> float:
-    """The signed distance from ``point`` to the edges of a convex CCW ``polygon`` (> 0 inside)."""
-    if not np.all(np.isfinite(point)):
+    """The signed distance from ``point`` to the edges of a convex CCW ``polygon`` (> 0 inside).
+
+    Each edge from (x₁, y₁) to (x₂, y₂) has the inward normal (−(y₂ − y₁), x₂ − x₁); the margin
+    is the least distance along them. Plain floats: on a polygon of a few vertices, at every
+    control step, numpy's per-call cost would dominate.
+    """
+    x, y = float(point[0]), float(point[1])
+    if not (math.isfinite(x) and math.isfinite(y)):
         return -math.inf
-    edges = np.vstack([polygon[1:], polygon[:1]]) - polygon  # from each vertex to the next
-    inward = np.column_stack([-edges[:, 1], edges[:, 0]]) / np.linalg.norm(edges, axis=1)[:, None]
-    return float(((point - polygon) * inward).sum(axis=1).min())
+    vertices = polygon.tolist()
+    margin = math.inf
+    for (x1, y1), (x2, y2) in zip(vertices, vertices[1:] + vertices[:1], strict=True):
+        margin = min(margin, ((x2 - x1) * (y - y1) - (y2 - y1) * (x - x1))
+                     / math.hypot(x2 - x1, y2 - y1))
+    return margin
 
 
 @dataclass

@@ -144,6 +144,8 @@ def run_scenario(
     with World(robot) as world:
         q0, _ = world.state()
         hands = hand_tasks(scenario, robot, q0, weights)
+        for task in hands:  # the trajectories are known: sample them at every control instant
+            task.plan(np.arange(round(duration * control_rate)) / control_rate)
         balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
                                 scenario.balance.cop_weight, scenario.balance.posture_kp)
         controller = WholeBodyQP(robot, [*hands, *balance], settings)

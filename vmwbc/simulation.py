@@ -163,7 +163,7 @@ class World:
         # Only the feet touch the ground (by default): a run stops when a foot tilts 5°, long
         # before any other link could reach the ground, and testing the other 31 links against it
         # costs almost half of every physics step.
-        feet = {self._frame_links[sole] for sole in SOLES}
+        feet = self._feet_links = {self._frame_links[sole] for sole in SOLES}
         for link in [-1, *self._joints] if feet_only_contact else []:
             if link not in feet:
                 p.setCollisionFilterPair(self.body, self.ground, link, -1, enableCollision=0,
@@ -196,31 +196,33 @@ class World:
             p.disconnect(self.client)
 
     def reset(self) -> None:
-        """Return to the standing configuration at rest, at time 0."""
+        """Return to the standing configuration at rest, at time 0, with no torque commanded."""
         self.set_state(self.standing_configuration, np.zeros(self.robot.nv))
+        self._held_torques = np.zeros(self.robot.na)
         self.time = 0.0
 
     def step(self) -> None:
-        """Advance the physics by one time step (the torques last applied act during it)."""
+        """Advance the physics by one time step under the torques last commanded.
+
+        PyBullet forgets a torque command after each step; the world holds the last one
+        (a zero-order hold, as a real drive does between two commands) and sends it again.
+        """
+        p.setJointMotorControlArray(self.body, self._joints, p.TORQUE_CONTROL,
+                                    forces=self._held_torques, physicsClientId=self.client)
         p.stepSimulation(physicsClientId=self.client)
         self.time += self.time_step
 
     def apply_torques(self, tau: np.ndarray) -> AppliedTorques:
-        """Command joint torques for the next :meth:`step`, clipped to the URDF effort limits.
-
-        PyBullet forgets a torque command after each step: call this before every step.
+        """Command joint torques, clipped to the URDF effort limits, held until the next command.
 
         Args:
             tau: joint torques, N·m, shape (32,), in :attr:`Robot.joint_names` order.
         """
         tau = self.robot.as_torques(tau)
         limit = self.robot.effort_limit
-        applied = np.minimum(np.maximum(tau, -limit), limit)
-        p.setJointMotorControlArray(
-            self.body, self._joints, p.TORQUE_CONTROL, forces=applied, physicsClientId=self.client
-        )
-        clipped = tuple(self._joint_name_array[applied != tau])
-        return AppliedTorques(applied, clipped)
+        self._held_torques = np.minimum(np.maximum(tau, -limit), limit)
+        clipped = tuple(self._joint_name_array[self._held_torques != tau])
+        return AppliedTorques(self._held_torques, clipped)
 
     def apply_external_force(self, frame: str, force: np.ndarray) -> None:
         """Push the operational frame ``frame`` with ``force`` (N, world axes) during the next step.
@@ -308,17 +310,12 @@ class World:
         The normal-force-weighted mean of all foot contact points: the point of the ground
         where the ZMP balancing task of §III-C wants it; NaN when neither foot touches.
         """
-        contacts = [self._contact_points(sole) for sole in SOLES]
-        return _center_of_pressure(np.vstack([points for points, _ in contacts]),
-                                   np.concatenate([normal for _, normal in contacts]))
-
-    def _contact_points(self, sole: str) -> tuple[np.ndarray, np.ndarray]:
-        """One foot's contact points on the ground, (K, 3), and their normal forces, (K,)."""
-        contacts = p.getContactPoints(
-            self.body, self.ground, self._frame_links[sole], physicsClientId=self.client
-        )
-        return (np.array([contact[6] for contact in contacts]).reshape(-1, 3),
-                np.array([contact[9] for contact in contacts]))
+        feet = self._feet_links
+        contacts = [contact for contact in p.getContactPoints(self.body, self.ground,
+                                                              physicsClientId=self.client)
+                    if contact[3] in feet]
+        return _center_of_pressure(np.array([contact[6] for contact in contacts]).reshape(-1, 3),
+                                   np.array([contact[9] for contact in contacts]))
 
     def support_polygon(self) -> np.ndarray:
         """The polygon of support: convex hull of both feet's contact points on the ground.

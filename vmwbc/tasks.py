@@ -22,7 +22,6 @@ from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
 import numpy as np
-import pinocchio as pin
 
 from vmwbc.dynamics import DynamicsState
 from vmwbc.errors import (
@@ -68,6 +67,12 @@ def _check_gains(kp: float, kd: float) -> tuple[float, float]:
     return float(check_non_negative("kp", kp)), float(check_non_negative("kd", kd))
 
 
+def instant_key(t: float) -> int:
+    """An instant as whole nanoseconds: the same key for the same control instant, however its
+    float was accumulated."""
+    return round(float(t) * 1e9)
+
+
 class VarianceWeights:
     """Per-DoF task weights from a trajectory's variance (eqs. 5–6), or static ones.
 
@@ -90,7 +95,21 @@ class VarianceWeights:
         normalizer = trajectory.max_variance if normalizer is None else normalizer
         self.normalizer = check_non_negative("normalizer", normalizer)
         self.variable = variable
-        self._last: tuple[tuple[float, ...], np.ndarray] | None = None
+        self._plan: tuple[tuple[float, ...], dict[int, np.ndarray]] = ((), {})
+
+    def _parameters(self) -> tuple[float, ...]:
+        # A notebook may change them between two calls: a plan holds for the ones it was made with.
+        return (self.beta, self.max_scaled_variance, self.normalizer, self.variable)
+
+    def plan(self, instants: np.ndarray) -> None:
+        """Compute the weights at every one of ``instants`` at once (a run's control instants).
+
+        The trajectory is known before the run, so its weights are too: one vectorised call
+        here replaces one small computation per control step.
+        """
+        instants = np.asarray(instants, dtype=float)
+        self._plan = (self._parameters(), dict(zip(map(instant_key, instants), self(instants),
+                                                  strict=True)))
 
     def __call__(self, t: float | np.ndarray) -> np.ndarray:
         """The diagonal of W at time ``t`` (a scalar, or an array of instants for a profile)."""
@@ -98,12 +117,9 @@ class VarianceWeights:
             return np.full((*np.shape(t), self.trajectory.waypoints.shape[1]), 1.0 / self.beta)
         if np.ndim(t) != 0:
             return self._weights(t)
-        # The controller and the monitor of a run both ask at every step: compute once per
-        # instant (and per parameters, which a notebook may change between two calls).
-        key = (float(t), self.beta, self.max_scaled_variance, self.normalizer)
-        if self._last is None or self._last[0] != key:
-            self._last = (key, self._weights(t))
-        return self._last[1].copy()
+        parameters, planned = self._plan
+        weights = planned.get(instant_key(t)) if parameters == self._parameters() else None
+        return self._weights(t) if weights is None else weights.copy()
 
     def _weights(self, t: float | np.ndarray) -> np.ndarray:
         return checked_variance_to_weights(self.trajectory.variance(t), self.beta,
@@ -127,9 +143,7 @@ class HandPositionTask:
     kp: float = 40.0
     kd: float = 12.6
     active: bool = True
-    #: The last instant's reference: the controller and the monitor of a run both ask for it at
-    #: every control step, and it is computed once.
-    _last: tuple[float, TrajectorySample] | None = field(default=None, init=False, repr=False)
+    _plan: dict[int, TrajectorySample] = field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.kp, self.kd = _check_gains(self.kp, self.kd)
@@ -146,11 +160,21 @@ class HandPositionTask:
         """The task frame's position in the world."""
         return state.frames[self.frame].placement.translation
 
+    def plan(self, instants: np.ndarray) -> None:
+        """Sample the reference and the weights at every one of ``instants`` (a run's control
+        instants) at once; :meth:`reference` and :meth:`weights` then look them up."""
+        instants = np.asarray(instants, dtype=float)
+        samples = self.trajectory.sample(instants)
+        self._plan = {instant_key(t): TrajectorySample(position, velocity, acceleration)
+                      for t, position, velocity, acceleration in zip(
+                          instants, samples.position, samples.velocity, samples.acceleration,
+                          strict=True)}
+        self.weighting.plan(instants)
+
     def reference(self, t: float) -> TrajectorySample:
         """The desired position, velocity and acceleration at ``t``."""
-        if self._last is None or self._last[0] != t:
-            self._last = (t, self.trajectory.sample(t))
-        return self._last[1]
+        planned = self._plan.get(instant_key(t))
+        return self.trajectory.sample(t) if planned is None else planned
 
     def error(self, state: DynamicsState, t: float) -> np.ndarray:
         """The position error ε_i = r_des(t) − p(q)."""
@@ -203,16 +227,10 @@ def sole_wrench_to_world(state: DynamicsState, soles: tuple[str, ...]) -> np.nda
 
     A sole at :math:`p` with rotation :math:`R` that exerts :math:`(f, m)` (its own axes, at its
     origin) adds :math:`F = R f` and :math:`\tau_O = p \times R f + R m` to the net wrench
-    :math:`[F; \tau_O]`, expressed in the world at its origin.
+    :math:`[F; \tau_O]`, expressed in the world at its origin: the sole's block is the dual action
+    matrix of its placement, :math:`\begin{bmatrix} R & 0 \\ \hat p R & R \end{bmatrix}`.
     """
-    to_world = np.zeros((6, 6 * len(soles)))
-    for k, sole in enumerate(soles):
-        placement = state.frames[sole].placement
-        rotation, p = placement.rotation, placement.translation
-        to_world[:3, 6 * k:6 * k + 3] = rotation
-        to_world[3:, 6 * k:6 * k + 3] = pin.skew(p) @ rotation
-        to_world[3:, 6 * k + 3:6 * k + 6] = rotation
-    return to_world
+    return np.hstack([state.frames[sole].placement.dualAction for sole in soles])
 
 
 @dataclass
