@@ -10,7 +10,7 @@ def figures(fast_ms=0.25, speedup=8.0, tau=1e-8, without=3.0, with_recording=2.6
             "phases": {"model update": phase, "recording (mean)": {"median_ms": 0.1,
                                                                    "p95_ms": None}},
             "fast_control_step_ms": {"median": fast_ms, "p95": fast_ms * 1.2},
-            "cvxpy_control_step_ms": {"median": fast_ms * speedup, "p95": 1.0},
+            "side_by_side_ms": {"fast control step": phase, "cvxpy control step": phase},
             "speedup": speedup, "tau_difference": tau,
             "real_time_factor": {"without_recording": without, "with_recording": with_recording}}
 

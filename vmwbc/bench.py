@@ -1,10 +1,16 @@
 """``vmwbc bench``: where a control step's time goes, the fast path beside the cvxpy reference.
 
-On a scenario run with the fast (dense) path, every control step's state is also solved by the
-cvxpy formulation of the same QP, in the same process: the two paths' times are measured on the
-same states, side by side, so their ratio means something on a noisy machine, and the largest
-difference between their torques is the check that they compute the same solution. Two more
-runs of the scenario, with and without a Rerun recording, give its real-time factor.
+Three runs of each scenario, in one process:
+
+1. a plain run (the fast path, no recording): each control step's phases, as a user's run has
+   them, and the real-time factor without recording;
+2. the same run with a Rerun recording: the real-time factor with it;
+3. a comparison run, where every control step's state is also solved by the cvxpy formulation of
+   the same QP: the two paths' times on the same states, side by side, so that their ratio means
+   something on a noisy machine, and the largest difference between their torques, the check
+   that they compute the same solution. There the fast path runs between two cvxpy solves, which
+   leave the caches cold, so its times are longer than in the plain run: the ratio is a
+   conservative one.
 """
 
 from __future__ import annotations
@@ -31,11 +37,43 @@ TARGETS = {"fast_control_step_ms": 0.3, "speedup": 6.0, "tau_difference": 1e-6,
 
 
 @dataclass
-class PathComparison:
-    """A run observer that re-solves every step's state with the cvxpy path and times both."""
+class StepTimes:
+    """A run observer that keeps the time of each phase of every control step, in ms."""
 
     times_ms: dict[str, list[float]] = field(default_factory=lambda: {
-        "model update": [], "fast assembly": [], "fast solve": [], "physics": [],
+        "model update": [], "fast assembly": [], "fast solve": [],
+        "of which DAQP itself": [], "physics": []})
+
+    def start(self, setup: RunSetup) -> None:
+        """Nothing to prepare."""
+
+    def step(self, sample: StepSample, step: ControlStep) -> None:
+        """Keep the step's phase times."""
+        for name, seconds in [("model update", step.model_time_s),
+                              ("fast assembly", step.solution.assembly_time_s),
+                              ("fast solve", step.solution.solve_time_s),
+                              ("of which DAQP itself", step.solution.solver_time_s),
+                              ("physics", step.physics_time_s)]:
+            self.times_ms[name].append(seconds * 1e3)
+
+    def event(self, t: float, text: str) -> None:
+        """Events do not matter here."""
+
+    def finish(self, metrics: dict[str, object]) -> None:
+        """Nothing to close."""
+
+    def control_steps_ms(self) -> np.ndarray:
+        """Model update + assembly + solve of each step."""
+        return (np.array(self.times_ms["model update"])
+                + np.array(self.times_ms["fast assembly"])
+                + np.array(self.times_ms["fast solve"]))
+
+
+@dataclass
+class PathComparison(StepTimes):
+    """Step times, and every step's state re-solved by the cvxpy path, timed, τ compared."""
+
+    cvxpy_ms: dict[str, list[float]] = field(default_factory=lambda: {
         "cvxpy assembly": [], "cvxpy solve": []})
     tau_difference: float = 0.0
     reference: WholeBodyQP | None = None
@@ -47,30 +85,20 @@ class PathComparison:
 
     def step(self, sample: StepSample, step: ControlStep) -> None:
         """Solve the step's state with cvxpy; keep both paths' times and the τ difference."""
+        super().step(sample, step)
         reference = self.reference.solve(step.state, step.t)
+        self.cvxpy_ms["cvxpy assembly"].append(reference.assembly_time_s * 1e3)
+        self.cvxpy_ms["cvxpy solve"].append(reference.solve_time_s * 1e3)
         fast = step.solution
-        for name, seconds in [("model update", step.model_time_s),
-                              ("fast assembly", fast.assembly_time_s),
-                              ("fast solve", fast.solve_time_s),
-                              ("physics", step.physics_time_s),
-                              ("cvxpy assembly", reference.assembly_time_s),
-                              ("cvxpy solve", reference.solve_time_s)]:
-            self.times_ms[name].append(seconds * 1e3)
         if fast.success and reference.success:
             difference = np.linalg.norm(reference.tau - fast.tau) / np.linalg.norm(fast.tau)
             self.tau_difference = max(self.tau_difference, float(difference))
 
-    def event(self, t: float, text: str) -> None:
-        """Events do not matter here."""
-
-    def finish(self, metrics: dict[str, object]) -> None:
-        """Nothing to close."""
-
-    def control_steps_ms(self, path: str) -> np.ndarray:
-        """Model update + assembly + solve of each step on ``path`` ('fast' or 'cvxpy')."""
+    def cvxpy_control_steps_ms(self) -> np.ndarray:
+        """Model update + cvxpy assembly + cvxpy solve of each step."""
         return (np.array(self.times_ms["model update"])
-                + np.array(self.times_ms[f"{path} assembly"])
-                + np.array(self.times_ms[f"{path} solve"]))
+                + np.array(self.cvxpy_ms["cvxpy assembly"])
+                + np.array(self.cvxpy_ms["cvxpy solve"]))
 
 
 @dataclass
@@ -98,44 +126,45 @@ class TimedObserver:
         self._timed("finish", metrics)
 
 
-def real_time_factors(name: str, weights: str) -> dict[str, float]:
-    """Simulated over wall time of a whole run, without and with a Rerun recording."""
+def _summary(values: list[float] | np.ndarray) -> dict[str, float]:
+    return {"median_ms": float(np.median(values)), "p95_ms": float(np.percentile(values, 95))}
+
+
+def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
+    """A plain run's phase times, the real-time factors, and both paths on the same states."""
     from vmwbc.recording import Recorder, file_recording
 
     scenario = load_scenario(name)
-    plain = run_scenario(scenario, weights).metrics
+    plain = StepTimes()
+    plain_metrics = run_scenario(scenario, weights, observers=[plain]).metrics
     with tempfile.TemporaryDirectory() as folder:
         recorder = TimedObserver(Recorder(file_recording(Path(folder) / "bench.rrd")))
         start = time.perf_counter()
         recorded = run_scenario(scenario, weights, observers=[recorder]).metrics
-        wall = time.perf_counter() - start
-    return {"without_recording": plain["sim_time_s"] / plain["wall_time_s"],
-            "with_recording": recorded["sim_time_s"] / wall,
-            "recording_ms_per_step": recorder.seconds * 1e3 / recorded["qp"]["steps"],
-            "steps": recorded["qp"]["steps"]}
-
-
-def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
-    """Both paths on the same states of one run, then the run's real-time factors."""
+        recorded_wall = time.perf_counter() - start
     comparison = PathComparison()
-    run_scenario(load_scenario(name), weights, observers=[comparison])
-    phases = {phase: {"median_ms": float(np.median(values)),
-                      "p95_ms": float(np.percentile(values, 95))}
-              for phase, values in comparison.times_ms.items()}
-    fast, cvxpy = comparison.control_steps_ms("fast"), comparison.control_steps_ms("cvxpy")
-    rates = real_time_factors(name, weights)
+    run_scenario(scenario, weights, observers=[comparison])
+
+    phases = {phase: _summary(values) for phase, values in plain.times_ms.items()}
     # Recording buffers each step and sends columns in chunks: only its mean per step is known.
-    phases["recording (mean)"] = {"median_ms": rates["recording_ms_per_step"], "p95_ms": None}
+    phases["recording (mean)"] = {
+        "median_ms": recorder.seconds * 1e3 / recorded["qp"]["steps"], "p95_ms": None}
+    fast = plain.control_steps_ms()
+    side_by_side = {"fast": comparison.control_steps_ms(),
+                    "cvxpy": comparison.cvxpy_control_steps_ms()}
     return {
         "scenario": name, "weights": weights, "steps": len(fast), "phases": phases,
         "fast_control_step_ms": {"median": float(np.median(fast)),
                                  "p95": float(np.percentile(fast, 95))},
-        "cvxpy_control_step_ms": {"median": float(np.median(cvxpy)),
-                                  "p95": float(np.percentile(cvxpy, 95))},
-        "speedup": float(np.median(cvxpy / fast)),
+        "side_by_side_ms": {
+            **{phase: _summary(values) for phase, values in comparison.cvxpy_ms.items()},
+            **{f"{path} control step": _summary(values)
+               for path, values in side_by_side.items()}},
+        "speedup": float(np.median(side_by_side["cvxpy"] / side_by_side["fast"])),
         "tau_difference": comparison.tau_difference,
-        "real_time_factor": {"without_recording": rates["without_recording"],
-                             "with_recording": rates["with_recording"]},
+        "real_time_factor": {
+            "without_recording": plain_metrics["sim_time_s"] / plain_metrics["wall_time_s"],
+            "with_recording": recorded["sim_time_s"] / recorded_wall},
     }
 
 
@@ -154,23 +183,28 @@ def targets_met(result: dict[str, object]) -> dict[str, bool]:
     }
 
 
+def _row(name: str, values: dict[str, float | None]) -> str:
+    p95 = "—" if values["p95_ms"] is None else f"{values['p95_ms']:.3f}"
+    return f"| {name} | {values['median_ms']:.3f} | {p95} |"
+
+
 def report(results: list[dict[str, object]]) -> str:
     """The benchmark as a Markdown table, then the targets, met or not."""
     lines = []
     for result in results:
+        fast, rtf = result["fast_control_step_ms"], result["real_time_factor"]
         lines += [f"### {result['scenario']} ({result['weights']} weights, "
                   f"{result['steps']} control steps)", "",
-                  "| per control step | median, ms | p95, ms |", "|---|---|---|"]
-        lines += [f"| {phase} | {values['median_ms']:.3f} | "
-                  + ("—" if values["p95_ms"] is None else f"{values['p95_ms']:.3f}") + " |"
-                  for phase, values in result["phases"].items()]
-        fast, cvxpy = result["fast_control_step_ms"], result["cvxpy_control_step_ms"]
-        rtf = result["real_time_factor"]
+                  "| per control step (a plain run) | median, ms | p95, ms |", "|---|---|---|"]
+        lines += [_row(phase, values) for phase, values in result["phases"].items()]
+        lines += [_row("**fast control step** (model + assembly + solve)",
+                       {"median_ms": fast["median"], "p95_ms": fast["p95"]}), "",
+                  "| both paths on the same states (the comparison run) | median, ms | p95, ms |",
+                  "|---|---|---|"]
+        lines += [_row(phase, values) for phase, values in result["side_by_side_ms"].items()]
         lines += [
-            f"| **fast control step** (model + assembly + solve) | {fast['median']:.3f} | "
-            f"{fast['p95']:.3f} |",
-            f"| **cvxpy control step** | {cvxpy['median']:.3f} | {cvxpy['p95']:.3f} |", "",
-            f"- cvxpy / fast control step (median of per-step ratios): "
+            "",
+            f"- cvxpy / fast control step, side by side (median of per-step ratios): "
             f"**{result['speedup']:.1f}×**",
             f"- largest ‖τ_cvxpy − τ_fast‖ / ‖τ_fast‖ over the run: "
             f"**{result['tau_difference']:.1e}**",

@@ -17,6 +17,7 @@ they are assigned: :math:`(A x - b)^T W (A x - b) = \lVert W^{1/2} A x - W^{1/2}
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -86,6 +87,9 @@ class QPSolution:
             the dense matrices, or cvxpy's parameter values).
         solve_time_s: wall time of the solver call (on the cvxpy path it includes cvxpy's
             canonicalisation, which is most of it).
+        solver_time_s: the solver's own time inside that call, as it reports it (DAQP's setup
+            and solve on either path, from cvxpy's ``solver_stats`` on the reference path; NaN when
+            the solver reports no time): the floor under ``solve_time_s``.
     """
 
     qdd: np.ndarray
@@ -95,6 +99,7 @@ class QPSolution:
     success: bool
     assembly_time_s: float
     solve_time_s: float
+    solver_time_s: float
 
 
 class WholeBodyQP:
@@ -220,14 +225,14 @@ class WholeBodyQP:
             problem = self.problem
             self._assign(costs, rows)
             assembled = time.perf_counter()
-            blocks, status = self._solve_cvxpy(problem)
+            blocks, status, solver_time = self._solve_cvxpy(problem)
         else:
             if self._assembler is None:
                 self._assembler = dense_qp.DenseAssembler(self.layout, costs, rows)
             problem, torques = self._assembler.assemble(costs, rows)
             assembled = time.perf_counter()
-            blocks, status = self._solve_dense(problem, torques)
-        timings = (assembled - start, time.perf_counter() - assembled)
+            blocks, status, solver_time = self._solve_dense(problem, torques)
+        timings = (assembled - start, time.perf_counter() - assembled, solver_time)
         if blocks is not None:
             self._last_tau = blocks["tau"]
             return QPSolution(blocks["qdd"], blocks["wrench"], blocks["tau"], status, True,
@@ -236,25 +241,29 @@ class WholeBodyQP:
         return QPSolution(np.full(self.layout.nv, np.nan), np.full(self.layout.n_wrench, np.nan),
                           self.fallback_torques(state), status, False, *timings)
 
-    def _solve_cvxpy(self, problem: cp.Problem) -> tuple[dict[str, np.ndarray] | None, str]:
+    def _solve_cvxpy(
+        self, problem: cp.Problem
+    ) -> tuple[dict[str, np.ndarray] | None, str, float]:
         """The reference path: cvxpy solves the problem with the parameters assigned."""
         try:
             problem.solve(solver=self.settings.solver, warm_start=True)
         except cp.error.SolverError as error:
-            return None, f"solver error: {error}".splitlines()[0]
+            return None, f"solver error: {error}".splitlines()[0], math.nan
+        stats = problem.solver_stats  # the solver's own setup and solve times, if it reports them
+        solver_time = sum((stats.setup_time or 0.0, stats.solve_time or math.nan))
         if problem.status != cp.OPTIMAL:
-            return None, str(problem.status)
-        return {b: self.x[b].value.copy() for b in BLOCKS}, problem.status
+            return None, str(problem.status), solver_time
+        return {b: self.x[b].value.copy() for b in BLOCKS}, problem.status, solver_time
 
     def _solve_dense(
         self, problem: dense_qp.DenseQP, torques: dense_qp.TorqueMap
-    ) -> tuple[dict[str, np.ndarray] | None, str]:
+    ) -> tuple[dict[str, np.ndarray] | None, str, float]:
         """The fast path: the same terms as dense matrices, τ eliminated, solved by DAQP."""
-        y, status = self._dense_solver.solve(problem)
+        y, status, solver_time = self._dense_solver.solve(problem)
         if y is None:
-            return None, status
+            return None, status, solver_time
         return {"qdd": y[self.layout.block("qdd")], "wrench": y[self.layout.block("wrench")],
-                "tau": torques.torques(y)}, status
+                "tau": torques.torques(y)}, status, solver_time
 
     def fallback_torques(self, state: DynamicsState) -> np.ndarray:
         """The last successful torques, or the joint part of h(q, v) before any success."""

@@ -208,18 +208,20 @@ class DenseSolver:
     def __init__(self) -> None:
         self._sense: np.ndarray | None = None
 
-    def solve(self, problem: DenseQP) -> tuple[np.ndarray | None, str]:
-        """The minimiser (or None) and a status: 'optimal' or DAQP's exit flag."""
+    def solve(self, problem: DenseQP) -> tuple[np.ndarray | None, str, float]:
+        """The minimiser (or None), a status ('optimal' or DAQP's exit flag), and DAQP's own
+        time for it (its setup and solve, as it reports them), s."""
         if self._sense is None or self._sense.size != problem.upper.size:
             self._sense = np.full(problem.upper.size, INEQUALITY, dtype=np.int32)
             self._sense[:problem.n_eq] = EQUALITY
         x, _, exitflag, info = daqp.solve(problem.hessian, problem.gradient,
                                           problem.constraint_matrix, problem.upper,
                                           problem.lower, self._sense)
+        seconds = info["setup_time"] + info["solve_time"]
         if exitflag not in SOLVED:
             self._sense = None
-            return None, f"daqp exit flag {exitflag}"
+            return None, f"daqp exit flag {exitflag}", seconds
         # The next solve starts from this one's active inequalities (multiplier ≠ 0).
         multipliers = np.asarray(info["lam"])[problem.n_eq:]
         self._sense[problem.n_eq:] = np.where(multipliers != 0, ACTIVE, INEQUALITY)
-        return np.asarray(x), "optimal"
+        return np.asarray(x), "optimal", seconds

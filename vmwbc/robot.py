@@ -5,7 +5,7 @@ This module loads that robot from the `icub-models` wheel and gives it the frame
 §III speak of: the centre of the base of each palm (``left_hand``, ``right_hand``), the soles
 (``left_sole``, ``right_sole``) and the waist (``waist``).
 
-Two URDF files are written to a cache folder (``~/.cache/vmwbc``, or ``$VMWBC_CACHE_DIR``):
+Three URDF files are written to a cache folder (``~/.cache/vmwbc``, or ``$VMWBC_CACHE_DIR``):
 
 - the *cleaned* URDF, for Pinocchio and viewers: the source without its Gazebo plugins and
   sensor tags, mesh paths made absolute; its 174 links without ``<inertial>`` keep their
@@ -15,7 +15,10 @@ Two URDF files are written to a cache folder (``~/.cache/vmwbc``, or ``$VMWBC_CA
   centre of mass, its geometry re-posed), so the simulator and the model agree by construction.
   PyBullet cannot do this merge itself: with ``URDF_MERGE_FIXED_LINKS`` it resets the inertial
   frame of every link it merges into to the link origin (bullet3 pull request #4683), which moves
-  the waist's centre of mass by 5 cm; and without merging it gives each massless link 1 kg.
+  the waist's centre of mass by 5 cm; and without merging it gives each massless link 1 kg;
+- the lumped URDF with the two sole boxes as its only collision geometry, for a world where
+  only the feet touch the ground: PyBullet updates the bounding box of every collision mesh at
+  every step, even of links that can touch nothing.
 
 Each file name carries a hash of the source URDF and :data:`CLEANER_VERSION`, so the files are
 rebuilt only when either changes.
@@ -111,6 +114,7 @@ class Robot:
         name: the icub-models robot name.
         urdf_path: the cleaned URDF (all frames; the Pinocchio model is built from it).
         simulation_urdf_path: the lumped URDF, one link per moving body, for PyBullet.
+        soles_urdf_path: the same, with the sole boxes as its only collision geometry.
         model: the Pinocchio model, free-flyer base, with the operational frames added.
         data: a Pinocchio data for :attr:`model`, used by the helpers below.
         joint_names: the 32 actuated joints in Pinocchio's ``q[7:]`` order.
@@ -126,6 +130,7 @@ class Robot:
     name: str
     urdf_path: Path
     simulation_urdf_path: Path
+    soles_urdf_path: Path
     model: pin.Model
     data: pin.Data
     joint_names: tuple[str, ...]
@@ -249,13 +254,16 @@ def load_robot(name: str = ROBOT_NAME) -> Robot:
     digest = hashlib.sha256(f"{CLEANER_VERSION}\n{source}".encode()).hexdigest()[:16]
     urdf_path = cache_dir() / f"{name}-{digest}.urdf"
     simulation_urdf_path = cache_dir() / f"{name}-{digest}-lumped.urdf"
+    soles_urdf_path = cache_dir() / f"{name}-{digest}-lumped-soles.urdf"
 
     urdf = _cleaned_urdf(ET.fromstring(source), Path(icub_models.get_models_path()).parent.parent)
     if not urdf_path.exists():
         _write_atomically(urdf_path, ET.tostring(urdf, encoding="unicode"))
     model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
-    if not simulation_urdf_path.exists():
-        _write_atomically(simulation_urdf_path, ET.tostring(_lumped_urdf(urdf, model), "unicode"))
+    if not (simulation_urdf_path.exists() and soles_urdf_path.exists()):
+        lumped = _lumped_urdf(urdf, model)
+        _write_atomically(simulation_urdf_path, ET.tostring(lumped, "unicode"))
+        _write_atomically(soles_urdf_path, ET.tostring(_soles_only(lumped), "unicode"))
 
     missing = [frame for frame in URDF_FRAMES.values() if not model.existFrame(frame)]
     if missing:
@@ -277,6 +285,7 @@ def load_robot(name: str = ROBOT_NAME) -> Robot:
         name=name,
         urdf_path=urdf_path,
         simulation_urdf_path=simulation_urdf_path,
+        soles_urdf_path=soles_urdf_path,
         model=model,
         data=model.createData(),
         joint_names=tuple(model.names[2:]),
@@ -414,6 +423,23 @@ def _lumped_urdf(urdf: ET.Element, model: pin.Model) -> ET.Element:
         joint.append(copy.deepcopy(source.find("axis")))
         joint.append(copy.deepcopy(source.find("limit")))
     return robot
+
+
+def _soles_only(lumped: ET.Element) -> ET.Element:
+    """A copy of the lumped URDF whose only collision geometry is the soles' boxes.
+
+    The iCub's feet carry its only box collisions (:func:`_contact_face_corners` reads them);
+    every other collision element is a mesh.
+    """
+    soles = copy.deepcopy(lumped)
+    for link in soles.iter("link"):
+        for collision in link.findall("collision"):
+            if collision.find("geometry/box") is None:
+                link.remove(collision)
+    boxes = len(soles.findall("link/collision"))
+    if boxes != 2:
+        raise VmwbcInputError(f"robot URDF: got {boxes} box collisions, expected the 2 soles")
+    return soles
 
 
 def _inertial_element(inertia: pin.Inertia) -> ET.Element:

@@ -122,7 +122,7 @@ class World:
         with silenced_c_output():
             self.client = p.connect(p.GUI if gui else p.DIRECT)
             self.body = p.loadURDF(
-                str(robot.simulation_urdf_path),
+                str(robot.soles_urdf_path if feet_only_contact else robot.simulation_urdf_path),
                 useFixedBase=fixed_base,
                 flags=p.URDF_USE_INERTIA_FROM_FILE,
                 physicsClientId=self.client,
@@ -161,13 +161,10 @@ class World:
                 physicsClientId=self.client,
             )
         # Only the feet touch the ground (by default): a run stops when a foot tilts 5°, long
-        # before any other link could reach the ground, and testing the other 31 links against it
-        # costs almost half of every physics step.
-        feet = self._feet_links = {self._frame_links[sole] for sole in SOLES}
-        for link in [-1, *self._joints] if feet_only_contact else []:
-            if link not in feet:
-                p.setCollisionFilterPair(self.body, self.ground, link, -1, enableCollision=0,
-                                         physicsClientId=self.client)
+        # before any other link could reach the ground, so the other links have no collision
+        # geometry (Robot.soles_urdf_path). Filtering their collisions with the ground would
+        # leave PyBullet updating the bounding boxes of 37 meshes at every step.
+        self._feet_links = {self._frame_links[sole] for sole in SOLES}
         p.setJointMotorControlArray(
             self.body,
             self._joints,
