@@ -31,6 +31,7 @@ def test_unknown_weights_are_refused(capsys):
 @pytest.mark.parametrize(("option", "value", "expected"), [
     ("--duration", "-1", "--duration: got -1"),
     ("--duration", "nan", "--duration: got nan"),
+    ("--duration", "1e308", "expected at most 600 s"),
     ("--control-rate", "300", "control_rate: got 300 Hz"),
 ])
 def test_bad_numbers_are_refused_before_simulating(capsys, option, value, expected):

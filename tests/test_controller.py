@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vmwbc import VmwbcInputError
+from vmwbc import VmwbcInputError, dense_qp
 from vmwbc.control_loop import run_controller
 from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
 from vmwbc.demos import run_demo
@@ -202,3 +202,37 @@ def test_bad_input_is_named(robot, make, message):
     with pytest.raises(VmwbcInputError, match=message) as error:
         make(robot, q)
     assert "\n" not in str(error.value)
+
+
+def test_a_planned_task_gives_what_it_would_compute(robot):
+    """A run samples each hand's reference and weights at its control instants beforehand."""
+    q = robot.standing_configuration(load_posture())
+    planned, computed = (hand_task(robot, q, [0.1, 0.1, 0.1]) for _ in range(2))
+    instants = np.arange(700) / 200.0
+    planned.plan(instants)
+    # an instant accumulated step by step, as the world's clock is, finds its planned value
+    for t in [*instants[::97], sum([1e-3] * 1234), 0.00123]:
+        for got, expected in zip(planned.reference(t).__dict__.values(),
+                                 computed.reference(t).__dict__.values(), strict=True):
+            np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(planned.weights(t), computed.weights(t), rtol=0, atol=1e-12)
+    t = float(instants[300])
+    planned.weighting.beta = computed.weighting.beta = 7.0  # a plan holds for its parameters
+    np.testing.assert_array_equal(planned.weights(t), computed.weights(t))
+    assert planned.weights(t).max() <= 1.0 / 7.0
+
+
+def test_the_reused_dense_matrices_equal_fresh_ones(robot, reaching):
+    """The controller writes each step into matrices allocated once: nothing of the previous
+    step may stay in them."""
+    qp, _, steps = reaching
+    assembler = None
+    for step in steps[::350]:
+        costs, rows = qp.terms(step.state, step.t)
+        if assembler is None:
+            assembler = dense_qp.DenseAssembler(qp.layout, costs, rows)
+        reused, reused_torques = assembler.assemble(costs, rows)
+        fresh, fresh_torques = dense_qp.assemble(qp.layout, costs, rows)
+        for got, expected in [*zip(reused, fresh, strict=True),
+                              *zip(reused_torques, fresh_torques, strict=True)]:
+            np.testing.assert_array_equal(got, expected)

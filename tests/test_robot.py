@@ -80,6 +80,19 @@ def test_lumped_urdf_has_one_link_per_moving_body(robot: Robot) -> None:
     assert min(masses) > 0.0
 
 
+def test_soles_urdf_is_the_lumped_one_with_the_sole_boxes_as_its_only_collisions(
+    robot: Robot,
+) -> None:
+    lumped = ET.parse(robot.simulation_urdf_path).getroot()
+    soles = ET.parse(robot.soles_urdf_path).getroot()
+    collisions = soles.findall("link/collision")
+    assert len(collisions) == 2 and all(c.find("geometry/box") is not None for c in collisions)
+    assert len(lumped.findall("link/collision")) > len(collisions)
+    for tag in ("link/inertial", "link/visual", "joint"):  # the body itself is the same
+        assert [ET.tostring(e) for e in soles.findall(tag)] == [
+            ET.tostring(e) for e in lumped.findall(tag)]
+
+
 def test_cached_urdfs_are_reused_and_named_by_source_hash(
     robot: Robot, cache: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

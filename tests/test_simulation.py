@@ -293,6 +293,36 @@ def test_torques_are_clipped_to_the_effort_limits(world: World, robot: Robot) ->
     assert world.apply_torques(np.zeros(robot.na)).clipped == ()
 
 
+def test_a_torque_command_is_held_until_the_next_one(robot: Robot) -> None:
+    tau = np.linspace(-2.0, 2.0, robot.na)
+    with World(robot) as held, World(robot) as repeated:
+        held.apply_torques(tau)
+        for _ in range(3):
+            held.step()
+            repeated.apply_torques(tau)
+            repeated.step()
+        for a, b in zip(held.state(), repeated.state(), strict=True):
+            assert a == pytest.approx(b, abs=1e-12)
+        held.reset()  # and a reset commands no torque
+        held.step()
+        repeated.reset()
+        repeated.apply_torques(np.zeros(robot.na))
+        repeated.step()
+        for a, b in zip(held.state(), repeated.state(), strict=True):
+            assert a == pytest.approx(b, abs=1e-12)
+
+
+def test_only_the_feet_can_touch_the_ground_by_default(robot: Robot) -> None:
+    def links_with_collisions(world: World) -> set[int]:
+        links = range(-1, p.getNumJoints(world.body, physicsClientId=world.client))
+        return {link for link in links
+                if p.getCollisionShapeData(world.body, link, physicsClientId=world.client)}
+
+    with World(robot) as feet_only, World(robot, feet_only_contact=False) as every_link:
+        assert links_with_collisions(feet_only) == feet_only._feet_links
+        assert len(links_with_collisions(every_link)) > 10
+
+
 def test_reset_returns_to_rest_in_the_standing_configuration(world: World, robot: Robot) -> None:
     world.set_state(world.standing_configuration + 0.01, np.ones(robot.nv))
     world.step()

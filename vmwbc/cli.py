@@ -12,7 +12,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from vmwbc.errors import VmwbcInputError, check_positive
+from vmwbc.errors import VmwbcInputError, check_duration
 from vmwbc.scenario import known_scenarios
 
 EXIT_BAD_INPUT = 2
@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     check_weights(args.weights)
     target = writable_file(Path(args.json), "--json") if args.json else None
     if args.duration is not None:
-        check_positive("--duration", args.duration)
+        check_duration("--duration", args.duration)
     rrd = writable_file(Path(args.rrd), "--rrd") if args.rrd else None
     pushes = [parse_push(text) for text in args.push]
     # run_scenario checks these too, but only after the recording streams below exist: checked
@@ -170,7 +170,7 @@ def demo(args: argparse.Namespace) -> None:
 
     target = writable_file(Path(args.json), "--json") if args.json else None
     if args.duration is not None:
-        check_positive("--duration", args.duration)
+        check_duration("--duration", args.duration)
     report = run_demo(args.name, args.duration, args.control_rate, args.qp).as_dict()
     width = max(map(len, report))
     for key, value in report.items():

@@ -46,6 +46,20 @@ def check_positive(name: str, value: float) -> float:
     return number
 
 
+#: The longest run, in simulated seconds (about 5 minutes of wall time here): a longer one is
+#: a typo, and its per-instant plan would not fit in memory.
+MAX_DURATION_S = 600.0
+
+
+def check_duration(name: str, value: float) -> float:
+    """``value`` as a float: a run's length, > 0 and at most :data:`MAX_DURATION_S`."""
+    number = check_positive(name, value)
+    if number > MAX_DURATION_S:
+        raise VmwbcInputError(
+            f"{name}: got {number:g} s, expected at most {MAX_DURATION_S:g} s of simulated time")
+    return number
+
+
 def check_non_negative(name: str, value: object) -> np.ndarray:
     """``value`` as a float array, checked to be finite and nowhere negative."""
     array = as_finite_array(name, value)

@@ -19,7 +19,7 @@ import numpy as np
 
 from vmwbc.control_loop import ControlStep, run_controller
 from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
-from vmwbc.errors import VmwbcInputError, check_positive
+from vmwbc.errors import VmwbcInputError, check_duration
 from vmwbc.monitor import RunMonitor, StepSample
 from vmwbc.pushes import Push
 from vmwbc.robot import Robot, load_robot
@@ -136,7 +136,7 @@ def run_scenario(
         pushes: external forces on the chest during the run (beyond the paper).
     """
     check_weights(weights)
-    duration = scenario.duration if duration is None else check_positive("--duration", duration)
+    duration = scenario.duration if duration is None else check_duration("--duration", duration)
     control_rate = scenario.control_rate if control_rate is None else control_rate
     check_control_rate(control_rate, 1.0 / TIME_STEP)
     settings = ControllerSettings(cop_limits=scenario.balance.cop_limits, qp=qp)

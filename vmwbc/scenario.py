@@ -17,7 +17,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from vmwbc.errors import VmwbcInputError
+from vmwbc.errors import MAX_DURATION_S, VmwbcInputError
 
 #: The folder of the scenarios shipped with vmwbc.
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "data" / "scenarios"
@@ -165,6 +165,10 @@ def _parse(top: _Table, path: Path) -> Scenario:
     top.done()
     if not scenario.hands:
         raise ScenarioError(f"{path}: tasks: got no hand task, expected one of {', '.join(HANDS)}")
+    if scenario.duration > MAX_DURATION_S:
+        raise ScenarioError(
+            f"{path}: extra_time: got {scenario.extra_time:g}, expected the run (the longest "
+            f"trajectory plus extra_time) to last at most {MAX_DURATION_S:g} s")
     return scenario
 
 
@@ -179,6 +183,8 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
                    f"{len(waypoints) + 1} times: 0 for the initial position, then one per waypoint")
     if times[0] != 0.0 or np.any(np.diff(times) <= 0.0):
         table.fail("times", str(times.tolist()), "strictly increasing times starting at 0")
+    if times[-1] > MAX_DURATION_S:
+        table.fail("times", str(times.tolist()), f"times up to {MAX_DURATION_S:g} s")
     if via is not None and via.shape != waypoints.shape:
         table.fail("via", f"{len(via)} points", f"{len(waypoints)}, one control point per segment")
     spec = HandTaskSpec(
