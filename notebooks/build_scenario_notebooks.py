@@ -156,6 +156,11 @@ def index_at(run, t):
 verdicts = {}
 
 
+def degrees(value):
+    """An angle in degrees, 2 decimals; a joint a hair past its limit shows 0.00, not -0.00."""
+    return f"{round(value, 2) + 0.0:.2f}"
+
+
 def verdict(key, holds):
     """Note and print whether a sentence of §IV holds on this robot."""
     verdicts[key] = bool(holds)
@@ -323,7 +328,7 @@ holds = bool(opposite and between)
           "`robot.position_lower` or `robot.position_upper`.",
           '''
 for name, joint in static["joints"].items():
-    print(f"static, {name}: {joint['final_limit_distance_deg']:.2f}° from its nearer limit"
+    print(f"static, {name}: {degrees(joint['final_limit_distance_deg'])}° from its nearer limit"
           f" at the end")
 pinned = joints_at_limit(static)
 print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned}")
@@ -419,8 +424,8 @@ for name in LEFT_ARM_JOINTS:
     q_s = np.array([sample.q[k] for sample in runs["static"].samples[:n]])
     q_v = np.array([sample.q[k] for sample in runs["variable"].samples[:n]])
     print(f"{name}: deviates up to {np.degrees(np.abs(q_v - q_s).max()):.1f}°;"
-          f" {static['joints'][name]['final_limit_distance_deg']:.2f}° (static),"
-          f" {variable['joints'][name]['final_limit_distance_deg']:.2f}° (variable)"
+          f" {degrees(static['joints'][name]['final_limit_distance_deg'])}° (static),"
+          f" {degrees(variable['joints'][name]['final_limit_distance_deg'])}° (variable)"
           f" from its limit at the end")
 print(f"at a limit at the end: static {joints_at_limit(static)},"
       f" variable {joints_at_limit(variable)}")

@@ -98,6 +98,8 @@ BAD = [
     ("times = [0.0, 3.0, 6.3]", "times = [0.0, 3.0, 1e308]", "tasks.left_hand.times",
      "times up to 600 s"),
     ("extra_time = 1.0", "extra_time = 599.0", "extra_time", "at most 600 s"),
+    ("waypoints = [[0.10, 0.55, 0.62]", "waypoints = [[1e308, 0.55, 0.62]",
+     "tasks.left_hand.waypoints", "within 10 m of the origin"),
     ("beta = 1.0", "beta = 0.0", "tasks.left_hand.beta", "> 0"),
     ("beta = 1.0", "beta = -2", "tasks.left_hand.beta", "> 0"),
     ("kp = 40.0", "kp = -40.0", "tasks.left_hand.kp", "≥ 0"),

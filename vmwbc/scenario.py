@@ -172,6 +172,11 @@ def _parse(top: _Table, path: Path) -> Scenario:
     return scenario
 
 
+#: How far from the world's origin (the robot stands there) a waypoint may be, m, per axis: the
+#: iCub's arms reach about 0.5 m; a point 10 m away is a typo.
+MAX_DISTANCE_M = 10.0
+
+
 def _hand(table: _Table, name: str) -> HandTaskSpec:
     times = table.array("times", ndim=1)
     waypoints = table.array("waypoints", ndim=2, columns=3)
@@ -187,6 +192,10 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
         table.fail("times", str(times.tolist()), f"times up to {MAX_DURATION_S:g} s")
     if via is not None and via.shape != waypoints.shape:
         table.fail("via", f"{len(via)} points", f"{len(waypoints)}, one control point per segment")
+    for key, points in [("waypoints", waypoints), ("via", via)]:
+        if points is not None and np.abs(points).max() > MAX_DISTANCE_M:
+            table.fail(key, str(points.tolist()),
+                       f"points within {MAX_DISTANCE_M:g} m of the origin on each axis")
     spec = HandTaskSpec(
         name=name, times=times, waypoints=waypoints, via=via,
         beta=table.number("beta", minimum=0.0, strict=True),
