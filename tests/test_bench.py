@@ -4,7 +4,8 @@ asserts a time)."""
 from vmwbc.bench import report, targets_met
 
 
-def figures(fast_ms=0.25, speedup=8.0, tau=1e-8, without=3.0, with_recording=2.6):
+def figures(fast_ms=0.25, speedup=8.0, tau=1e-8, without=3.0, with_recording=2.6,
+            overhead=1.1):
     phase = {"median_ms": 0.1, "p95_ms": 0.2}
     return {"scenario": "made_up", "weights": "variable", "steps": 10,
             "phases": {"model update": phase, "recording (mean)": {"median_ms": 0.1,
@@ -12,7 +13,8 @@ def figures(fast_ms=0.25, speedup=8.0, tau=1e-8, without=3.0, with_recording=2.6
             "fast_control_step_ms": {"median": fast_ms, "p95": fast_ms * 1.2},
             "side_by_side_ms": {"fast control step": phase, "cvxpy control step": phase},
             "speedup": speedup, "tau_difference": tau,
-            "real_time_factor": {"without_recording": without, "with_recording": with_recording}}
+            "real_time_factor": {"without_recording": without, "with_recording": with_recording},
+            "recording_overhead": overhead}
 
 
 def test_every_target_met():
@@ -26,7 +28,7 @@ def test_each_target_missed_on_its_own():
         "cvxpy / fast ≥ 6×": figures(speedup=5.9),
         "τ difference ≤ 1e-6 ‖τ‖": figures(tau=2e-6),
         "real time ≥ 2× with recording": figures(without=2.1, with_recording=1.9),
-        "recording costs ≤ 1.25× the wall time": figures(without=4.0, with_recording=3.0),
+        "recording costs ≤ 1.25× the wall time": figures(overhead=1.3),
     }
     for name, result in missed.items():
         verdicts = targets_met(result)

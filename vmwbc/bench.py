@@ -165,6 +165,9 @@ def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
         "real_time_factor": {
             "without_recording": plain_metrics["sim_time_s"] / plain_metrics["wall_time_s"],
             "with_recording": recorded["sim_time_s"] / recorded_wall},
+        # Within the recorded run itself (two runs minutes apart differ by more, here):
+        # its wall time over the same minus the time spent recording.
+        "recording_overhead": recorded_wall / (recorded_wall - recorder.seconds),
     }
 
 
@@ -178,8 +181,7 @@ def targets_met(result: dict[str, object]) -> dict[str, bool]:
         "real time ≥ 2× with recording":
             result["real_time_factor"]["with_recording"] >= TARGETS["real_time_factor"],
         "recording costs ≤ 1.25× the wall time":
-            result["real_time_factor"]["without_recording"]
-            <= TARGETS["recording_overhead"] * result["real_time_factor"]["with_recording"],
+            result["recording_overhead"] <= TARGETS["recording_overhead"],
     }
 
 
@@ -209,8 +211,8 @@ def report(results: list[dict[str, object]]) -> str:
             f"- largest ‖τ_cvxpy − τ_fast‖ / ‖τ_fast‖ over the run: "
             f"**{result['tau_difference']:.1e}**",
             f"- real-time factor: {rtf['without_recording']:.2f}× without recording, "
-            f"{rtf['with_recording']:.2f}× with (a run with recording takes "
-            f"{rtf['without_recording'] / rtf['with_recording']:.2f}× the wall time)", ""]
+            f"{rtf['with_recording']:.2f}× with; within the recorded run, recording made it "
+            f"last {result['recording_overhead']:.2f}× as long", ""]
         lines += [f"- target {name}: {'met' if met else '**not met**'}"
                   for name, met in targets_met(result).items()]
         lines.append("")
