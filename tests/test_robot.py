@@ -80,7 +80,7 @@ def test_lumped_urdf_has_one_link_per_moving_body(robot: Robot) -> None:
     assert min(masses) > 0.0
 
 
-def test_soles_urdf_is_the_lumped_one_with_the_sole_boxes_as_its_only_collisions(
+def test_soles_urdf_is_the_lumped_one_with_the_sole_boxes_as_its_only_geometry(
     robot: Robot,
 ) -> None:
     lumped = ET.parse(robot.simulation_urdf_path).getroot()
@@ -88,7 +88,8 @@ def test_soles_urdf_is_the_lumped_one_with_the_sole_boxes_as_its_only_collisions
     collisions = soles.findall("link/collision")
     assert len(collisions) == 2 and all(c.find("geometry/box") is not None for c in collisions)
     assert len(lumped.findall("link/collision")) > len(collisions)
-    for tag in ("link/inertial", "link/visual", "joint"):  # the body itself is the same
+    assert not soles.findall("link/visual") and lumped.findall("link/visual")
+    for tag in ("link/inertial", "joint"):  # the bodies themselves are the same
         assert [ET.tostring(e) for e in soles.findall(tag)] == [
             ET.tostring(e) for e in lumped.findall(tag)]
 

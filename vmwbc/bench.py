@@ -135,8 +135,11 @@ def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
     from vmwbc.recording import Recorder, file_recording
 
     scenario = load_scenario(name)
+    # Both real-time factors are of the whole run: loading the robot, the run, the recording.
     plain = StepTimes()
+    start = time.perf_counter()
     plain_metrics = run_scenario(scenario, weights, observers=[plain]).metrics
+    plain_wall = time.perf_counter() - start
     with tempfile.TemporaryDirectory() as folder:
         recorder = TimedObserver(Recorder(file_recording(Path(folder) / "bench.rrd")))
         start = time.perf_counter()
@@ -163,7 +166,7 @@ def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
         "speedup": float(np.median(side_by_side["cvxpy"] / side_by_side["fast"])),
         "tau_difference": comparison.tau_difference,
         "real_time_factor": {
-            "without_recording": plain_metrics["sim_time_s"] / plain_metrics["wall_time_s"],
+            "without_recording": plain_metrics["sim_time_s"] / plain_wall,
             "with_recording": recorded["sim_time_s"] / recorded_wall},
         # Within the recorded run itself (two runs minutes apart differ by more, here):
         # its wall time over the same minus the time spent recording.

@@ -16,9 +16,10 @@ Three URDF files are written to a cache folder (``~/.cache/vmwbc``, or ``$VMWBC_
   PyBullet cannot do this merge itself: with ``URDF_MERGE_FIXED_LINKS`` it resets the inertial
   frame of every link it merges into to the link origin (bullet3 pull request #4683), which moves
   the waist's centre of mass by 5 cm; and without merging it gives each massless link 1 kg;
-- the lumped URDF with the two sole boxes as its only collision geometry, for a world where
-  only the feet touch the ground: PyBullet updates the bounding box of every collision mesh at
-  every step, even of links that can touch nothing.
+- the lumped URDF with the two sole boxes as its only geometry, for a headless world where only
+  the feet touch the ground: PyBullet updates the bounding box of every collision mesh at every
+  step, even of links that can touch nothing, and loading the visual meshes takes a quarter of
+  a second that no one sees.
 
 Each file name carries a hash of the source URDF and :data:`CLEANER_VERSION`, so the files are
 rebuilt only when either changes.
@@ -45,7 +46,7 @@ from vmwbc.errors import VmwbcInputError, as_finite_array
 ROBOT_NAME = "iCubGazeboV2_5"
 """The icub-models robot of the paper: the 32-DoF iCub (legs, torso, arms to the wrist, neck)."""
 
-CLEANER_VERSION = 1
+CLEANER_VERSION = 2
 """Bump when the cleaning or lumping below changes, so that cached URDFs are rebuilt."""
 
 POSTURES_DIR = Path(__file__).resolve().parent.parent / "data" / "postures"
@@ -114,7 +115,7 @@ class Robot:
         name: the icub-models robot name.
         urdf_path: the cleaned URDF (all frames; the Pinocchio model is built from it).
         simulation_urdf_path: the lumped URDF, one link per moving body, for PyBullet.
-        soles_urdf_path: the same, with the sole boxes as its only collision geometry.
+        soles_urdf_path: the same, with the sole boxes as its only geometry (no visuals).
         model: the Pinocchio model, free-flyer base, with the operational frames added.
         data: a Pinocchio data for :attr:`model`, used by the helpers below.
         joint_names: the 32 actuated joints in Pinocchio's ``q[7:]`` order.
@@ -426,16 +427,16 @@ def _lumped_urdf(urdf: ET.Element, model: pin.Model) -> ET.Element:
 
 
 def _soles_only(lumped: ET.Element) -> ET.Element:
-    """A copy of the lumped URDF whose only collision geometry is the soles' boxes.
+    """A copy of the lumped URDF whose only geometry is the soles' collision boxes.
 
     The iCub's feet carry its only box collisions (:func:`_contact_face_corners` reads them);
-    every other collision element is a mesh.
+    every other collision element is a mesh. The bodies, their inertias and joints are unchanged.
     """
     soles = copy.deepcopy(lumped)
     for link in soles.iter("link"):
-        for collision in link.findall("collision"):
-            if collision.find("geometry/box") is None:
-                link.remove(collision)
+        for geometry in link.findall("visual") + link.findall("collision"):
+            if geometry.tag == "visual" or geometry.find("geometry/box") is None:
+                link.remove(geometry)
     boxes = len(soles.findall("link/collision"))
     if boxes != 2:
         raise VmwbcInputError(f"robot URDF: got {boxes} box collisions, expected the 2 soles")

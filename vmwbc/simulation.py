@@ -122,7 +122,8 @@ class World:
         with silenced_c_output():
             self.client = p.connect(p.GUI if gui else p.DIRECT)
             self.body = p.loadURDF(
-                str(robot.soles_urdf_path if feet_only_contact else robot.simulation_urdf_path),
+                str(robot.soles_urdf_path if feet_only_contact and not gui
+                    else robot.simulation_urdf_path),
                 useFixedBase=fixed_base,
                 flags=p.URDF_USE_INERTIA_FROM_FILE,
                 physicsClientId=self.client,
@@ -161,10 +162,14 @@ class World:
                 physicsClientId=self.client,
             )
         # Only the feet touch the ground (by default): a run stops when a foot tilts 5°, long
-        # before any other link could reach the ground, so the other links have no collision
-        # geometry (Robot.soles_urdf_path). Filtering their collisions with the ground would
-        # leave PyBullet updating the bounding boxes of 37 meshes at every step.
+        # before any other link could reach the ground. Headless, the other links have no
+        # geometry at all (Robot.soles_urdf_path), which makes every physics step cheaper; in the
+        # viewer the robot must be seen, and their collisions with the ground are filtered out.
         self._feet_links = {self._frame_links[sole] for sole in SOLES}
+        for link in [-1, *self._joints] if feet_only_contact and gui else []:
+            if link not in self._feet_links:
+                p.setCollisionFilterPair(self.body, self.ground, link, -1, enableCollision=0,
+                                         physicsClientId=self.client)
         p.setJointMotorControlArray(
             self.body,
             self._joints,
