@@ -82,7 +82,7 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     For the 8 corners of two soles this is several times cheaper than a general hull routine,
     which matters at every control step.
     """
-    ordered = sorted(map(tuple, points))
+    ordered = sorted(map(tuple, points.tolist()))  # plain floats: numpy scalars compare slowly
 
     def half(chain_points: list[tuple[float, float]]) -> list[tuple[float, float]]:
         chain: list[tuple[float, float]] = []

@@ -18,6 +18,7 @@ Every task returns its term; the controller only assembles them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
@@ -182,7 +183,7 @@ class HandPositionTask:
 
     def distance_to_goal(self, state: DynamicsState) -> float:
         """The distance from the task frame to the last waypoint."""
-        return float(np.linalg.norm(self.trajectory.goal - self.position(state)))
+        return math.hypot(*(self.trajectory.goal - self.position(state)))
 
     def term(self, state: DynamicsState, t: float) -> TaskTerm:
         """Eq. 2 with ξ* of eq. 3."""
