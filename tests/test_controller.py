@@ -210,12 +210,24 @@ def test_a_planned_task_gives_what_it_would_compute(robot):
     planned, computed = (hand_task(robot, q, [0.1, 0.1, 0.1]) for _ in range(2))
     instants = np.arange(700) / 200.0
     planned.plan(instants)
-    # an instant accumulated step by step, as the world's clock is, finds its planned value
-    for t in [*instants[::97], sum([1e-3] * 1234), 0.00123]:
+    # an instant accumulated step by step as the world's clock is (1.235 s, the 247th) finds its
+    # planned value
+    for t in [*instants[::97], sum([1e-3] * 1235), 0.00123]:
         for got, expected in zip(planned.reference(t).__dict__.values(),
                                  computed.reference(t).__dict__.values(), strict=True):
             np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
         np.testing.assert_allclose(planned.weights(t), computed.weights(t), rtol=0, atol=1e-12)
+    # and the planned values are looked up, not recomputed; an instant off the plan is computed
+    def refuse(*args):
+        raise AssertionError("computed at a planned instant")
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(planned.trajectory, "sample", refuse)
+        patch.setattr(planned.weighting, "_weights", refuse)
+        planned.reference(sum([1e-3] * 1235))
+        planned.weights(sum([1e-3] * 1235))
+        with pytest.raises(AssertionError, match="computed"):
+            planned.reference(0.00123)
     t = float(instants[300])
     planned.weighting.beta = computed.weighting.beta = 7.0  # a plan holds for its parameters
     np.testing.assert_array_equal(planned.weights(t), computed.weights(t))

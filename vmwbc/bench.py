@@ -62,19 +62,17 @@ class StepTimes:
     def finish(self, metrics: dict[str, object]) -> None:
         """Nothing to close."""
 
-    def control_steps_ms(self) -> np.ndarray:
-        """Model update + assembly + solve of each step."""
+    def control_steps_ms(self, path: str = "fast") -> np.ndarray:
+        """Model update + assembly + solve of each step on ``path`` ('fast' or 'cvxpy')."""
         return (np.array(self.times_ms["model update"])
-                + np.array(self.times_ms["fast assembly"])
-                + np.array(self.times_ms["fast solve"]))
+                + np.array(self.times_ms[f"{path} assembly"])
+                + np.array(self.times_ms[f"{path} solve"]))
 
 
 @dataclass
 class PathComparison(StepTimes):
     """Step times, and every step's state re-solved by the cvxpy path, timed, τ compared."""
 
-    cvxpy_ms: dict[str, list[float]] = field(default_factory=lambda: {
-        "cvxpy assembly": [], "cvxpy solve": []})
     tau_difference: float = 0.0
     reference: WholeBodyQP | None = None
 
@@ -82,23 +80,18 @@ class PathComparison(StepTimes):
         """Build the cvxpy controller over the run's own tasks."""
         settings = replace(setup.controller.settings, qp="cvxpy")
         self.reference = WholeBodyQP(setup.robot, setup.controller.tasks, settings)
+        self.times_ms.update({"cvxpy assembly": [], "cvxpy solve": []})
 
     def step(self, sample: StepSample, step: ControlStep) -> None:
         """Solve the step's state with cvxpy; keep both paths' times and the τ difference."""
         super().step(sample, step)
         reference = self.reference.solve(step.state, step.t)
-        self.cvxpy_ms["cvxpy assembly"].append(reference.assembly_time_s * 1e3)
-        self.cvxpy_ms["cvxpy solve"].append(reference.solve_time_s * 1e3)
+        self.times_ms["cvxpy assembly"].append(reference.assembly_time_s * 1e3)
+        self.times_ms["cvxpy solve"].append(reference.solve_time_s * 1e3)
         fast = step.solution
         if fast.success and reference.success:
             difference = np.linalg.norm(reference.tau - fast.tau) / np.linalg.norm(fast.tau)
             self.tau_difference = max(self.tau_difference, float(difference))
-
-    def cvxpy_control_steps_ms(self) -> np.ndarray:
-        """Model update + cvxpy assembly + cvxpy solve of each step."""
-        return (np.array(self.times_ms["model update"])
-                + np.array(self.cvxpy_ms["cvxpy assembly"])
-                + np.array(self.cvxpy_ms["cvxpy solve"]))
 
 
 @dataclass
@@ -153,14 +146,14 @@ def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
     phases["recording (mean)"] = {
         "median_ms": recorder.seconds * 1e3 / recorded["qp"]["steps"], "p95_ms": None}
     fast = plain.control_steps_ms()
-    side_by_side = {"fast": comparison.control_steps_ms(),
-                    "cvxpy": comparison.cvxpy_control_steps_ms()}
+    side_by_side = {path: comparison.control_steps_ms(path) for path in ("fast", "cvxpy")}
     return {
         "scenario": name, "weights": weights, "steps": len(fast), "phases": phases,
         "fast_control_step_ms": {"median": float(np.median(fast)),
                                  "p95": float(np.percentile(fast, 95))},
         "side_by_side_ms": {
-            **{phase: _summary(values) for phase, values in comparison.cvxpy_ms.items()},
+            **{phase: _summary(comparison.times_ms[phase])
+               for phase in ("cvxpy assembly", "cvxpy solve")},
             **{f"{path} control step": _summary(values)
                for path, values in side_by_side.items()}},
         "speedup": float(np.median(side_by_side["cvxpy"] / side_by_side["fast"])),

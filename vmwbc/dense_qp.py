@@ -113,7 +113,6 @@ class DenseAssembler:
     def __init__(
         self, layout: VariableLayout, costs: list[TaskTerm], rows: list[ConstraintRows]
     ) -> None:
-        self.layout = layout
         self.columns = {name: layout.block(name) for name in BLOCKS}
         n = layout.nv + layout.n_wrench
         self._actuated = slice(layout.nv - layout.na, layout.nv)
