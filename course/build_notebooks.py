@@ -81,7 +81,7 @@ Each answer cell ends with `answer = None`. Write your function, set `answer = y
 and run the grader cell below it: it says what is right, or the first thing that is wrong.
 """),
     setup("from vmwbc.course import grade_kernel, grade_variance",
-          "from vmwbc.trajectory import WaypointTrajectory"),
+          "from vmwbc.method.trajectory import WaypointTrajectory"),
     md(r"""
 ## 1a. The kernel (eq. 7)
 
@@ -210,12 +210,12 @@ Three details decide whether your weights are right:
   maximum per DoF);
 - the scaled variance is clamped at 0.99, so no weight reaches zero;
 - $\beta$ **divides** (the sentence after eq. 6 says the opposite; the formula, the balance
-  scenario and the authors' code agree on dividing — DESIGN.md §3).
+  scenario and the authors' code agree on dividing — see the README's Conventions).
 
 And one trap: a trajectory that never varies has $\max(V_\Upsilon) = 0$.
 """),
     setup("from vmwbc.course import grade_weights",
-          "from vmwbc.trajectory import WaypointTrajectory"),
+          "from vmwbc.method.trajectory import WaypointTrajectory"),
     md(r"""
 ## Your function
 
@@ -298,13 +298,13 @@ $W_i$ is the diagonal of per-DoF weights from the trajectory's variance (Exercis
     md(r"""
 ## What you are given
 
-`task` is a `vmwbc.tasks.HandPositionTask`. You need from it:
+`task` is a `vmwbc.wbc.tasks.HandPositionTask`. You need from it:
 
 - `task.frame`, the name of the hand's frame; `task.kp`, `task.kd`, the gains of eq. 3;
 - `task.reference(t)`: the desired `.position`, `.velocity` and `.acceleration` at `t` (each (3,));
 - `task.weights(t)`: the diagonal of $W_i$ at `t`, (3,).
 
-`state` is a `vmwbc.dynamics.DynamicsState`; `frame = state.frames[task.frame]` gives:
+`state` is a `vmwbc.model.dynamics.DynamicsState`; `frame = state.frames[task.frame]` gives:
 
 - `frame.placement.translation`, the hand's position $p(q)$, world axes;
 - `frame.velocity_world`, its spatial velocity $[v; \omega] = J \dot q$, (6,);
@@ -358,10 +358,11 @@ is zero, and half-way to the middle waypoint ($t = 0.5$ s) the target is mostly 
 trajectory's feedforward acceleration and the PD on the lag behind it.
 """),
     code("""
-from vmwbc.dynamics import compute_dynamics
-from vmwbc.robot import load_posture, load_robot
-from vmwbc.tasks import HandPositionTask, VarianceWeights
-from vmwbc.trajectory import WaypointTrajectory
+from vmwbc.model.dynamics import compute_dynamics
+from vmwbc.model.robot import load_posture, load_robot
+from vmwbc.method.weights import VarianceWeights
+from vmwbc.wbc.tasks import HandPositionTask
+from vmwbc.method.trajectory import WaypointTrajectory
 
 if term_feedback.passed:
     robot = load_robot()
@@ -407,7 +408,7 @@ judges your rows by what they do, on a set of test wrenches: accept those well i
 whatever their moment, and reject those that pull, press too lightly or slide. Row order and
 scale are yours.
 """),
-    setup("from vmwbc import constraints", "from vmwbc.course import grade_friction_rows"),
+    setup("from vmwbc.wbc import constraints", "from vmwbc.course import grade_friction_rows"),
     answer("""
 def friction_rows(mu, f_min):
     rows = np.array([                      # G
@@ -434,7 +435,7 @@ answer = None  # when your function is ready: answer = friction_rows
     md(r"""
 ## The library's rows
 
-`vmwbc.constraints.friction_cones(n_soles, mu, f_min)` gives the rows the QP uses, for all soles
+`vmwbc.wbc.constraints.friction_cones(n_soles, mu, f_min)` gives the rows the QP uses, for all soles
 at once: one block of five rows per sole, on that sole's 6 wrench entries (`np.kron` puts the
 blocks on the diagonal). Once your rows pass, the cell below checks that they agree with the
 library's on many random wrenches.
@@ -567,7 +568,7 @@ print(f"the grader runs scenarios of at most {MAX_DURATION:g} s")"""),
 
 Set `answer` to the text of your scenario: edit a copy of `TEMPLATE` (for instance with
 `TEMPLATE.replace(...)`) or write your own. The grader reads it with
-`vmwbc.scenario.load_scenario`, which names any bad key or value, then runs it with static
+`vmwbc.runs.scenario.load_scenario`, which names any bad key or value, then runs it with static
 weights and, if those fail, with variable weights (a few seconds each).
 """),
     answer("answer = '''\n" + SOLUTION_SCENARIO + "'''", """

@@ -104,12 +104,12 @@ def check_cells(check: Check, holds: bool) -> list[Cell]:
 # ---------------------------------------------------------------------------------------------
 
 BASE_IMPORTS = {
-    "vmwbc.claims": ["check_claims"],
-    "vmwbc.figures": ["scenario_figure"],
-    "vmwbc.recording": ["Recorder", "file_recording", "notebook_viewer"],
-    "vmwbc.robot": ["load_robot"],
-    "vmwbc.runner": ["run_scenario"],
-    "vmwbc.scenario": ["SCENARIO_DIR", "load_scenario"],
+    "vmwbc.runs.claims": ["check_claims"],
+    "vmwbc.views.figures": ["scenario_figure"],
+    "vmwbc.views.recording": ["Recorder", "file_recording", "notebook_viewer"],
+    "vmwbc.model.robot": ["load_robot"],
+    "vmwbc.runs.runner": ["run_scenario"],
+    "vmwbc.runs.scenario": ["SCENARIO_DIR", "load_scenario"],
 }
 
 
@@ -245,7 +245,7 @@ def summary_cells(number: str, claim_runs: str = "[static, variable]", extra_run
         md(f"""
 ## Summary
 
-The claims of the README's results table (`vmwbc.claims`, the same test as `vmwbc reproduce`)
+The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
 for these runs{extra_runs}, then every sentence checked above. The verdicts are also written to
 `results/notebooks/{number}_verdicts.json`, from which `notebooks/build_scenario_notebooks.py`
 writes this notebook's text.
@@ -323,7 +323,7 @@ holds = bool(opposite and between)
     Check("A3", "The arm DoF attempt to compensate for this reduction in redundancy by moving to "
           "their limits, and forcing the robot into a constrained configuration. This is shown "
           "in the left arm DoF plots in Fig. 3(c).",
-          "`vmwbc.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) "
+          "`vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) "
           "(`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` of "
           "`robot.position_lower` or `robot.position_upper`.",
           '''
@@ -443,7 +443,8 @@ NB04 = [
 Two hand tasks, each following a trajectory through a middle waypoint to a goal, stand beside
 the waist-height task of §III-A (static weight 1) and the CoP balancing and posture tasks. The
 two goals each need the torso turned its own way, so the torso can serve neither, and the arms
-run to their limits: a **constrained configuration** (DESIGN.md §3, design (a)). With static
+run to their limits: a **constrained configuration**
+([Conventions](../README.md#designs), design (a)). With static
 weights $W = I/\\beta$ one hand misses (§IV-A); with variable weights (eq. 6) the right hand's
 weight rises first, the robot gives its DoF to it, and both reach.
 
@@ -633,7 +634,8 @@ NB05 = [
 {PAPER}, §III-B (the scenario), §IV-B (its results) and Fig. 4.*
 
 Two hand tasks, each through a middle waypoint to a goal, with goals **further apart than the
-arms can span** while standing (DESIGN.md §3, design (b)): both tasks pull the torso between
+arms can span** while standing ([Conventions](../README.md#designs), design (b)): both tasks
+pull the torso between
 them. A hand within 3.0 cm of its goal is **deactivated**, its weight set to 0 ("the object has
 been picked", §III-B). With static weights the hands rest between their goals, neither within
 3 cm; with variable weights one hand wins, is deactivated, and the other then reaches (§IV-B).
@@ -707,7 +709,8 @@ holds = static["balance"]["lost"] and not task["goal_reached"]
     Check("D2", "We can confirm this loss of balance by observing that the CoP moves outside of "
           "the Polygon of Support, or PoS, in Fig. 5(c).",
           "The CoP judged against the polygon of support is the one the QP commands, the CoP of "
-          "its contact wrenches (`vmwbc.monitor`: the measured CoP, a mean of contact points, can "
+          "its contact wrenches (`vmwbc.runs.monitor`: the measured CoP, a mean of contact points, "
+          "can "
           "never leave their hull). The metrics' `min_cop_margin_m` is its smallest signed "
           "distance to the polygon's edges, negative outside.",
           '''
@@ -855,7 +858,8 @@ the hand's error grows there, and its PD term asks for accelerations that tip th
 $(1 - 0.99)/\\beta$, the hand lags instead of dragging the body, and it reaches its goal once the
 variance returns to zero.
 
-DESIGN.md §3 makes balancing a *task* (weight 1), not a constraint: hard sole CoP limits would
+Balancing is a *task* here ([Conventions](../README.md#balance)) (weight 1), not a constraint:
+hard sole CoP limits would
 let no soft task tip the robot in the model. Both are reported here: the scenario as designed,
 then `balance_perturbation_cop_limits` with the hard limits.
 
@@ -980,10 +984,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-from vmwbc.claims import check_claims, results_table
-from vmwbc.recording import Recorder, file_recording, notebook_viewer
-from vmwbc.runner import run_scenario
-from vmwbc.scenario import SCENARIO_DIR, known_scenarios, load_scenario
+from vmwbc.runs.claims import check_claims, results_table
+from vmwbc.views.recording import Recorder, file_recording, notebook_viewer
+from vmwbc.runs.runner import run_scenario
+from vmwbc.runs.scenario import SCENARIO_DIR, known_scenarios, load_scenario
 
 ROOT = SCENARIO_DIR.parents[1]            # the repository
 OUT = ROOT / "results" / "notebooks"      # git-ignored, as all of results/
@@ -1070,7 +1074,8 @@ notebook_viewer(path)
     md("""
 ## 4. The results table
 
-§IV compares a static and a variable run of each scenario. `vmwbc.claims` holds its claims, each
+§IV compares a static and a variable run of each scenario. `vmwbc.runs.claims` holds its claims,
+each
 a sentence of §IV and a test of the two runs' metrics; `check_claims(runs)` says which hold and
 `results_table(runs, claims)` writes them as Markdown. With this single run there is no pair to
 judge yet, so the table has only the run's line: closest distance to goal per hand (with when it

@@ -1,7 +1,7 @@
 """`vmwbc bench`'s verdicts on made-up figures (the benchmark itself is run, not tested: no test
 asserts a time)."""
 
-from vmwbc.bench import report, targets_met
+from vmwbc.studies.bench import report, targets_met
 
 
 def figures(fast_ms=0.25, speedup=8.0, tau=1e-8, without=3.0, with_recording=2.6,

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from vmwbc.push_sweep import FORCE_STEP, MAX_FORCE, survives
-from vmwbc.sensitivity import run_conflict_case, run_sensitivity_case
+from vmwbc.studies.push_sweep import FORCE_STEP, MAX_FORCE, survives
+from vmwbc.studies.sensitivity import run_conflict_case, run_sensitivity_case
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 TIMING = ("wall_time_s", "median_solve_ms")

@@ -4,7 +4,7 @@ import copy
 
 import pytest
 
-from vmwbc.claims import CLAIMS, check_claims, results_table
+from vmwbc.runs.claims import CLAIMS, check_claims, results_table
 
 
 def task(reached_at=None, deactivated_at=None, distance=0.05):

@@ -5,15 +5,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vmwbc import VmwbcInputError, dense_qp
-from vmwbc.control_loop import run_controller
-from vmwbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
-from vmwbc.demos import run_demo
-from vmwbc.robot import load_posture, load_robot
-from vmwbc.runner import balance_tasks
-from vmwbc.simulation import World
-from vmwbc.tasks import HandPositionTask, PostureTask, VarianceWeights, WaistHeightTask
-from vmwbc.trajectory import WaypointTrajectory
+from vmwbc import VmwbcInputError
+from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.method.weights import VarianceWeights
+from vmwbc.model.robot import load_posture, load_robot
+from vmwbc.runs.control_loop import run_controller
+from vmwbc.runs.runner import balance_tasks
+from vmwbc.sim.world import World
+from vmwbc.studies.demos import run_demo
+from vmwbc.wbc import dense_qp
+from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
+from vmwbc.wbc.tasks import HandPositionTask, PostureTask, WaistHeightTask
 
 
 @pytest.fixture(scope="module")

@@ -207,7 +207,7 @@ def test_the_task_term_grader_names_the_usual_slips():
 
 
 def test_the_task_term_grader_takes_a_task_term_too():
-    from vmwbc.tasks import TaskTerm
+    from vmwbc.wbc.tasks import TaskTerm
     assert grade_task_term(lambda task, state, t: TaskTerm("qdd", *term(task, state, t))).passed
 
 

@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from vmwbc.cli import EXIT_BAD_INPUT, main
-from vmwbc.scenario import known_scenarios, load_scenario
+from vmwbc.runs.scenario import known_scenarios, load_scenario
 
 TEXTS = {name: load_scenario(name).path.read_text() for name in known_scenarios()}
 NUMBER = re.compile(r"(?<![\w.])-?\d+(\.\d+)?(e-?\d+)?")

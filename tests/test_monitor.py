@@ -6,7 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial import ConvexHull, QhullError
 
-from vmwbc.monitor import convex_hull, foot_tilt_deg, polygon_margin
+from vmwbc.model.support import convex_hull, polygon_margin
+from vmwbc.runs.monitor import foot_tilt_deg
 
 SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])  # counter-clockwise
 

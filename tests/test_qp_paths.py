@@ -2,7 +2,7 @@
 
 States are taken from scenario runs where a joint sits at its limit, where a sole's CoP is at the
 sole's edge, and where a task has been deactivated; at each the two paths must give the same τ
-to 1e-6 of ‖τ‖ (issue 8). Nothing here is timed.
+to 1e-6 of ‖τ‖. Nothing here is timed.
 """
 
 from dataclasses import replace
@@ -10,10 +10,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from vmwbc import dense_qp
-from vmwbc.controller import WholeBodyQP
-from vmwbc.runner import run_scenario
-from vmwbc.scenario import load_scenario
+from vmwbc.runs.runner import run_scenario
+from vmwbc.runs.scenario import load_scenario
+from vmwbc.wbc import dense_qp
+from vmwbc.wbc.controller import WholeBodyQP
 
 
 class Compare:
@@ -38,7 +38,7 @@ class Compare:
             self.checked.append((step, self.reference.solve(step.state, step.t),
                                  active_groups(self.controller, step), deactivated))
 
-    def event(self, t, text):
+    def event(self, event):
         pass
 
     def finish(self, metrics):

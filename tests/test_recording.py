@@ -1,4 +1,4 @@
-"""Tests of vmwbc.recording: a recorded run verifies, holds every step and ends with its cause."""
+"""vmwbc.views.recording: a recorded run verifies, holds every step and ends with its cause."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import get_args
 
 import numpy as np
 import pytest
@@ -16,22 +17,21 @@ import rerun as rr
 from rerun.chunk import RrdReader
 
 from vmwbc.errors import VmwbcInputError
-from vmwbc.recording import (
-    LEFT_ARM_JOINTS,
+from vmwbc.files import partial_path
+from vmwbc.frames import HANDS, LEFT_ARM_JOINTS
+from vmwbc.model.robot import load_robot
+from vmwbc.runs.runner import RunResult, Severity, run_scenario
+from vmwbc.runs.scenario import load_scenario
+from vmwbc.views.recording import (
+    EVENT_LEVELS,
     Recorder,
     RevoluteJointColumns,
     blueprint,
     close_recording,
-    event_level,
     file_recording,
     notebook_viewer,
-    partial_path,
 )
-from vmwbc.robot import load_robot
-from vmwbc.runner import RunResult, run_scenario
-from vmwbc.scenario import load_scenario
 
-HANDS = ("left_hand", "right_hand")
 RERUN = Path(sys.executable).parent / "rerun"
 
 
@@ -155,7 +155,7 @@ class StopAfter:
         if self.seen == self.n:
             raise self.error
 
-    def event(self, t: float, text: str) -> None:
+    def event(self, event: object) -> None:
         pass
 
     def finish(self, metrics: dict[str, object]) -> None:
@@ -212,13 +212,9 @@ def test_joint_columns_agree_with_rerun() -> None:
         np.testing.assert_allclose(q_ours * signs, q_theirs, atol=1e-6)
 
 
-def test_event_levels() -> None:
-    assert event_level("balance lost (a foot tilted > 5° or the waist dropped > 5 cm)") == "ERROR"
-    assert event_level("run fell after 2.3 s") == "ERROR"
-    assert event_level("QP infeasible: fallback torques applied") == "WARN"
-    assert event_level("run interrupted (Ctrl-C)") == "WARN"
-    assert event_level("left_hand within 3 cm of its goal: task deactivated") == "INFO"
-    assert event_level("run completed after 7.3 s") == "INFO"
+def test_every_event_severity_has_a_log_level() -> None:
+    assert set(EVENT_LEVELS) == set(get_args(Severity))
+    assert EVENT_LEVELS["error"] == "ERROR" and EVENT_LEVELS["warning"] == "WARN"
 
 
 def test_blueprint_builds() -> None:

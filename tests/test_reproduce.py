@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from vmwbc.claims import CLAIMS
-from vmwbc.reproduce import REPRODUCED, reproduce
-from vmwbc.scenario import load_scenario
+from vmwbc.runs.claims import CLAIMS
+from vmwbc.runs.scenario import load_scenario
+from vmwbc.studies.reproduce import REPRODUCED, reproduce
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 RERUN = Path(sys.executable).parent / "rerun"

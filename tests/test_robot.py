@@ -1,4 +1,4 @@
-"""Tests of vmwbc.robot: the cleaned URDFs, the Pinocchio model and the operational frames."""
+"""Tests of vmwbc.model.robot: the cleaned URDFs, the Pinocchio model and the operational frames."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from vmwbc import robot as robot_module
 from vmwbc.errors import VmwbcInputError
-from vmwbc.robot import ROBOT_NAME, Robot, load_posture, load_robot
+from vmwbc.model import robot as robot_module
+from vmwbc.model.robot import ROBOT_NAME, Robot, load_posture, load_robot
 
 
 @pytest.fixture(scope="module")

@@ -1,11 +1,11 @@
-"""Goals moved by 2 cm in four directions, both weightings, every scenario of §III (issue 5):
+"""Goals moved by 2 cm in four directions, both weightings, every scenario of §III:
 the counts of where each claim holds are those stored in data/robustness.json and shown in the
 README. The whole sweep runs here (24 runs on 2 processes, a few minutes)."""
 
 import json
 from pathlib import Path
 
-from vmwbc.robustness import counts_table, robustness
+from vmwbc.studies.robustness import counts_table, robustness
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vmwbc.pushes import PushError, parse_push
-from vmwbc.recording import Recorder, file_recording
-from vmwbc.runner import run_scenario
-from vmwbc.scenario import load_scenario
+from vmwbc.runs.runner import run_scenario
+from vmwbc.runs.scenario import load_scenario
+from vmwbc.sim.pushes import PushError, parse_push
+from vmwbc.views.recording import Recorder, file_recording
 
 RERUN = Path(sys.executable).parent / "rerun"
 
@@ -54,7 +54,8 @@ def test_a_push_that_topples_the_robot_ends_the_run_as_fell(tmp_path):
     verify(recording)
     assert result.metrics["status"] == "fell" and result.metrics["balance"]["lost"]
     assert result.metrics["sim_time_s"] < 4.0
-    assert "balance lost" in result.events[-2][1] and "fell" in result.events[-1][1]
+    assert "balance lost" in result.events[-2].text and "fell" in result.events[-1].text
+    assert result.events[-2].severity == result.events[-1].severity == "error"
     json.dumps(result.metrics, allow_nan=False)  # complete, valid JSON
 
 
@@ -72,7 +73,7 @@ def test_an_unreachable_goal_with_huge_gains_is_handled_by_the_fallback(tmp_path
     verify(recording)
     metrics = result.metrics
     assert metrics["qp"]["failures"] >= 1
-    assert any("fallback" in text for _, text in result.events)
+    assert any("fallback" in event.text and event.severity == "warning" for event in result.events)
     assert metrics["status"] in ("completed", "fell")
     json.dumps(metrics, allow_nan=False)
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vmwbc.scenario import ScenarioError, known_scenarios, load_scenario
+from vmwbc.runs.scenario import ScenarioError, known_scenarios, load_scenario
 
 PAPER = {"constrained_configuration", "workspace_violation", "balance_perturbation"}
 

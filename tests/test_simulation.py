@@ -1,4 +1,4 @@
-"""Tests of vmwbc.simulation: the PyBullet iCub agrees with its Pinocchio model."""
+"""Tests of vmwbc.sim.world: the PyBullet iCub agrees with its Pinocchio model."""
 
 from __future__ import annotations
 
@@ -8,8 +8,9 @@ import pybullet as p
 import pytest
 
 from vmwbc.errors import VmwbcInputError
-from vmwbc.robot import Robot, load_robot
-from vmwbc.simulation import GRAVITY, SOLES, World
+from vmwbc.frames import GRAVITY, SOLES
+from vmwbc.model.robot import Robot, load_robot
+from vmwbc.sim.world import World
 
 RANDOM_CONFIGURATIONS = 20
 

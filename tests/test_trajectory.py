@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vmwbc import VmwbcInputError
-from vmwbc.trajectory import WaypointTrajectory
+from vmwbc.method.trajectory import WaypointTrajectory
 
 
 @st.composite

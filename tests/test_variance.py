@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vmwbc import VmwbcInputError
-from vmwbc.variance import demonstration_variance, squared_exponential, waypoint_variance
+from vmwbc.method.variance import demonstration_variance, squared_exponential, waypoint_variance
 
 
 @st.composite
@@ -58,7 +58,7 @@ def test_two_waypoints_peak_in_the_middle():
 
 
 def test_few_waypoints_vary_more_than_many():
-    """DESIGN.md §4: with α_l = 10 the variance between waypoints collapses as N_λ grows."""
+    """With α_l = 10 the variance between waypoints collapses as N_λ grows (README, Conventions)."""
     path = np.random.default_rng(0).normal(size=(301, 3))
     peak = {n: (waypoint_variance(path, np.linspace(0, 300, n).astype(int)) /
                 np.var(path, axis=0, ddof=1)).max() for n in (3, 4, 10)}

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from vmwbc import VmwbcInputError
-from vmwbc.weights import variance_to_weights
+from vmwbc.method.weights import variance_to_weights
 
 variances = arrays(float, st.tuples(st.integers(1, 50), st.just(3)),
                    elements=st.floats(0.0, 10.0, allow_subnormal=False))
@@ -75,8 +75,8 @@ def test_bad_input_names_the_argument(kwargs, name):
 
 
 def test_a_task_weighting_gives_the_same_weights_one_instant_at_a_time_or_as_a_profile():
-    from vmwbc.tasks import VarianceWeights
-    from vmwbc.trajectory import WaypointTrajectory
+    from vmwbc.method.trajectory import WaypointTrajectory
+    from vmwbc.method.weights import VarianceWeights
 
     trajectory = WaypointTrajectory(np.array([[0, 0, 0], [0.1, 0.2, 0.3], [0.3, 0.1, 0.2]]),
                                     np.array([0.0, 1.0, 2.0]))

@@ -1,15 +1,27 @@
 """vmwbc: Variance Modulated Task Prioritization in Whole-Body Control, as a teaching package.
 
 Lober, Padois and Sigaud (2015) weight each task of a whole-body QP by the variance of its
-trajectory: where a trajectory may vary, its task gives way to the others. The modules follow
-the data flow of the method, one idea each:
+trajectory: where a trajectory may vary, its task gives way to the others. The subpackages
+follow the method's data flow, each importing only those before it:
 
-- :mod:`vmwbc.variance`: the Gaussian-process variance of a trajectory (eqs. 7–13);
-- :mod:`vmwbc.weights`: variance to diagonal task weights (eqs. 5–6);
-- :mod:`vmwbc.trajectory`: smooth trajectories through timed waypoints (§II-B);
-- :mod:`vmwbc.robot` and :mod:`vmwbc.simulation`: the iCub model and its PyBullet twin (§III).
+- :mod:`vmwbc.method`: trajectories (§II-B) → their GP variance (eqs. 7–13) → weights (eqs. 5–6);
+- :mod:`vmwbc.model`: the iCub's URDF, its Pinocchio model and dynamics (§III);
+- :mod:`vmwbc.sim`: the iCub in PyBullet under torque control;
+- :mod:`vmwbc.wbc`: tasks (eqs. 2–3), constraints and the weighted QP (eq. 4);
+- :mod:`vmwbc.runs`: scenario files, runs, their metrics and the claims of §IV;
+- :mod:`vmwbc.views`: Rerun recordings and the paper's figures;
+- :mod:`vmwbc.studies`: the reproduction and the studies made of many runs;
+- :mod:`vmwbc.course`: the graders of the course's exercises.
+
+Every public name of the subpackages is also a name of this package (``from vmwbc import
+run_scenario, load_scenario``), imported when first used.
 """
 
-from vmwbc.errors import VmwbcInputError
+from vmwbc import method, model, runs, sim, studies, views, wbc
+from vmwbc.errors import VmwbcInputError as VmwbcInputError
+from vmwbc.exports import lazy_exports
 
-__all__ = ["VmwbcInputError"]
+_MODULES = {package.__name__.removeprefix("vmwbc."): tuple(package.__all__)
+            for package in (method, model, sim, wbc, runs, views, studies)}
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
+__all__ = sorted(["VmwbcInputError", *(name for names in _MODULES.values() for name in names)])

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from vmwbc.errors import VmwbcInputError, check_duration
-from vmwbc.scenario import known_scenarios
+from vmwbc.runs.scenario import known_scenarios
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report Ctrl-C
@@ -44,8 +44,8 @@ def writable_file(path: Path, option: str) -> Path:
 
 def reproduce(args: argparse.Namespace) -> None:
     """Reproduce the paper's results into ``args.out`` and print the claims table."""
-    from vmwbc.reproduce import reproduce as run_all
-    from vmwbc.reproduce import save_json
+    from vmwbc.files import save_json
+    from vmwbc.studies.reproduce import reproduce as run_all
 
     out = writable_directory(Path(args.out))
     target = writable_file(Path(args.json), "--json") if args.json else None
@@ -70,7 +70,7 @@ class Announce:
     def step(self, sample: object, step: object) -> None:
         """Nothing per step."""
 
-    def event(self, t: float, text: str) -> None:
+    def event(self, event: object) -> None:
         """Nothing per event."""
 
     def finish(self, metrics: dict[str, object]) -> None:
@@ -79,13 +79,13 @@ class Announce:
 
 def run(args: argparse.Namespace) -> int:
     """Run one scenario with static or variable weights and print its metrics."""
-    from vmwbc.controller import check_control_rate
-    from vmwbc.pushes import parse_push
-    from vmwbc.recording import Recorder, file_recording, spawned_recording
-    from vmwbc.reproduce import save_json
-    from vmwbc.runner import check_weights, run_scenario
-    from vmwbc.scenario import load_scenario
-    from vmwbc.simulation import TIME_STEP
+    from vmwbc.files import save_json
+    from vmwbc.runs.runner import check_weights, run_scenario
+    from vmwbc.runs.scenario import load_scenario
+    from vmwbc.sim.pushes import parse_push
+    from vmwbc.sim.world import TIME_STEP
+    from vmwbc.views.recording import Recorder, file_recording, spawned_recording
+    from vmwbc.wbc.controller import check_control_rate
 
     scenario = load_scenario(args.scenario)
     check_weights(args.weights)
@@ -117,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
 def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
                    table: Callable[[Any], str]) -> None:
     """Check ``--json`` first, run ``compute``, print its ``table``, save it as JSON if asked."""
-    from vmwbc.reproduce import save_json
+    from vmwbc.files import save_json
 
     target = writable_file(Path(args.json), "--json") if args.json else None
     report = compute()
@@ -128,8 +128,8 @@ def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
 
 def robustness(args: argparse.Namespace) -> None:
     """Run the paper's scenarios with their goals moved by 2 cm, count where each claim holds."""
-    from vmwbc.robustness import counts_table
-    from vmwbc.robustness import robustness as run_variants
+    from vmwbc.studies.robustness import counts_table
+    from vmwbc.studies.robustness import robustness as run_variants
 
     print_and_save(args, lambda: run_variants(jobs=args.jobs),
                    lambda report: counts_table(report["counts"]))
@@ -137,21 +137,21 @@ def robustness(args: argparse.Namespace) -> None:
 
 def pushes(args: argparse.Namespace) -> None:
     """Push the robot harder and harder during the balance perturbation, both weightings."""
-    from vmwbc.push_sweep import push_sweep, push_table
+    from vmwbc.studies.push_sweep import push_sweep, push_table
 
     print_and_save(args, lambda: push_sweep(jobs=args.jobs), push_table)
 
 
 def sensitivity(args: argparse.Namespace) -> None:
     """β and α_l in the balance perturbation, and the synchronised conflict (notebook 07)."""
-    from vmwbc.sensitivity import sensitivity_report, sensitivity_table
+    from vmwbc.studies.sensitivity import sensitivity_report, sensitivity_table
 
     print_and_save(args, lambda: sensitivity_report(jobs=args.jobs), sensitivity_table)
 
 
 def bench(args: argparse.Namespace) -> None:
     """Time the fast and the cvxpy paths side by side and print the table of figures."""
-    from vmwbc.bench import bench_scenario, report
+    from vmwbc.studies.bench import bench_scenario, report
 
     def run_all() -> list[dict[str, object]]:
         results = []
@@ -165,8 +165,8 @@ def bench(args: argparse.Namespace) -> None:
 
 def demo(args: argparse.Namespace) -> None:
     """Run a controller demo and print (and optionally save) its measurements."""
-    from vmwbc.demos import run_demo
-    from vmwbc.reproduce import save_json
+    from vmwbc.files import save_json
+    from vmwbc.studies.demos import run_demo
 
     target = writable_file(Path(args.json), "--json") if args.json else None
     if args.duration is not None:

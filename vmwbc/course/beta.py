@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from vmwbc.course.feedback import Failed, Feedback, call, describe_type, fmt, grade
-from vmwbc.weights import variance_to_weights
+from vmwbc.method.weights import variance_to_weights
 
 BOUNDS = "Exercise 6a"
 TRADE_OFF = "Exercise 6b"

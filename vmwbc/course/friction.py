@@ -2,7 +2,7 @@ r"""Exercise 4: the linearised friction cone of one sole, as rows :math:`G w \le
 
 The student writes ``friction_rows(mu, f_min)`` that returns :math:`(G, h)` for one sole's
 local wrench :math:`w = [f_x, f_y, f_z, m_x, m_y, m_z]` (the convention of
-:func:`vmwbc.constraints.friction_cones`). The grader judges the rows by what they do, not by
+:func:`vmwbc.wbc.constraints.friction_cones`). The grader judges the rows by what they do, not by
 their order or scale: they must accept wrenches well inside the cone and reject wrenches that
 pull on the ground, press less than :math:`f_{min}`, or slide along any horizontal direction.
 A pyramid inscribed in the cone is accepted as well as the library's circumscribed one.

@@ -1,7 +1,9 @@
 """Exercise 1: the squared-exponential kernel (eq. 7) and the GP variance (eqs. 8–13).
 
-The graders compare the student's functions with :func:`vmwbc.variance.squared_exponential` and
-:func:`vmwbc.variance.waypoint_variance` on several inputs, and name the first check that fails.
+The graders compare the student's functions with
+:func:`vmwbc.method.variance.squared_exponential` and
+:func:`vmwbc.method.variance.waypoint_variance` on several inputs, and name the first check that
+fails.
 """
 
 from __future__ import annotations
@@ -11,8 +13,8 @@ from typing import Any
 import numpy as np
 
 from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade
-from vmwbc.trajectory import WaypointTrajectory
-from vmwbc.variance import squared_exponential, waypoint_variance
+from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.method.variance import squared_exponential, waypoint_variance
 
 KERNEL = "Exercise 1a"
 VARIANCE = "Exercise 1b"
@@ -132,7 +134,7 @@ def _check_variance(variance: Any) -> str:
                          f"expected {fmt(expected[i, k])}"
                          + _variance_diagnosis(got, path, samples))
     return ("the GP variance is zero at every waypoint, rises between them and matches "
-            "vmwbc.variance.waypoint_variance on 2 trajectories")
+            "vmwbc.method.variance.waypoint_variance on 2 trajectories")
 
 
 def grade_variance(answer: Any) -> Feedback:

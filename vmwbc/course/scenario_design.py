@@ -1,10 +1,10 @@
 """Exercise 5: design a scenario where static weights fail and variable weights succeed.
 
 The student's answer is the text of a scenario file (the TOML of ``data/scenarios/``). The grader
-writes it to a temporary file, reads it with :func:`vmwbc.scenario.load_scenario` (so a bad
+writes it to a temporary file, reads it with :func:`vmwbc.runs.scenario.load_scenario` (so a bad
 value is reported as the scenario loader words it), refuses runs longer than
 :data:`MAX_DURATION`, then runs it with static weights and, if those fail, with variable
-weights, and judges both with the checks of :mod:`vmwbc.claims`: a run *succeeds* when every
+weights, and judges both with the checks of :mod:`vmwbc.runs.claims`: a run *succeeds* when every
 hand reaches its goal and balance is kept (no fall, the CoP never left the support).
 """
 
@@ -15,10 +15,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from vmwbc.claims import balanced, reached
 from vmwbc.course.feedback import Feedback, correct, describe_type, not_solved, not_yet
-from vmwbc.runner import run_scenario
-from vmwbc.scenario import Scenario, ScenarioError, load_scenario
+from vmwbc.runs.claims import balanced, reached
+from vmwbc.runs.runner import run_scenario
+from vmwbc.runs.scenario import Scenario, ScenarioError, load_scenario
 
 EXERCISE = "Exercise 5"
 #: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).

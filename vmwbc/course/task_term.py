@@ -3,7 +3,7 @@ r"""Exercise 3: the cost term of one hand task (eqs. 2–3).
 The student writes ``term(task, state, t)`` that returns :math:`(A, b, w)` of the task's term
 :math:`(A\ddot q - b)^T \mathrm{diag}(w) (A\ddot q - b)`, with :math:`A = J_p`,
 :math:`b = \xi^* - \dot J_p \dot q` and :math:`\xi^*` of eq. 3. The grader compares it with
-:meth:`vmwbc.tasks.HandPositionTask.term` on made-up states (random Jacobians and velocities,
+:meth:`vmwbc.wbc.tasks.HandPositionTask.term` on made-up states (random Jacobians and velocities,
 fixed seed: no robot needed) at instants where the weights differ.
 """
 
@@ -15,9 +15,10 @@ import numpy as np
 import pinocchio as pin
 
 from vmwbc.course.feedback import Failed, Feedback, as_array, call, describe_type, fmt, grade
-from vmwbc.dynamics import DynamicsState, FrameKinematics
-from vmwbc.tasks import HandPositionTask, VarianceWeights
-from vmwbc.trajectory import WaypointTrajectory
+from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.method.weights import VarianceWeights
+from vmwbc.model.dynamics import DynamicsState, FrameKinematics
+from vmwbc.wbc.tasks import HandPositionTask
 
 EXERCISE = "Exercise 3"
 FRAME = "left_hand"

@@ -1,6 +1,6 @@
 """Exercise 2: from variance to weights (eqs. 5–6).
 
-The grader compares the student's function with :func:`vmwbc.weights.variance_to_weights` and
+The grader compares the student's function with :func:`vmwbc.method.weights.variance_to_weights` and
 checks, in this order, the shape, the weight 1/β where the variance is zero, that the weights
 fall as the variance grows, the clamp at 0.99, the one-scalar normalisation, then every value.
 """
@@ -13,8 +13,8 @@ import numpy as np
 
 from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade
 from vmwbc.course.gp import variance_cases
-from vmwbc.variance import waypoint_variance
-from vmwbc.weights import variance_to_weights
+from vmwbc.method.variance import waypoint_variance
+from vmwbc.method.weights import variance_to_weights
 
 EXERCISE = "Exercise 2"
 

@@ -1,0 +1,254 @@
+"""Run a scenario of §III on the simulated iCub, with static or with variable weights.
+
+The two weightings differ only in the hand tasks' weights: *variable* is eq. 6 with the
+trajectory's GP variance, *static* is the same map with the variance forced to zero,
+:math:`W = I/\\beta` (README, *Conventions*: static weights). Everything else (waypoints, gains,
+balance, controller) is the
+scenario's. A run lasts the longest trajectory plus the scenario's ``extra_time``; it stops early
+when the robot falls (status ``fell``) or on Ctrl-C (status ``interrupted``), and its metrics and
+its observers (the Rerun recording) are completed in every case.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Literal, NamedTuple, Protocol
+
+import numpy as np
+
+from vmwbc.errors import VmwbcInputError, check_duration
+from vmwbc.frames import FREE_FLYER_NQ, WAIST
+from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.method.weights import VarianceWeights
+from vmwbc.model.robot import Robot, load_robot
+from vmwbc.runs.control_loop import ControlStep, run_controller
+from vmwbc.runs.monitor import RunMonitor, StepSample
+from vmwbc.runs.scenario import Scenario
+from vmwbc.sim.pushes import Push
+from vmwbc.sim.world import TIME_STEP, World
+from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
+from vmwbc.wbc.tasks import (
+    CoPTask,
+    HandPositionTask,
+    PostureTask,
+    WaistHeightTask,
+)
+
+WEIGHTINGS = ("static", "variable")
+
+
+Severity = Literal["info", "warning", "error"]
+
+
+class RunEvent(NamedTuple):
+    """Something that happened during a run, at simulated time ``t``.
+
+    ``severity`` is ``"error"`` for a fall or an error, ``"warning"`` for a QP fallback or an
+    interruption, ``"info"`` otherwise (a task deactivated, a push, the end of a good run).
+    """
+
+    t: float
+    text: str
+    severity: Severity = "info"
+
+
+@dataclass(frozen=True)
+class RunSetup:
+    """What a run is made of, for observers: the robot, its start, its tasks, its controller."""
+
+    scenario: Scenario
+    weights: str
+    robot: Robot
+    q0: np.ndarray
+    hand_tasks: list[HandPositionTask]
+    control_rate: float
+    duration: float
+    controller: WholeBodyQP
+
+
+class RunObserver(Protocol):
+    """Something that follows a run step by step, such as a Rerun recording."""
+
+    def start(self, setup: RunSetup) -> None:
+        """Called once before the first control step."""
+
+    def step(self, sample: StepSample, step: ControlStep) -> None:
+        """Called after every control step."""
+
+    def event(self, event: RunEvent) -> None:
+        """Called when something happens: a task deactivated, a QP fallback, a fall, the end."""
+
+    def finish(self, metrics: dict[str, object]) -> None:
+        """Called once at the end, even when the run stopped early."""
+
+
+@dataclass
+class RunResult:
+    """A finished run: its metrics (the JSON of ``vmwbc run --json``) and every step's sample."""
+
+    metrics: dict[str, object]
+    samples: list[StepSample] = field(default_factory=list)
+    events: list[RunEvent] = field(default_factory=list)
+
+
+class BalanceTasks(NamedTuple):
+    """The tasks that keep the robot standing while the hands work, by name."""
+
+    waist_height: WaistHeightTask
+    cop: CoPTask
+    posture: PostureTask
+
+
+def check_weights(weights: str) -> str:
+    """'static' or 'variable'."""
+    if weights not in WEIGHTINGS:
+        raise VmwbcInputError(
+            f"--weights: got {weights!r}, expected one of {', '.join(WEIGHTINGS)}")
+    return weights
+
+
+def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
+               ) -> list[HandPositionTask]:
+    """The scenario's hand tasks, each from the hand's position at ``q0``, weighted ``weights``."""
+    trajectories = {
+        spec.name: WaypointTrajectory(
+            np.vstack([robot.frame_position(q0, spec.name), spec.waypoints]), spec.times,
+            alpha_l=spec.alpha_l, via=spec.via)
+        for spec in scenario.hands
+    }
+    # Eq. 5's one scalar: the largest variance of all the scenario's hands.
+    normalizer = (max(trajectory.max_variance for trajectory in trajectories.values())
+                  if scenario.shared_normalizer else None)
+    return [
+        HandPositionTask(spec.name, spec.name, trajectories[spec.name], VarianceWeights(
+            trajectories[spec.name], spec.beta, scenario.max_scaled_variance, normalizer,
+            variable=weights == "variable"), kp=spec.kp, kd=spec.kd)
+        for spec in scenario.hands
+    ]
+
+
+def balance_tasks(robot: Robot, q0: np.ndarray, waist_height_weight: float = 1.0,
+                  cop_weight: float = 1.0, posture_kp: float = 10.0) -> BalanceTasks:
+    """Waist height (§III-A), CoP balancing at the initial CoP (§III-C) and posture, at ``q0``."""
+    com = robot.center_of_mass(q0)
+    return BalanceTasks(
+        waist_height=WaistHeightTask(robot.frame_position(q0, WAIST)[2],
+                                     weight=waist_height_weight),
+        cop=CoPTask(com[:2], robot.total_mass, com[2], weight=cop_weight),
+        posture=PostureTask(q0[FREE_FLYER_NQ:], kp=posture_kp, kd=2.0 * np.sqrt(posture_kp)))
+
+
+class _ScenarioRun:
+    """One run in progress: it turns control steps into samples, events and deactivations."""
+
+    def __init__(self, scenario: Scenario, world: World, hands: list[HandPositionTask],
+                 monitor: RunMonitor, observers: Sequence[RunObserver],
+                 pushes: Sequence[Push]) -> None:
+        self.scenario, self.world, self.hands = scenario, world, hands
+        self.monitor, self.observers, self.pushes = monitor, observers, pushes
+        self.result = RunResult(metrics={})
+
+    def event(self, t: float, text: str, severity: Severity = "info") -> None:
+        """Note an event and pass it to every observer."""
+        event = RunEvent(t, text, severity)
+        self.result.events.append(event)
+        for observer in self.observers:
+            observer.event(event)
+
+    def on_step(self, step: ControlStep) -> bool:
+        """Measure a control step; deactivate the hands at their goals (§III-B); go on unless
+        the robot fell."""
+        sample = self.monitor.observe(step, self.world.center_of_pressure())
+        self.result.samples.append(sample)
+        for observer in self.observers:
+            observer.step(sample, step)
+        if not step.solution.success:
+            self.event(step.t, f"QP {step.solution.status}: fallback torques applied", "warning")
+        if self.scenario.deactivate_at_goal:
+            margin = self.scenario.goal_margin
+            for task in self.hands:
+                if task.active and sample.hands[task.name].distance_to_goal <= margin:
+                    task.deactivate()
+                    self.monitor.deactivated(task.name, step.t)
+                    self.event(step.t, f"{task.name} within {margin * 100:g} cm of its goal: "
+                                       "task deactivated")
+        return not self.monitor.balance_lost
+
+    def push(self) -> None:
+        """Apply the pushes acting at the world's current time (between physics steps)."""
+        for each in self.pushes:
+            force = each.force_at(self.world.time)
+            if force is not None:
+                self.world.apply_external_force(each.frame, force)
+
+
+def run_scenario(
+    scenario: Scenario,
+    weights: str,
+    *,
+    qp: str = "dense",
+    duration: float | None = None,
+    control_rate: float | None = None,
+    observers: Sequence[RunObserver] = (),
+    pushes: Sequence[Push] = (),
+) -> RunResult:
+    """Run ``scenario`` with ``weights`` ('static' or 'variable') and measure it.
+
+    Args:
+        scenario: a scenario from :func:`~vmwbc.runs.scenario.load_scenario`.
+        weights: 'static' (W = I/β) or 'variable' (eq. 6).
+        qp: the QP path, 'dense' (fast) or 'cvxpy' (the reference formulation).
+        duration: simulated seconds; by default the scenario's.
+        control_rate: Hz; by default the scenario's.
+        observers: followers of the run (see :class:`RunObserver`).
+        pushes: external forces on the chest during the run (beyond the paper).
+    """
+    check_weights(weights)
+    duration = scenario.duration if duration is None else check_duration("--duration", duration)
+    control_rate = scenario.control_rate if control_rate is None else control_rate
+    check_control_rate(control_rate, 1.0 / TIME_STEP)
+    settings = ControllerSettings(cop_limits=scenario.balance.cop_limits, qp=qp)
+    robot = load_robot()
+    with World(robot) as world:
+        q0, _ = world.state()
+        hands = hand_tasks(scenario, robot, q0, weights)
+        for task in hands:  # the trajectories are known: sample them at every control instant
+            task.plan(np.arange(round(duration * control_rate)) / control_rate)
+        balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
+                                scenario.balance.cop_weight, scenario.balance.posture_kp)
+        controller = WholeBodyQP(robot, [*hands, *balance], settings)
+        monitor = RunMonitor(robot, hands, balance.cop, balance.waist_height.height,
+                             scenario.goal_margin)
+        run = _ScenarioRun(scenario, world, hands, monitor, observers, pushes)
+        setup = RunSetup(scenario, weights, robot, q0, hands, control_rate, duration, controller)
+        for each in pushes:
+            run.event(each.t, f"push of {each.force:g} N along {each.axis} for {each.duration:g} s")
+        status = "error"  # until the loop ends; an unexpected exception still closes the run
+        start = time.perf_counter()
+        try:
+            for observer in observers:
+                observer.start(setup)
+            run_controller(world, controller, duration, control_rate, run.on_step,
+                           run.push if pushes else None)
+            status = "fell" if monitor.balance_lost else "completed"
+            if monitor.balance_lost:
+                run.event(world.time, "balance lost (a foot tilted > 5° or the waist dropped "
+                                      "> 5 cm)", "error")
+        except KeyboardInterrupt:
+            status = "interrupted"
+            run.event(world.time, "run interrupted (Ctrl-C)", "warning")
+        finally:
+            wall = time.perf_counter() - start
+            run.result.metrics = {
+                "scenario": scenario.name, "claims": scenario.claims, "weights": weights,
+                "status": status,
+                "sim_time_s": round(len(run.result.samples) / control_rate, 9),
+                "wall_time_s": wall, **monitor.metrics()}
+            run.event(world.time, f"run {status} after {run.result.metrics['sim_time_s']:g} s",
+                      "info" if status == "completed" else
+                      "warning" if status == "interrupted" else "error")
+            for observer in observers:
+                observer.finish(run.result.metrics)
+    return run.result

@@ -1,0 +1,284 @@
+"""The paper's scenarios (§III) as data: a TOML file per scenario, read and checked here.
+
+A scenario file says which hand tasks run (their waypoints after the hand's initial position,
+their times, β and gains), how the robot balances, and the numbers of §III: the 3.0 cm goal
+margin, the 0.99 clamp, whether a hand task is deactivated at its goal. Every value is checked
+before anything is simulated, and a bad one is reported as ``file: key: got …, expected …``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, replace
+from importlib.resources.abc import Traversable
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from vmwbc.errors import MAX_DURATION_S, VmwbcInputError
+from vmwbc.frames import HANDS
+from vmwbc.package_data import data_file, names
+
+
+class ScenarioError(VmwbcInputError):
+    """A scenario file that cannot be read or holds a bad value."""
+
+
+@dataclass(frozen=True)
+class HandTaskSpec:
+    """One hand task: a trajectory from the hand's initial position through ``waypoints``.
+
+    Attributes:
+        name: the hand, 'left_hand' or 'right_hand' (also the task frame).
+        times: (N_λ,) waypoint times, the first (the hand's initial position) at 0.
+        waypoints: (N_λ − 1, 3) the waypoints after the initial position, the last one the goal.
+        via: (N_λ − 1, 3) a sweep's control point per segment, or None for straight segments.
+        beta: β of eq. 6.
+        kp, kd: the gains of eq. 3.
+        alpha_l: α_l of eq. 13 (optional in the file; the paper's 10 by default).
+    """
+
+    name: str
+    times: np.ndarray
+    waypoints: np.ndarray
+    via: np.ndarray | None
+    beta: float
+    kp: float
+    kd: float
+    alpha_l: float = 10.0
+
+    @property
+    def goal(self) -> np.ndarray:
+        """The last waypoint."""
+        return self.waypoints[-1]
+
+
+@dataclass(frozen=True)
+class BalanceSpec:
+    """How the robot stands: waist height (§III-A), CoP balancing (§III-C), posture."""
+
+    waist_height_weight: float
+    cop_weight: float
+    cop_limits: bool
+    posture_kp: float
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A scenario of §III, as read from its file.
+
+    ``claims`` names the scenario of §III whose claims (:mod:`vmwbc.runs.claims`) this one is judged
+    by: its own name, or the paper's scenario that it varies.
+    """
+
+    name: str
+    title: str
+    claims: str
+    path: Path | Traversable
+    hands: tuple[HandTaskSpec, ...]
+    balance: BalanceSpec
+    control_rate: float
+    goal_margin: float
+    max_scaled_variance: float
+    deactivate_at_goal: bool
+    shared_normalizer: bool
+    extra_time: float
+
+    @property
+    def duration(self) -> float:
+        """A run lasts the longest trajectory plus ``extra_time``."""
+        return max(hand.times[-1] for hand in self.hands) + self.extra_time
+
+    def with_goal_offset(self, offset: np.ndarray) -> Scenario:
+        """The same scenario with every hand's goal moved by ``offset`` (m)."""
+        moved = []
+        for hand in self.hands:
+            waypoints = hand.waypoints.copy()
+            waypoints[-1] += offset
+            moved.append(replace(hand, waypoints=waypoints))
+        return replace(self, hands=tuple(moved))
+
+
+def known_scenarios() -> list[str]:
+    """The names of the scenarios shipped in ``data/scenarios/``."""
+    return names("scenarios")
+
+
+def scenario_path(name_or_path: str) -> Path | Traversable:
+    """The file of a scenario given by name (shipped in ``data/scenarios/``) or by path."""
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.parent != Path():
+        if not path.is_file():
+            raise ScenarioError(f"scenario: no file {name_or_path!r}, expected a TOML file")
+        return path
+    if name_or_path not in known_scenarios():
+        raise ScenarioError(
+            f"scenario: unknown {name_or_path!r}, expected one of {', '.join(known_scenarios())} "
+            "or a path to a .toml file"
+        )
+    return data_file("scenarios", f"{name_or_path}.toml")
+
+
+def load_scenario(name_or_path: str) -> Scenario:
+    """Read and check a scenario: by name (see :func:`known_scenarios`) or a TOML file's path."""
+    path = scenario_path(name_or_path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError(f"{path}: not valid TOML: {error}") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ScenarioError(f"{path}: cannot read the file: {error}") from None
+    return _parse(_Table(data, str(path), ""), path)
+
+
+def _parse(top: _Table, path: Path) -> Scenario:
+    balance = top.table("balance")
+    hands = top.table("tasks")
+    name = top.string("name")
+    scenario = Scenario(
+        name=name,
+        title=top.string("title"),
+        claims=top.string("claims") if "claims" in top else name,
+        path=path,
+        hands=tuple(_hand(hands.table(name), name) for name in hands.keys(HANDS)),
+        balance=BalanceSpec(
+            waist_height_weight=balance.number("waist_height_weight", minimum=0.0),
+            cop_weight=balance.number("cop_weight", minimum=0.0),
+            cop_limits=balance.boolean("cop_limits"),
+            posture_kp=balance.number("posture_kp", minimum=0.0),
+        ),
+        control_rate=top.number("control_rate", minimum=0.0, strict=True),
+        goal_margin=top.number("goal_margin", minimum=0.0, strict=True),
+        max_scaled_variance=top.number("max_scaled_variance", minimum=0.0, strict=True,
+                                       below=1.0),
+        deactivate_at_goal=top.boolean("deactivate_at_goal"),
+        shared_normalizer=top.boolean("shared_normalizer"),
+        extra_time=top.number("extra_time", minimum=0.0),
+    )
+    balance.done()
+    hands.done()
+    top.done()
+    if not scenario.hands:
+        raise ScenarioError(f"{path}: tasks: got no hand task, expected one of {', '.join(HANDS)}")
+    if scenario.duration > MAX_DURATION_S:
+        raise ScenarioError(
+            f"{path}: extra_time: got {scenario.extra_time:g}, expected the run (the longest "
+            f"trajectory plus extra_time) to last at most {MAX_DURATION_S:g} s")
+    return scenario
+
+
+#: How far from the world's origin (the robot stands there) a waypoint may be, m, per axis: the
+#: iCub's arms reach about 0.5 m; a point 10 m away is a typo.
+MAX_DISTANCE_M = 10.0
+
+
+def _hand(table: _Table, name: str) -> HandTaskSpec:
+    times = table.array("times", ndim=1)
+    waypoints = table.array("waypoints", ndim=2, columns=3)
+    via = table.array("via", ndim=2, columns=3) if "via" in table else None
+    if len(waypoints) < 1:
+        table.fail("waypoints", "[]", "at least one waypoint after the initial position")
+    if len(times) != len(waypoints) + 1:
+        table.fail("times", str(times.tolist()),
+                   f"{len(waypoints) + 1} times: 0 for the initial position, then one per waypoint")
+    if times[0] != 0.0 or np.any(np.diff(times) <= 0.0):
+        table.fail("times", str(times.tolist()), "strictly increasing times starting at 0")
+    if times[-1] > MAX_DURATION_S:
+        table.fail("times", str(times.tolist()), f"times up to {MAX_DURATION_S:g} s")
+    if via is not None and via.shape != waypoints.shape:
+        table.fail("via", f"{len(via)} points", f"{len(waypoints)}, one control point per segment")
+    for key, points in [("waypoints", waypoints), ("via", via)]:
+        if points is not None and np.abs(points).max() > MAX_DISTANCE_M:
+            table.fail(key, str(points.tolist()),
+                       f"points within {MAX_DISTANCE_M:g} m of the origin on each axis")
+    spec = HandTaskSpec(
+        name=name, times=times, waypoints=waypoints, via=via,
+        beta=table.number("beta", minimum=0.0, strict=True),
+        kp=table.number("kp", minimum=0.0), kd=table.number("kd", minimum=0.0),
+        alpha_l=table.number("alpha_l", minimum=0.0, strict=True) if "alpha_l" in table else 10.0,
+    )
+    table.done()
+    return spec
+
+
+class _Table:
+    """A TOML table whose values are taken one key at a time, each checked on the way."""
+
+    def __init__(self, data: Any, file: str, prefix: str) -> None:
+        self.file, self.prefix = file, prefix
+        if not isinstance(data, dict):
+            raise ScenarioError(f"{file}: {prefix.rstrip('.')}: got {data!r}, expected a table")
+        self.data, self.used = data, set()
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.data
+
+    def fail(self, key: str, got: str, expected: str) -> NoReturn:
+        raise ScenarioError(f"{self.file}: {self.prefix}{key}: got {got}, expected {expected}")
+
+    def get(self, key: str) -> Any:
+        if key not in self.data:
+            typo = difflib.get_close_matches(key, [k for k in self.data if k not in self.used], 1)
+            hint = f" (is {typo[0]!r} a typo for it?)" if typo else ""
+            raise ScenarioError(
+                f"{self.file}: {self.prefix}{key}: missing, expected it to be set{hint}")
+        self.used.add(key)
+        return self.data[key]
+
+    def keys(self, allowed: tuple[str, ...]) -> list[str]:
+        """The table's keys, each one of ``allowed``."""
+        for key in self.data:
+            if key not in allowed:
+                self.fail(key, "an unknown task", f"one of {', '.join(allowed)}")
+        return list(self.data)
+
+    def table(self, key: str) -> _Table:
+        return _Table(self.get(key), self.file, f"{self.prefix}{key}.")
+
+    def string(self, key: str) -> str:
+        value = self.get(key)
+        if not isinstance(value, str):
+            self.fail(key, repr(value), "a string")
+        return value
+
+    def boolean(self, key: str) -> bool:
+        value = self.get(key)
+        if not isinstance(value, bool):
+            self.fail(key, repr(value), "true or false")
+        return value
+
+    def number(self, key: str, minimum: float, strict: bool = False,
+               below: float = math.inf) -> float:
+        value = self.get(key)
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
+                value):
+            self.fail(key, repr(value), "a finite number")
+        if value < minimum or (strict and value == minimum) or value >= below:
+            bound = f"{'>' if strict else '≥'} {minimum:g}"
+            self.fail(key, repr(value), f"a number {bound}" + (
+                f" and < {below:g}" if below < math.inf else ""))
+        return float(value)
+
+    def array(self, key: str, ndim: int, columns: int | None = None) -> np.ndarray:
+        value = self.get(key)
+        shape = "a list of numbers" if ndim == 1 else "a list of [x, y, z] points"
+        try:
+            array = np.array(value, dtype=float)
+        except (TypeError, ValueError):
+            self.fail(key, repr(value), shape)
+        if array.ndim != ndim or (columns is not None and array.shape[-1] != columns) or any(
+                isinstance(v, bool) for v in np.ravel(np.array(value, dtype=object))):
+            self.fail(key, repr(value), shape)
+        if not np.all(np.isfinite(array)):
+            self.fail(key, repr(value), "finite numbers (no nan or inf)")
+        return array
+
+    def done(self) -> None:
+        """Reject the keys nobody asked for (typos, keys from another version)."""
+        unknown = sorted(set(self.data) - self.used)
+        if unknown:
+            self.fail(unknown[0], "an unknown key",
+                      f"only {', '.join(sorted(self.used)) or 'no keys'}")

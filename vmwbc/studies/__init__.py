@@ -1,0 +1,9 @@
+"""Studies made of many runs: the paper's reproduction, goals moved, β and α_l, pushes, speed."""
+
+from vmwbc.exports import lazy_exports
+
+_MODULES = {
+    "reproduce": ("reproduce"),
+}
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
+__all__ = sorted(name for names in _MODULES.values() for name in names)

@@ -1,0 +1,133 @@
+"""``vmwbc reproduce``: the paper's results, from Fig. 1 to the three scenarios of §IV.
+
+Each scenario of §III runs with static and with variable weights. Each run's metrics are
+written as JSON and its every control step as a Rerun recording (``.rrd``); each scenario's two
+runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV, checked against
+the metrics, make a Markdown table. Runs go in parallel on the machine's cores; every output is
+written to a temporary name and moved into place, so a failed or interrupted reproduction leaves
+no half-written file.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+from tqdm import tqdm
+
+from vmwbc.files import save_json, save_text, write_atomically
+from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.runs.claims import check_claims, results_table
+from vmwbc.runs.runner import WEIGHTINGS, RunResult, run_scenario
+from vmwbc.runs.scenario import Scenario, load_scenario
+
+#: Fig. 1 of the paper: a 3D trajectory through 4 waypoints (positions in m, times in s).
+FIG1_WAYPOINTS = np.array(
+    [[0.0, 0.0, 0.0], [0.10, 0.25, 0.10], [0.30, 0.15, 0.25], [0.45, 0.35, 0.05]]
+)
+FIG1_TIMES = np.array([0.0, 2.0, 4.0, 6.0])
+#: The scenarios of §III, in the paper's order.
+PAPER_SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
+#: What ``vmwbc reproduce`` runs: the paper's scenarios, and the balance perturbation with hard
+#: CoP limits, the controller option reported beside it (README, *Conventions and departures*).
+REPRODUCED = (*PAPER_SCENARIOS, "balance_perturbation_cop_limits")
+
+
+@dataclass(frozen=True)
+class RunJob:
+    """One run of a reproduction: a scenario, a weighting, where its outputs go (if anywhere)."""
+
+    scenario: Scenario
+    weights: str
+    out: Path | None
+    qp: str = "dense"
+
+    @property
+    def stem(self) -> str:
+        """The run's file name without suffix, e.g. ``workspace_violation_static``."""
+        return f"{self.scenario.name}_{self.weights}"
+
+
+def run_job(job: RunJob) -> RunResult:
+    """Run one job; with an output folder, write its metrics JSON and its Rerun recording."""
+    if job.out is None:
+        return run_scenario(job.scenario, job.weights, qp=job.qp)
+    from vmwbc.views.recording import Recorder, file_recording
+
+    recording = file_recording(job.out / f"{job.stem}.rrd", recording_name=job.stem)
+    result = run_scenario(job.scenario, job.weights, qp=job.qp,
+                          observers=[Recorder(recording)])
+    save_json(job.out / f"{job.stem}.json", result.metrics)
+    return result
+
+
+def run_jobs(work: Sequence[RunJob], jobs: int, description: str) -> list[RunResult]:
+    """Run ``work`` on ``jobs`` processes with a progress bar; the results in ``work``'s order."""
+    results: dict[int, RunResult] = {}
+    with (ProcessPoolExecutor(max_workers=max(1, jobs)) as pool,
+          tqdm(total=len(work), desc=description, unit="run") as bar):
+        futures = {pool.submit(run_job, job): i for i, job in enumerate(work)}
+        for future in as_completed(futures):
+            i = futures[future]
+            results[i] = future.result()
+            bar.update()
+            bar.write(f"{work[i].stem}: {results[i].metrics['status']} in "
+                      f"{results[i].metrics['wall_time_s']:.1f} s")
+    return [results[i] for i in range(len(work))]
+
+
+def fig1(out: Path) -> Path:
+    """Fig. 1 of the paper, the GP variance of a 4-waypoint trajectory and its weights."""
+    from vmwbc.views.figures import fig1_variance_and_weights
+
+    target = out / "fig1_variance_and_weights.png"
+    figure = fig1_variance_and_weights(WaypointTrajectory(FIG1_WAYPOINTS, FIG1_TIMES))
+    write_atomically(target, lambda path: figure.savefig(path, dpi=120))
+    return target
+
+
+def save_scenario_figure(scenario: Scenario, results: dict[str, RunResult], out: Path) -> Path:
+    """The scenario's figure in the layout of Figs. 3(c)–5(c), static beside variable."""
+    from vmwbc.model.robot import load_robot
+    from vmwbc.views.figures import scenario_figure as draw
+
+    figure = draw(scenario.title, {w: results[w].samples for w in WEIGHTINGS},
+                  scenario.goal_margin,
+                  robot=load_robot() if scenario.claims == "constrained_configuration" else None,
+                  cop=scenario.claims == "balance_perturbation")
+    target = out / f"{scenario.name}.png"
+    write_atomically(target, lambda path: figure.savefig(path, dpi=100))
+    return target
+
+
+def reproduce(
+    out: Path,
+    scenarios: Sequence[str] | None = None,
+    qp: str = "dense",
+    jobs: int = 2,
+    progress: Callable[[str], None] = print,
+) -> dict[str, object]:
+    """Run the scenarios (:data:`REPRODUCED` by default) both ways; write the runs, figures and
+    claims table into ``out``.
+
+    Returns:
+        ``{"runs": [metrics, ...], "claims": [{"scenario", "claim", "holds"}, ...]}``.
+    """
+    matplotlib.use("Agg")
+    loaded = [load_scenario(name) for name in (scenarios or REPRODUCED)]
+    progress(f"Fig. 1: {fig1(out)}")
+    work = [RunJob(scenario, weights, out, qp) for scenario in loaded for weights in WEIGHTINGS]
+    results = {(job.scenario.name, job.weights): result
+               for job, result in zip(work, run_jobs(work, jobs, "scenario runs"), strict=True)}
+    for scenario in loaded:
+        by_weights = {w: results[scenario.name, w] for w in WEIGHTINGS}
+        progress(f"{scenario.title}: {save_scenario_figure(scenario, by_weights, out)}")
+    runs = [results[job.scenario.name, job.weights].metrics for job in work]
+    claims = check_claims(runs)
+    table = results_table(runs, claims)
+    save_text(out / "results.md", table)
+    return {"runs": runs, "claims": claims, "table": table}

@@ -1,0 +1,10 @@
+"""Views of a run: Rerun recordings of every control step, and the paper's figures."""
+
+from vmwbc.exports import lazy_exports
+
+_MODULES = {
+    "figures": ("fig1_variance_and_weights", "scenario_figure"),
+    "recording": ("Recorder", "file_recording", "notebook_viewer"),
+}
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
+__all__ = sorted(name for names in _MODULES.values() for name in names)

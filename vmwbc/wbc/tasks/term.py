@@ -1,0 +1,39 @@
+"""What every task gives the QP: a weighted least-squares term (eq. 2), and the gains check."""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Protocol
+
+import numpy as np
+
+from vmwbc.errors import check_non_negative
+from vmwbc.model.dynamics import DynamicsState
+
+
+class TaskTerm(NamedTuple):
+    r"""One weighted least-squares term :math:`(A\,x - b)^T \mathrm{diag}(w) (A\,x - b)`.
+
+    ``x`` is the block ``block`` of 𝕏 ('qdd', 'wrench' or 'tau'): a task touches one block only.
+    """
+
+    block: str
+    matrix: np.ndarray
+    target: np.ndarray
+    weights: np.ndarray
+
+
+class Task(Protocol):
+    """What the controller needs of a task: a name, and its term at a state and time.
+
+    The term's number of rows must stay the same for the whole run: the QP is built once.
+    """
+
+    name: str
+
+    def term(self, state: DynamicsState, t: float) -> TaskTerm:
+        """The task's term at ``state``, time ``t``."""
+
+
+def check_gains(kp: float, kd: float) -> tuple[float, float]:
+    """Proportional and derivative gains, finite and not negative."""
+    return float(check_non_negative("kp", kp)), float(check_non_negative("kd", kd))
