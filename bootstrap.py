@@ -2,16 +2,21 @@
 
     python3 bootstrap.py reproduce [ARGS...]   # set up, then `vmwbc reproduce ARGS...`
     python3 bootstrap.py test [PYTEST ARGS...] # set up, then the whole test suite
+    python3 bootstrap.py lock                  # re-resolve pyproject.toml into requirements.lock
 
 Only Python ≥ 3.11 with pip is needed. The first call creates `.venv/` and installs the package
-in editable mode with its dev extra; later calls reinstall only when `pyproject.toml` changed,
-so they start at once.
+in editable mode with its dev extra, every dependency at the version `requirements.lock` pins
+(the versions the stored notebook outputs were made with); later calls reinstall only when
+`pyproject.toml` or the lock changed, so they start at once. Outside the repo, the set-up writes
+Rerun's own user setting that turns its analytics off (`~/.config/rerun/`; `rerun analytics
+enable` undoes it), and the first run caches the iCub's cleaned URDFs in `~/.cache/vmwbc`.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import shutil
 import subprocess
 import sys
 import venv
@@ -21,12 +26,13 @@ ROOT = Path(__file__).resolve().parent
 VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
 STAMP = VENV / ".vmwbc-installed"
+LOCK = ROOT / "requirements.lock"
 
 
 def install_stamp() -> str:
-    """What the installed environment depends on: the project file and this Python."""
-    project = (ROOT / "pyproject.toml").read_bytes()
-    return hashlib.sha256(project + sys.version.encode()).hexdigest()
+    """What the installed environment depends on: the project file, the lock and this Python."""
+    inputs = (ROOT / "pyproject.toml").read_bytes() + LOCK.read_bytes()
+    return hashlib.sha256(inputs + sys.version.encode()).hexdigest()
 
 
 def set_up() -> None:
@@ -38,20 +44,44 @@ def set_up() -> None:
         venv.create(VENV, with_pip=True)
     if STAMP.exists() and STAMP.read_text() == install_stamp():
         return
-    print("bootstrap.py: installing vmwbc and its dependencies (about a minute)", flush=True)
+    print("bootstrap.py: installing vmwbc and its locked dependencies (about a minute)",
+          flush=True)
     pip = [str(BIN / "python"), "-m", "pip", "install", "--disable-pip-version-check", "-q"]
-    subprocess.run([*pip, "-e", f"{ROOT}[dev]"], check=True)
-    # Rerun's analytics would try the network, which these machines do not have.
+    subprocess.run([*pip, "-c", str(LOCK), "-e", f"{ROOT}[dev]"], check=True)
+    print("bootstrap.py: turning off Rerun's analytics (its user setting in ~/.config/rerun/)",
+          flush=True)
     subprocess.run([str(BIN / "rerun"), "analytics", "disable"], check=True,
                    stdout=subprocess.DEVNULL)
     STAMP.write_text(install_stamp())
 
 
+def lock() -> None:
+    """Resolve pyproject.toml's ranges afresh in a scratch environment, and pin the result.
+
+    After it, `python3 bootstrap.py test` installs the new versions; re-record the notebooks'
+    outputs with them (README, *Refreshing the lock*) and commit both together.
+    """
+    scratch = ROOT / ".venv-lock"
+    venv.create(scratch, with_pip=True, clear=True)
+    python = str(scratch / BIN.name / "python")
+    subprocess.run([python, "-m", "pip", "install", "--disable-pip-version-check", "-q",
+                    f"{ROOT}[dev]"], check=True)
+    frozen = subprocess.run([python, "-m", "pip", "freeze", "--all", "--exclude", "pip",
+                             "--exclude", "vmwbc"], check=True, capture_output=True, text=True)
+    LOCK.write_text("# Every package the README's commands install, at the version the stored\n"
+                    "# notebook outputs were made with. Written by `python3 bootstrap.py lock`.\n"
+                    + frozen.stdout)
+    shutil.rmtree(scratch)
+
+
 def main(argv: list[str]) -> int:
     """Set up, then run `vmwbc reproduce` or the test suite with the remaining arguments."""
-    if not argv or argv[0] not in ("reproduce", "test"):
+    if not argv or argv[0] not in ("reproduce", "test", "lock"):
         print(__doc__, file=sys.stderr)
         return 2
+    if argv[0] == "lock":
+        lock()
+        return 0
     set_up()
     environment = {**os.environ, "MPLBACKEND": "Agg"}
     if argv[0] == "reproduce":

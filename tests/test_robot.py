@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 
 from vmwbc.errors import VmwbcInputError
-from vmwbc.model import robot as robot_module
+from vmwbc.model import urdf
 from vmwbc.model.robot import ROBOT_NAME, Robot, load_posture, load_robot
 
 
@@ -101,8 +101,8 @@ def test_cached_urdfs_are_reused_and_named_by_source_hash(
     again = load_robot()
     assert again.urdf_path == robot.urdf_path
     assert again.urdf_path.stat().st_mtime_ns == written
-    assert not list(cache.glob("*.tmp"))
-    monkeypatch.setattr(robot_module, "CLEANER_VERSION", robot_module.CLEANER_VERSION + 1)
+    assert not list(cache.glob("*.partial-*"))
+    monkeypatch.setattr(urdf, "CLEANER_VERSION", urdf.CLEANER_VERSION + 1)
     assert load_robot().urdf_path != robot.urdf_path
 
 

@@ -7,11 +7,11 @@ while ``from vmwbc import run_scenario`` or ``vmwbc.run_scenario`` finds the nam
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Mapping, MutableMapping
+from collections.abc import Callable, Mapping, MutableMapping, Sequence
 
 
 def lazy_exports(package: str, namespace: MutableMapping[str, object],
-                 modules: Mapping[str, tuple[str, ...]],
+                 modules: Mapping[str, Sequence[str]],
                  ) -> tuple[Callable[[str], object], Callable[[], list[str]]]:
     """The ``__getattr__`` and ``__dir__`` of ``package`` that export ``modules``' names.
 

@@ -8,9 +8,9 @@ weights (:mod:`~vmwbc.method.weights`, eqs. 5–6).
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "trajectory": ("TrajectorySample", "WaypointTrajectory"),
-    "variance": ("demonstration_variance", "squared_exponential", "waypoint_variance"),
-    "weights": ("VarianceWeights", "variance_to_weights"),
+    "trajectory": ["TrajectorySample", "WaypointTrajectory"],
+    "variance": ["demonstration_variance", "squared_exponential", "waypoint_variance"],
+    "weights": ["VarianceWeights", "variance_to_weights"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

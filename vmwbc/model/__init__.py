@@ -8,9 +8,9 @@ state (eq. 4), and :mod:`~vmwbc.model.support` the polygon of support of the fee
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "dynamics": ("DynamicsState", "FrameKinematics", "compute_dynamics"),
-    "robot": ("Robot", "load_posture", "load_robot"),
-    "support": ("convex_hull", "polygon_margin", "support_polygon"),
+    "dynamics": ["DynamicsState", "FrameKinematics", "compute_dynamics"],
+    "robot": ["Robot", "load_posture", "load_robot"],
+    "support": ["convex_hull", "polygon_margin", "support_polygon"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

@@ -9,9 +9,9 @@ A scenario file (:mod:`~vmwbc.runs.scenario`) → a run with static or variable 
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "claims": ("check_claims", "results_table"),
-    "runner": ("RunEvent", "RunResult", "RunSetup", "run_scenario"),
-    "scenario": ("Scenario", "known_scenarios", "load_scenario"),
+    "claims": ["check_claims", "results_table"],
+    "runner": ["RunEvent", "RunResult", "RunSetup", "run_scenario"],
+    "scenario": ["Scenario", "known_scenarios", "load_scenario"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

@@ -3,8 +3,8 @@
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "pushes": ("Push", "parse_push"),
-    "world": ("TIME_STEP", "World"),
+    "pushes": ["Push", "parse_push"],
+    "world": ["TIME_STEP", "World"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

@@ -3,8 +3,8 @@
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "figures": ("fig1_variance_and_weights", "scenario_figure"),
-    "recording": ("Recorder", "file_recording", "notebook_viewer"),
+    "figures": ["fig1_variance_and_weights", "scenario_figure"],
+    "recording": ["Recorder", "file_recording", "notebook_viewer"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

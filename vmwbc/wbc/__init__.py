@@ -9,10 +9,10 @@ limits, :mod:`~vmwbc.wbc.controller` writes the problem in cvxpy and solves it, 
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "tasks": ("CoPTask", "HandPositionTask", "PostureTask", "Regularization", "Task", "TaskTerm",
-              "WaistHeightTask"),
-    "controller": ("ControllerSettings", "QPSolution", "WholeBodyQP"),
-    "layout": ("VariableLayout"),
+    "tasks": ["CoPTask", "HandPositionTask", "PostureTask", "Regularization", "Task", "TaskTerm",
+              "WaistHeightTask"],
+    "controller": ["ControllerSettings", "QPSolution", "WholeBodyQP"],
+    "layout": ["VariableLayout"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

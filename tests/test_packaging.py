@@ -1,0 +1,171 @@
+"""The package as a user installs it: a locked environment, a layered tree, a working wheel."""
+
+from __future__ import annotations
+
+import ast
+import json
+import os
+import subprocess
+import sys
+import tomllib
+from importlib import metadata
+from pathlib import Path
+
+import pytest
+from packaging.requirements import Requirement
+
+import vmwbc
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "vmwbc"
+
+#: The tree's layers, lowest first: a module may import only from its own layer or below, and
+#: within a layer of several subpackages only from its own subpackage.
+LAYERS = [
+    {"vmwbc.errors", "vmwbc.frames", "vmwbc.files", "vmwbc.package_data", "vmwbc.exports"},
+    {"vmwbc.method"},
+    {"vmwbc.model"},
+    {"vmwbc.sim", "vmwbc.wbc"},
+    {"vmwbc.runs"},
+    {"vmwbc.views"},
+    {"vmwbc.studies"},
+    {"vmwbc.course"},
+    {"vmwbc.cli", "vmwbc"},
+]
+
+
+def _locked() -> dict[str, str]:
+    lines = (ROOT / "requirements.lock").read_text().splitlines()
+    pins = [line.split("==") for line in lines if line and not line.startswith("#")]
+    return {_normal(name): version for name, version in pins}
+
+
+def _normal(name: str) -> str:
+    """A distribution name as the lock and pip compare it (PEP 503, less the dots)."""
+    return name.lower().replace("_", "-")
+
+
+def test_the_lock_pins_every_package_of_this_environment() -> None:
+    locked = _locked()
+    for dist in metadata.distributions():
+        name = _normal(dist.metadata["Name"])
+        if name in ("vmwbc", "pip"):
+            continue
+        assert locked.get(name) == dist.version, (
+            f"{name} {dist.version} is installed but the lock says {locked.get(name)}: "
+            "run `python3 bootstrap.py lock` and re-record the notebooks")
+
+
+def test_the_lock_satisfies_the_ranges_of_pyproject() -> None:
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    locked = _locked()
+    wanted = [*project["dependencies"],
+              *(r for extra in project["optional-dependencies"].values() for r in extra)]
+    for text in wanted:
+        requirement = Requirement(text)
+        version = locked.get(_normal(requirement.name))
+        assert version is not None, f"{requirement.name} is not in requirements.lock"
+        assert requirement.specifier.contains(version, prereleases=True), (
+            f"requirements.lock pins {requirement.name}=={version}, outside {requirement}")
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _layer(module: str) -> tuple[int, str]:
+    """The layer of ``module`` and the unit (subpackage or top-level module) it belongs to."""
+    for level, units in enumerate(LAYERS):
+        for unit in sorted(units, key=len, reverse=True):
+            if module == unit or (unit != "vmwbc" and module.startswith(unit + ".")):
+                return level, unit
+    raise AssertionError(f"{module} is in no layer of tests/test_packaging.py")
+
+
+def _imports(path: Path) -> set[str]:
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("vmwbc"):
+            found.add(node.module)
+        elif isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names if alias.name.startswith("vmwbc")}
+    return found
+
+
+def test_imports_point_down_the_layers_only() -> None:
+    upward = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        module = _module_name(path)
+        level, unit = _layer(module)
+        for target in _imports(path):
+            if module == "vmwbc" or target == "vmwbc":
+                continue  # the top-level package exports every layer's names
+            target_level, target_unit = _layer(target)
+            if target_level > level or (target_level == level and target_unit != unit
+                                        and level > 0):
+                upward.append(f"{module} imports {target}")
+    assert not upward, "imports against the layers: " + "; ".join(upward)
+
+
+def test_every_subpackage_is_in_the_wheel_list() -> None:
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+                 ["packages"])
+    found = {_module_name(path) for path in PACKAGE.rglob("__init__.py")}
+    assert found | {"vmwbc.data"} == listed
+
+
+def test_every_public_name_resolves() -> None:
+    for name in vmwbc.__all__:
+        assert getattr(vmwbc, name) is not None, name
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """vmwbc built into a wheel and installed into a folder of its own, outside the clone."""
+    work = tmp_path_factory.mktemp("wheel")
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
+                    "-q", "-w", str(work / "dist"), str(ROOT)], check=True,
+                   stdout=subprocess.DEVNULL)
+    wheel = next((work / "dist").glob("vmwbc-*.whl"))
+    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q",
+                    "--target", str(work / "site"), str(wheel)], check=True,
+                   stdout=subprocess.DEVNULL)
+    return work
+
+
+def _environment(site: Path) -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": str(site), "MPLBACKEND": "Agg"}
+
+
+def test_the_wheel_carries_its_data_and_imports_from_its_own_folder(installed: Path) -> None:
+    site = installed / "site"
+    assert (site / "vmwbc" / "data" / "scenarios" / "balance_perturbation.toml").is_file()
+    assert (site / "vmwbc" / "data" / "postures" / "standing.toml").is_file()
+    assert not (site / "vmwbc" / "data" / "images").exists()  # the README's pictures stay out
+    where = subprocess.run(
+        [sys.executable, "-c", "import vmwbc, vmwbc.data; print(vmwbc.__file__); "
+         "print(vmwbc.data.__file__)"],
+        cwd=installed, env=_environment(site), check=True, capture_output=True, text=True)
+    for line in where.stdout.split():
+        assert Path(line).is_relative_to(site), f"{line} is not the installed copy"
+
+
+def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed: Path) -> None:
+    site, elsewhere = installed / "site", installed / "elsewhere"
+    elsewhere.mkdir()
+    before = _files(site)
+    run = subprocess.run(
+        [sys.executable, str(site / "bin" / "vmwbc"), "run", "balance_perturbation",
+         "--weights", "variable", "--duration", "0.2", "--json", "out/run.json",
+         "--rrd", "out/run.rrd"],
+        cwd=elsewhere, env=_environment(site), capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    metrics = json.loads((elsewhere / "out" / "run.json").read_text())
+    assert metrics["scenario"] == "balance_perturbation" and metrics["status"] == "completed"
+    assert (elsewhere / "out" / "run.rrd").stat().st_size > 0
+    assert _files(site) == before  # the outputs went where the user asked, not into the package
+
+
+def _files(folder: Path) -> set[Path]:
+    return {path for path in folder.rglob("*") if "__pycache__" not in path.parts}
