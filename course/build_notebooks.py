@@ -358,11 +358,14 @@ is zero, and half-way to the middle waypoint ($t = 0.5$ s) the target is mostly 
 trajectory's feedforward acceleration and the PD on the lag behind it.
 """),
     code("""
-from vmwbc.model.dynamics import compute_dynamics
-from vmwbc.model.robot import load_posture, load_robot
-from vmwbc.method.weights import VarianceWeights
-from vmwbc.wbc.tasks import HandPositionTask
-from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc import (
+    HandPositionTask,
+    VarianceWeights,
+    WaypointTrajectory,
+    compute_dynamics,
+    load_posture,
+    load_robot,
+)
 
 if term_feedback.passed:
     robot = load_robot()

@@ -13,7 +13,7 @@ repository's root::
 and prints what it looked at. Where the sentence holds on this robot, the cell asserts it and the
 text says so; where it does not, the text says so plainly and the cell asserts ``not holds``, the
 printed values showing what happens instead. Which way each sentence goes is only known after the
-runs, so executing a notebook writes its verdicts to ``results/notebooks/NN_verdicts.json``
+runs, so executing a notebook writes its verdicts to ``notebooks/results/NN_verdicts.json``
 (git-ignored); if they differ from the ones its text was built with (:data:`LAST_VERDICTS`, or
 that file from a previous build), the notebook is rebuilt with the new verdicts and executed
 again. Paste the verdicts printed at the end into :data:`LAST_VERDICTS` to spare a fresh clone
@@ -32,12 +32,12 @@ import nbformat
 from nbclient import NotebookClient
 
 HERE = Path(__file__).resolve().parent
-VERDICTS_DIR = HERE.parent / "results" / "notebooks"
+VERDICTS_DIR = HERE / "results"
 KERNELSPEC = {"display_name": "Python 3", "language": "python", "name": "python3"}
 PAPER = '*Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body ' \
     'Control"'
 
-#: The verdicts of the last build (used when ``results/notebooks/NN_verdicts.json`` is absent).
+#: The verdicts of the last build (used when ``notebooks/results/NN_verdicts.json`` is absent).
 LAST_VERDICTS: dict[str, dict[str, bool]] = {
     "04": {"A1": True, "A2": False, "A3": True, "A4": True, "A5": True, "B1": True,
            "B2": True, "B3": False},
@@ -104,22 +104,19 @@ def check_cells(check: Check, holds: bool) -> list[Cell]:
 # ---------------------------------------------------------------------------------------------
 
 BASE_IMPORTS = {
-    "vmwbc.runs.claims": ["check_claims"],
-    "vmwbc.views.figures": ["scenario_figure"],
-    "vmwbc.views.recording": ["Recorder", "file_recording", "notebook_viewer"],
-    "vmwbc.model.robot": ["load_robot"],
-    "vmwbc.runs.runner": ["run_scenario"],
-    "vmwbc.runs.scenario": ["SCENARIO_DIR", "load_scenario"],
+    "vmwbc": ["Recorder", "check_claims", "file_recording", "load_robot", "load_scenario",
+              "notebook_viewer", "run_scenario", "scenario_figure"],
 }
 
 
 def setup(stdlib: tuple[str, ...] = (), **imports: str) -> Cell:
-    """The first code cell: the imports (vmwbc's by module, e.g. ``claims="reached"``), the
-    output folder, the robot."""
+    """The first code cell: the imports (vmwbc's by module, e.g. ``runs__claims="reached"``
+    for ``vmwbc.runs.claims``), the output folder, the robot."""
     modules = {module: list(names) for module, names in BASE_IMPORTS.items()}
     for module, names in imports.items():
-        modules.setdefault(f"vmwbc.{module}", []).extend(names.split())
-    lines = ["%matplotlib inline", *sorted(["import json", *stdlib], key=lambda line: (
+        modules.setdefault(f"vmwbc.{module.replace('__', '.')}", []).extend(names.split())
+    lines = ["%matplotlib inline", *sorted(["import json", "from pathlib import Path", *stdlib],
+                                           key=lambda line: (
         not line.startswith("import "), line)), "",
              "import matplotlib.pyplot as plt", "import numpy as np", ""]
     for module in sorted(modules):
@@ -130,8 +127,7 @@ def setup(stdlib: tuple[str, ...] = (), **imports: str) -> Cell:
                 f"    {name},\n" for name in names.split(", ")) + ")"
         lines.append(line)
     lines += ["", "np.set_printoptions(precision=3, suppress=True)",
-              "ROOT = SCENARIO_DIR.parents[1]            # the repository",
-              'OUT = ROOT / "results" / "notebooks"      # git-ignored, as all of results/',
+              'OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run',
               "OUT.mkdir(parents=True, exist_ok=True)",
               "robot = load_robot()"]
     return code("\n".join(lines))
@@ -202,7 +198,7 @@ for weights in ("static", "variable"):
     runs[weights] = run_scenario(scenario, weights, observers=[recorder])
     metrics = runs[weights].metrics
     print(f"{weights}: {metrics['status']} after {metrics['sim_time_s']:.2f} s,"
-          f" recording {path.relative_to(ROOT)}")
+          f" recording {path}")
     for name, task in metrics["tasks"].items():
         when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "missed"
         print(f"  {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when}")
@@ -218,8 +214,8 @@ differ only in the hand tasks' weights: **static** is eq. 6 with the variance fo
 $W = I/\\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
 early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
 
-Each run is recorded by a `Recorder` into a Rerun file (`.rrd`) in `results/notebooks/`
-(git-ignored). Both runs take a while: the whole scenario is simulated, step by step.
+Each run is recorded by a `Recorder` into a Rerun file (`.rrd`) in `results/` beside the
+notebook (git-ignored). Both runs take a while: the whole scenario is simulated, step by step.
 """
 
 VIEWER_TEXT = """
@@ -247,7 +243,7 @@ def summary_cells(number: str, claim_runs: str = "[static, variable]", extra_run
 
 The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
 for these runs{extra_runs}, then every sentence checked above. The verdicts are also written to
-`results/notebooks/{number}_verdicts.json`, from which `notebooks/build_scenario_notebooks.py`
+`results/{number}_verdicts.json` beside it, from which `notebooks/build_scenario_notebooks.py`
 writes this notebook's text.
 """),
         code(f'''
@@ -458,8 +454,8 @@ In this notebook you will:
    holds on this robot, and a plain statement of what happens where it does not.
 """),
     setup(("from dataclasses import replace",),
-          claims="AT_LIMIT_DEG balanced joints_at_limit joints_move_away reached",
-          monitor="LEFT_ARM_JOINTS"),
+          runs__claims="AT_LIMIT_DEG balanced joints_at_limit joints_move_away reached",
+          frames="LEFT_ARM_JOINTS"),
     HELPERS,
     md("""
 ## 1. The scenario
@@ -650,7 +646,7 @@ In this notebook you will:
 5. go through §IV-B sentence by sentence, each checked against the data: an `assert` where it
    holds on this robot, and a plain statement of what happens where it does not.
 """),
-    setup(claims="balanced one_then_the_other reached"),
+    setup(runs__claims="balanced one_then_the_other reached"),
     HELPERS,
     md("""
 ## 1. The scenario
@@ -822,7 +818,7 @@ class SoleCoPs:
             row.append(polygon_margin(corners[:, :2], origins[k, :2]))
         self.margins.append(row)
 
-    def event(self, t, text):
+    def event(self, event):
         pass
 
     def finish(self, metrics):
@@ -874,8 +870,8 @@ In this notebook you will:
    holds on this robot, and a plain statement of what happens where it does not;
 6. run the same sweep with hard CoP limits and compare.
 """),
-    setup(claims="balanced reached", monitor="SOLES polygon_margin",
-          recording="sole_contact_arrows"),
+    setup(runs__claims="balanced reached", frames="SOLES", model__support="polygon_margin",
+          views__recording="sole_contact_arrows"),
     HELPERS,
     md("""
 ## 1. The scenario
@@ -984,13 +980,18 @@ import subprocess
 import sys
 from pathlib import Path
 
-from vmwbc.runs.claims import check_claims, results_table
-from vmwbc.views.recording import Recorder, file_recording, notebook_viewer
-from vmwbc.runs.runner import run_scenario
-from vmwbc.runs.scenario import SCENARIO_DIR, known_scenarios, load_scenario
+from vmwbc import (
+    Recorder,
+    check_claims,
+    file_recording,
+    known_scenarios,
+    load_scenario,
+    notebook_viewer,
+    results_table,
+    run_scenario,
+)
 
-ROOT = SCENARIO_DIR.parents[1]            # the repository
-OUT = ROOT / "results" / "notebooks"      # git-ignored, as all of results/
+OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
 print("scenarios:", ", ".join(known_scenarios()))
 '''),
     md("""
@@ -1012,8 +1013,8 @@ recorder = Recorder(file_recording(path, recording_name="workspace_violation_var
 result = run_scenario(scenario, "variable", observers=[recorder])
 print(f"{scenario.title}, variable weights: {result.metrics['status']},"
       f" {len(result.samples)} control steps")
-for t, text in result.events:
-    print(f"  {t:.2f} s: {text}")
+for event in result.events:
+    print(f"  {event.t:.2f} s ({event.severity}): {event.text}")
 assert path.is_file() and recorder.finished
 '''),
     md("""
@@ -1042,12 +1043,14 @@ print(json.dumps(metrics, indent=1))
     md("""
 ## 3. Its recording
 
-The recording is a file, `results/notebooks/quickstart_workspace_violation_variable.rrd`. Outside
-Jupyter, open it with the Rerun viewer installed in `.venv/`:
+The recording is a file, `results/quickstart_workspace_violation_variable.rrd` beside this
+notebook. Outside Jupyter, open it with the Rerun viewer installed in `.venv/` (from the
+repository's root):
 
 ```bash
-.venv/bin/rerun results/notebooks/quickstart_workspace_violation_variable.rrd
-.venv/bin/rerun --serve-web results/notebooks/quickstart_workspace_violation_variable.rrd
+.venv/bin/rerun notebooks/results/quickstart_workspace_violation_variable.rrd
+.venv/bin/rerun --serve-web --bind 127.0.0.1 \\
+    notebooks/results/quickstart_workspace_violation_variable.rrd
 ```
 
 The first opens a window; the second serves the viewer on this machine, to open in a browser at
@@ -1055,7 +1058,7 @@ the address it prints (useful on a machine without a display). The same run from
 line, recording included, is `vmwbc run workspace_violation --weights variable --rrd FILE`:
 """),
     code('''
-print("recording:", path.relative_to(ROOT))
+print("recording:", path)
 help_text = subprocess.run([Path(sys.executable).parent / "vmwbc", "run", "--help"],
                            capture_output=True, text=True, check=True,
                            env={**os.environ, "COLUMNS": "100"}).stdout   # a fixed width

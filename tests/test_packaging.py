@@ -169,3 +169,23 @@ def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed: Path
 
 def _files(folder: Path) -> set[Path]:
     return {path for path in folder.rglob("*") if "__pycache__" not in path.parts}
+
+
+def test_the_readme_table_names_every_module_and_folder() -> None:
+    readme = (ROOT / "README.md").read_text()
+    table = readme[readme.index("## The package"):readme.index("## Conventions")]
+    rows = [line for line in table.splitlines() if line.startswith("| `")]
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if path.name == "__init__.py" and path.parent == PACKAGE:
+            continue
+        relative = path.relative_to(PACKAGE)
+        folder = f"`vmwbc/{relative.parts[0]}/`" if len(relative.parts) > 1 else None
+        if folder is None:
+            assert any(f"`vmwbc/{path.name}`" in row or f"`{path.name}`" in row.split("|")[1]
+                       for row in rows), f"{relative} is not in the README's package table"
+            continue
+        row = next((row for row in rows if row.startswith(f"| {folder}")), None)
+        assert row is not None, f"{folder} has no row in the README's package table"
+        if path.name != "__init__.py" and relative.parts[1] != "tasks":
+            if relative.parts[0] != "course":
+                assert f"`{path.name}`" in row, f"{relative} is not named in its folder's row"
