@@ -143,3 +143,37 @@ def test_numbers_read_are_finite_floats():
         for hand in load_scenario(name).hands:
             assert all(math.isfinite(v) for v in (hand.beta, hand.kp, hand.kd))
             assert np.all(np.isfinite(hand.waypoints))
+
+
+def test_profile_and_torso_weight_are_optional_with_the_old_defaults():
+    scenario = load_scenario("workspace_violation")
+    assert all(hand.profile == "stop" for hand in scenario.hands)
+    assert scenario.balance.torso_weight == 0.0
+
+
+def test_profile_through_and_torso_weight_are_read(tmp_path):
+    text = shipped().replace("beta = 1.0", 'profile = "through"\nbeta = 1.0')
+    text = text.replace("posture_kp = 10.0", "posture_kp = 10.0\ntorso_weight = 0.3")
+    scenario = load_scenario(write(tmp_path, text))
+    assert all(hand.profile == "through" for hand in scenario.hands)
+    assert scenario.balance.torso_weight == 0.3
+
+
+@pytest.mark.parametrize(("old", "new", "key", "expected"), [
+    ("beta = 1.0", 'profile = "smooth"\nbeta = 1.0', "tasks.left_hand.profile",
+     "one of 'stop', 'through'"),
+    ("beta = 1.0", "profile = 1\nbeta = 1.0", "tasks.left_hand.profile", "a string"),
+    ("beta = 1.0", 'profile = "through"\nvia = [[0.1, 0.3, 0.6], [0.1, 0.5, 0.6]]\nbeta = 1.0',
+     "tasks.left_hand.via", "none with profile 'through'"),
+    ("posture_kp = 10.0", "posture_kp = 10.0\ntorso_weight = -1.0", "balance.torso_weight",
+     "≥ 0"),
+    ("posture_kp = 10.0", 'posture_kp = 10.0\ntorso_weight = "high"', "balance.torso_weight",
+     "a finite number"),
+])
+def test_a_bad_profile_or_torso_weight_is_refused_in_one_line(tmp_path, old, new, key, expected):
+    path = write(tmp_path, shipped().replace(old, new, 1))
+    with pytest.raises(ScenarioError) as error:
+        load_scenario(path)
+    message = str(error.value)
+    assert message.startswith(f"{path}: {key}:") and expected in message
+    assert "\n" not in message

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vmwbc import VmwbcInputError
-from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.method.trajectory import ThroughWaypointTrajectory, WaypointTrajectory, make_trajectory
 
 
 @st.composite
@@ -159,3 +159,118 @@ def test_no_via_is_unchanged():
 def test_bad_via_is_rejected(via):
     with pytest.raises(VmwbcInputError, match=r"^via: got .*expected"):
         WaypointTrajectory(SWEEP_WAYPOINTS, SWEEP_TIMES, via=via)
+
+
+# The 'through' profile: one minimum-jerk path through the middle waypoints, without stopping.
+
+
+@st.composite
+def through_trajectories(draw):
+    n = draw(st.integers(2, 6))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    waypoints = rng.uniform(-0.5, 0.5, size=(n, 3))
+    times = np.concatenate([[rng.uniform(0, 1)], rng.uniform(0.5, 3.0, size=n - 1)]).cumsum()
+    return ThroughWaypointTrajectory(waypoints, times)
+
+
+@settings(max_examples=40, deadline=None)
+@given(through_trajectories())
+def test_through_passes_exactly_through_each_waypoint_at_its_time(trajectory):
+    sample = trajectory.sample(trajectory.times)
+    assert np.abs(sample.position - trajectory.waypoints).max() <= 1e-9
+    assert np.abs(trajectory.path[trajectory.waypoint_samples] - trajectory.waypoints).max() <= 1e-9
+
+
+@settings(max_examples=40, deadline=None)
+@given(through_trajectories())
+def test_through_starts_and_ends_at_rest_and_clamps_outside(trajectory):
+    t = np.array([trajectory.start_time - 1.0, trajectory.start_time, trajectory.end_time,
+                  trajectory.end_time + 2.0])
+    sample = trajectory.sample(t)
+    assert np.abs(sample.velocity).max() <= 1e-9
+    assert np.abs(sample.acceleration).max() <= 1e-7
+    np.testing.assert_array_equal(sample.position[-2:], [trajectory.goal] * 2)
+    np.testing.assert_array_equal(sample.position[:2], [trajectory.waypoints[0]] * 2)
+
+
+@settings(max_examples=30, deadline=None)
+@given(through_trajectories())
+def test_through_is_c2_across_its_waypoints(trajectory):
+    """One-sided limits of position, velocity and acceleration agree at every middle waypoint,
+    and the jerk (the numerical derivative of the acceleration) stays bounded across it."""
+    eps = 1e-7
+    for t in trajectory.times[1:-1]:
+        before, after = trajectory.sample(t - eps), trajectory.sample(t + eps)
+        assert np.abs(before.position - after.position).max() <= 1e-6
+        assert np.abs(before.velocity - after.velocity).max() <= 1e-5
+        assert np.abs(before.acceleration - after.acceleration).max() <= 1e-3
+        h = 1e-4
+        jerk_before = (trajectory.sample(t - h).acceleration
+                       - trajectory.sample(t - 2 * h).acceleration) / h
+        jerk_after = (trajectory.sample(t + 2 * h).acceleration
+                      - trajectory.sample(t + h).acceleration) / h
+        assert np.abs(jerk_before - jerk_after).max() <= 1e-2 * max(1.0, np.abs(jerk_before).max())
+
+
+def test_through_does_not_stop_at_a_middle_waypoint():
+    trajectory = ThroughWaypointTrajectory([[0, 0, 0], [0.2, 0.1, 0.0], [0.4, 0.2, 0.0]],
+                                           [0.0, 3.05, 6.1])
+    stop = WaypointTrajectory(trajectory.waypoints, trajectory.times)
+    assert np.linalg.norm(trajectory.sample(3.05).velocity) > 0.05
+    assert np.linalg.norm(stop.sample(3.05).velocity) <= 1e-12
+
+
+def test_through_derivatives_are_consistent():
+    trajectory = ThroughWaypointTrajectory([[0, 0, 0], [0.2, -0.1, 0.3], [0.1, 0.1, 0.1]],
+                                           [0, 1.5, 4])
+    t = np.linspace(0.05, 3.95, 400)
+    h = 1e-6
+    numeric_v = (trajectory.sample(t + h).position - trajectory.sample(t - h).position) / (2 * h)
+    numeric_a = (trajectory.sample(t + h).velocity - trajectory.sample(t - h).velocity) / (2 * h)
+    np.testing.assert_allclose(trajectory.sample(t).velocity, numeric_v, atol=1e-6)
+    np.testing.assert_allclose(trajectory.sample(t).acceleration, numeric_a, atol=1e-5)
+
+
+def test_through_with_two_waypoints_is_the_minimum_jerk_segment():
+    waypoints, times = [[0, 0, 0], [0.3, -0.2, 0.1]], [0.5, 3.0]
+    t = np.linspace(0.0, 3.5, 200)
+    through = ThroughWaypointTrajectory(waypoints, times).sample(t)
+    stop = WaypointTrajectory(waypoints, times).sample(t)
+    np.testing.assert_allclose(through.position, stop.position, atol=1e-12)
+    np.testing.assert_allclose(through.velocity, stop.velocity, atol=1e-10)
+    np.testing.assert_allclose(through.acceleration, stop.acceleration, atol=1e-9)
+
+
+def test_through_variance_is_zero_at_waypoints_and_high_between():
+    trajectory = ThroughWaypointTrajectory([[0, 0, 0], [0.2, -0.1, 0.3], [0.4, 0.2, 0.1]],
+                                           [0, 2, 4])
+    np.testing.assert_allclose(trajectory.variance(trajectory.times), 0.0, atol=1e-12)
+    np.testing.assert_allclose(trajectory.weights(trajectory.times, beta=2.0), 0.5)
+    between = trajectory.weights(np.array([1.0, 3.0]), beta=2.0)
+    assert np.all(between < 0.5) and np.all(between >= 0.01 / 2.0)
+    assert np.all(trajectory.variance(np.array([1.0, 3.0])).sum(axis=1)
+                  > 0.1 * trajectory.max_variance)
+
+
+def test_make_trajectory_picks_the_profile():
+    waypoints, times = [[0, 0, 0], [0.2, 0.1, 0.0], [0.4, 0.2, 0.0]], [0.0, 1.0, 2.0]
+    assert type(make_trajectory(waypoints, times)) is WaypointTrajectory
+    assert type(make_trajectory(waypoints, times, "through")) is ThroughWaypointTrajectory
+    with pytest.raises(VmwbcInputError, match=r"^profile: got 'smooth', expected one of stop, "):
+        make_trajectory(waypoints, times, "smooth")
+    with pytest.raises(VmwbcInputError, match=r"^via: got .*expected none"):
+        make_trajectory(waypoints, times, "through", via=np.zeros((2, 3)))
+
+
+@pytest.mark.parametrize(
+    ("waypoints", "times", "name"),
+    [
+        ([[0, 0, 0]], [0], "waypoints"),
+        ([[0, 0, 0], [1, 1, 1]], [1, 1], "times"),
+        ([[0, 0, np.inf], [1, 1, 1]], [0, 1], "waypoints"),
+    ],
+)
+def test_through_bad_input_names_the_argument(waypoints, times, name):
+    with pytest.raises(VmwbcInputError, match=f"^{name}: got .*expected"):
+        ThroughWaypointTrajectory(waypoints, times)

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import BSpline, make_interp_spline
 
 from vmwbc.errors import VmwbcInputError, as_finite_array, check_positive, check_strictly_increasing
 from vmwbc.method.variance import waypoint_variance
@@ -187,3 +188,81 @@ class WaypointTrajectory:
         when several tasks are normalised together (eq. 5).
         """
         return VarianceWeights(self, beta, max_scaled_variance, normalizer)(t)
+
+
+#: The time profiles a hand task's trajectory may follow (the scenario key ``profile``).
+PROFILES = ("stop", "through")
+
+
+class ThroughWaypointTrajectory(WaypointTrajectory):
+    r"""A trajectory that passes through its middle waypoints without stopping (like Fig. 1).
+
+    Per DoF, the path is the quintic spline through the waypoints at their times, at rest at both
+    ends (:math:`\dot{\mathbf{r}} = \ddot{\mathbf{r}} = 0` at :math:`t_1` and :math:`t_{N_\lambda}`)
+    and continuous up to its fourth derivative at the middle waypoints. Of all the C² paths
+    through the waypoints at those times with those end conditions it is the one of least jerk,
+
+    .. math::  \min_{\mathbf{r}} \int_{t_1}^{t_{N_\lambda}} \lVert \dddot{\mathbf{r}}(t) \rVert^2
+               dt,
+
+    the minimum-jerk trajectory through via points at fixed times (the quintic natural spline
+    of degree 2·3 − 1). With two waypoints it is the minimum-jerk segment of
+    :class:`WaypointTrajectory`. It does not pause at the middle waypoints: the hand keeps moving
+    through them, while its variance there is still zero (the waypoints are the kernel centres
+    of eqs. 8–13, whatever the timing). Before the first and after the last waypoint it stays at
+    that waypoint, at rest. Variance, weights and the other attributes are those of
+    :class:`WaypointTrajectory`; sweeps (``via``) are not available with this profile.
+    """
+
+    def __init__(
+        self,
+        waypoints: np.ndarray,
+        times: np.ndarray,
+        alpha_l: float = 10.0,
+        sample_period: float = 0.01,
+    ) -> None:
+        self._spline: BSpline | None = None  # built from the checked waypoints at first sample
+        super().__init__(waypoints, times, alpha_l=alpha_l, sample_period=sample_period)
+
+    def _build_spline(self) -> BSpline:
+        at_rest = [(1, np.zeros(self.waypoints.shape[1])), (2, np.zeros(self.waypoints.shape[1]))]
+        return make_interp_spline(self.times, self.waypoints, k=5, bc_type=(at_rest, at_rest),
+                                  axis=0)
+
+    def sample(self, t: float | np.ndarray) -> TrajectorySample:
+        """Position, velocity and acceleration at time(s) ``t`` (scalar or 1-D array)."""
+        if self._spline is None:
+            self._spline = self._build_spline()
+        t = as_finite_array("t", t)
+        t_clamped = _clamp(t, self.times[0], self.times[-1])
+        outside = ((t < self.times[0]) | (t > self.times[-1]))[..., None]
+        position = self._spline(t_clamped)
+        # The spline's ends are exact waypoints: put them there to the last bit.
+        position = np.where((t_clamped <= self.times[0])[..., None], self.waypoints[0], position)
+        position = np.where((t_clamped >= self.times[-1])[..., None], self.waypoints[-1],
+                            position)
+        return TrajectorySample(
+            position=position,
+            velocity=np.where(outside, 0.0, self._spline(t_clamped, 1)),
+            acceleration=np.where(outside, 0.0, self._spline(t_clamped, 2)),
+        )
+
+
+def make_trajectory(
+    waypoints: np.ndarray,
+    times: np.ndarray,
+    profile: str = "stop",
+    alpha_l: float = 10.0,
+    via: np.ndarray | None = None,
+) -> WaypointTrajectory:
+    """The trajectory of a hand task: ``profile`` 'stop' (minimum-jerk segments that pause at
+    every waypoint, :class:`WaypointTrajectory`) or 'through' (one minimum-jerk path through the
+    middle waypoints, :class:`ThroughWaypointTrajectory`)."""
+    if profile not in PROFILES:
+        raise VmwbcInputError(f"profile: got {profile!r}, expected one of {', '.join(PROFILES)}")
+    if profile == "stop":
+        return WaypointTrajectory(waypoints, times, alpha_l=alpha_l, via=via)
+    if via is not None:
+        raise VmwbcInputError("via: got control points, expected none with profile 'through' "
+                              "(a sweep's control points shape 'stop' segments)")
+    return ThroughWaypointTrajectory(waypoints, times, alpha_l=alpha_l)

@@ -19,8 +19,8 @@ from typing import Literal, NamedTuple, Protocol
 import numpy as np
 
 from vmwbc.errors import VmwbcInputError, check_duration
-from vmwbc.frames import FREE_FLYER_NQ, WAIST
-from vmwbc.method.trajectory import WaypointTrajectory
+from vmwbc.frames import CHEST, FREE_FLYER_NQ, WAIST
+from vmwbc.method.trajectory import make_trajectory
 from vmwbc.method.weights import VarianceWeights
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
@@ -33,6 +33,7 @@ from vmwbc.wbc.tasks import (
     CoPTask,
     HandPositionTask,
     PostureTask,
+    UprightTask,
     WaistHeightTask,
 )
 
@@ -113,9 +114,9 @@ def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
                ) -> list[HandPositionTask]:
     """The scenario's hand tasks, each from the hand's position at ``q0``, weighted ``weights``."""
     trajectories = {
-        spec.name: WaypointTrajectory(
+        spec.name: make_trajectory(
             np.vstack([robot.frame_position(q0, spec.name), spec.waypoints]), spec.times,
-            alpha_l=spec.alpha_l, via=spec.via)
+            profile=spec.profile, alpha_l=spec.alpha_l, via=spec.via)
         for spec in scenario.hands
     }
     # Eq. 5's one scalar: the largest variance of all the scenario's hands.
@@ -138,6 +139,15 @@ def balance_tasks(robot: Robot, q0: np.ndarray, waist_height_weight: float = 1.0
                                      weight=waist_height_weight),
         cop=CoPTask(com[:2], robot.total_mass, com[2], weight=cop_weight),
         posture=PostureTask(q0[FREE_FLYER_NQ:], kp=posture_kp, kd=2.0 * np.sqrt(posture_kp)))
+
+
+def upright_tasks(robot: Robot, q0: np.ndarray, weight: float) -> list[UprightTask]:
+    """The chest and the waist kept upright with static ``weight`` (beyond §III-A); none at 0."""
+    if weight <= 0.0:
+        return []
+    return [UprightTask(robot.frame_placement(q0, frame).rotation.T @ np.array([0.0, 0.0, 1.0]),
+                        frame=frame, weight=weight, name=f"upright_{frame}")
+            for frame in (CHEST, WAIST)]  # each frame's axis that is vertical at q0
 
 
 class _ScenarioRun:
@@ -218,7 +228,8 @@ def run_scenario(
             task.plan(np.arange(round(duration * control_rate)) / control_rate)
         balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
                                 scenario.balance.cop_weight, scenario.balance.posture_kp)
-        controller = WholeBodyQP(robot, [*hands, *balance], settings)
+        stance = upright_tasks(robot, q0, scenario.balance.torso_weight)
+        controller = WholeBodyQP(robot, [*hands, *balance, *stance], settings)
         monitor = RunMonitor(robot, hands, balance.cop, balance.waist_height.height,
                              scenario.goal_margin)
         run = _ScenarioRun(scenario, world, hands, monitor, observers, pushes)

@@ -20,6 +20,7 @@ import numpy as np
 
 from vmwbc.errors import MAX_DURATION_S, VmwbcInputError
 from vmwbc.frames import HANDS
+from vmwbc.method.trajectory import PROFILES
 from vmwbc.package_data import data_file, names
 
 
@@ -39,6 +40,9 @@ class HandTaskSpec:
         beta: β of eq. 6.
         kp, kd: the gains of eq. 3.
         alpha_l: α_l of eq. 13 (optional in the file; the paper's 10 by default).
+        profile: how the trajectory goes through its middle waypoints (optional in the file):
+            'stop' (the default: minimum-jerk segments that pause at each waypoint) or 'through'
+            (one minimum-jerk path that passes through them without stopping).
     """
 
     name: str
@@ -49,6 +53,7 @@ class HandTaskSpec:
     kp: float
     kd: float
     alpha_l: float = 10.0
+    profile: str = "stop"
 
     @property
     def goal(self) -> np.ndarray:
@@ -58,12 +63,18 @@ class HandTaskSpec:
 
 @dataclass(frozen=True)
 class BalanceSpec:
-    """How the robot stands: waist height (§III-A), CoP balancing (§III-C), posture."""
+    """How the robot stands: waist height (§III-A), CoP balancing (§III-C), posture.
+
+    ``torso_weight`` (optional in the file, 0 by default: no such task) is the static weight of
+    tasks that keep the chest and the waist upright (:class:`~vmwbc.wbc.tasks.UprightTask`),
+    beyond the tasks that §III-A lists.
+    """
 
     waist_height_weight: float
     cop_weight: float
     cop_limits: bool
     posture_kp: float
+    torso_weight: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -149,6 +160,8 @@ def _parse(top: _Table, path: Path) -> Scenario:
             cop_weight=balance.number("cop_weight", minimum=0.0),
             cop_limits=balance.boolean("cop_limits"),
             posture_kp=balance.number("posture_kp", minimum=0.0),
+            torso_weight=balance.number("torso_weight", minimum=0.0)
+            if "torso_weight" in balance else 0.0,
         ),
         control_rate=top.number("control_rate", minimum=0.0, strict=True),
         goal_margin=top.number("goal_margin", minimum=0.0, strict=True),
@@ -179,6 +192,12 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
     times = table.array("times", ndim=1)
     waypoints = table.array("waypoints", ndim=2, columns=3)
     via = table.array("via", ndim=2, columns=3) if "via" in table else None
+    profile = table.string("profile") if "profile" in table else "stop"
+    if profile not in PROFILES:
+        table.fail("profile", repr(profile), f"one of {', '.join(map(repr, PROFILES))}")
+    if via is not None and profile != "stop":
+        table.fail("via", "control points", "none with profile 'through' (a sweep's control "
+                   "points shape 'stop' segments)")
     if len(waypoints) < 1:
         table.fail("waypoints", "[]", "at least one waypoint after the initial position")
     if len(times) != len(waypoints) + 1:
@@ -199,6 +218,7 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
         beta=table.number("beta", minimum=0.0, strict=True),
         kp=table.number("kp", minimum=0.0), kd=table.number("kd", minimum=0.0),
         alpha_l=table.number("alpha_l", minimum=0.0, strict=True) if "alpha_l" in table else 10.0,
+        profile=profile,
     )
     table.done()
     return spec

@@ -10,7 +10,7 @@ from vmwbc.exports import lazy_exports
 
 _MODULES = {
     "tasks": ["CoPTask", "HandPositionTask", "PostureTask", "Regularization", "Task", "TaskTerm",
-              "WaistHeightTask"],
+              "UprightTask", "WaistHeightTask"],
     "controller": ["ControllerSettings", "QPSolution", "WholeBodyQP"],
     "layout": ["VariableLayout"],
 }

@@ -21,7 +21,8 @@ from vmwbc.wbc.tasks.hand_position import HandPositionTask
 from vmwbc.wbc.tasks.posture import PostureTask
 from vmwbc.wbc.tasks.regularization import Regularization
 from vmwbc.wbc.tasks.term import Task, TaskTerm
+from vmwbc.wbc.tasks.upright import UprightTask
 from vmwbc.wbc.tasks.waist_height import WaistHeightTask
 
 __all__ = ["CoPTask", "HandPositionTask", "PostureTask", "Regularization", "Task", "TaskTerm",
-           "WaistHeightTask", "sole_wrench_to_world"]
+           "UprightTask", "WaistHeightTask", "sole_wrench_to_world"]
