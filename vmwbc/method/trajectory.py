@@ -214,17 +214,12 @@ class ThroughWaypointTrajectory(WaypointTrajectory):
     :class:`WaypointTrajectory`; sweeps (``via``) are not available with this profile.
     """
 
-    def __init__(
-        self,
-        waypoints: np.ndarray,
-        times: np.ndarray,
-        alpha_l: float = 10.0,
-        sample_period: float = 0.01,
-    ) -> None:
-        self._spline: BSpline | None = None  # built from the checked waypoints at first sample
-        super().__init__(waypoints, times, alpha_l=alpha_l, sample_period=sample_period)
+    _spline: BSpline | None = None  # built from the checked waypoints at the first sample
 
     def _build_spline(self) -> BSpline:
+        if self.via is not None:
+            raise VmwbcInputError("via: got control points, expected none with profile 'through' "
+                                  "(a sweep's control points shape 'stop' segments)")
         at_rest = [(1, np.zeros(self.waypoints.shape[1])), (2, np.zeros(self.waypoints.shape[1]))]
         return make_interp_spline(self.times, self.waypoints, k=5, bc_type=(at_rest, at_rest),
                                   axis=0)
@@ -260,9 +255,5 @@ def make_trajectory(
     middle waypoints, :class:`ThroughWaypointTrajectory`)."""
     if profile not in PROFILES:
         raise VmwbcInputError(f"profile: got {profile!r}, expected one of {', '.join(PROFILES)}")
-    if profile == "stop":
-        return WaypointTrajectory(waypoints, times, alpha_l=alpha_l, via=via)
-    if via is not None:
-        raise VmwbcInputError("via: got control points, expected none with profile 'through' "
-                              "(a sweep's control points shape 'stop' segments)")
-    return ThroughWaypointTrajectory(waypoints, times, alpha_l=alpha_l)
+    kind = WaypointTrajectory if profile == "stop" else ThroughWaypointTrajectory
+    return kind(waypoints, times, alpha_l=alpha_l, via=via)
