@@ -45,6 +45,12 @@ def code(source: str) -> Cell:
     return Cell("code", source.strip())
 
 
+def solution_note(solution: str, exercise: str) -> Cell:
+    """A Markdown cell that explains the solution in the solutions, ``exercise`` instead in the
+    exercises (so the handout does not give the answer away)."""
+    return Cell("markdown", solution.strip(), exercise.strip())
+
+
 def answer(solution: str, stub: str) -> Cell:
     """An answer cell: ``solution`` in the solutions, ``stub`` (ending in ``answer = None``)."""
     stub = stub.strip()
@@ -123,8 +129,8 @@ index of waypoint $j + 1$, the first 0 and the last $N_r - 1$), for each DoF $k$
 4. $\mathrm{var}(m^*) = K_{**} - K_* K^{-1} K_*^T$ (eq. 8), with $K_{ij} = k_j(c_i)$ (eq. 9),
    $K_* = [k_1(m^*) \dots k_{N_\lambda}(m^*)]$ (eq. 10) and $K_{**} = \sigma_k^2$ (eq. 11).
 
-Write `variance(path, waypoint_samples, alpha_l=10.0)` that returns the `(N_r, D)` variance. Use
-your `kernel`. Two hints: all DoF share $c_j$ and $l_k$, so you can compute the variance of a
+Write `variance(path, waypoint_samples, alpha_l=10.0)` that returns the `(N_r, D)` variance (the
+grader also calls it with other α_l). Use your `kernel`. Two hints: all DoF share $c_j$ and $l_k$, so you can compute the variance of a
 *unit* kernel ($\sigma_k^2 = 1$) once and multiply by each DoF's $\sigma_k^2$; and never form
 $K^{-1}$: `np.linalg.solve(K, K_star.T)` gives $K^{-1} K_*^T$.
 """),
@@ -208,7 +214,8 @@ Three details decide whether your weights are right:
 
 - $\max(V_\Upsilon)$ is **one scalar**, the largest variance over all DoF and all times (not one
   maximum per DoF);
-- the scaled variance is clamped at 0.99, so no weight reaches zero;
+- the scaled variance is clamped at `max_scaled_variance` (0.99 in the paper), so no weight
+  reaches zero;
 - $\beta$ **divides** (the sentence after eq. 6 says the opposite; the formula, the balance
   scenario and the authors' code agree on dividing — see the README's Conventions).
 
@@ -220,7 +227,8 @@ And one trap: a trajectory that never varies has $\max(V_\Upsilon) = 0$.
 ## Your function
 
 Write `weights(variance, beta, max_scaled_variance=0.99)`: it takes a variance of any shape
-(typically `(N_r, 3)`) and returns the weights, same shape.
+(typically `(N_r, 3)`) and returns the weights, same shape. The grader calls it with several β
+and several clamps.
 """),
     answer("""
 def weights(variance, beta, max_scaled_variance=0.99):
@@ -290,8 +298,11 @@ $$A_i = J_p(q), \qquad b_i = \xi^* - \dot J_p \dot q, \qquad
 \epsilon = r_{des} - p(q),\quad \dot\epsilon = \dot r_{des} - J_p \dot q.$$
 
 $W_i$ is the diagonal of per-DoF weights from the trajectory's variance (Exercise 2), entering
-**once**. You write the term; the grader compares it with the library's
-`HandPositionTask.term` on three made-up states.
+**once**. Everything is taken at the control instant $t$ itself: the reference
+$r_{des}(t)$, its derivatives and the weights at $t$, no look-ahead. (The paper's eq. 2 writes
+$J\dot q$ where it means $J\ddot q$: a motion task constrains the acceleration.) You write the
+term; the grader compares it with the library's `HandPositionTask.term` on made-up states of two
+tasks with different β and gains.
 """),
     setup("from vmwbc.course import grade_task_term",
           "from vmwbc.course.task_term import example_state, example_task", plots=False),
@@ -579,7 +590,7 @@ weights and, if those fail, with variable weights (a few seconds each).
 answer = None
 """),
     code("grade_scenario(answer)"),
-    md(r"""
+    solution_note(r"""
 **Why it works** (the solution's design). The sweep's control point is 1.2 m to the right: the
 path's apex, half-way through, is out of the right arm's reach while its end is not. With
 static weights the hand keeps its weight $1/\beta = 0.1$ all along, its error grows as the
@@ -588,7 +599,11 @@ body can give: the body leans, a sole rolls onto its edge, and the robot falls. 
 weights the y variance peaks at the apex, the y weight falls to $(1 - 0.99)/\beta = 0.001$, and
 the hand lags the unreachable apex instead of dragging the body; as the variance returns to zero
 at the goal the weight recovers and the hand gets there.
-"""),
+""", r"""
+**After each try**, read the grader's numbers for both runs: each hand's closest approach and
+when it reached its goal, the largest foot tilt and the smallest CoP margin. A design that works
+has static weights lose a goal or the balance *between* the waypoints, where variable weights
+let the hand give way, while both weightings can still reach the goal itself."""),
 ]
 
 

@@ -1,6 +1,6 @@
-"""The course: every grader accepts the solution, rejects typical wrong answers in plain words,
-never raises; the exercise notebooks run unsolved and say 'not solved'; the notebooks are what
-course/build_notebooks.py writes."""
+"""The course: every grader accepts the solution and never raises (tests/test_graders.py holds
+the catalogue of wrong answers); the exercise notebooks run unsolved and say 'not solved'; the
+notebooks are what course/build_notebooks.py writes."""
 
 import copy
 import importlib.util
@@ -96,149 +96,11 @@ def test_a_grader_says_not_solved_on_none_and_never_raises_on_garbage(grader):
         assert feedback.message.startswith("not yet: ") and len(feedback.message) > 20
 
 
-# --- Exercise 1a: the kernel -----------------------------------------------------------------
-
-def test_the_kernel_grader_names_the_usual_slips():
-    rejects(grade_kernel(lambda m, c, s2, ell: s2 * np.exp(-(m[:, None] - c) ** 2 / ell**2)),
-            "2 l_k², not l_k²")
-    rejects(grade_kernel(lambda m, c, s2, ell: np.exp(-(m[:, None] - c) ** 2 / (2 * ell**2))),
-            "multiplied by σ_k²")
-    rejects(grade_kernel(lambda m, c, s2, ell: kernel(m, c, s2, ell).T), "looks transposed")
-    rejects(grade_kernel(lambda m, c, s2, ell: s2 * np.exp(-(m[:, None] - c) ** 2 / (2 * ell))),
-            "(l_k squared)")
-    rejects(grade_kernel(lambda m, c, s2, ell: kernel(m, c, s2, ell)[:, :2]), "wrong shape")
-    rejects(grade_kernel(lambda m, c, s2, ell: kernel(m, c, s2, ell) * np.nan), "NaN")
-
-
-# --- Exercise 1b: the variance ---------------------------------------------------------------
-
-def _variance_with(m_of, scale="sigma2", ddof=1, length_of=lambda n: n / 10.0):
-    def wrong(path, samples, alpha_l=10.0):
-        n = len(samples)
-        centers = np.arange(1.0, n + 1.0)
-        m = m_of(path.shape[0], samples, centers)
-        gram, k_star = kernel(centers, centers, 1.0, length_of(n)), kernel(m, centers, 1.0,
-                                                                         length_of(n))
-        unit = np.maximum(1.0 - np.sum(k_star * np.linalg.solve(gram, k_star.T).T, axis=1), 0.0)
-        sigma2 = np.var(path, axis=0, ddof=ddof) if scale == "sigma2" else np.ones(path.shape[1])
-        return unit[:, None] * sigma2[None, :]
-    return wrong
-
-
-def piecewise(n_r, samples, centers):
-    return np.interp(np.arange(n_r), samples, centers)
-
-
-def test_the_variance_grader_names_the_usual_slips():
-    rejects(grade_variance(_variance_with(piecewise, ddof=0)), "N_r − 1 denominator")
-    rejects(grade_variance(_variance_with(piecewise, scale="unit")), "multiply the unit-kernel")
-    rejects(grade_variance(_variance_with(lambda n_r, s, c: np.linspace(1, c[-1], n_r))),
-            "on a 2-D trajectory with uneven segments, at waypoint 2", "expected 0",
-            "must vanish where the trajectory is certain")
-    rejects(grade_variance(_variance_with(piecewise, length_of=lambda n: 10.0 / n)),
-            "l_k = N_λ / α_l")
-    rejects(grade_variance(lambda path, s: np.tile(np.var(path, axis=0, ddof=1), (len(path), 1))),
-            "at waypoint 1", "expected 0")
-    rejects(grade_variance(lambda path, s: -variance(path, s) - 1.0), "never negative")
-
-
-# --- Exercise 2: the weights -----------------------------------------------------------------
-
-def test_the_weights_grader_names_the_usual_slips():
-    def scaled(v):
-        v = np.asarray(v, dtype=float)
-        return np.minimum(v / v.max(), 0.99) if v.max() > 0 else v
-
-    rejects(grade_weights(lambda v, b: (1.0 - scaled(v)) * b), "β must divide")
-    rejects(grade_weights(lambda v, b: (1.0 - np.minimum(v / v.max(axis=0), 0.99)) / b),
-            "each DoF seems normalised by its own maximum", "one scalar")
-    rejects(grade_weights(lambda v, b: (1.0 - v / v.max()) / b), "clamp the scaled variance")
-    rejects(grade_weights(lambda v, b: (1.0 + scaled(v)) / b),
-            "not decreasing with variance")
-    with np.errstate(invalid="ignore"):
-        rejects(grade_weights(lambda v, b: (1.0 - np.minimum(v / v.max(), 0.99)) / b),
-                "never varies")
-    rejects(grade_weights(lambda v, b: ((1.0 - scaled(v)) / b).ravel()), "wrong shape")
-
-
 # --- Exercise 3: the task term ---------------------------------------------------------------
-
-def _term_with(change):
-    def wrong(task, state, t):
-        frame = state.frames[task.frame]
-        desired = task.reference(t)
-        parts = {"ff": desired.acceleration, "e": desired.position - frame.placement.translation,
-                 "de": desired.velocity - frame.velocity_world[:3],
-                 "drift": frame.drift_world[:3], "J": frame.jacobian_world[:3],
-                 "w": task.weights(t)}
-        change(parts)
-        xi = parts["ff"] + task.kp * parts["e"] + task.kd * parts["de"]
-        return parts["J"], xi - parts["drift"], parts["w"]
-    return wrong
-
-
-def test_the_task_term_grader_names_the_usual_slips():
-    def no_drift(p):
-        p["drift"] = 0.0 * p["drift"]
-
-    def flipped(p):
-        p["e"], p["de"], p["drift"] = -p["e"], -p["de"], p["drift"]
-
-    def squared(p):
-        p["w"] = p["w"] ** 2
-
-    def no_feedforward(p):
-        p["ff"] = 0.0 * p["ff"]
-
-    def static(p):
-        p["w"] = np.ones(3)
-
-    rejects(grade_task_term(_term_with(no_drift)), "subtract the drift")
-    rejects(grade_task_term(_term_with(flipped)), "ε = r_des − p")
-    rejects(grade_task_term(_term_with(squared)), "enter once")
-    rejects(grade_task_term(_term_with(no_feedforward)), "feedforward")
-    rejects(grade_task_term(_term_with(static)), "static weights")
-    rejects(grade_task_term(lambda task, state, t: (state.frames[task.frame].jacobian_world,
-                                                    *term(task, state, t)[1:])),
-            "A at t = 0.6 s has the wrong shape: (6, 9), expected (3, 9)")
-    rejects(grade_task_term(lambda task, state, t: (state.frames[task.frame].jacobian_world[3:],
-                                                    *term(task, state, t)[1:])), "linear rows")
-    rejects(grade_task_term(lambda task, state, t: term(task, state, t)[:2]), "expected three")
-
 
 def test_the_task_term_grader_takes_a_task_term_too():
     from vmwbc.wbc.tasks import TaskTerm
     assert grade_task_term(lambda task, state, t: TaskTerm("qdd", *term(task, state, t))).passed
-
-
-# --- Exercise 4: the friction rows -----------------------------------------------------------
-
-def test_the_friction_grader_judges_rows_by_behaviour():
-    def rows(mu, f_min):
-        return friction_rows(mu, f_min)
-
-    # another order, another scale, an inscribed pyramid: all right
-    assert grade_friction_rows(lambda mu, f: (3.0 * rows(mu, f)[0][::-1],
-                                              3.0 * rows(mu, f)[1][::-1])).passed
-    assert grade_friction_rows(lambda mu, f: rows(mu / np.sqrt(2.0), f)).passed
-    assert grade_friction_rows(lambda mu, f: tuple(np.asarray(x).tolist() for x in rows(mu, f)))
-
-    rejects(grade_friction_rows(lambda mu, f: (-rows(mu, f)[0], -rows(mu, f)[1])),
-            "reject a wrench inside the cone", "check the signs")
-    rejects(grade_friction_rows(lambda mu, f: (rows(mu, f)[0][:3], rows(mu, f)[1][:3])),
-            "slides along +y")
-    rejects(grade_friction_rows(lambda mu, f: rows(mu, 0.0)), "below f_min")
-    rejects(grade_friction_rows(lambda mu, f: (rows(mu, f)[0] + [0, 0, 0, 0.1, 0, 0],
-                                               rows(mu, f)[1])), "because of its moment")
-    rejects(grade_friction_rows(lambda mu, f: rows(0.5, f)), "μ = 1, f_min = 5",
-            "reject a wrench inside the cone")
-    rejects(grade_friction_rows(lambda mu, f: (rows(mu, f)[0][:, :3], rows(mu, f)[1])),
-            "expected (k, 6)")
-    mu_swapped = lambda mu, f: (np.array([[0, 0, -1.0, 0, 0, 0], [mu, 0, -1, 0, 0, 0],  # noqa: E731
-                                          [-mu, 0, -1, 0, 0, 0], [0, mu, -1, 0, 0, 0],
-                                          [0, -mu, -1, 0, 0, 0]]), np.array([-f, 0, 0, 0, 0]))
-    rejects(grade_friction_rows(mu_swapped), "slides along +x")
-    rejects(grade_friction_rows(lambda mu, f: rows(mu, f)[0]), "expected two values")
 
 
 # --- Exercise 5: the scenario ----------------------------------------------------------------
@@ -247,7 +109,8 @@ def _metrics(reached, lost=False, outside=False):
     return {"sim_time_s": 2.0,
             "tasks": {"right_hand": {"goal_reached": reached, "reached_at_s": 1.5 if reached
                                      else None, "min_goal_distance_m": 0.01 if reached else 0.2}},
-            "balance": {"lost": lost, "cop_outside_support": outside}}
+            "balance": {"lost": lost, "cop_outside_support": outside, "max_foot_tilt_deg": 6.0,
+                        "min_cop_margin_m": -0.01}}
 
 
 def _runner(static, variable):
@@ -282,7 +145,7 @@ def test_the_scenario_grader_judges_the_two_runs():
     assert calls == ["static"]          # no second run when the first already says no
     run, _ = _runner(_metrics(False, lost=True), _metrics(False))
     rejects(grade_scenario(BUILD.TEMPLATE, run=run), "variable weights fail too",
-            "robot fell at 2.0 s", "missed its goal (closest 20 cm)")
+            "robot fell at 2.0 s", "missed its goal (closest 20.0 cm)")
     run, _ = _runner(_metrics(False), _metrics(True, outside=True))
     rejects(grade_scenario(BUILD.TEMPLATE, run=run), "variable weights fail too",
             "the CoP left the polygon of support")
@@ -303,31 +166,6 @@ def test_the_solution_scenario_passes_on_real_runs():
     assert feedback.passed, feedback
     assert "static weights fail" in feedback.message and "variable weights succeed" in (
         feedback.message)
-
-
-# --- Exercise 6: β ---------------------------------------------------------------------------
-
-def test_the_weight_bounds_grader_names_the_usual_slips():
-    rejects(grade_weight_bounds(lambda b, c=0.99: ((1 - c) * b, b)), "β divides")
-    rejects(grade_weight_bounds(lambda b, c=0.99: (1 / b, (1 - c) / b)), "comes first")
-    rejects(grade_weight_bounds(lambda b, c=0.99: (0.0, 1 / b)), "never reaches 0")
-    rejects(grade_weight_bounds(lambda b, c=0.99: (0.01 / b, 1 / b)), "the clamp 0.8")
-    rejects(grade_weight_bounds(lambda b, c=0.99: 1 / b), "expected two numbers")
-
-
-def test_the_trade_off_grader_names_the_usual_slips():
-    def weighted(w_hand, w_balance, a, b):
-        return (w_hand * a + w_balance * b) / (w_hand + w_balance)
-
-    rejects(grade_trade_off(lambda beta, a, b, w=1.0: weighted(beta, w, a, b)),
-            "β must divide")
-    rejects(grade_trade_off(lambda beta, a, b, w=1.0: weighted(1 / beta**2, w**2, a, b)),
-            "enter once")
-    rejects(grade_trade_off(lambda beta, a, b, w=1.0: (a + b) / 2), "plain mean")
-    rejects(grade_trade_off(lambda beta, a, b, w=1.0: 1 / (1 + beta * w)),
-            "not the hand's share")
-    rejects(grade_trade_off(lambda beta, a, b, w=1.0: np.array([1.0, 2.0])),
-            "expected one number")
 
 
 # --- The notebooks ---------------------------------------------------------------------------

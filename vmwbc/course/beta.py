@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from vmwbc.course.feedback import Failed, Feedback, call, describe_type, fmt, grade
+from vmwbc.course.feedback import Failed, Feedback, call, describe_type, fmt, grade, named_slip
 from vmwbc.method.weights import variance_to_weights
 
 BOUNDS = "Exercise 6a"
@@ -58,66 +58,86 @@ def _number(value: Any, what: str) -> float:
     return number
 
 
+#: (β, clamp) of the bounds' checks: every argument varied.
+BOUND_CASES = tuple((beta, clamp) for clamp in (0.99, 0.8) for beta in BETAS)
+
+#: The usual slips, each as the (smallest, largest) weight it gives for (β, clamp).
+BOUND_SLIPS = {
+    "the smallest weight comes first: return (smallest, largest)":
+        lambda c: reference_bounds(*c)[::-1],
+    "β divides (eq. 6): the weights are (1 − clamp)/β and 1/β, not multiplied by β":
+        lambda c: ((1.0 - c[1]) * c[0], c[0]),
+    "the scaled variance is clamped, so the weight never reaches 0: the smallest is "
+    "(1 − clamp)/β": lambda c: (0.0, 1.0 / c[0]),
+    "use the max_scaled_variance argument: the smallest weight is (1 − clamp)/β with the clamp "
+    "given, not 0.99": lambda c: ((1.0 - 0.99) / c[0], 1.0 / c[0]),
+    "the smallest weight is (1 − clamp)/β: divide it by β too":
+        lambda c: (1.0 - c[1], 1.0 / c[0]),
+    "the smallest weight is (1 − clamp)/β, not clamp/β": lambda c: (c[1] / c[0], 1.0 / c[0]),
+}
+
+
+def _pair(result: Any, what: str) -> tuple[float, float]:
+    """Two numbers from a student's (smallest, largest), or a :class:`Failed` saying why not."""
+    if not isinstance(result, tuple | list | np.ndarray) or len(result) != 2:
+        raise Failed(f"{what} returned {describe_type(result)}, expected two numbers: "
+                     "(smallest weight, largest weight)")
+    low, high = (_number(x, f"the {name} weight from {what}")
+                 for x, name in zip(result, ("smallest", "largest"), strict=True))
+    return low, high
+
+
 def _check_bounds(bounds: Any) -> str:
-    for clamp in (0.99, 0.8):
-        for beta in BETAS:
-            what = f"weight_bounds({beta:g}, {clamp:g})"
-            result = call(bounds, what, beta, clamp)
-            if not isinstance(result, tuple | list | np.ndarray) or len(result) != 2:
-                raise Failed(f"{what} returned {describe_type(result)}, expected two numbers: "
-                             "(smallest weight, largest weight)")
-            low, high = (_number(x, f"the {name} weight from {what}")
-                         for x, name in zip(result, ("smallest", "largest"), strict=True))
-            exp_low, exp_high = reference_bounds(beta, clamp)
-            if np.isclose(low, exp_high) and np.isclose(high, exp_low):
-                raise Failed(f"{what} returned ({fmt(low)}, {fmt(high)}): the smallest weight "
-                             "comes first")
-            if np.isclose(high, beta) and beta != 1.0:
-                raise Failed(f"with β = {beta:g} the largest weight is {fmt(high)}, expected "
-                             f"1/β = {fmt(exp_high)} — β divides (eq. 6)")
-            if not np.isclose(high, exp_high):
-                raise Failed(f"with β = {beta:g} the largest weight (zero variance) is "
-                             f"{fmt(high)}, expected 1/β = {fmt(exp_high)}")
-            if not np.isclose(low, exp_low):
-                hint = (" — the scaled variance is clamped, so the weight never reaches 0"
-                        if np.isclose(low, 0.0) else "")
-                raise Failed(f"with β = {beta:g} and the clamp {clamp:g} the smallest weight is "
-                             f"{fmt(low)}, expected (1 − {clamp:g})/β = {fmt(exp_low)}{hint}")
+    got = [_pair(call(bounds, f"weight_bounds({beta:g}, {clamp:g})", beta, clamp),
+                 f"weight_bounds({beta:g}, {clamp:g})") for beta, clamp in BOUND_CASES]
+    for (beta, clamp), (low, high) in zip(BOUND_CASES, got, strict=True):
+        exp_low, exp_high = reference_bounds(beta, clamp)
+        if not (np.isclose(low, exp_low) and np.isclose(high, exp_high)):
+            raise Failed(f"weight_bounds({beta:g}, {clamp:g}) returned ({fmt(low)}, "
+                         f"{fmt(high)}), expected ((1 − {clamp:g})/β, 1/β) = ({fmt(exp_low)}, "
+                         f"{fmt(exp_high)})" + named_slip(got, BOUND_CASES, BOUND_SLIPS))
     return "the weights lie in [(1 − clamp)/β, 1/β] for 5 values of β and 2 clamps"
 
 
 #: (hand target a, balance target b, balance weight w_b) of the checks.
-TRADE_CASES = ((0.10, 0.0, 1.0), (-0.3, 0.2, 4.0), (1.0, 2.0, 0.25))
+TRADE_CASES = tuple((beta, a, b, w_b) for a, b, w_b in
+                    ((0.10, 0.0, 1.0), (-0.3, 0.2, 4.0), (1.0, 2.0, 0.25)) for beta in BETAS)
+
+#: The usual slips, each as the x* it gives for (β, a, b, w_b).
+TRADE_SLIPS = {
+    "β must divide the hand's weight (w = 1/β), not multiply it":
+        lambda c: reference_trade_off(1.0 / c[0], *c[1:]),
+    "the weights enter once: scale each row of the least-squares problem by √w, not by w (that "
+    "squares the weights)": lambda c: reference_trade_off(c[0] ** 2, c[1], c[2], c[3] ** 2),
+    "the compromise depends on the weights: it is not the plain mean of the targets":
+        lambda c: (c[1] + c[2]) / 2.0,
+    "return the compromise x* itself, not the hand's share of the conflict":
+        lambda c: 1.0 / (1.0 + c[0] * c[3]),
+    "return the compromise x* itself, not its distance from the hand's target":
+        lambda c: c[1] - reference_trade_off(*c),
+    "return the compromise x* itself, not its distance from the balance target":
+        lambda c: reference_trade_off(*c) - c[2],
+    "use the balance_weight argument: the balance task's weight is w_b, not 1":
+        lambda c: reference_trade_off(c[0], c[1], c[2], 1.0),
+    "each target goes with its own task's weight: a with 1/β, b with w_b":
+        lambda c: (c[3] * c[1] + c[2] / c[0]) / (1.0 / c[0] + c[3]),
+}
 
 
 def _check_trade_off(trade_off: Any) -> str:
-    for a, b, w_b in TRADE_CASES:
-        shares = []
-        for beta in BETAS:
-            what = f"trade_off(beta={beta:g}, hand_target={a:g}, balance_target={b:g}, " \
-                   f"balance_weight={w_b:g})"
-            x = _number(call(trade_off, what, beta, a, b, w_b), f"the result of {what}")
-            expected = reference_trade_off(beta, a, b, w_b)
-            if not np.isclose(x, expected, rtol=1e-6, atol=1e-9):
-                share = (x - b) / (a - b)
-                slips = {
-                    "β must divide the hand's weight (w = 1/β), not multiply it":
-                        reference_trade_off(1.0 / beta, a, b, w_b),
-                    "the weights enter once: scale each row of the least-squares problem by √w, "
-                    "not by w (that squares the weights)":
-                        reference_trade_off(beta**2, a, b, w_b**2),
-                    "the compromise depends on the weights: it is not the plain mean of the "
-                    "targets": (a + b) / 2.0,
-                    "return the compromise x* itself, not the hand's share of the conflict":
-                        1.0 / (1.0 + beta * w_b),
-                }
-                hint = next((f" — {h}" for h, v in slips.items() if np.isclose(x, v)), "")
-                raise Failed(f"{what} is {fmt(x)}, expected {fmt(expected)} (the hand would get "
-                             f"{fmt(share, 3)} of the conflict, expected "
-                             f"{fmt(1.0 / (1.0 + beta * w_b), 3)}){hint}")
-            shares.append((x - b) / (a - b))
-        if np.any(np.diff(shares) >= 0):
-            raise Failed("the hand's share of the conflict must fall as β grows")
+    got = []
+    for beta, a, b, w_b in TRADE_CASES:
+        what = f"trade_off(beta={beta:g}, hand_target={a:g}, balance_target={b:g}, " \
+               f"balance_weight={w_b:g})"
+        got.append(_number(call(trade_off, what, beta, a, b, w_b), f"the result of {what}"))
+    for (beta, a, b, w_b), x in zip(TRADE_CASES, got, strict=True):
+        expected = reference_trade_off(beta, a, b, w_b)
+        if not np.isclose(x, expected, rtol=1e-6, atol=1e-9):
+            raise Failed(f"trade_off(beta={beta:g}, hand_target={a:g}, balance_target={b:g}, "
+                         f"balance_weight={w_b:g}) is {fmt(x)}, expected {fmt(expected)} (the "
+                         f"hand would get {fmt((x - b) / (a - b), 3)} of the conflict, expected "
+                         f"{fmt(1.0 / (1.0 + beta * w_b), 3)})"
+                         + named_slip(got, TRADE_CASES, TRADE_SLIPS))
     return ("x* = (a/β + w_b b)/(1/β + w_b): the hand's share of the conflict, 1/(1 + β w_b), "
             "falls as β grows")
 

@@ -9,11 +9,13 @@ that failed, and what was expected).
 from __future__ import annotations
 
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
+
+Case = TypeVar("Case")
 
 #: The message for an answer still at its stub.
 NOT_SOLVED = "not solved: replace `answer = None` with your code"
@@ -134,6 +136,26 @@ def as_array(value: Any, what: str, shape: tuple[int, ...], rows: str = "") -> n
         where = f" at index {bad}" if bad else ""
         raise Failed(f"{what} contains NaN or inf{where}: every entry must be a finite number")
     return array
+
+
+def named_slip(got: Sequence[Any], cases: Sequence[Case],
+               slips: Mapping[str, Callable[[Case], Any]], rtol: float = 1e-6,
+               atol: float = 1e-9) -> str:
+    """" — <hint>" for the first of ``slips`` that explains the student's answer, "" if none.
+
+    A slip is a typical wrong formula, ``slip(case)`` its value on one checked case. It is named
+    only when it gives the student's value on *every* case (``got[k]`` for ``cases[k]``), so that
+    two slips that agree on one case are told apart by the others.
+    """
+    for hint, slip in slips.items():
+        try:
+            if all(np.shape(value) == np.shape(expected := slip(case))
+                   and np.allclose(value, expected, rtol=rtol, atol=atol)
+                   for value, case in zip(got, cases, strict=True)):
+                return f" — {hint}"
+        except (TypeError, ValueError, ZeroDivisionError, FloatingPointError):
+            continue
+    return ""
 
 
 def as_function(answer: Any, exercise: str, expected: str) -> Feedback | None:

@@ -8,65 +8,84 @@ fails.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade
+from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.method.variance import squared_exponential, waypoint_variance
 
 KERNEL = "Exercise 1a"
 VARIANCE = "Exercise 1b"
 
-#: (m, centers, sigma2, length) on which the kernel is checked: not square, so that a
-#: transposed answer shows.
+class KernelCase(NamedTuple):
+    """One call of the student's kernel."""
+
+    m: np.ndarray
+    centers: np.ndarray
+    sigma2: float
+    length: float
+
+
+#: The kernel's cases: never square (a transposed answer shows), every argument varied.
 KERNEL_CASES = (
-    (np.linspace(1.0, 4.0, 7), np.arange(1.0, 5.0), 0.5, 0.4),
-    (np.array([0.0, 0.3, 1.0, 2.5, 5.0]), np.array([1.0, 2.0, 3.0]), 2.0, 1.3),
+    KernelCase(np.linspace(1.0, 4.0, 7), np.arange(1.0, 5.0), 0.5, 0.4),
+    KernelCase(np.array([0.0, 0.3, 1.0, 2.5, 5.0]), np.array([1.0, 2.0, 3.0]), 2.0, 1.3),
+    KernelCase(np.linspace(0.5, 6.5, 9), np.arange(1.0, 7.0), 1.0, 2.5),
 )
 
 
-def _kernel_diagnosis(got: np.ndarray, m: np.ndarray, centers: np.ndarray, sigma2: float,
-                      length: float) -> str:
-    """A guess at what went wrong, from the usual slips; '' if none fits."""
-    d2 = (m[:, None] - centers[None, :]) ** 2
-    slips = {
-        "the exponent's denominator must be 2 l_k², not l_k²": sigma2 * np.exp(-d2 / length**2),
-        "the exponent's denominator must be 2 l_k² (l_k squared), not 2 l_k":
-            sigma2 * np.exp(-d2 / (2.0 * length)),
-        "the kernel must be multiplied by σ_k² (its height: k_i(c_i) = σ_k²)":
-            np.exp(-d2 / (2.0 * length**2)),
-        "the kernel's height is σ_k² itself, not σ_k (do not take a square root)":
-            np.sqrt(sigma2) * np.exp(-d2 / (2.0 * length**2)),
-        "the exponent must be negative: the kernel falls as m moves away from c_i":
-            sigma2 * np.exp(d2 / (2.0 * length**2)),
-        "the distance must be squared: (m − c_i)², not |m − c_i|":
-            sigma2 * np.exp(-np.sqrt(d2) / (2.0 * length**2)),
-    }
-    for hint, value in slips.items():
-        if value.shape == got.shape and np.allclose(got, value, rtol=1e-6, atol=1e-12):
-            return f" — {hint}"
-    return ""
+def _squared_distance(case: KernelCase) -> np.ndarray:
+    return (case.m[:, None] - case.centers[None, :]) ** 2
+
+
+#: The usual slips, each as the kernel it gives on a case.
+KERNEL_SLIPS = {
+    "the exponent's denominator must be 2 l_k², not l_k²":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / c.length**2),
+    "the exponent's denominator must be 2 l_k² (l_k squared), not 2 l_k":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / (2.0 * c.length)),
+    "the exponent's denominator must be 2 l_k², not l_k":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / c.length),
+    "the exponent's denominator is 2 l_k², not (2 l_k)²":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / (2.0 * c.length) ** 2),
+    "the kernel must be multiplied by σ_k² (its height: k_i(c_i) = σ_k²)":
+        lambda c: np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
+    "the kernel's height is σ_k² itself, not σ_k (do not take a square root)":
+        lambda c: np.sqrt(c.sigma2) * np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
+    "the exponent must be negative: the kernel falls as m moves away from c_i":
+        lambda c: c.sigma2 * np.exp(_squared_distance(c) / (2.0 * c.length**2)),
+    "the distance must be squared: (m − c_i)², not |m − c_i|":
+        lambda c: c.sigma2 * np.exp(-np.sqrt(_squared_distance(c)) / (2.0 * c.length**2)),
+    "use the sigma2 argument: your kernel's height stays the same whatever σ_k² it is given":
+        lambda c: KERNEL_CASES[0].sigma2 * np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
+    "use the length argument: your kernel's width stays the same whatever l_k it is given":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / (2.0 * KERNEL_CASES[0].length**2)),
+}
 
 
 def _check_kernel(kernel: Any) -> str:
-    for m, centers, sigma2, length in KERNEL_CASES:
-        what = f"kernel(m, centers, {sigma2:g}, {length:g}) with {m.size} inputs and " \
-               f"{centers.size} centres"
-        got = as_array(call(kernel, what, m.copy(), centers.copy(), sigma2, length),
-                       f"the result of {what}", (m.size, centers.size),
-                       "one row per input m, one column per centre")
-        expected = squared_exponential(m, centers, sigma2, length)
-        wrong = ~np.isclose(got, expected, rtol=1e-6, atol=1e-12)
+    got = []
+    for case in KERNEL_CASES:
+        what = f"kernel(m, centers, {case.sigma2:g}, {case.length:g}) with {case.m.size} " \
+               f"inputs and {case.centers.size} centres"
+        got.append(as_array(call(kernel, what, case.m.copy(), case.centers.copy(), case.sigma2,
+                                 case.length), f"the result of {what}",
+                            (case.m.size, case.centers.size),
+                            "one row per input m, one column per centre"))
+    for case, value in zip(KERNEL_CASES, got, strict=True):
+        expected = squared_exponential(case.m, case.centers, case.sigma2, case.length)
+        wrong = ~np.isclose(value, expected, rtol=1e-6, atol=1e-12)
         if wrong.any():
             i, j = np.argwhere(wrong)[0]
             raise Failed(
-                f"with σ_k² = {sigma2:g}, l_k = {length:g}: at m = {fmt(m[i])} the kernel of "
-                f"centre c = {fmt(centers[j])} is {fmt(got[i, j])}, expected "
-                f"{fmt(expected[i, j])}" + _kernel_diagnosis(got, m, centers, sigma2, length))
+                f"with σ_k² = {case.sigma2:g}, l_k = {case.length:g}: at m = {fmt(case.m[i])} "
+                f"the kernel of centre c = {fmt(case.centers[j])} is {fmt(value[i, j])}, "
+                f"expected {fmt(expected[i, j])}"
+                + named_slip(got, KERNEL_CASES, KERNEL_SLIPS, atol=1e-12))
     return ("k_i(m) = σ_k² exp(−(m − c_i)² / (2 l_k²)) for every input against every centre, "
-            "checked on 2 sets of inputs")
+            f"checked on {len(KERNEL_CASES)} sets of inputs, σ_k² and l_k")
 
 
 def grade_kernel(answer: Any) -> Feedback:
@@ -90,54 +109,80 @@ def variance_cases() -> list[tuple[str, np.ndarray, np.ndarray]]:
             ("a 2-D trajectory with uneven segments", uneven.path, uneven.waypoint_samples)]
 
 
-def _variance_diagnosis(got: np.ndarray, path: np.ndarray, samples: np.ndarray) -> str:
-    sigma2 = np.var(path, axis=0, ddof=1)
-    reference = waypoint_variance(path, samples)
-    unit = reference / sigma2
-    slips = {
-        "σ_k² must use the N_r − 1 denominator (eq. 12: np.var(..., ddof=1))":
-            unit * np.var(path, axis=0),
-        "multiply the unit-kernel variance by σ_k² of each DoF (eq. 11: K** = σ_k²)": unit,
-        "l_k = N_λ / α_l (eq. 13), not α_l / N_λ":
-            waypoint_variance(path, samples, alpha_l=samples.size**2 / 10.0),
-    }
-    for hint, value in slips.items():
-        if np.allclose(got, value, rtol=1e-5, atol=1e-9 * sigma2.max()):
-            return f" — {hint}"
-    return ""
+class VarianceCase(NamedTuple):
+    """One call of the student's variance: a sampled path, its waypoints' samples and α_l."""
+
+    name: str
+    path: np.ndarray
+    samples: np.ndarray
+    alpha_l: float
+
+
+def _variance_cases() -> list[VarianceCase]:
+    """Both trajectories at the paper's α_l = 10 and at another α_l each."""
+    (fig1_name, fig1, fig1_samples), (uneven_name, uneven, uneven_samples) = variance_cases()
+    return [VarianceCase(fig1_name, fig1, fig1_samples, 10.0),
+            VarianceCase(uneven_name, uneven, uneven_samples, 10.0),
+            VarianceCase(f"{fig1_name} with α_l = 4", fig1, fig1_samples, 4.0),
+            VarianceCase(f"{uneven_name} with α_l = 25", uneven, uneven_samples, 25.0)]
+
+
+def _unit_variance(case: VarianceCase, alpha_l: float | None = None) -> np.ndarray:
+    """The variance of eqs. 8–13 divided by σ_k² of each DoF (the unit-kernel variance)."""
+    alpha = case.alpha_l if alpha_l is None else alpha_l
+    return (waypoint_variance(case.path, case.samples, alpha)
+            / np.var(case.path, axis=0, ddof=1))
+
+
+#: The usual slips, each as the variance it gives on a case.
+VARIANCE_SLIPS = {
+    "σ_k² must use the N_r − 1 denominator (eq. 12: np.var(..., ddof=1))":
+        lambda c: _unit_variance(c) * np.var(c.path, axis=0),
+    "multiply the unit-kernel variance by σ_k² of each DoF (eq. 11: K** = σ_k²)":
+        _unit_variance,
+    "l_k = N_λ / α_l (eq. 13), not α_l / N_λ":
+        lambda c: waypoint_variance(c.path, c.samples, alpha_l=c.samples.size**2 / c.alpha_l),
+    "use the alpha_l argument: l_k = N_λ / α_l with the α_l given, not a fixed 10":
+        lambda c: waypoint_variance(c.path, c.samples, alpha_l=10.0),
+}
 
 
 def _check_variance(variance: Any) -> str:
-    for name, path, samples in variance_cases():
-        what = f"variance(path, waypoint_samples) on {name}"
-        got = as_array(call(variance, what, path.copy(), samples.copy()),
-                       f"the result on {name}", path.shape, "the shape of path: (N_r, D)")
-        sigma2 = np.var(path, axis=0, ddof=1)
-        tol = 1e-7 * sigma2.max()
-        if got.min() < -tol:
-            i, k = np.unravel_index(np.argmin(got), got.shape)
-            raise Failed(f"on {name}, at sample {i} DoF {k} the variance is {fmt(got[i, k])}: "
-                         "a variance is never negative")
-        for j, sample in enumerate(samples, start=1):
-            if np.abs(got[sample]).max() > tol:
-                k = int(np.argmax(np.abs(got[sample])))
+    cases = _variance_cases()
+    got = []
+    for case in cases:
+        what = f"variance(path, waypoint_samples, alpha_l={case.alpha_l:g}) on {case.name}"
+        got.append(as_array(call(variance, what, case.path.copy(), case.samples.copy(),
+                                 case.alpha_l),
+                            f"the result on {case.name}", case.path.shape,
+                            "the shape of path: (N_r, D)"))
+    for case, value in zip(cases, got, strict=True):
+        tol = 1e-7 * np.var(case.path, axis=0, ddof=1).max()
+        if value.min() < -tol:
+            i, k = np.unravel_index(np.argmin(value), value.shape)
+            raise Failed(f"on {case.name}, at sample {i} DoF {k} the variance is "
+                         f"{fmt(value[i, k])}: a variance is never negative")
+        for j, sample in enumerate(case.samples, start=1):
+            if np.abs(value[sample]).max() > tol:
+                k = int(np.argmax(np.abs(value[sample])))
                 raise Failed(
-                    f"on {name}, at waypoint {j} (sample {sample}) the variance of DoF {k} is "
-                    f"{fmt(got[sample, k], 3)}, expected 0 — the posterior variance must vanish "
-                    "where the trajectory is certain (the kernel centres c_j = j sit on the "
-                    "waypoints, and sample waypoint_samples[j − 1] maps to m = j)")
-        expected = waypoint_variance(path, samples)
-        wrong = ~np.isclose(got, expected, rtol=1e-5, atol=tol)
+                    f"on {case.name}, at waypoint {j} (sample {sample}) the variance of DoF {k} "
+                    f"is {fmt(value[sample, k], 3)}, expected 0 — the posterior variance must "
+                    "vanish where the trajectory is certain (the kernel centres c_j = j sit on "
+                    "the waypoints, and sample waypoint_samples[j − 1] maps to m = j)")
+        expected = waypoint_variance(case.path, case.samples, case.alpha_l)
+        wrong = ~np.isclose(value, expected, rtol=1e-5, atol=tol)
         if wrong.any():
             i, k = np.argwhere(wrong)[0]
-            raise Failed(f"on {name}, at sample {i} DoF {k} the variance is {fmt(got[i, k])}, "
-                         f"expected {fmt(expected[i, k])}"
-                         + _variance_diagnosis(got, path, samples))
+            raise Failed(f"on {case.name}, at sample {i} DoF {k} the variance is "
+                         f"{fmt(value[i, k])}, expected {fmt(expected[i, k])}"
+                         + named_slip(got, cases, VARIANCE_SLIPS, rtol=1e-5, atol=tol))
     return ("the GP variance is zero at every waypoint, rises between them and matches "
-            "vmwbc.method.variance.waypoint_variance on 2 trajectories")
+            "vmwbc.method.variance.waypoint_variance on 2 trajectories and 3 values of α_l")
 
 
 def grade_variance(answer: Any) -> Feedback:
-    """Exercise 1b: ``answer(path, waypoint_samples)`` is the (N_r, D) variance of eqs. 8–13."""
-    return grade(VARIANCE, answer, "a function variance(path, waypoint_samples)",
+    """Exercise 1b: ``answer(path, waypoint_samples, alpha_l)`` is the (N_r, D) variance of
+    eqs. 8–13."""
+    return grade(VARIANCE, answer, "a function variance(path, waypoint_samples, alpha_l)",
                  _check_variance)

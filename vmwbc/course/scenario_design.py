@@ -5,7 +5,9 @@ writes it to a temporary file, reads it with :func:`vmwbc.runs.scenario.load_sce
 value is reported as the scenario loader words it), refuses runs longer than
 :data:`MAX_DURATION`, then runs it with static weights and, if those fail, with variable
 weights, and judges both with the checks of :mod:`vmwbc.runs.claims`: a run *succeeds* when every
-hand reaches its goal and balance is kept (no fall, the CoP never left the support).
+hand reaches its goal after its trajectory has started and balance is kept (no fall, the CoP
+never left the support). The paper's settings (:data:`PAPER_SETTINGS`) are fixed: a design that
+changes the goal margin, the clamp or the control rate is refused before it runs.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from vmwbc.runs.scenario import Scenario, ScenarioError, load_scenario
 EXERCISE = "Exercise 5"
 #: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).
 MAX_DURATION = 8.0
+#: The paper's settings (§III), which a design must keep: the 3.0 cm goal margin, the 0.99
+#: clamp of eq. 6, and the control rate the scenarios were designed at.
+PAPER_SETTINGS = {"goal_margin": 0.03, "max_scaled_variance": 0.99, "control_rate": 200.0}
 
 Metrics = dict[str, Any]
 Runner = Callable[[Scenario, str], Metrics]
@@ -33,29 +38,40 @@ def run_metrics(scenario: Scenario, weights: str) -> Metrics:
     return run_scenario(scenario, weights).metrics
 
 
+def reached_after_start(run: Metrics, hand: str) -> bool:
+    """The hand came within the goal margin after its trajectory started: a goal that is
+    already reached at the first control step is where the hand began, not a reach."""
+    return reached(run, hand) and run["tasks"][hand]["reached_at_s"] > 0.0
+
+
 def succeeded(run: Metrics) -> bool:
-    """Every hand reached its goal and balance was kept."""
-    return all(reached(run, hand) for hand in run["tasks"]) and balanced(run)
+    """Every hand reached its goal after starting, and balance was kept."""
+    return all(reached_after_start(run, hand) for hand in run["tasks"]) and balanced(run)
 
 
 def summary(run: Metrics) -> str:
-    """One run in words: its hands' closest approach, its balance."""
-    hands = []
+    """One run in words and numbers: each hand's closest approach, then the balance."""
+    parts = []
     for hand, task in run["tasks"].items():
-        side = hand.split("_")[0]
-        if task["goal_reached"]:
-            hands.append(f"{side} hand reached its goal at {task['reached_at_s']:.1f} s")
+        side, closest = hand.split("_")[0], 100 * task["min_goal_distance_m"]
+        if reached_after_start(run, hand):
+            parts.append(f"{side} hand reached its goal at {task['reached_at_s']:.1f} s "
+                         f"(closest {closest:.1f} cm)")
+        elif task["goal_reached"]:
+            parts.append(f"{side} hand was within the margin of its goal from the start: a goal "
+                         "must be somewhere to go")
         else:
-            hands.append(f"{side} hand missed its goal (closest "
-                         f"{100 * task['min_goal_distance_m']:.0f} cm)")
+            parts.append(f"{side} hand missed its goal (closest {closest:.1f} cm)")
     balance = run["balance"]
+    numbers = (f"largest foot tilt {balance['max_foot_tilt_deg']:.1f}°, smallest CoP margin "
+               f"{100 * balance['min_cop_margin_m']:.1f} cm")
     if balance["lost"]:
-        hands.append(f"balance lost: the robot fell at {run['sim_time_s']:.1f} s")
+        parts.append(f"balance lost: the robot fell at {run['sim_time_s']:.1f} s ({numbers})")
     elif balance["cop_outside_support"]:
-        hands.append("balance lost: the CoP left the polygon of support")
+        parts.append(f"balance lost: the CoP left the polygon of support ({numbers})")
     else:
-        hands.append("balance kept")
-    return ", ".join(hands)
+        parts.append(f"balance kept ({numbers})")
+    return ", ".join(parts)
 
 
 def grade_scenario(answer: Any, run: Runner = run_metrics) -> Feedback:
@@ -79,6 +95,11 @@ def grade_scenario(answer: Any, run: Runner = run_metrics) -> Feedback:
         except ScenarioError as error:
             text = str(error).replace(str(path), "your scenario")
             return not_yet(EXERCISE, f"the scenario cannot be read — {text}")
+    for key, value in PAPER_SETTINGS.items():
+        if getattr(scenario, key) != value:
+            return not_yet(EXERCISE, f"{key} is {getattr(scenario, key):g}: keep the paper's "
+                                     f"{key} = {value:g} (§III) — the design must make the "
+                                     "tasks conflict, not change how a run is judged")
     if scenario.duration > MAX_DURATION:
         return not_yet(EXERCISE, f"the scenario lasts {scenario.duration:g} s (its longest "
                                  f"trajectory plus extra_time), keep it ≤ {MAX_DURATION:g} s so "

@@ -24,12 +24,13 @@ EXERCISE = "Exercise 3"
 FRAME = "left_hand"
 
 
-def example_task(beta: float = 1.0) -> HandPositionTask:
+def example_task(beta: float = 1.0, kp: float = 40.0, kd: float = 12.6) -> HandPositionTask:
     """A left-hand task through three waypoints, variable weights."""
     trajectory = WaypointTrajectory(
         np.array([[0.10, 0.15, 0.60], [0.25, 0.20, 0.70], [0.35, 0.10, 0.65]]),
         np.array([0.0, 1.5, 3.0]))
-    return HandPositionTask(FRAME, FRAME, trajectory, VarianceWeights(trajectory, beta))
+    return HandPositionTask(FRAME, FRAME, trajectory, VarianceWeights(trajectory, beta),
+                            kp=kp, kd=kd)
 
 
 def example_state(seed: int = 0, nv: int = 9) -> DynamicsState:
@@ -52,8 +53,12 @@ def example_state(seed: int = 0, nv: int = 9) -> DynamicsState:
                          com=np.zeros(3), com_velocity=np.zeros(3))
 
 
-#: (seed, t) of the checks: during a segment, at the middle waypoint, in the second segment.
-CASES = ((0, 0.6), (1, 1.5), (2, 2.2))
+#: (task parameters β, K_p, K_d; state seed; t) of the checks: two tasks, instants during a
+#: segment, at the middle waypoint and in the second segment.
+CASES = (((1.0, 40.0, 12.6), 0, 0.6), ((1.0, 40.0, 12.6), 1, 1.5),
+         ((2.5, 25.0, 7.0), 2, 2.2), ((2.5, 25.0, 7.0), 3, 0.9))
+#: The step after ``t`` at which a reference sampled one control period late is looked for.
+LATE = 0.005
 
 
 def _split(result: Any, what: str) -> tuple[Any, Any, Any]:
@@ -90,7 +95,13 @@ def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsSt
             ff + kp * error + kd * desired.velocity - drift,
         "K_p multiplies the position error and K_d its rate, not the other way round":
             ff + kd * error + kp * error_rate - drift,
+        "use the task's own gains task.kp and task.kd (this task's are not 40 and 12.6)":
+            ff + 40.0 * error + 12.6 * error_rate - drift,
     }
+    late = task.reference(t + LATE)
+    slips["sample the reference at t itself (task.reference(t)), not one step later"] = (
+        late.acceleration + kp * (late.position - frame.placement.translation)
+        + kd * (late.velocity - frame.velocity_world[:3]) - drift)
     for hint, value in slips.items():
         if np.allclose(got, value, rtol=1e-6, atol=1e-9):
             return f" — {hint}"
@@ -98,8 +109,8 @@ def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsSt
 
 
 def _check_term(term: Any) -> str:
-    task = example_task()
-    for seed, t in CASES:
+    for parameters, seed, t in CASES:
+        task = example_task(*parameters)
         state = example_state(seed)
         nv = state.v.size
         what = f"term(task, state, t={t:g})"
@@ -126,13 +137,15 @@ def _check_term(term: Any) -> str:
                 hint = " — w is the diagonal of W itself, not its square root"
             elif np.allclose(w, np.full(3, 1.0 / task.weighting.beta)):
                 hint = " — these are the static weights 1/β: use the variable ones, task.weights(t)"
+            elif np.allclose(w, task.weights(t + LATE)):
+                hint = " — take the weights at t itself, task.weights(t), not one step later"
             raise Failed(f"at t = {t:g} s the weights are {fmt(w)}, expected task.weights(t) = "
                          f"{fmt(expected_w)}{hint}")
         if not np.allclose(b, reference.target, rtol=1e-6, atol=1e-9):
             raise Failed(f"at t = {t:g} s the target b is {fmt(b)}, expected "
                          f"{fmt(reference.target)}" + _target_diagnosis(b, task, state, t))
     return ("A = J_p, b = ξ* − J̇q̇ with ξ* = r̈_des + K_p ε + K_d ε̇, w = task.weights(t): "
-            "the same term as HandPositionTask.term on 3 states")
+            f"the same term as HandPositionTask.term on {len(CASES)} states of 2 tasks")
 
 
 def grade_task_term(answer: Any) -> Feedback:

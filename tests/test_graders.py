@@ -1,0 +1,370 @@
+"""Every grader of the course against a catalogue of typical wrong answers.
+
+Each wrong answer must be rejected, and where the slip is recognisable the message must name it;
+each grader varies every parameter of the student's function (an answer that ignores one is
+rejected), and correct variants (another but equivalent formula, lists instead of arrays) pass.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vmwbc.course import (
+    grade_friction_rows,
+    grade_kernel,
+    grade_scenario,
+    grade_task_term,
+    grade_trade_off,
+    grade_variance,
+    grade_weight_bounds,
+    grade_weights,
+)
+from vmwbc.wbc.constraints import friction_cones
+
+# --- Exercise 1a: the kernel -----------------------------------------------------------------
+
+
+def kernel(m, c, s2, ell):
+    return s2 * np.exp(-(np.asarray(m)[:, None] - np.asarray(c)[None, :]) ** 2 / (2 * ell**2))
+
+
+def _d2(m, c):
+    return (m[:, None] - c) ** 2
+
+
+KERNEL_RIGHT = {
+    "the formula": kernel,
+    "lists": lambda m, c, s2, ell: kernel(m, c, s2, ell).tolist(),
+    "a loop": lambda m, c, s2, ell: np.array([[s2 * np.exp(-(x - y) ** 2 / 2 / ell / ell)
+                                               for y in c] for x in m]),
+}
+KERNEL_WRONG = {
+    "/l²": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / ell**2), "2 l_k², not l_k²"),
+    "/(2l)": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / (2 * ell)), "(l_k squared)"),
+    "/(2l)²": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / (2 * ell) ** 2), "not (2 l_k)²"),
+    "/l": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / ell), "2 l_k², not l_k"),
+    "no σ²": (lambda m, c, s2, ell: kernel(m, c, 1.0, ell), "multiplied by σ_k²"),
+    "√σ²": (lambda m, c, s2, ell: kernel(m, c, np.sqrt(s2), ell), "not σ_k"),
+    "positive exponent": (lambda m, c, s2, ell: s2 * np.exp(_d2(m, c) / (2 * ell**2)),
+                          "must be negative"),
+    "|m − c|": (lambda m, c, s2, ell: s2 * np.exp(-np.sqrt(_d2(m, c)) / (2 * ell**2)),
+                "must be squared"),
+    "σ² ignored": (lambda m, c, s2, ell: kernel(m, c, 0.5, ell), "use the sigma2 argument"),
+    "l ignored": (lambda m, c, s2, ell: kernel(m, c, s2, 0.4), "use the length argument"),
+    "transposed": (lambda m, c, s2, ell: kernel(m, c, s2, ell).T, "looks transposed"),
+    "a column dropped": (lambda m, c, s2, ell: kernel(m, c, s2, ell)[:, 1:], "wrong shape"),
+}
+
+# --- Exercise 1b: the variance ---------------------------------------------------------------
+
+
+def variance(path, samples, alpha_l=10.0, ddof=1, length_of=None, unit=False, first_centre=1.0,
+             m_of=None):
+    path = np.asarray(path, dtype=float)
+    n_r, n = path.shape[0], len(samples)
+    centers = np.arange(first_centre, first_centre + n)
+    m = np.interp(np.arange(n_r), samples, np.arange(1.0, n + 1.0)) if m_of is None else \
+        m_of(n_r, n)
+    length = n / alpha_l if length_of is None else length_of(n, alpha_l)
+    gram, k_star = kernel(centers, centers, 1.0, length), kernel(m, centers, 1.0, length)
+    explained = np.sum(k_star * np.linalg.solve(gram, k_star.T).T, axis=1)
+    sigma2 = np.ones(path.shape[1]) if unit else np.var(path, axis=0, ddof=ddof)
+    return np.maximum(1.0 - explained, 0.0)[:, None] * sigma2[None, :]
+
+
+VARIANCE_RIGHT = {
+    "the formula": variance,
+    "lists": lambda p, s, a=10.0: variance(p, s, a).tolist(),
+    "centres and inputs both from 0": lambda p, s, a=10.0: variance(
+        p, s, a, first_centre=0.0, m_of=lambda n_r, n: np.interp(np.arange(n_r), s,
+                                                                 np.arange(0.0, n))),
+}
+VARIANCE_WRONG = {
+    "α_l ignored": (lambda p, s, a=10.0: variance(p, s, 10.0), "use the alpha_l argument"),
+    "N_r denominator": (lambda p, s, a=10.0: variance(p, s, a, ddof=0), "N_r − 1 denominator"),
+    "l = α/N": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: a / n),
+                "l_k = N_λ / α_l"),
+    "unit kernel only": (lambda p, s, a=10.0: variance(p, s, a, unit=True),
+                         "multiply the unit-kernel"),
+    "centres off by one": (lambda p, s, a=10.0: variance(p, s, a, first_centre=0.0),
+                           "expected 0", "c_j = j"),
+    "the prior alone": (lambda p, s, a=10.0: np.tile(np.var(p, axis=0, ddof=1), (len(p), 1)),
+                        "at waypoint 1", "expected 0"),
+    "inputs spread evenly": (lambda p, s, a=10.0: variance(
+        p, s, a, m_of=lambda n_r, n: np.linspace(1.0, n, n_r)), "uneven segments",
+        "expected 0"),
+    "negative": (lambda p, s, a=10.0: -variance(p, s, a) - 1.0, "never negative"),
+}
+
+# --- Exercise 2: the weights -----------------------------------------------------------------
+
+
+def _scaled(v, c, normalizer=None):
+    v = np.asarray(v, dtype=float)
+    top = v.max() if normalizer is None else normalizer
+    return np.minimum(v / top, c) if v.max() > 0 else v
+
+
+def weights(v, b, c=0.99):
+    return (1.0 - _scaled(v, c)) / b
+
+
+def _per(v, axis):
+    v = np.asarray(v, dtype=float)
+    return np.maximum(v.max(axis=axis, keepdims=True), 1e-300)
+
+
+WEIGHTS_RIGHT = {
+    "the formula": weights,
+    "lists": lambda v, b, c=0.99: weights(v, b, c).tolist(),
+    "1/β − V̄/β": lambda v, b, c=0.99: 1.0 / b - _scaled(v, c) / b,
+}
+WEIGHTS_WRONG = {
+    "β multiplies": (lambda v, b, c=0.99: (1 - _scaled(v, c)) * b, "β must divide"),
+    "squared": (lambda v, b, c=0.99: (1 - _scaled(v, c)) ** 2 / b, "do not square"),
+    "square root": (lambda v, b, c=0.99: np.sqrt(1 - _scaled(v, c)) / b, "square root"),
+    "V̄/β": (lambda v, b, c=0.99: _scaled(v, c) / b, "must fall as the variance grows"),
+    "per DoF": (lambda v, b, c=0.99: (1 - np.minimum(v / _per(v, 0), c)) / b,
+                "each DoF seems normalised", "one scalar"),
+    "per instant": (lambda v, b, c=0.99: (1 - np.minimum(v / _per(v, 1), c)) / b,
+                    "each instant seems normalised", "one scalar"),
+    "the clamp ignored": (lambda v, b, c=0.99: weights(v, b, 0.99),
+                          "the clamp is the max_scaled_variance argument"),
+    "no clamp": (lambda v, b, c=0.99: (1 - _scaled(v, np.inf)) / b, "clamp the scaled variance"),
+    "the floor not divided by β": (lambda v, b, c=0.99: np.maximum(
+        (1 - _scaled(v, np.inf)) / b, 1 - c), "(1 − clamp)/β, not 1 − clamp"),
+    "not normalised": (lambda v, b, c=0.99: (1 - np.minimum(v, c)) / b, "normalise the variance"),
+    "NaN without variance": (lambda v, b, c=0.99: (1 - np.minimum(v / v.max(), c)) / b,
+                             "never varies"),
+    "flattened": (lambda v, b, c=0.99: weights(v, b, c).ravel(), "wrong shape"),
+}
+
+# --- Exercise 3: the task term ---------------------------------------------------------------
+
+
+def term(task, state, t, *, late=0.0, gains=None, change=lambda parts: None):
+    frame = state.frames[task.frame]
+    desired = task.reference(t + late)
+    kp, kd = (task.kp, task.kd) if gains is None else gains
+    parts = {"ff": desired.acceleration, "e": desired.position - frame.placement.translation,
+             "de": desired.velocity - frame.velocity_world[:3], "drift": frame.drift_world[:3],
+             "J": frame.jacobian_world[:3], "w": task.weights(t + late), "kp": kp, "kd": kd}
+    change(parts)
+    xi = parts["ff"] + parts["kp"] * parts["e"] + parts["kd"] * parts["de"]
+    return parts["J"], xi - parts["drift"], parts["w"]
+
+
+def _set(**values):
+    def change(parts):
+        for key, value in values.items():
+            parts[key] = value(parts)
+    return change
+
+
+TERM_RIGHT = {
+    "the formula": term,
+    "lists": lambda task, state, t: tuple(np.asarray(x).tolist() for x in term(task, state, t)),
+}
+TERM_WRONG = {
+    "no drift": (lambda k, s, t: term(k, s, t, change=_set(drift=lambda p: 0 * p["drift"])),
+                 "subtract the drift"),
+    "drift added": (lambda k, s, t: term(k, s, t, change=_set(drift=lambda p: -p["drift"])),
+                    "not ξ* + J̇q̇"),
+    "p − r_des": (lambda k, s, t: term(k, s, t, change=_set(e=lambda p: -p["e"],
+                                                            de=lambda p: -p["de"])),
+                  "ε = r_des − p"),
+    "no feedforward": (lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: 0 * p["ff"])),
+                       "feedforward"),
+    "no damping": (lambda k, s, t: term(k, s, t, change=_set(kd=lambda p: 0.0)),
+                   "damping term"),
+    "gains swapped": (lambda k, s, t: term(k, s, t, gains=(k.kd, k.kp)), "other way round"),
+    "the gains hard-coded": (lambda k, s, t: term(k, s, t, gains=(40.0, 12.6)),
+                             "the task's own gains"),
+    "one step late": (lambda k, s, t: term(k, s, t, late=0.005), "at t itself"),
+    "weights squared": (lambda k, s, t: term(k, s, t, change=_set(w=lambda p: p["w"] ** 2)),
+                        "enter once"),
+    "static weights": (lambda k, s, t: term(k, s, t, change=_set(
+        w=lambda p: np.full(3, 1.0 / k.weighting.beta))), "static weights"),
+    "angular rows": (lambda k, s, t: (s.frames[k.frame].jacobian_world[3:],
+                                      *term(k, s, t)[1:]), "linear rows"),
+    "the whole Jacobian": (lambda k, s, t: (s.frames[k.frame].jacobian_world,
+                                            *term(k, s, t)[1:]), "wrong shape"),
+    "two values": (lambda k, s, t: term(k, s, t)[:2], "expected three"),
+}
+
+# --- Exercise 4: the friction rows -----------------------------------------------------------
+
+
+def friction_rows(mu, f_min):
+    rows = friction_cones(1, mu, f_min)
+    return rows.blocks["wrench"], rows.bound
+
+
+FRICTION_RIGHT = {
+    "the library's pyramid": friction_rows,
+    "reordered and scaled": lambda mu, f: (3.0 * friction_rows(mu, f)[0][::-1],
+                                           3.0 * friction_rows(mu, f)[1][::-1]),
+    "inscribed": lambda mu, f: friction_rows(mu / np.sqrt(2.0), f),
+    "lists": lambda mu, f: tuple(np.asarray(x).tolist() for x in friction_rows(mu, f)),
+}
+FRICTION_WRONG = {
+    "signs flipped": (lambda mu, f: tuple(-x for x in friction_rows(mu, f)), "check the signs"),
+    "no y rows": (lambda mu, f: (friction_rows(mu, f)[0][:3], friction_rows(mu, f)[1][:3]),
+                  "slides along +y"),
+    "f_min ignored": (lambda mu, f: friction_rows(mu, 0.0), "below f_min"),
+    "μ ignored": (lambda mu, f: friction_rows(0.5, f), "μ = 1, f_min = 5"),
+    "a moment column": (lambda mu, f: (friction_rows(mu, f)[0] + [0, 0, 0, 0.1, 0, 0],
+                                       friction_rows(mu, f)[1]), "because of its moment"),
+    "no unilateral row": (lambda mu, f: (friction_rows(mu, f)[0][1:], friction_rows(mu, f)[1][1:]),
+                          "the unilateral row is f_z ≥ f_min"),
+    "three columns": (lambda mu, f: (friction_rows(mu, f)[0][:, :3], friction_rows(mu, f)[1]),
+                      "expected (k, 6)"),
+    "G alone": (lambda mu, f: friction_rows(mu, f)[0], "expected two values"),
+}
+
+# --- Exercise 6a and 6b: β ---------------------------------------------------------------------
+
+
+def trade_off(beta, a, b, w):
+    return (a / beta + w * b) / (1.0 / beta + w)
+
+
+BOUNDS_RIGHT = {
+    "the formula": lambda b, c=0.99: ((1 - c) / b, 1 / b),
+    "a list": lambda b, c=0.99: [(1 - c) / b, 1 / b],
+    "an array": lambda b, c=0.99: np.array([1 - c, 1.0]) / b,
+}
+BOUNDS_WRONG = {
+    "swapped": (lambda b, c=0.99: (1 / b, (1 - c) / b), "smallest weight comes first"),
+    "β multiplies": (lambda b, c=0.99: ((1 - c) * b, b), "β divides"),
+    "no clamp": (lambda b, c=0.99: (0.0, 1 / b), "never reaches 0"),
+    "the clamp ignored": (lambda b, c=0.99: (0.01 / b, 1 / b), "with the clamp given"),
+    "the floor not divided by β": (lambda b, c=0.99: (1 - c, 1 / b), "divide it by β too"),
+    "clamp/β": (lambda b, c=0.99: (c / b, 1 / b), "not clamp/β"),
+    "one number": (lambda b, c=0.99: 1 / b, "expected two numbers"),
+}
+TRADE_RIGHT = {
+    "the formula": trade_off,
+    "the share": lambda beta, a, b, w: b + (a - b) / (1.0 + beta * w),
+    "a 1-element array": lambda beta, a, b, w: np.array([trade_off(beta, a, b, w)]),
+}
+TRADE_WRONG = {
+    "β multiplies": (lambda beta, a, b, w: trade_off(1 / beta, a, b, w), "β must divide"),
+    "squared weights": (lambda beta, a, b, w: trade_off(beta**2, a, b, w**2), "enter once"),
+    "the mean": (lambda beta, a, b, w: (a + b) / 2, "plain mean"),
+    "the share": (lambda beta, a, b, w: 1 / (1 + beta * w), "not the hand's share"),
+    "a − x*": (lambda beta, a, b, w: a - trade_off(beta, a, b, w),
+               "not its distance from the hand's target"),
+    "x* − b": (lambda beta, a, b, w: trade_off(beta, a, b, w) - b,
+               "not its distance from the balance target"),
+    "w_b ignored": (lambda beta, a, b, w: trade_off(beta, a, b, 1.0),
+                    "use the balance_weight argument"),
+    "weights swapped": (lambda beta, a, b, w: (w * a + b / beta) / (1 / beta + w),
+                        "its own task's weight"),
+    "two numbers": (lambda beta, a, b, w: np.array([1.0, 2.0]), "expected one number"),
+}
+
+CATALOGUE = {
+    grade_kernel: (KERNEL_RIGHT, KERNEL_WRONG),
+    grade_variance: (VARIANCE_RIGHT, VARIANCE_WRONG),
+    grade_weights: (WEIGHTS_RIGHT, WEIGHTS_WRONG),
+    grade_task_term: (TERM_RIGHT, TERM_WRONG),
+    grade_friction_rows: (FRICTION_RIGHT, FRICTION_WRONG),
+    grade_weight_bounds: (BOUNDS_RIGHT, BOUNDS_WRONG),
+    grade_trade_off: (TRADE_RIGHT, TRADE_WRONG),
+}
+
+
+def _cases(which: int):
+    return [pytest.param(grader, name, answer, id=f"{grader.__name__}: {name}")
+            for grader, catalogue in CATALOGUE.items()
+            for name, answer in catalogue[which].items()]
+
+
+@pytest.mark.parametrize(("grader", "name", "answer"), _cases(0))
+def test_a_correct_variant_passes(grader, name, answer):
+    feedback = grader(answer)
+    assert feedback.passed, feedback
+
+
+@pytest.mark.parametrize(("grader", "name", "wrong"), _cases(1))
+def test_a_typical_wrong_answer_is_rejected_and_named(grader, name, wrong):
+    answer, *fragments = wrong
+    with np.errstate(all="ignore"):
+        feedback = grader(answer)
+    assert not feedback.passed and feedback.message.startswith("not yet: "), feedback
+    for fragment in fragments:
+        assert fragment in feedback.message, feedback
+
+
+@pytest.mark.parametrize("grader", list(CATALOGUE), ids=lambda g: g.__name__)
+def test_every_grader_has_a_catalogue_of_at_least_six_wrong_answers(grader):
+    assert len(CATALOGUE[grader][1]) >= 6
+
+
+# --- Exercise 5: the scenario ----------------------------------------------------------------
+
+TEMPLATE = '''
+name = "my_scenario"
+title = "a test"
+control_rate = 200.0
+goal_margin = 0.03
+max_scaled_variance = 0.99
+deactivate_at_goal = false
+shared_normalizer = false
+extra_time = 0.5
+
+[balance]
+waist_height_weight = 1.0
+cop_weight = 1.0
+cop_limits = false
+posture_kp = 10.0
+
+[tasks.right_hand]
+times = [0.0, 2.0]
+waypoints = [[0.30, -0.02, 0.65]]
+beta = 10.0
+kp = 40.0
+kd = 12.6
+'''
+
+
+def _metrics(reached_at=None):
+    return {"sim_time_s": 2.5,
+            "tasks": {"right_hand": {"goal_reached": reached_at is not None,
+                                     "reached_at_s": reached_at,
+                                     "min_goal_distance_m": 0.01 if reached_at is not None
+                                     else 0.2}},
+            "balance": {"lost": False, "cop_outside_support": False, "max_foot_tilt_deg": 0.4,
+                        "min_cop_margin_m": 0.012}}
+
+
+def _never(scenario, weights):
+    raise AssertionError("the grader should refuse this design before running it")
+
+
+@pytest.mark.parametrize(("key", "value"), [("goal_margin", "0.5"),
+                                            ("max_scaled_variance", "0.5"),
+                                            ("control_rate", "100.0")])
+def test_the_scenario_grader_keeps_the_papers_settings(key, value):
+    line = next(line for line in TEMPLATE.splitlines() if line.startswith(f"{key} ="))
+    feedback = grade_scenario(TEMPLATE.replace(line, f"{key} = {value}"), run=_never)
+    assert not feedback.passed and f"keep the paper's {key}" in feedback.message, feedback
+
+
+def test_a_goal_reached_at_the_start_is_no_reach():
+    runs = {"static": _metrics(None), "variable": _metrics(0.0)}
+    feedback = grade_scenario(TEMPLATE, run=lambda scenario, weights: runs[weights])
+    assert not feedback.passed and "from the start" in feedback.message, feedback
+    runs["variable"] = _metrics(1.2)
+    feedback = grade_scenario(TEMPLATE, run=lambda scenario, weights: runs[weights])
+    assert feedback.passed and "reached its goal at 1.2 s (closest 1.0 cm)" in feedback.message
+
+
+def test_the_scenario_feedback_gives_both_runs_numbers():
+    runs = {"static": _metrics(None), "variable": _metrics(None)}
+    feedback = grade_scenario(TEMPLATE, run=lambda scenario, weights: runs[weights])
+    assert not feedback.passed
+    assert feedback.message.count("closest 20.0 cm") == 2, feedback
+    assert "largest foot tilt 0.4°, smallest CoP margin 1.2 cm" in feedback.message, feedback
