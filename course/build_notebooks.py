@@ -130,9 +130,10 @@ index of waypoint $j + 1$, the first 0 and the last $N_r - 1$), for each DoF $k$
    $K_* = [k_1(m^*) \dots k_{N_\lambda}(m^*)]$ (eq. 10) and $K_{**} = \sigma_k^2$ (eq. 11).
 
 Write `variance(path, waypoint_samples, alpha_l=10.0)` that returns the `(N_r, D)` variance (the
-grader also calls it with other α_l). Use your `kernel`. Two hints: all DoF share $c_j$ and $l_k$, so you can compute the variance of a
-*unit* kernel ($\sigma_k^2 = 1$) once and multiply by each DoF's $\sigma_k^2$; and never form
-$K^{-1}$: `np.linalg.solve(K, K_star.T)` gives $K^{-1} K_*^T$.
+grader also calls it with other α_l). Use your `kernel`. Two hints: all DoF share $c_j$ and
+$l_k$, so you can compute the variance of a *unit* kernel ($\sigma_k^2 = 1$) once and multiply by
+each DoF's $\sigma_k^2$; and never form $K^{-1}$: `np.linalg.solve(K, K_star.T)` gives
+$K^{-1} K_*^T$.
 """),
     answer("""
 def variance(path, waypoint_samples, alpha_l=10.0):
@@ -497,29 +498,6 @@ plt.show()
 # 5. Design a scenario
 # ---------------------------------------------------------------------------------------------
 
-TEMPLATE = '''\
-name = "my_scenario"
-title = "A right-hand reach beside CoP balancing"
-control_rate = 200.0          # Hz; the physics runs at 1 kHz
-goal_margin = 0.03            # m: a goal is reached within 3 cm
-max_scaled_variance = 0.99    # the clamp of eq. 6
-deactivate_at_goal = false
-shared_normalizer = false
-extra_time = 0.5              # s after the longest trajectory
-
-[balance]
-waist_height_weight = 1.0
-cop_weight = 1.0              # CoP (ZMP) balancing, a task of weight 1
-cop_limits = false            # balance is a task, not a hard constraint: the robot can fall
-posture_kp = 10.0
-
-[tasks.right_hand]
-times = [0.0, 2.0]                  # from the hand's initial position, in 2 s...
-waypoints = [[0.30, -0.02, 0.65]]   # ...to this goal, in front of the chest (world axes, m)
-beta = 10.0                         # balance 10 times more important than the hand
-kp = 40.0
-kd = 12.6
-'''
 
 SOLUTION_SCENARIO = '''\
 name = "short_sweep"
@@ -572,10 +550,9 @@ much wall time as it simulates.
 """),
     code("""
 from vmwbc.course import grade_scenario
-from vmwbc.course.scenario_design import MAX_DURATION
+from vmwbc.course.scenario_design import MAX_DURATION, TEMPLATE
 
-TEMPLATE = '''
-""" + TEMPLATE + """'''
+print(TEMPLATE)
 print(f"the grader runs scenarios of at most {MAX_DURATION:g} s")"""),
     md(r"""
 ## Your scenario

@@ -23,6 +23,7 @@ from vmwbc.course import (
     grade_weight_bounds,
     grade_weights,
 )
+from vmwbc.course.scenario_design import TEMPLATE
 
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "course"
@@ -129,35 +130,35 @@ def test_the_scenario_grader_reads_and_limits_before_it_runs():
     never, _ = _runner(RuntimeError("no run expected"), RuntimeError("no run expected"))
     rejects(grade_scenario("name = 'x'\ntitle = ", run=never), "cannot be read",
             "not valid TOML")
-    rejects(grade_scenario(BUILD.TEMPLATE.replace("posture_kp = 10.0\n", ""), run=never),
+    rejects(grade_scenario(TEMPLATE.replace("posture_kp = 10.0\n", ""), run=never),
             "cannot be read", "balance.posture_kp: missing")
-    rejects(grade_scenario(BUILD.TEMPLATE.replace("beta = 10.0", "beta = -1.0"), run=never),
+    rejects(grade_scenario(TEMPLATE.replace("beta = 10.0", "beta = -1.0"), run=never),
             "tasks.right_hand.beta: got -1.0")
     assert "/tmp" not in grade_scenario("x = [", run=never).message
-    rejects(grade_scenario(BUILD.TEMPLATE.replace("[0.0, 2.0]", "[0.0, 9.0]"), run=never),
+    rejects(grade_scenario(TEMPLATE.replace("[0.0, 2.0]", "[0.0, 9.0]"), run=never),
             "lasts 9.5 s", "keep it ≤ 8 s")
     rejects(grade_scenario(b"name = 'x'", run=never), "expected the text of a scenario file")
 
 
 def test_the_scenario_grader_judges_the_two_runs():
     run, calls = _runner(_metrics(True), _metrics(True))
-    rejects(grade_scenario(BUILD.TEMPLATE, run=run), "static weights already succeed")
+    rejects(grade_scenario(TEMPLATE, run=run), "static weights already succeed")
     assert calls == ["static"]          # no second run when the first already says no
     run, _ = _runner(_metrics(False, lost=True), _metrics(False))
-    rejects(grade_scenario(BUILD.TEMPLATE, run=run), "variable weights fail too",
+    rejects(grade_scenario(TEMPLATE, run=run), "variable weights fail too",
             "robot fell at 2.0 s", "missed its goal (closest 20.0 cm)")
     run, _ = _runner(_metrics(False), _metrics(True, outside=True))
-    rejects(grade_scenario(BUILD.TEMPLATE, run=run), "variable weights fail too",
+    rejects(grade_scenario(TEMPLATE, run=run), "variable weights fail too",
             "the CoP left the polygon of support")
     run, _ = _runner(_metrics(False), RuntimeError("QP exploded"))
-    rejects(grade_scenario(BUILD.TEMPLATE, run=run), "the run failed", "QP exploded")
+    rejects(grade_scenario(TEMPLATE, run=run), "the run failed", "QP exploded")
     run, _ = _runner(_metrics(True, lost=True), _metrics(True))
-    feedback = grade_scenario(BUILD.TEMPLATE, run=run)
+    feedback = grade_scenario(TEMPLATE, run=run)
     assert feedback.passed and "balance lost" in feedback.message
 
 
 def test_the_template_is_rejected_on_a_real_run():
-    rejects(grade_scenario(BUILD.TEMPLATE), "static weights already succeed",
+    rejects(grade_scenario(TEMPLATE), "static weights already succeed",
             "right hand reached its goal")
 
 

@@ -20,6 +20,7 @@ from vmwbc.course import (
     grade_weight_bounds,
     grade_weights,
 )
+from vmwbc.course.scenario_design import TEMPLATE
 from vmwbc.wbc.constraints import friction_cones
 
 # --- Exercise 1a: the kernel -----------------------------------------------------------------
@@ -305,29 +306,6 @@ def test_every_grader_has_a_catalogue_of_at_least_six_wrong_answers(grader):
 
 # --- Exercise 5: the scenario ----------------------------------------------------------------
 
-TEMPLATE = '''
-name = "my_scenario"
-title = "a test"
-control_rate = 200.0
-goal_margin = 0.03
-max_scaled_variance = 0.99
-deactivate_at_goal = false
-shared_normalizer = false
-extra_time = 0.5
-
-[balance]
-waist_height_weight = 1.0
-cop_weight = 1.0
-cop_limits = false
-posture_kp = 10.0
-
-[tasks.right_hand]
-times = [0.0, 2.0]
-waypoints = [[0.30, -0.02, 0.65]]
-beta = 10.0
-kp = 40.0
-kd = 12.6
-'''
 
 
 def _metrics(reached_at=None):

@@ -10,13 +10,14 @@ from vmwbc.method.trajectory import ThroughWaypointTrajectory, WaypointTrajector
 
 
 @st.composite
-def trajectories(draw):
-    n = draw(st.integers(2, 8))
+def trajectories(draw, kind=WaypointTrajectory, most_waypoints=8, shortest_segment=0.3):
+    n = draw(st.integers(2, most_waypoints))
     seed = draw(st.integers(0, 2**32 - 1))
     rng = np.random.default_rng(seed)
     waypoints = rng.uniform(-0.5, 0.5, size=(n, 3))
-    times = np.concatenate([[rng.uniform(0, 1)], rng.uniform(0.3, 3.0, size=n - 1)]).cumsum()
-    return WaypointTrajectory(waypoints, times)
+    times = np.concatenate([[rng.uniform(0, 1)],
+                            rng.uniform(shortest_segment, 3.0, size=n - 1)]).cumsum()
+    return kind(waypoints, times)
 
 
 @settings(max_examples=50, deadline=None)
@@ -164,18 +165,8 @@ def test_bad_via_is_rejected(via):
 # The 'through' profile: one minimum-jerk path through the middle waypoints, without stopping.
 
 
-@st.composite
-def through_trajectories(draw):
-    n = draw(st.integers(2, 6))
-    seed = draw(st.integers(0, 2**32 - 1))
-    rng = np.random.default_rng(seed)
-    waypoints = rng.uniform(-0.5, 0.5, size=(n, 3))
-    times = np.concatenate([[rng.uniform(0, 1)], rng.uniform(0.5, 3.0, size=n - 1)]).cumsum()
-    return ThroughWaypointTrajectory(waypoints, times)
-
-
 @settings(max_examples=40, deadline=None)
-@given(through_trajectories())
+@given(trajectories(ThroughWaypointTrajectory, 6, 0.5))
 def test_through_passes_exactly_through_each_waypoint_at_its_time(trajectory):
     sample = trajectory.sample(trajectory.times)
     assert np.abs(sample.position - trajectory.waypoints).max() <= 1e-9
@@ -183,7 +174,7 @@ def test_through_passes_exactly_through_each_waypoint_at_its_time(trajectory):
 
 
 @settings(max_examples=40, deadline=None)
-@given(through_trajectories())
+@given(trajectories(ThroughWaypointTrajectory, 6, 0.5))
 def test_through_starts_and_ends_at_rest_and_clamps_outside(trajectory):
     t = np.array([trajectory.start_time - 1.0, trajectory.start_time, trajectory.end_time,
                   trajectory.end_time + 2.0])
@@ -195,7 +186,7 @@ def test_through_starts_and_ends_at_rest_and_clamps_outside(trajectory):
 
 
 @settings(max_examples=30, deadline=None)
-@given(through_trajectories())
+@given(trajectories(ThroughWaypointTrajectory, 6, 0.5))
 def test_through_is_c2_across_its_waypoints(trajectory):
     """One-sided limits of position, velocity and acceleration agree at every middle waypoint,
     and the jerk (the numerical derivative of the acceleration) stays bounded across it."""

@@ -29,6 +29,32 @@ MAX_DURATION = 8.0
 #: clamp of eq. 6, and the control rate the scenarios were designed at.
 PAPER_SETTINGS = {"goal_margin": 0.03, "max_scaled_variance": 0.99, "control_rate": 200.0}
 
+#: The exercise's starting point: a plain reach beside CoP balancing, which both weightings
+#: succeed at.
+TEMPLATE = '''\
+name = "my_scenario"
+title = "A right-hand reach beside CoP balancing"
+control_rate = 200.0          # Hz; the physics runs at 1 kHz
+goal_margin = 0.03            # m: a goal is reached within 3 cm
+max_scaled_variance = 0.99    # the clamp of eq. 6
+deactivate_at_goal = false
+shared_normalizer = false
+extra_time = 0.5              # s after the longest trajectory
+
+[balance]
+waist_height_weight = 1.0
+cop_weight = 1.0              # CoP (ZMP) balancing, a task of weight 1
+cop_limits = false            # balance is a task, not a hard constraint: the robot can fall
+posture_kp = 10.0
+
+[tasks.right_hand]
+times = [0.0, 2.0]                  # from the hand's initial position, in 2 s...
+waypoints = [[0.30, -0.02, 0.65]]   # ...to this goal, in front of the chest (world axes, m)
+beta = 10.0                         # balance 10 times more important than the hand
+kp = 40.0
+kd = 12.6
+'''
+
 Metrics = dict[str, Any]
 Runner = Callable[[Scenario, str], Metrics]
 
