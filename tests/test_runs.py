@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vmwbc import VmwbcInputError
 from vmwbc.runs.runner import run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.sim.pushes import PushError, parse_push
@@ -113,3 +114,31 @@ def test_ctrl_c_ends_a_run_as_interrupted_with_its_metrics_and_recording(tmp_pat
     assert json.loads(out) == metrics
     assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "run.rrd"]
     verify(recording)
+
+
+def test_a_students_weights_and_term_in_place_of_the_librarys_give_the_same_run():
+    """The course's hooks: eqs. 5–6 and the hand term written again give the library's run."""
+    def weights(variance, beta, max_scaled_variance=0.99):
+        largest = variance.max()
+        return (1.0 - np.minimum(variance / largest, max_scaled_variance)) / beta
+
+    def term(task, state, t):
+        frame, desired = state.frames[task.frame], task.reference(t)
+        xi = (desired.acceleration + task.kp * (desired.position - frame.placement.translation)
+              + task.kd * (desired.velocity - frame.velocity_world[:3]))
+        return frame.jacobian_world[:3], xi - frame.drift_world[:3], task.weights(t)
+
+    scenario = load_scenario("balance_perturbation")
+    reference = run_scenario(scenario, "variable", duration=1.5)
+    mine = run_scenario(scenario, "variable", duration=1.5, weight_map=weights, hand_term=term)
+    assert [s.q.tolist() for s in mine.samples] == [s.q.tolist() for s in reference.samples]
+    squared = run_scenario(scenario, "variable", duration=1.5,
+                           weight_map=lambda v, b, c: weights(v, b, c) ** 2)
+    assert squared.samples[-1].hands["right_hand"].weights.tolist() != (
+        reference.samples[-1].hands["right_hand"].weights.tolist())
+
+
+def test_a_weight_map_is_refused_where_two_hands_share_a_normaliser():
+    with pytest.raises(VmwbcInputError, match=r"^weight_map: .*one-hand scenario"):
+        run_scenario(load_scenario("workspace_violation"), "variable", duration=0.1,
+                     weight_map=lambda v, b, c: v)

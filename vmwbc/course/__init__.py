@@ -7,6 +7,7 @@ message.
 """
 
 from vmwbc.course.beta import grade_trade_off, grade_weight_bounds
+from vmwbc.course.closed_loop import grade_closed_loop
 from vmwbc.course.feedback import NOT_SOLVED, Feedback
 from vmwbc.course.friction import grade_friction_rows
 from vmwbc.course.gp import grade_kernel, grade_variance
@@ -17,6 +18,7 @@ from vmwbc.course.weights import grade_weights
 __all__ = [
     "NOT_SOLVED",
     "Feedback",
+    "grade_closed_loop",
     "grade_friction_rows",
     "grade_kernel",
     "grade_scenario",

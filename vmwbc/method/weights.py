@@ -7,6 +7,7 @@ weight 1/β.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Protocol
 
 import numpy as np
@@ -75,10 +76,15 @@ def _weights(
     return (1.0 - scaled) / beta  # eq. 6
 
 
+#: A map from a variance profile to its weights, ``(variance, beta, max_scaled_variance)``.
+WeightMap = Callable[[np.ndarray, float, float], np.ndarray]
+
+
 class VarianceProfile(Protocol):
     """What :class:`VarianceWeights` needs of a trajectory: its variance over time (eqs. 7–13)."""
 
     waypoints: np.ndarray
+    variance_profile: np.ndarray
     max_variance: float
 
     def variance(self, t: float | np.ndarray) -> np.ndarray:
@@ -96,6 +102,11 @@ class VarianceWeights:
 
     ``variable=False`` gives the *static* weights of the paper's comparison: the same mapping with
     the variance forced to zero, so :math:`W = I/\\beta` (README, *Conventions*: static weights).
+
+    ``weight_map`` replaces eqs. 5–6 by another ``weight_map(variance, beta, max_scaled_variance)``
+    (a student's, in the course). Such a map normalises by the largest variance it is given, so
+    it is given the trajectory's whole variance profile followed by the instants asked for: its
+    largest variance is then the trajectory's, the normaliser of eq. 5.
     """
 
     def __init__(
@@ -105,8 +116,10 @@ class VarianceWeights:
         max_scaled_variance: float = 0.99,
         normalizer: float | None = None,
         variable: bool = True,
+        weight_map: WeightMap | None = None,
     ) -> None:
         self.trajectory = trajectory
+        self.weight_map = weight_map
         self.beta = check_positive("beta", beta)
         self.max_scaled_variance = check_open_unit_interval("max_scaled_variance",
                                                             max_scaled_variance)
@@ -140,5 +153,11 @@ class VarianceWeights:
         return self._weights(t) if weights is None else weights.copy()
 
     def _weights(self, t: float | np.ndarray) -> np.ndarray:
+        if self.weight_map is not None:
+            variance = self.trajectory.variance(t)
+            profile = self.trajectory.variance_profile
+            mapped = self.weight_map(np.vstack([profile, variance.reshape(-1, profile.shape[1])]),
+                                     self.beta, self.max_scaled_variance)
+            return np.asarray(mapped, dtype=float)[len(profile):].reshape(variance.shape)
         return _weights(self.trajectory.variance(t), self.beta,
                                            self.max_scaled_variance, self.normalizer)

@@ -21,7 +21,7 @@ import numpy as np
 from vmwbc.errors import VmwbcInputError, check_duration
 from vmwbc.frames import CHEST, FREE_FLYER_NQ, WAIST
 from vmwbc.method.trajectory import make_trajectory
-from vmwbc.method.weights import VarianceWeights
+from vmwbc.method.weights import VarianceWeights, WeightMap
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
 from vmwbc.runs.monitor import RunMonitor, StepSample
@@ -36,6 +36,7 @@ from vmwbc.wbc.tasks import (
     UprightTask,
     WaistHeightTask,
 )
+from vmwbc.wbc.tasks.hand_position import TermFunction
 
 WEIGHTINGS = ("static", "variable")
 
@@ -111,8 +112,14 @@ def check_weights(weights: str) -> str:
 
 
 def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
+               weight_map: WeightMap | None = None, hand_term: TermFunction | None = None,
                ) -> list[HandPositionTask]:
-    """The scenario's hand tasks, each from the hand's position at ``q0``, weighted ``weights``."""
+    """The scenario's hand tasks, each from the hand's position at ``q0``, weighted ``weights``.
+
+    ``weight_map`` and ``hand_term`` replace the library's eqs. 5–6 and the hand task's term
+    (see :class:`~vmwbc.method.weights.VarianceWeights` and
+    :class:`~vmwbc.wbc.tasks.HandPositionTask`): the course runs a student's code with them.
+    """
     trajectories = {
         spec.name: make_trajectory(
             np.vstack([robot.frame_position(q0, spec.name), spec.waypoints]), spec.times,
@@ -122,10 +129,15 @@ def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
     # Eq. 5's one scalar: the largest variance of all the scenario's hands.
     normalizer = (max(trajectory.max_variance for trajectory in trajectories.values())
                   if scenario.shared_normalizer else None)
+    if weight_map is not None and normalizer is not None and len(trajectories) > 1:
+        raise VmwbcInputError(
+            f"weight_map: {scenario.name} shares one normaliser between its hands, while a weight "
+            "map normalises each hand by its own largest variance: expected a one-hand scenario")
     return [
         HandPositionTask(spec.name, spec.name, trajectories[spec.name], VarianceWeights(
             trajectories[spec.name], spec.beta, scenario.max_scaled_variance, normalizer,
-            variable=weights == "variable"), kp=spec.kp, kd=spec.kd)
+            variable=weights == "variable", weight_map=weight_map), kp=spec.kp, kd=spec.kd,
+            term_of=hand_term)
         for spec in scenario.hands
     ]
 
@@ -203,6 +215,8 @@ def run_scenario(
     control_rate: float | None = None,
     observers: Sequence[RunObserver] = (),
     pushes: Sequence[Push] = (),
+    weight_map: WeightMap | None = None,
+    hand_term: TermFunction | None = None,
 ) -> RunResult:
     """Run ``scenario`` with ``weights`` ('static' or 'variable') and measure it.
 
@@ -214,6 +228,8 @@ def run_scenario(
         control_rate: Hz; by default the scenario's.
         observers: followers of the run (see :class:`RunObserver`).
         pushes: external forces on the chest during the run (beyond the paper).
+        weight_map, hand_term: replace eqs. 5–6 and the hand tasks' term (see
+            :func:`hand_tasks`).
     """
     check_weights(weights)
     duration = scenario.duration if duration is None else check_duration("--duration", duration)
@@ -223,7 +239,7 @@ def run_scenario(
     robot = load_robot()
     with World(robot) as world:
         q0, _ = world.state()
-        hands = hand_tasks(scenario, robot, q0, weights)
+        hands = hand_tasks(scenario, robot, q0, weights, weight_map, hand_term)
         for task in hands:  # the trajectories are known: sample them at every control instant
             task.plan(np.arange(round(duration * control_rate)) / control_rate)
         balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,

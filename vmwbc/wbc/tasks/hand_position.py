@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -11,6 +12,9 @@ from vmwbc.method.trajectory import TrajectorySample, WaypointTrajectory
 from vmwbc.method.weights import VarianceWeights, instant_key
 from vmwbc.model.dynamics import DynamicsState
 from vmwbc.wbc.tasks.term import TaskTerm, check_gains
+
+#: A hand task's term computed elsewhere: ``(task, state, t) -> (A, b, w)``.
+TermFunction = Callable[["HandPositionTask", DynamicsState, float], tuple[object, object, object]]
 
 
 @dataclass
@@ -21,6 +25,9 @@ class HandPositionTask:
                \epsilon_i = r_{des}(t) - p(q),\quad \dot\epsilon_i = \dot r_{des}(t) - J_p \dot q
 
     all in world axes. Weights per DoF from :class:`VarianceWeights`.
+
+    ``term_of``, if given, computes the term instead of :meth:`term`'s own code:
+    ``term_of(task, state, t)`` returns ``(A, b, w)`` (a student's, in the course).
     """
 
     name: str
@@ -30,6 +37,7 @@ class HandPositionTask:
     kp: float = 40.0
     kd: float = 12.6
     active: bool = True
+    term_of: TermFunction | None = None
     _plan: dict[int, TrajectorySample] = field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -73,6 +81,10 @@ class HandPositionTask:
 
     def term(self, state: DynamicsState, t: float) -> TaskTerm:
         """Eq. 2 with ξ* of eq. 3."""
+        if self.term_of is not None:
+            matrix, target, weights = self.term_of(self, state, t)
+            return TaskTerm("qdd", np.asarray(matrix, dtype=float),
+                            np.asarray(target, dtype=float), np.asarray(weights, dtype=float))
         frame = state.frames[self.frame]
         desired = self.reference(t)
         error = desired.position - frame.placement.translation
