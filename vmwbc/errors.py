@@ -1,8 +1,8 @@
-"""Input errors: one exception type and the small checks that raise it.
+"""Input errors: one exception type, the small checks that raise it and the bounds they enforce.
 
 Every check names the argument, the value it received and what was expected, in one line,
 so that a student who passes a bad value reads what to fix instead of a traceback from deep
-inside numpy.
+inside numpy. The bounds are what the method and the machine can take, each with its reason.
 """
 
 from __future__ import annotations
@@ -49,6 +49,35 @@ def check_positive(name: str, value: float) -> float:
 #: The longest run, in simulated seconds (about 5 minutes of wall time here): a longer one is
 #: a typo, and its per-instant plan would not fit in memory.
 MAX_DURATION_S = 600.0
+
+
+#: The most waypoints of one trajectory, N_λ, its initial position included. With l_k = N_λ/α_l
+#: (eq. 13) the kernels widen as waypoints are added, and the variance between waypoints
+#: collapses: its largest value over σ_k² is 0.88 with 3 waypoints, 0.60 with 4, 0.014 with 10,
+#: 4e-4 with 15 and 3e-10 with 50 (α_l = 10); beyond about 15 the weights are static whatever the
+#: variance. 50 leaves room for a designer's paths while the kernel matrix (N_λ × N_λ) and K_*
+#: (path samples × N_λ: 24 MB for a 600 s path) stay small; 20 000 waypoints needed gigabytes.
+MAX_WAYPOINTS = 50
+WAYPOINTS_REASON = (f"at most {MAX_WAYPOINTS} in all: beyond about 15 the GP variance between "
+                    "waypoints is ~0 (eqs. 8-13) and its kernel matrix grows as N_λ²")
+
+#: The largest gains of eq. 3, kp (1/s²) and kd (1/s). The loop ε̈ + kd ε̇ + kp ε = 0 has the
+#: natural frequency √kp and the damping kd / (2√kp); a loop faster than the 1 kHz physics steps
+#: cannot be followed, so kp ≤ 1e7 (√kp ≈ 500 Hz) and kd ≤ 1e4 hold every meaningful gain (the
+#: scenarios use 40 and 12.6). They also keep the QP's numbers finite: with errors of at most
+#: ~35 m, ξ* = r̈ + kp ε + kd ε̇ stays below ~1e9 and its square, weighted by 1/β ≤ 1/MIN_BETA,
+#: below ~1e24, where float64 ends at 1.8e308 (kp = 1e300 overflowed and failed every QP).
+MAX_KP = 1e7
+MAX_KD = 1e4
+GAIN_REASON = ("a loop faster than the 1 kHz physics cannot be followed, and larger gains "
+               "overflow the QP's squared terms")
+#: The smallest β of eq. 6 and the largest weight of a balance task: weights up to 1e6, a task a
+#: million times more important than another, already leaves the other to rounding in the QP's
+#: sums; beyond, the weighted squares head for float64's overflow (with the gains above, 1e24).
+MIN_BETA = 1e-6
+MAX_WEIGHT = 1e6
+WEIGHT_REASON = ("weights beyond 1e6 leave the other tasks to rounding and overflow the QP's "
+                 "squared terms")
 
 
 def check_duration(name: str, value: float) -> float:

@@ -11,7 +11,14 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_triangular
 
-from vmwbc.errors import VmwbcInputError, as_finite_array, check_positive, check_strictly_increasing
+from vmwbc.errors import (
+    MAX_WAYPOINTS,
+    WAYPOINTS_REASON,
+    VmwbcInputError,
+    as_finite_array,
+    check_positive,
+    check_strictly_increasing,
+)
 
 #: The jitter δ added to the diagonal of the unit kernel matrix K, and the variance resolution.
 JITTER = 1e-10
@@ -40,11 +47,15 @@ def squared_exponential(
 
 
 def _check_waypoint_samples(waypoint_samples: object, n_samples: int) -> np.ndarray:
-    """The waypoint sample indices as ints: ≥ 2 of them, increasing, first 0, last N_r − 1."""
+    """The waypoint sample indices as ints: 2 to :data:`~vmwbc.errors.MAX_WAYPOINTS` of them,
+    increasing, first 0, last N_r − 1."""
     samples = as_finite_array("waypoint_samples", waypoint_samples, ndim=1)
     expected = f"at least 2 increasing sample indices from 0 to N_r - 1 = {n_samples - 1}"
     if samples.size < 2 or np.any(samples != np.round(samples)):
         raise VmwbcInputError(f"waypoint_samples: got {samples.tolist()}, expected {expected}")
+    if samples.size > MAX_WAYPOINTS:
+        raise VmwbcInputError(
+            f"waypoint_samples: got {samples.size} waypoints, expected {WAYPOINTS_REASON}")
     check_strictly_increasing("waypoint_samples", samples)
     if samples[0] != 0 or samples[-1] != n_samples - 1:
         raise VmwbcInputError(f"waypoint_samples: got {samples.tolist()}, expected {expected}")

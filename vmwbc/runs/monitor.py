@@ -157,6 +157,11 @@ class RunMonitor:
         self.hands[name].deactivated_at_s = t
 
     @property
+    def failed_share(self) -> float:
+        """The share of the control steps so far whose QP failed (0 before any step)."""
+        return self.failures / len(self.solve_times_s) if self.solve_times_s else 0.0
+
+    @property
     def balance_lost(self) -> bool:
         """A foot tilted more than 5° or the waist dropped more than 5 cm."""
         return bool(self.max_foot_tilt_deg > MAX_FOOT_TILT_DEG
@@ -177,6 +182,7 @@ class RunMonitor:
                        for name, least, final in zip(self.joints, self.min_limit_distance,
                                                      self.final_limit_distance, strict=True)},
             "qp": {"steps": len(self.solve_times_s), "failures": self.failures,
+                   "failed_share": self.failed_share,
                    "median_solve_ms": float(np.median(self.solve_times_s) * 1e3)
                    if self.solve_times_s else 0.0},
         }

@@ -6,7 +6,8 @@ trajectory's GP variance, *static* is the same map with the variance forced to z
 balance, controller) is the
 scenario's. A run lasts the longest trajectory plus the scenario's ``extra_time``; it stops early
 when the robot falls (status ``fell``) or on Ctrl-C (status ``interrupted``), and its metrics and
-its observers (the Rerun recording) are completed in every case.
+its observers (the Rerun recording) are completed in every case. A run whose QP failed on most
+of its steps has status ``controller_failed`` (:data:`MAX_FAILED_SHARE`).
 """
 
 from __future__ import annotations
@@ -37,6 +38,12 @@ from vmwbc.wbc.tasks import (
 )
 
 WEIGHTINGS = ("static", "variable")
+#: A run whose QP failed on more than this share of its control steps ran on fallback torques
+#: (the last solved ones) for most of its time: what it shows is not the controller's doing, so
+#: its status is ``controller_failed``, whether it completed or fell. One failed step in two is
+#: far beyond a sound run's (the paper's scenarios fail on none) and below a broken one's (gains
+#: that saturate the solver fail on nearly all).
+MAX_FAILED_SHARE = 0.5
 
 
 Severity = Literal["info", "warning", "error"]
@@ -236,6 +243,12 @@ def run_scenario(
             if monitor.balance_lost:
                 run.event(world.time, "balance lost (a foot tilted > 5° or the waist dropped "
                                       "> 5 cm)", "error")
+            if monitor.failed_share > MAX_FAILED_SHARE:
+                status = "controller_failed"
+                run.event(world.time, f"the QP failed on {monitor.failures} of "
+                                      f"{len(monitor.solve_times_s)} steps "
+                                      f"({monitor.failed_share:.0%}, more than "
+                                      f"{MAX_FAILED_SHARE:.0%}): the controller failed", "error")
         except KeyboardInterrupt:
             status = "interrupted"
             run.event(world.time, "run interrupted (Ctrl-C)", "warning")

@@ -18,7 +18,18 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from vmwbc.errors import MAX_DURATION_S, VmwbcInputError
+from vmwbc.errors import (
+    GAIN_REASON,
+    MAX_DURATION_S,
+    MAX_KD,
+    MAX_KP,
+    MAX_WAYPOINTS,
+    MAX_WEIGHT,
+    MIN_BETA,
+    WAYPOINTS_REASON,
+    WEIGHT_REASON,
+    VmwbcInputError,
+)
 from vmwbc.frames import HANDS
 from vmwbc.package_data import data_file, names
 
@@ -122,11 +133,24 @@ def scenario_path(name_or_path: str) -> Path | Traversable:
     return data_file("scenarios", f"{name_or_path}.toml")
 
 
+#: The longest scenario file, bytes: twenty times the longest shipped one (about 3 KB), more than
+#: hands of 49 waypoints with their control points and comments need. Only this much is read, so
+#: a huge file is refused before it is parsed or held in memory.
+MAX_SCENARIO_BYTES = 64 * 1024
+
+
 def load_scenario(name_or_path: str) -> Scenario:
     """Read and check a scenario: by name (see :func:`known_scenarios`) or a TOML file's path."""
     path = scenario_path(name_or_path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        with path.open("rb") as file:
+            raw = file.read(MAX_SCENARIO_BYTES + 1)
+        if len(raw) > MAX_SCENARIO_BYTES:
+            raise ScenarioError(
+                f"{path}: got a file of more than {MAX_SCENARIO_BYTES} bytes, expected at most "
+                f"{MAX_SCENARIO_BYTES} (twenty times the longest shipped scenario; "
+                f"{MAX_WAYPOINTS} waypoints per hand fit in far less)")
+        data = tomllib.loads(raw.decode("utf-8"))
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"{path}: not valid TOML: {error}") from None
     except (OSError, UnicodeDecodeError) as error:
@@ -145,10 +169,13 @@ def _parse(top: _Table, path: Path) -> Scenario:
         path=path,
         hands=tuple(_hand(hands.table(name), name) for name in hands.keys(HANDS)),
         balance=BalanceSpec(
-            waist_height_weight=balance.number("waist_height_weight", minimum=0.0),
-            cop_weight=balance.number("cop_weight", minimum=0.0),
+            waist_height_weight=balance.number("waist_height_weight", minimum=0.0,
+                                               below=MAX_WEIGHT, reason=WEIGHT_REASON),
+            cop_weight=balance.number("cop_weight", minimum=0.0, below=MAX_WEIGHT,
+                                      reason=WEIGHT_REASON),
             cop_limits=balance.boolean("cop_limits"),
-            posture_kp=balance.number("posture_kp", minimum=0.0),
+            posture_kp=balance.number("posture_kp", minimum=0.0, below=MAX_KP,
+                                      reason=GAIN_REASON),
         ),
         control_rate=top.number("control_rate", minimum=0.0, strict=True),
         goal_margin=top.number("goal_margin", minimum=0.0, strict=True),
@@ -173,6 +200,9 @@ def _parse(top: _Table, path: Path) -> Scenario:
 #: How far from the world's origin (the robot stands there) a waypoint may be, m, per axis: the
 #: iCub's arms reach about 0.5 m; a point 10 m away is a typo.
 MAX_DISTANCE_M = 10.0
+#: The shortest segment between two waypoints, s: one physics step. A shorter one cannot be
+#: followed, and its acceleration (about distance / T²) grows without bound in the QP's terms.
+MIN_SEGMENT_S = 1e-3
 
 
 def _hand(table: _Table, name: str) -> HandTaskSpec:
@@ -181,11 +211,18 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
     via = table.array("via", ndim=2, columns=3) if "via" in table else None
     if len(waypoints) < 1:
         table.fail("waypoints", "[]", "at least one waypoint after the initial position")
+    if len(waypoints) + 1 > MAX_WAYPOINTS:
+        table.fail("waypoints", f"{len(waypoints)} waypoints",
+                   f"at most {MAX_WAYPOINTS - 1} after the initial position ({WAYPOINTS_REASON})")
     if len(times) != len(waypoints) + 1:
         table.fail("times", str(times.tolist()),
                    f"{len(waypoints) + 1} times: 0 for the initial position, then one per waypoint")
     if times[0] != 0.0 or np.any(np.diff(times) <= 0.0):
         table.fail("times", str(times.tolist()), "strictly increasing times starting at 0")
+    if np.any(np.diff(times) < MIN_SEGMENT_S):
+        table.fail("times", str(times.tolist()),
+                   f"times at least {MIN_SEGMENT_S * 1e3:g} ms apart (one physics step: a "
+                   "shorter segment cannot be followed and its acceleration overflows)")
     if times[-1] > MAX_DURATION_S:
         table.fail("times", str(times.tolist()), f"times up to {MAX_DURATION_S:g} s")
     if via is not None and via.shape != waypoints.shape:
@@ -196,8 +233,9 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
                        f"points within {MAX_DISTANCE_M:g} m of the origin on each axis")
     spec = HandTaskSpec(
         name=name, times=times, waypoints=waypoints, via=via,
-        beta=table.number("beta", minimum=0.0, strict=True),
-        kp=table.number("kp", minimum=0.0), kd=table.number("kd", minimum=0.0),
+        beta=table.number("beta", minimum=MIN_BETA, reason=WEIGHT_REASON),
+        kp=table.number("kp", minimum=0.0, below=MAX_KP, reason=GAIN_REASON),
+        kd=table.number("kd", minimum=0.0, below=MAX_KD, reason=GAIN_REASON),
         alpha_l=table.number("alpha_l", minimum=0.0, strict=True) if "alpha_l" in table else 10.0,
     )
     table.done()
@@ -251,7 +289,9 @@ class _Table:
         return value
 
     def number(self, key: str, minimum: float, strict: bool = False,
-               below: float = math.inf) -> float:
+               below: float = math.inf, reason: str = "") -> float:
+        """A finite number ≥ ``minimum`` (> if ``strict``) and < ``below``; ``reason`` says why
+        the bounds are what they are."""
         value = self.get(key)
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
                 value):
@@ -259,7 +299,8 @@ class _Table:
         if value < minimum or (strict and value == minimum) or value >= below:
             bound = f"{'>' if strict else '≥'} {minimum:g}"
             self.fail(key, repr(value), f"a number {bound}" + (
-                f" and < {below:g}" if below < math.inf else ""))
+                f" and < {below:g}" if below < math.inf else "") + (
+                f" ({reason})" if reason else ""))
         return float(value)
 
     def array(self, key: str, ndim: int, columns: int | None = None) -> np.ndarray:

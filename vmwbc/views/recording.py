@@ -44,14 +44,26 @@ A file recording is written under a partial name beside its path (``run.partial-
 ``run.rrd``, see :func:`vmwbc.files.partial_path`) and moved into place when the recorder
 finishes (the runner calls ``finish`` from a
 ``finally``, so also after a fall, a Ctrl-C or an exception): a file at the path given is always
-a complete recording, and a process killed outright leaves only the partial file.
+a complete recording, and a process killed outright leaves only the partial file. A device, a
+FIFO or ``-`` (standard output) is written in place (:mod:`vmwbc.files`).
+
+Rerun does not write the file itself: its file sink writes into a private FIFO, and a thread
+copies what comes out to the output (:class:`_CopiedRecording`). Rerun's own sink reports a
+failed write (a full disk, a file-size limit) only once the run is over, as "File-writer thread
+shut down prematurely", after lines of its own on stderr; copying the bytes here turns it into
+an ``OSError`` with its reason when it happens, and the partial file is removed at once, so a
+full disk gets its space back for the run's metrics. The recorder then goes on without a file
+and keeps the failure in :attr:`Recorder.error`: a recording that fails never stops a run.
 """
 
 from __future__ import annotations
 
+import os
 import shutil
 import socket
 import sys
+import tempfile
+import threading
 import uuid
 from collections.abc import Sequence
 from pathlib import Path
@@ -63,7 +75,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from vmwbc.errors import VmwbcInputError
-from vmwbc.files import move_into_place, partial_path
+from vmwbc.files import OutputError, OutputStream
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS, SOLES
 from vmwbc.model.support import support_polygon
 from vmwbc.runs.control_loop import ControlStep
@@ -84,8 +96,48 @@ TUBE_STRIDE = 5
 AXIS_COLORS = {"x": (220, 50, 47), "y": (60, 170, 60), "z": (38, 110, 220)}
 HAND_COLORS = [(255, 140, 0), (150, 80, 220), (0, 170, 170), (200, 60, 120)]
 
-_PENDING_FILES: dict[str, Path] = {}
-"""Recording id -> final path of the streams made by :func:`file_recording`."""
+
+class _CopiedRecording:
+    """A file recording's bytes: Rerun writes them into a private FIFO, a thread copies them out.
+
+    The FIFO's read end is opened first (without waiting for a writer), so that Rerun's file sink
+    opens its end at once; both ends open, the FIFO's name is removed. The thread then copies
+    until Rerun closes its end, and after a failed write goes on reading (and dropping), so that
+    Rerun never waits on a full pipe. POSIX only (``os.mkfifo``).
+    """
+
+    def __init__(self, stream: rr.RecordingStream, path: Path | str) -> None:
+        self.output = OutputStream(path)
+        folder = tempfile.mkdtemp(prefix="vmwbc-recording-")
+        pipe = Path(folder) / "pipe.rrd"
+        try:
+            os.mkfifo(pipe)
+            read_end = os.open(pipe, os.O_RDONLY | os.O_NONBLOCK)
+            stream.save(pipe)  # Rerun opens the write end here
+        except BaseException:
+            self.output.discard()
+            raise
+        finally:
+            pipe.unlink(missing_ok=True)
+            os.rmdir(folder)
+        os.set_blocking(read_end, True)
+        self._thread = threading.Thread(target=self._copy, args=(read_end,), daemon=True,
+                                        name=f"vmwbc recording to {path}")
+        self._thread.start()
+
+    def _copy(self, read_end: int) -> None:
+        with open(read_end, "rb") as pipe:
+            while chunk := pipe.read(1 << 16):
+                self.output.write(chunk)
+
+    def close(self) -> Path | str:
+        """Wait for the last bytes (Rerun has closed its end) and close the output."""
+        self._thread.join()
+        return self.output.close()
+
+
+_PENDING_FILES: dict[str, _CopiedRecording] = {}
+"""Recording id -> the copy of each stream made by :func:`file_recording`."""
 
 
 def _new_stream(application_id: str) -> rr.RecordingStream:
@@ -100,23 +152,24 @@ def _name(stream: rr.RecordingStream, recording_name: str | None) -> rr.Recordin
     return stream
 
 
-def file_recording(path: Path, application_id: str = "vmwbc",
+def file_recording(path: Path | str, application_id: str = "vmwbc",
                    recording_name: str | None = None) -> rr.RecordingStream:
     """A recording stream saved to ``path``, complete once the :class:`Recorder` finishes.
 
-    The data go to :func:`partial_path` first; :func:`close_recording` (called by
-    :meth:`Recorder.finish`) flushes and closes the file and renames it to ``path``.
+    The data go to :func:`~vmwbc.files.partial_path` first; :func:`close_recording` (called by
+    :meth:`Recorder.finish`) flushes and closes the file and renames it to ``path``. A device,
+    a FIFO or ``-`` (standard output) is written in place.
 
     Args:
         path: the ``.rrd`` file to write; its folder is created if needed.
         application_id: Rerun's application id (recordings of one id share a blueprint).
         recording_name: a name shown in the viewer's recording list.
+
+    Raises:
+        OutputError: ``path`` cannot be opened for writing.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     stream = _new_stream(application_id)
-    stream.save(partial_path(path))
-    _PENDING_FILES[stream.get_recording_id()] = path
+    _PENDING_FILES[stream.get_recording_id()] = _CopiedRecording(stream, path)
     return _name(stream, recording_name)
 
 
@@ -177,14 +230,18 @@ def close_recording(stream: rr.RecordingStream) -> Path | None:
     """Flush ``stream``; for a :func:`file_recording`, close the file and move it into place.
 
     Returns:
-        The path of the finished file, or ``None`` if the stream does not write one.
+        The path of the finished file (``-`` for standard output), or ``None`` if the stream
+        does not write one.
+
+    Raises:
+        OutputError: the file could not be written; no partial file is left.
     """
     stream.flush()
     pending = _PENDING_FILES.pop(stream.get_recording_id(), None)
     if pending is None:
         return None
     stream.disconnect()  # closes the file sink: writes the footer and the last bytes
-    return move_into_place(pending)
+    return Path(pending.close())
 
 
 def notebook_viewer(path: Path, width: int | str = "auto", height: int | str = 640) -> object:
@@ -340,6 +397,7 @@ class Recorder:
         self.steps = 0
         self.finished = False
         self.path: Path | None = None
+        self.error: OutputError | None = None
         self._setup: RunSetup | None = None
         self._buffers: dict[str, np.ndarray] = {}
         self._rows = 0
@@ -394,7 +452,9 @@ class Recorder:
         """Send the buffered steps, then flush and close the stream (a file moves into place).
 
         Called from the runner's ``finally``: if an exception is stopping the run, a last event
-        names it.
+        names it. A file that could not be written does not raise here, where it would stop the
+        run's metrics from being returned: :attr:`error` holds the :class:`OutputError`, and
+        :attr:`path` stays ``None``.
         """
         if self.finished:
             return
@@ -406,7 +466,10 @@ class Recorder:
             self.event(RunEvent(self._last_event_t,
                                 f"run stopped by an error: {type(error).__name__}: {error}",
                                 "error"))
-        self.path = close_recording(self.stream)
+        try:
+            self.path = close_recording(self.stream)
+        except OutputError as error:
+            self.error = error
 
     # ---- static data ------------------------------------------------------------------------
 

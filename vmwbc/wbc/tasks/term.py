@@ -6,7 +6,7 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
-from vmwbc.errors import check_non_negative
+from vmwbc.errors import GAIN_REASON, MAX_KD, MAX_KP, VmwbcInputError, check_non_negative
 from vmwbc.model.dynamics import DynamicsState
 
 
@@ -35,5 +35,11 @@ class Task(Protocol):
 
 
 def check_gains(kp: float, kd: float) -> tuple[float, float]:
-    """Proportional and derivative gains, finite and not negative."""
-    return float(check_non_negative("kp", kp)), float(check_non_negative("kd", kd))
+    """Proportional and derivative gains: finite, not negative, below
+    :data:`~vmwbc.errors.MAX_KP` and :data:`~vmwbc.errors.MAX_KD`."""
+    gains = float(check_non_negative("kp", kp)), float(check_non_negative("kd", kd))
+    for name, gain, largest in zip(("kp", "kd"), gains, (MAX_KP, MAX_KD), strict=True):
+        if gain >= largest:
+            raise VmwbcInputError(
+                f"{name}: got {gain:g}, expected a gain < {largest:g} ({GAIN_REASON})")
+    return gains
