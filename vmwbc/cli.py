@@ -1,4 +1,10 @@
-"""The ``vmwbc`` command line: ``vmwbc reproduce`` (the paper's results) and friends."""
+"""The ``vmwbc`` command line: ``vmwbc reproduce`` (the paper's results) and friends.
+
+Exit codes: 0 done (a run that fell is a result, not a failure); 2 bad input, before anything is
+simulated; 3 an output could not be written (one line on stderr per output, naming it and the
+OS error; every other output is kept); 4 the controller failed (the QP failed on more than half
+of a run's steps); 130 interrupted (Ctrl-C). When several apply, the first of 130, 3, 4 wins.
+"""
 
 from __future__ import annotations
 
@@ -10,13 +16,20 @@ import tempfile
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NoReturn, TextIO
 
 from vmwbc.errors import VmwbcInputError, check_duration
+from vmwbc.files import OutputError, in_place, is_stdout
 from vmwbc.runs.scenario import known_scenarios
 
 EXIT_BAD_INPUT = 2
+EXIT_OUTPUT_FAILED = 3
+EXIT_CONTROLLER_FAILED = 4
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report Ctrl-C
+EXIT_CODES = ("Exit codes: 0 done (a fall is a result), 2 bad input, 3 an output could not be "
+              "written, 4 the controller failed (its QP failed on most steps), 130 interrupted")
+OUTPUTS = ("Outputs: a file path (written atomically), '-' for standard output, or a device or "
+           "FIFO (written in place; /dev/null discards).")
 #: The scenarios ``vmwbc bench`` times: a two-hand one and the balance perturbation.
 BENCH_SCENARIOS = ("constrained_configuration", "balance_perturbation")
 
@@ -34,27 +47,58 @@ def writable_directory(path: Path, option: str = "--out") -> Path:
     return path
 
 
-def writable_file(path: Path, option: str) -> Path:
-    """``path`` checked writable (its folder exists and takes files), before any work starts."""
-    writable_directory(path.parent, option)
-    if path.is_dir():
-        raise VmwbcInputError(f"{option}: got {str(path)!r}, a folder; expected a file path")
+def writable_file(text: str, option: str) -> Path:
+    """The output ``text`` checked writable before any work starts: ``-`` (standard output), a
+    device or a FIFO that may be written, or a file whose folder (a link's, if it is one) takes
+    files."""
+    path = Path(text)
+    if is_stdout(text):
+        return path
+    if in_place(path):
+        if not os.access(path, os.W_OK):
+            raise VmwbcInputError(f"{option}: cannot write to {text!r} (permission denied), "
+                                  "expected a writable file, device or FIFO")
+        return path
+    target = Path(os.path.realpath(path))
+    writable_directory(target.parent, option)
+    if target.is_dir():
+        raise VmwbcInputError(f"{option}: got {text!r}, a folder; expected a file path")
     return path
 
 
-def reproduce(args: argparse.Namespace) -> None:
+def printout(*targets: Path | None) -> TextIO:
+    """Where the command's own printout goes: stderr if one of ``targets`` is standard output
+    (``-``), so that it holds that output alone; else stdout."""
+    return sys.stderr if any(t is not None and is_stdout(t) for t in targets) else sys.stdout
+
+
+def report_failures(failures: Sequence[object]) -> int:
+    """One line on stderr per output that could not be written; the exit code they make."""
+    for failure in failures:
+        print(f"vmwbc: error: {failure}", file=sys.stderr)
+    return EXIT_OUTPUT_FAILED if failures else 0
+
+
+def reproduce(args: argparse.Namespace) -> int:
     """Reproduce the paper's results into ``args.out`` and print the claims table."""
     from vmwbc.files import save_json
     from vmwbc.studies.reproduce import reproduce as run_all
 
     out = writable_directory(Path(args.out))
-    target = writable_file(Path(args.json), "--json") if args.json else None
-    report = run_all(out, qp=args.qp, jobs=args.jobs)
-    print()
-    print(report["table"])
-    print(f"Results table: {out / 'results.md'}")
+    target = writable_file(args.json, "--json") if args.json else None
+    shown = printout(target)
+    report = run_all(out, qp=args.qp, jobs=args.jobs,
+                     progress=lambda line: print(line, file=shown))
+    failures = list(report["failed_outputs"])
+    print(file=shown)
+    print(report["table"], file=shown)
+    print(f"Results table: {out / 'results.md'}", file=shown)
     if target is not None:
-        save_json(target, {"runs": report["runs"], "claims": report["claims"]})
+        try:
+            save_json(target, {"runs": report["runs"], "claims": report["claims"]})
+        except OutputError as error:
+            failures.append(error)
+    return report_failures(failures)
 
 
 class Announce:
@@ -89,29 +133,49 @@ def run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     check_weights(args.weights)
-    target = writable_file(Path(args.json), "--json") if args.json else None
+    target = writable_file(args.json, "--json") if args.json else None
     if args.duration is not None:
         check_duration("--duration", args.duration)
-    rrd = writable_file(Path(args.rrd), "--rrd") if args.rrd else None
+    rrd = writable_file(args.rrd, "--rrd") if args.rrd else None
+    if target is not None and rrd is not None and is_stdout(target) and is_stdout(rrd):
+        raise VmwbcInputError("--rrd: got '-', but --json already writes to standard output; "
+                              "expected one of them to go elsewhere")
     pushes = [parse_push(text) for text in args.push]
     # run_scenario checks these too, but only after the recording streams below exist: checked
     # here, bad input leaves no recording file behind.
     check_control_rate(scenario.control_rate if args.control_rate is None else args.control_rate,
                        1.0 / TIME_STEP)
     name = f"{scenario.name}_{args.weights}"
-    streams = ([file_recording(rrd, recording_name=name)] if rrd else []) + (
-        [spawned_recording(recording_name=name)] if args.spawn else [])
+    recorder = Recorder(file_recording(rrd, recording_name=name)) if rrd else None
+    viewer = Recorder(spawned_recording(recording_name=name)) if args.spawn else None
     announce = Announce(f"vmwbc: running {scenario.name} with {args.weights} weights "
                         "(Ctrl-C stops it)")
     result = run_scenario(scenario, args.weights, qp=args.qp, duration=args.duration,
                           control_rate=args.control_rate, pushes=pushes,
-                          observers=[announce, *(Recorder(stream) for stream in streams)])
-    print(json.dumps(result.metrics, indent=2))
-    if rrd:
-        print(f"Recording: {rrd} (open it with: rerun {rrd})", file=sys.stderr)
+                          observers=[announce, *(r for r in (recorder, viewer) if r)])
+    # The metrics first, whatever became of the recording (a failed one never stops a run).
+    metrics = result.metrics
+    if target is None or not is_stdout(target):
+        print(json.dumps(metrics, indent=2), file=printout(rrd))
+    failures: list[object] = []
     if target is not None:
-        save_json(target, result.metrics)
-    return EXIT_INTERRUPTED if result.metrics["status"] == "interrupted" else 0
+        try:
+            save_json(target, metrics)
+        except OutputError as error:
+            failures.append(error)
+    if recorder is not None and recorder.error is not None:
+        failures.append(recorder.error)
+    elif rrd and not in_place(rrd):
+        print(f"Recording: {rrd} (open it with: rerun {rrd})", file=sys.stderr)
+    code = report_failures(failures)
+    if metrics["status"] == "interrupted":
+        return EXIT_INTERRUPTED
+    if metrics["status"] == "controller_failed":
+        qp = metrics["qp"]
+        print(f"vmwbc: controller failed: the QP failed on {qp['failures']} of {qp['steps']} "
+              f"steps ({qp['failed_share']:.0%})", file=sys.stderr)
+        return code or EXIT_CONTROLLER_FAILED
+    return code
 
 
 def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
@@ -119,9 +183,9 @@ def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
     """Check ``--json`` first, run ``compute``, print its ``table``, save it as JSON if asked."""
     from vmwbc.files import save_json
 
-    target = writable_file(Path(args.json), "--json") if args.json else None
+    target = writable_file(args.json, "--json") if args.json else None
     report = compute()
-    print(table(report))
+    print(table(report), file=printout(target))
     if target is not None:
         save_json(target, report)
 
@@ -168,14 +232,14 @@ def demo(args: argparse.Namespace) -> None:
     from vmwbc.files import save_json
     from vmwbc.studies.demos import run_demo
 
-    target = writable_file(Path(args.json), "--json") if args.json else None
+    target = writable_file(args.json, "--json") if args.json else None
     if args.duration is not None:
         check_duration("--duration", args.duration)
     report = run_demo(args.name, args.duration, args.control_rate, args.qp).as_dict()
     width = max(map(len, report))
     for key, value in report.items():
         shown = f"{value:.6g}" if isinstance(value, float) else str(value)
-        print(f"{key:<{width}}  {shown}")
+        print(f"{key:<{width}}  {shown}", file=printout(target))
     if target is not None:
         save_json(target, report)
 
@@ -209,8 +273,8 @@ class OneLineErrors(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``vmwbc`` and its sub-commands."""
     parser = OneLineErrors(
-        prog="vmwbc", description="Variance Modulated Task Prioritization in Whole-Body Control."
-    )
+        prog="vmwbc", description="Variance Modulated Task Prioritization in Whole-Body Control.",
+        epilog=f"{OUTPUTS} {EXIT_CODES}.")
     parser.add_argument("--debug", action="store_true", help="show a traceback on errors")
     commands = parser.add_subparsers(dest="command", required=True)
     command = commands.add_parser("reproduce", help="reproduce the paper's results")
@@ -219,7 +283,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_jobs_argument(command)
     add_qp_argument(command)
     command.set_defaults(handler=reproduce)
-    command = commands.add_parser("run", help="run one scenario with static or variable weights")
+    command = commands.add_parser("run", help="run one scenario with static or variable weights",
+                                  epilog=f"{OUTPUTS} {EXIT_CODES}.")
     command.add_argument("scenario", help="a name in data/scenarios/ or a path to a TOML file")
     command.add_argument("--weights", required=True, help="static or variable")
     command.add_argument("--json", help="also write the run's metrics to this JSON file")
@@ -262,15 +327,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``vmwbc``; bad input gives one line on stderr and exit code 2, Ctrl-C 130."""
+    """Run ``vmwbc``; bad input gives one line on stderr and exit code 2, an output that could
+    not be written exit code 3, Ctrl-C 130 (the module docstring lists them all)."""
     args = build_parser().parse_args(argv)
     try:
         return args.handler(args) or 0
-    except VmwbcInputError as error:
+    except (VmwbcInputError, OutputError) as error:
         if args.debug:
             traceback.print_exc()
         print(f"vmwbc: error: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return EXIT_BAD_INPUT if isinstance(error, VmwbcInputError) else EXIT_OUTPUT_FAILED
     except KeyboardInterrupt:
         print("vmwbc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

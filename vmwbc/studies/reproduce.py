@@ -5,7 +5,8 @@ written as JSON and its every control step as a Rerun recording (``.rrd``); each
 runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV, checked against
 the metrics, make a Markdown table. Runs go in parallel on the machine's cores; every output is
 written to a temporary name and moved into place, so a failed or interrupted reproduction leaves
-no half-written file.
+no half-written file. An output that cannot be written (a full disk) is named in the report's
+``failed_outputs`` and the reproduction goes on: every other output is kept.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import matplotlib
 import numpy as np
 from tqdm import tqdm
 
-from vmwbc.files import save_json, save_text, write_atomically
+from vmwbc.files import OutputError, save_json, save_text, write_atomically
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.runs.claims import check_claims, results_table
 from vmwbc.runs.runner import WEIGHTINGS, RunResult, run_scenario
@@ -52,31 +53,61 @@ class RunJob:
         return f"{self.scenario.name}_{self.weights}"
 
 
-def run_job(job: RunJob) -> RunResult:
-    """Run one job; with an output folder, write its metrics JSON and its Rerun recording."""
+def run_job(job: RunJob) -> tuple[RunResult, list[str]]:
+    """Run one job; with an output folder, write its metrics JSON and its Rerun recording.
+
+    Returns:
+        The run, and a message for each of its outputs that could not be written (the others
+        are kept: a recording that fails never stops the run nor its JSON).
+    """
     if job.out is None:
-        return run_scenario(job.scenario, job.weights, qp=job.qp)
+        return run_scenario(job.scenario, job.weights, qp=job.qp), []
     from vmwbc.views.recording import Recorder, file_recording
 
-    recording = file_recording(job.out / f"{job.stem}.rrd", recording_name=job.stem)
-    result = run_scenario(job.scenario, job.weights, qp=job.qp,
-                          observers=[Recorder(recording)])
-    save_json(job.out / f"{job.stem}.json", result.metrics)
-    return result
+    failed = []
+    try:
+        recorders = [Recorder(file_recording(job.out / f"{job.stem}.rrd",
+                                             recording_name=job.stem))]
+    except OutputError as error:
+        failed, recorders = [str(error)], []
+    result = run_scenario(job.scenario, job.weights, qp=job.qp, observers=recorders)
+    keep_going(failed, save_json, job.out / f"{job.stem}.json", result.metrics)
+    failed += [str(recorder.error) for recorder in recorders if recorder.error is not None]
+    return result, failed
 
 
-def run_jobs(work: Sequence[RunJob], jobs: int, description: str) -> list[RunResult]:
-    """Run ``work`` on ``jobs`` processes with a progress bar; the results in ``work``'s order."""
+def keep_going(failed: list[str], write: Callable[..., Path | None], *args: object,
+               ) -> Path | None:
+    """``write(*args)``, or ``None`` if its output could not be written: then why is added to
+    ``failed``, and the caller goes on."""
+    try:
+        return write(*args)
+    except OutputError as error:
+        failed.append(str(error))
+        return None
+
+
+def run_jobs(work: Sequence[RunJob], jobs: int, description: str,
+             failed: list[str] | None = None) -> list[RunResult]:
+    """Run ``work`` on ``jobs`` processes with a progress bar; the results in ``work``'s order.
+
+    The runs' outputs that could not be written are named on the progress bar and added to
+    ``failed``.
+    """
     results: dict[int, RunResult] = {}
     with (ProcessPoolExecutor(max_workers=max(1, jobs)) as pool,
           tqdm(total=len(work), desc=description, unit="run") as bar):
         futures = {pool.submit(run_job, job): i for i, job in enumerate(work)}
         for future in as_completed(futures):
             i = futures[future]
-            results[i] = future.result()
+            results[i], outputs_failed = future.result()
             bar.update()
             bar.write(f"{work[i].stem}: {results[i].metrics['status']} in "
                       f"{results[i].metrics['wall_time_s']:.1f} s")
+            for message in outputs_failed:
+                bar.write(f"{work[i].stem}: output failed: {message}")
+            if failed is not None:
+                failed += outputs_failed
     return [results[i] for i in range(len(work))]
 
 
@@ -115,19 +146,26 @@ def reproduce(
     claims table into ``out``.
 
     Returns:
-        ``{"runs": [metrics, ...], "claims": [{"scenario", "claim", "holds"}, ...]}``.
+        ``{"runs": [metrics, ...], "claims": [{"scenario", "claim", "holds"}, ...], "table",
+        "failed_outputs": [message, ...]}``, a message for each output not written.
     """
     matplotlib.use("Agg")
     loaded = [load_scenario(name) for name in (scenarios or REPRODUCED)]
-    progress(f"Fig. 1: {fig1(out)}")
+    failed: list[str] = []
+    written = keep_going(failed, fig1, out)
+    if written:
+        progress(f"Fig. 1: {written}")
     work = [RunJob(scenario, weights, out, qp) for scenario in loaded for weights in WEIGHTINGS]
+    done = run_jobs(work, jobs, "scenario runs", failed)
     results = {(job.scenario.name, job.weights): result
-               for job, result in zip(work, run_jobs(work, jobs, "scenario runs"), strict=True)}
+               for job, result in zip(work, done, strict=True)}
     for scenario in loaded:
         by_weights = {w: results[scenario.name, w] for w in WEIGHTINGS}
-        progress(f"{scenario.title}: {save_scenario_figure(scenario, by_weights, out)}")
+        written = keep_going(failed, save_scenario_figure, scenario, by_weights, out)
+        if written:
+            progress(f"{scenario.title}: {written}")
     runs = [results[job.scenario.name, job.weights].metrics for job in work]
     claims = check_claims(runs)
     table = results_table(runs, claims)
-    save_text(out / "results.md", table)
-    return {"runs": runs, "claims": claims, "table": table}
+    keep_going(failed, save_text, out / "results.md", table)
+    return {"runs": runs, "claims": claims, "table": table, "failed_outputs": failed}
