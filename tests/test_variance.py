@@ -6,13 +6,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vmwbc import VmwbcInputError
+from vmwbc.errors import MAX_WAYPOINTS
 from vmwbc.method.variance import demonstration_variance, squared_exponential, waypoint_variance
 
 
 @st.composite
 def paths_with_waypoints(draw):
-    """A random 3D path of N_r samples through 2 to 30 waypoints, and the waypoints' samples."""
-    n_waypoints = draw(st.integers(2, 30))
+    """A random 3D path of N_r samples through 2 to 25 waypoints, and the waypoints' samples
+    (25: mirrored about its end, as a test below does, it still has at most MAX_WAYPOINTS)."""
+    n_waypoints = draw(st.integers(2, (MAX_WAYPOINTS + 1) // 2))
     gaps = draw(st.lists(st.integers(1, 12), min_size=n_waypoints - 1, max_size=n_waypoints - 1))
     samples = np.concatenate([[0], np.cumsum(gaps)])
     seed = draw(st.integers(0, 2**32 - 1))
@@ -101,9 +103,10 @@ def test_too_few_demonstrations():
 
 
 def test_many_waypoints_still_factorise():
-    """Beyond ~30 waypoints K is singular in double precision; the jitter keeps eq. 8 usable."""
+    """Beyond ~30 waypoints K is singular in double precision; the jitter keeps eq. 8 usable up
+    to the most waypoints allowed."""
     path = np.random.default_rng(2).normal(size=(600, 3))
-    samples = np.linspace(0, 599, 60).astype(int)
+    samples = np.linspace(0, 599, MAX_WAYPOINTS).astype(int)
     variance = waypoint_variance(path, samples)
     assert np.all(variance[samples] == 0.0)
-    assert variance.max() <= 1e-9 * np.var(path, axis=0, ddof=1).max()  # collapsed, DESIGN §4
+    assert variance.max() <= 1e-9 * np.var(path, axis=0, ddof=1).max()  # collapsed
