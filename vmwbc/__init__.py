@@ -20,8 +20,10 @@ run_scenario, load_scenario``), imported when first used.
 from vmwbc import method, model, runs, sim, studies, views, wbc
 from vmwbc.errors import VmwbcInputError as VmwbcInputError
 from vmwbc.exports import lazy_exports
+from vmwbc.files import OutputError as OutputError
 
 _MODULES = {package.__name__.removeprefix("vmwbc."): tuple(package.__all__)
             for package in (method, model, sim, wbc, runs, views, studies)}
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
-__all__ = sorted(["VmwbcInputError", *(name for names in _MODULES.values() for name in names)])
+__all__ = sorted(["OutputError", "VmwbcInputError",
+                  *(name for names in _MODULES.values() for name in names)])

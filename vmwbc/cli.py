@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, NoReturn, TextIO
 
 from vmwbc.errors import VmwbcInputError, check_duration
-from vmwbc.files import OutputError, in_place, is_stdout
+from vmwbc.files import OutputError, destination, in_place, is_stdout
 from vmwbc.runs.scenario import known_scenarios
 
 EXIT_BAD_INPUT = 2
@@ -59,7 +59,7 @@ def writable_file(text: str, option: str) -> Path:
             raise VmwbcInputError(f"{option}: cannot write to {text!r} (permission denied), "
                                   "expected a writable file, device or FIFO")
         return path
-    target = Path(os.path.realpath(path))
+    target = destination(path)
     writable_directory(target.parent, option)
     if target.is_dir():
         raise VmwbcInputError(f"{option}: got {text!r}, a folder; expected a file path")

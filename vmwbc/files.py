@@ -69,7 +69,7 @@ def partial_path(path: Path) -> Path:
     return path.with_name(f"{path.stem}.partial-{os.getpid()}{path.suffix}")
 
 
-def _destination(path: Path | str) -> Path:
+def destination(path: Path | str) -> Path:
     """The regular file that receives ``path``'s content: ``path``, or the target of its link."""
     return Path(os.path.realpath(path))
 
@@ -78,8 +78,9 @@ def write_atomically(path: Path | str, write: Callable[[Path], None]) -> None:
     """Call ``write`` on :func:`partial_path` of ``path``, then move it into place.
 
     The folder of ``path`` is created if needed; if ``write`` or the move fails, the partial file
-    is removed, ``path`` is left as it was and :class:`OutputError` says why. A path that is
-    :func:`in_place` (a device, a FIFO) is given to ``write`` itself.
+    is removed, ``path`` is left as it was and :class:`OutputError` says why. A device or a FIFO
+    (:func:`in_place`) is given to ``write`` itself; standard output, which has no path to give,
+    is for :func:`save_text` and :class:`OutputStream`.
     """
     if in_place(path):
         try:
@@ -87,7 +88,7 @@ def write_atomically(path: Path | str, write: Callable[[Path], None]) -> None:
         except OSError as error:
             raise OutputError(path, error, "what it received is incomplete") from None
         return
-    target = _destination(path)
+    target = destination(path)
     partial = partial_path(target)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -139,7 +140,7 @@ class OutputStream:
             elif in_place(path):
                 self._file = open(path, "wb")
             else:
-                self._target = _destination(path)
+                self._target = destination(path)
                 self._target.parent.mkdir(parents=True, exist_ok=True)
                 self._file = open(partial_path(self._target), "wb")
         except OSError as error:
