@@ -14,6 +14,7 @@ from nbclient import NotebookClient
 
 from vmwbc.course import (
     Feedback,
+    grade_closed_loop,
     grade_friction_rows,
     grade_kernel,
     grade_scenario,
@@ -84,7 +85,7 @@ GARBAGE = ("hello", 3.0, [1, 2, 3], np.zeros((2, 2)),
            lambda *args: 1 / 0, lambda: 0, lambda *args: (np.zeros(3),) * 5)
 
 
-@pytest.mark.parametrize("grader", [*FUNCTION_GRADERS, grade_scenario],
+@pytest.mark.parametrize("grader", [*FUNCTION_GRADERS, grade_scenario, grade_closed_loop],
                          ids=lambda g: g.__name__)
 def test_a_grader_says_not_solved_on_none_and_never_raises_on_garbage(grader):
     unsolved = grader(None)
