@@ -3,6 +3,7 @@
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
+    "explore": ["draw_fig1", "fig1_sliders"],
     "figures": ["fig1_variance_and_weights", "scenario_figure"],
     "recording": ["Recorder", "file_recording", "notebook_viewer"],
 }

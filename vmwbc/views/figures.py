@@ -17,7 +17,8 @@ DOF_NAMES = ("x", "y", "z")
 DOF_COLORS = ("tab:red", "tab:green", "tab:blue")
 
 
-def fig1_variance_and_weights(trajectory: WaypointTrajectory, beta: float = 1.0) -> Figure:
+def fig1_variance_and_weights(trajectory: WaypointTrajectory, beta: float = 1.0,
+                              max_scaled_variance: float = 0.99) -> Figure:
     """Fig. 1: the 3D path with its waypoints and variance, and the weight of each DoF over time.
 
     Left, the path coloured by its total scaled variance, with a tube of one standard deviation
@@ -26,7 +27,7 @@ def fig1_variance_and_weights(trajectory: WaypointTrajectory, beta: float = 1.0)
     """
     times, path = trajectory.sample_times, trajectory.path
     variance = trajectory.variance_profile
-    weights = trajectory.weights(times, beta=beta)
+    weights = trajectory.weights(times, beta=beta, max_scaled_variance=max_scaled_variance)
     scaled = 1.0 - beta * weights  # V̄ of eq. 5, read back from eq. 6
 
     figure = plt.figure(figsize=(11, 5), layout="constrained")
