@@ -187,8 +187,8 @@ def on_frame(task, frame):
 @pytest.mark.parametrize(
     ("make", "message"),
     [
-        (lambda r, q: WaistHeightTask(0.6, kp=-1.0), r"^kp: got -1"),
-        (lambda r, q: WaistHeightTask(0.6, kd=np.nan), r"^kd: got nan"),
+        (lambda r, q: WaistHeightTask(height=0.6, kp=-1.0), r"^kp: got -1"),
+        (lambda r, q: WaistHeightTask(height=0.6, kd=np.nan), r"^kd: got nan"),
         (lambda r, q: PostureTask(q[7:], weight=-1e-4), r"^weight: got"),
         (lambda r, q: hand_task(r, q, [0.1, 0, 0], beta=0.0), r"^beta: got 0"),
         (lambda r, q: WholeBodyQP(r, [on_frame(hand_task(r, q, [0.1, 0, 0]), "nose")]),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -124,8 +125,14 @@ def test_every_public_name_resolves() -> None:
 def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """vmwbc built into a wheel and installed into a folder of its own, outside the clone."""
     work = tmp_path_factory.mktemp("wheel")
+    source = work / "source"  # a copy: the build leaves its build/ folder there, not in the clone
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy2(ROOT / name, source / name)
+    for name in ("vmwbc", "data"):
+        shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns("__pycache__"))
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-                    "-q", "-w", str(work / "dist"), str(ROOT)], check=True,
+                    "-q", "-w", str(work / "dist"), str(source)], check=True,
                    stdout=subprocess.DEVNULL)
     wheel = next((work / "dist").glob("vmwbc-*.whl"))
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q",

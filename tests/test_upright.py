@@ -50,4 +50,4 @@ def test_no_upright_task_without_a_torso_weight(standing):
 
 def test_a_zero_axis_is_refused():
     with pytest.raises(VmwbcInputError, match=r"^axis: got .*expected"):
-        UprightTask(np.zeros(3))
+        UprightTask(axis=np.zeros(3))

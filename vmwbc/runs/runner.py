@@ -154,7 +154,7 @@ def balance_tasks(robot: Robot, q0: np.ndarray, waist_height_weight: float = 1.0
     """Waist height (§III-A), CoP balancing at the initial CoP (§III-C) and posture, at ``q0``."""
     com = robot.center_of_mass(q0)
     return BalanceTasks(
-        waist_height=WaistHeightTask(robot.frame_position(q0, WAIST)[2],
+        waist_height=WaistHeightTask(height=robot.frame_position(q0, WAIST)[2],
                                      weight=waist_height_weight),
         cop=CoPTask(com[:2], robot.total_mass, com[2], weight=cop_weight),
         posture=PostureTask(q0[FREE_FLYER_NQ:], kp=posture_kp, kd=2.0 * np.sqrt(posture_kp)))
@@ -164,7 +164,7 @@ def upright_tasks(robot: Robot, q0: np.ndarray, weight: float) -> list[UprightTa
     """The chest and the waist kept upright with static ``weight`` (beyond §III-A); none at 0."""
     if weight <= 0.0:
         return []
-    return [UprightTask(robot.frame_placement(q0, frame).rotation.T @ np.array([0.0, 0.0, 1.0]),
+    return [UprightTask(axis=robot.frame_placement(q0, frame).rotation.T @ np.array([0, 0, 1.0]),
                         frame=frame, weight=weight, name=f"upright_{frame}")
             for frame in (CHEST, WAIST)]  # each frame's axis that is vertical at q0
 

@@ -6,10 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vmwbc.errors import as_finite_array, check_non_negative
+from vmwbc.errors import as_finite_array
 from vmwbc.model.dynamics import DynamicsState
 from vmwbc.wbc.layout import joint_selection
-from vmwbc.wbc.tasks.term import TaskTerm, check_gains
+from vmwbc.wbc.tasks.term import TaskTerm, check_static_pd
 
 
 @dataclass
@@ -29,8 +29,7 @@ class PostureTask:
 
     def __post_init__(self) -> None:
         self.reference = as_finite_array("reference", self.reference, ndim=1)
-        self.kp, self.kd = check_gains(self.kp, self.kd)
-        self.weight = float(check_non_negative("weight", self.weight))
+        self.kp, self.kd, self.weight = check_static_pd(self.kp, self.kd, self.weight)
 
     def term(self, state: DynamicsState, t: float) -> TaskTerm:
         """PD on the joint positions, one row per joint on the joint part of q̈."""

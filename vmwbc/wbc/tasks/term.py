@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -43,3 +44,26 @@ def check_gains(kp: float, kd: float) -> tuple[float, float]:
             raise VmwbcInputError(
                 f"{name}: got {gain:g}, expected a gain < {largest:g} ({GAIN_REASON})")
     return gains
+
+
+def check_static_pd(kp: float, kd: float, weight: float) -> tuple[float, float, float]:
+    """The gains and the static weight of a PD task (:func:`check_gains`, a weight ≥ 0)."""
+    return (*check_gains(kp, kd), float(check_non_negative("weight", weight)))
+
+
+@dataclass(kw_only=True)
+class StaticPDTask:
+    """A PD task on one operational frame with a static weight: the fields such tasks share.
+
+    ``kp`` and ``kd`` are the gains of eq. 3, ``weight`` the task's static weight; a task states
+    its ``frame`` and ``name`` and adds what it regulates.
+    """
+
+    frame: str
+    kp: float = 40.0
+    kd: float = 12.6
+    weight: float = 1.0
+    name: str
+
+    def __post_init__(self) -> None:
+        self.kp, self.kd, self.weight = check_static_pd(self.kp, self.kd, self.weight)

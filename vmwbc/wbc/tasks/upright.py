@@ -7,14 +7,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vmwbc.errors import VmwbcInputError, as_finite_array, check_non_negative
+from vmwbc.errors import VmwbcInputError, as_finite_array
 from vmwbc.frames import CHEST
 from vmwbc.model.dynamics import DynamicsState
-from vmwbc.wbc.tasks.term import TaskTerm, check_gains
+from vmwbc.wbc.tasks.term import StaticPDTask, TaskTerm
 
 
-@dataclass
-class UprightTask:
+@dataclass(kw_only=True)
+class UprightTask(StaticPDTask):
     r"""A body stays upright (the chest, the waist): an axis of its frame stays vertical.
 
     Beyond the tasks of §III-A (waist height and the two hands): a stance that keeps the torso
@@ -38,18 +38,14 @@ class UprightTask:
 
     axis: np.ndarray
     frame: str = CHEST
-    kp: float = 40.0
-    kd: float = 12.6
-    weight: float = 1.0
     name: str = "upright_chest"
 
     def __post_init__(self) -> None:
+        super().__post_init__()
         self.axis = as_finite_array("axis", self.axis, ndim=1)
         if self.axis.shape != (3,) or not np.linalg.norm(self.axis) > 0.0:
             raise VmwbcInputError(f"axis: got {self.axis.tolist()}, expected a non-zero (x, y, z)")
         self.axis = self.axis / np.linalg.norm(self.axis)
-        self.kp, self.kd = check_gains(self.kp, self.kd)
-        self.weight = float(check_non_negative("weight", self.weight))
 
     def tilt(self, state: DynamicsState) -> float:
         """The angle between the frame's axis and the vertical, rad."""
