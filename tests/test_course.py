@@ -1,12 +1,13 @@
 """The course: every grader accepts the solution and never raises (tests/test_graders.py holds
 the catalogue of wrong answers); the exercise notebooks run unsolved and say 'not solved'; the
-notebooks are what course/build_notebooks.py writes."""
+notebooks are what course/make_notebooks.py writes from their sources."""
 
 import copy
 import importlib.util
 import sys
 from pathlib import Path
 
+import jupytext
 import nbformat
 import numpy as np
 import pytest
@@ -30,24 +31,30 @@ ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "course"
 
 
-def _load_builder():
-    spec = importlib.util.spec_from_file_location("build_notebooks", COURSE / "build_notebooks.py")
+def _load_maker():
+    spec = importlib.util.spec_from_file_location("make_notebooks", COURSE / "make_notebooks.py")
     module = importlib.util.module_from_spec(spec)
-    sys.modules["build_notebooks"] = module
+    sys.modules["make_notebooks"] = module
     spec.loader.exec_module(module)
     return module
 
 
-BUILD = _load_builder()
+MAKE = _load_maker()
+SOURCES = sorted(MAKE.SOURCES.glob("*.py"))
+
+
+def _tagged(source, tag):
+    return [cell for cell in jupytext.read(source).cells if tag in cell.metadata.get("tags", [])]
 
 
 def _solutions():
-    """The solution functions, executed from the notebooks' single source."""
+    """The solution functions and answers, executed from the notebooks' sources."""
     namespace = {"np": np}
-    for cells in BUILD.NOTEBOOKS.values():
-        for cell in cells:
-            if cell.stub is not None and "def " in cell.source:
+    for source in SOURCES:
+        for cell in _tagged(source, "solution"):
+            if cell.cell_type == "code":
                 exec(cell.source, namespace)
+        namespace[source.stem] = namespace.pop("answer")
     return namespace
 
 
@@ -164,7 +171,7 @@ def test_the_template_is_rejected_on_a_real_run():
 
 
 def test_the_solution_scenario_passes_on_real_runs():
-    feedback = grade_scenario(BUILD.SOLUTION_SCENARIO)
+    feedback = grade_scenario(SOLUTION["05_design_a_scenario"])
     assert feedback.passed, feedback
     assert "static weights fail" in feedback.message and "variable weights succeed" in (
         feedback.message)
@@ -175,16 +182,21 @@ def test_the_solution_scenario_passes_on_real_runs():
 EXERCISES = sorted((COURSE / "exercises").glob("*.ipynb"))
 
 
-def test_the_notebooks_are_what_the_builder_writes():
-    assert [path.stem for path in EXERCISES] == list(BUILD.NOTEBOOKS)
-    assert len(EXERCISES) >= 6
-    for name, cells in BUILD.NOTEBOOKS.items():
+def test_the_notebooks_are_what_their_sources_make():
+    assert [path.stem for path in EXERCISES] == [source.stem for source in SOURCES]
+    assert len(EXERCISES) >= 7
+    for source in SOURCES:
         for folder, solution in (("exercises", False), ("solutions", True)):
-            stored = nbformat.read(COURSE / folder / f"{name}.ipynb", as_version=4)
-            built = BUILD.notebook(cells, solution=solution)
-            assert [c.source for c in stored.cells] == [c.source for c in built.cells], (
-                f"{folder}/{name}.ipynb is stale: run .venv/bin/python course/build_notebooks.py")
-        assert sum(c.stub is not None for c in cells) >= 1
+            stored = nbformat.read(COURSE / folder / f"{source.stem}.ipynb", as_version=4)
+            made = MAKE.notebook(source, solution=solution)
+            assert [(c.cell_type, c.source) for c in stored.cells] == [
+                (c.cell_type, c.source) for c in made.cells], (
+                f"{folder}/{source.stem}.ipynb is stale: run "
+                f".venv/bin/python course/make_notebooks.py {source.stem[:2]}")
+        stubs = _tagged(source, "exercise")
+        assert stubs and len(stubs) == len(_tagged(source, "solution"))
+        assert all(cell.source.splitlines()[-1].startswith("answer = None")
+                   for cell in stubs if cell.cell_type == "code")
 
 
 def _text(output):

@@ -1,0 +1,152 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 1 — The squared-exponential kernel and the GP variance
+#
+# *Lober, Padois, Sigaud (2015), §II-D, eqs. 7–13. Lesson: `notebooks/01_gaussian_process_variance`.*
+#
+# The paper gives each hand task a weight that follows the **variance** of its trajectory. That
+# variance comes from a Gaussian process with one kernel on each waypoint: zero at the waypoints,
+# high between them. In this exercise you write both pieces yourself:
+#
+# - **1a** the squared-exponential kernel of eq. 7;
+# - **1b** the posterior variance of every path sample (eqs. 8–13).
+#
+# Each answer cell ends with `answer = None`. Write your function, set `answer = your_function`,
+# and run the grader cell below it: it says what is right, or the first thing that is wrong.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vmwbc.course import grade_kernel, grade_variance
+from vmwbc.method.trajectory import WaypointTrajectory
+
+np.set_printoptions(precision=4, suppress=True)
+
+
+# %% [markdown]
+# ## 1a. The kernel (eq. 7)
+#
+# $$k_i(m) = \sigma_k^2 \exp\left(-\frac{(m - c_i)^2}{2 l_k^2}\right)$$
+#
+# Write `kernel(m, centers, sigma2, length)` that evaluates **every** input against **every**
+# centre: for `m` of shape `(N,)` and `centers` of shape `(N_k,)` it returns the `(N, N_k)` array
+# whose row `n` holds $k_1(m_n), \dots, k_{N_k}(m_n)$. One line with numpy broadcasting
+# (`m[:, None] - centers[None, :]`) is enough.
+
+# %% tags=["solution"]
+def kernel(m, centers, sigma2, length):
+    m = np.atleast_1d(np.asarray(m, dtype=float))
+    centers = np.atleast_1d(np.asarray(centers, dtype=float))
+    return sigma2 * np.exp(-((m[:, None] - centers[None, :]) ** 2) / (2.0 * length**2))
+
+
+answer = kernel
+
+
+# %% tags=["exercise"]
+def kernel(m, centers, sigma2, length):
+    # return the (N, N_k) array of k_i(m_n): one row per input, one column per centre
+    ...
+
+
+answer = None  # when your function is ready: answer = kernel
+
+# %%
+grade_kernel(answer)
+
+
+# %% [markdown]
+# ## 1b. The posterior variance (eqs. 8–13)
+#
+# For a path of $N_r$ samples through $N_\lambda$ waypoints (`waypoint_samples[j]` is the sample
+# index of waypoint $j + 1$, the first 0 and the last $N_r - 1$), for each DoF $k$:
+#
+# 1. the kernel centres are the waypoint indices, $c_j = j$ for $j = 1 \dots N_\lambda$;
+# 2. each sample $i$ gets an input $m_i \in [1, N_\lambda]$, **piecewise linearly** so that the
+#    sample of waypoint $j$ maps to $m = j$: `np.interp(np.arange(N_r), waypoint_samples, centers)`;
+# 3. $\sigma_k^2$ is the sample variance of the path's positions of that DoF, with the $N_r - 1$
+#    denominator (eq. 12), and $l_k = N_\lambda / \alpha_l$ with $\alpha_l = 10$ (eq. 13);
+# 4. $\mathrm{var}(m^*) = K_{**} - K_* K^{-1} K_*^T$ (eq. 8), with $K_{ij} = k_j(c_i)$ (eq. 9),
+#    $K_* = [k_1(m^*) \dots k_{N_\lambda}(m^*)]$ (eq. 10) and $K_{**} = \sigma_k^2$ (eq. 11).
+#
+# Write `variance(path, waypoint_samples, alpha_l=10.0)` that returns the `(N_r, D)` variance (the
+# grader also calls it with other α_l). Use your `kernel`. Two hints: all DoF share $c_j$ and
+# $l_k$, so you can compute the variance of a *unit* kernel ($\sigma_k^2 = 1$) once and multiply by
+# each DoF's $\sigma_k^2$; and never form $K^{-1}$: `np.linalg.solve(K, K_star.T)` gives
+# $K^{-1} K_*^T$.
+
+# %% tags=["solution"]
+def variance(path, waypoint_samples, alpha_l=10.0):
+    path = np.asarray(path, dtype=float)
+    n_r = path.shape[0]
+    n_lambda = len(waypoint_samples)
+    centers = np.arange(1.0, n_lambda + 1.0)                    # c_j = j
+    m = np.interp(np.arange(n_r), waypoint_samples, centers)     # each sample's input m*
+    length = n_lambda / alpha_l                                  # eq. 13
+    sigma2 = np.var(path, axis=0, ddof=1)                        # eq. 12, one per DoF
+    gram = kernel(centers, centers, 1.0, length)                 # K of eq. 9, unit height
+    k_star = kernel(m, centers, 1.0, length)                     # K_* of eq. 10, row per sample
+    explained = np.sum(k_star * np.linalg.solve(gram, k_star.T).T, axis=1)
+    unit = np.maximum(1.0 - explained, 0.0)                      # eq. 8 with K** = 1
+    return unit[:, None] * sigma2[None, :]                       # times σ_k² (eq. 11)
+
+
+answer = variance
+
+
+# %% tags=["exercise"]
+def variance(path, waypoint_samples, alpha_l=10.0):
+    # return the (N_r, D) posterior variance of every sample and DoF
+    ...
+
+
+answer = None  # when your function is ready: answer = variance
+
+# %%
+variance_feedback = grade_variance(answer)
+variance_feedback
+
+# %% [markdown]
+# ## What it looks like
+#
+# Once 1b passes, the cell below draws your variance along the Fig. 1 trajectory (four waypoints,
+# 2 s apart): zero at each waypoint, close to $0.6\,\sigma_k^2$ half-way between them.
+
+# %%
+trajectory = WaypointTrajectory(
+    np.array([[0.0, 0.0, 0.0], [0.1, 0.25, 0.1], [0.3, 0.15, 0.25], [0.45, 0.35, 0.05]]),
+    np.array([0.0, 2.0, 4.0, 6.0]))
+if variance_feedback.passed:
+    V = answer(trajectory.path, trajectory.waypoint_samples)
+    fig, ax = plt.subplots(figsize=(7, 3))
+    for k, name in enumerate("xyz"):
+        ax.plot(trajectory.sample_times, V[:, k], label=name)
+    ax.plot(trajectory.times, np.zeros(4), "ko", label="waypoints")
+    ax.set(xlabel="t [s]", ylabel="variance [m²]", title="Your GP variance")
+    ax.legend()
+    plt.show()
+    print("largest variance / σ_k² per DoF:",
+          np.round(V.max(axis=0) / np.var(trajectory.path, axis=0, ddof=1), 3))
+else:
+    print("Solve 1b above to see your variance here.")
+
+# %% [markdown]
+# **To think about.** Add waypoints (say 10, evenly spread along the same path) and recompute:
+# $l_k = N_\lambda / 10$ grows past the spacing of the centres (1), the kernels overlap, and the
+# variance between waypoints collapses. The method as published suits few waypoints.

@@ -1,0 +1,142 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 3 — The cost term of one hand task
+#
+# *§II-A, eqs. 2–4. Lesson: `notebooks/03_whole_body_qp` §5.*
+#
+# Every task of the whole-body QP adds one weighted least-squares term to its cost:
+#
+# $$T_i = (A_i \ddot q - b_i)^T\, W_i\, (A_i \ddot q - b_i),$$
+#
+# and for a hand that follows a trajectory $r_{des}(t)$ (eq. 2 with the reference acceleration of
+# eq. 3):
+#
+# $$A_i = J_p(q), \qquad b_i = \xi^* - \dot J_p \dot q, \qquad
+# \xi^* = \ddot r_{des} + K_p\,\epsilon + K_d\,\dot\epsilon,\qquad
+# \epsilon = r_{des} - p(q),\quad \dot\epsilon = \dot r_{des} - J_p \dot q.$$
+#
+# $W_i$ is the diagonal of per-DoF weights from the trajectory's variance (Exercise 2), entering
+# **once**. Everything is taken at the control instant $t$ itself: the reference
+# $r_{des}(t)$, its derivatives and the weights at $t$, no look-ahead. (The paper's eq. 2 writes
+# $J\dot q$ where it means $J\ddot q$: a motion task constrains the acceleration.) You write the
+# term; the grader compares it with the library's `HandPositionTask.term` on made-up states of two
+# tasks with different β and gains.
+
+# %%
+import numpy as np
+
+from vmwbc.course import grade_task_term
+from vmwbc.course.task_term import example_state, example_task
+
+np.set_printoptions(precision=4, suppress=True)
+
+# %% [markdown]
+# ## What you are given
+#
+# `task` is a `vmwbc.wbc.tasks.HandPositionTask`. You need from it:
+#
+# - `task.frame`, the name of the hand's frame; `task.kp`, `task.kd`, the gains of eq. 3;
+# - `task.reference(t)`: the desired `.position`, `.velocity` and `.acceleration` at `t` (each (3,));
+# - `task.weights(t)`: the diagonal of $W_i$ at `t`, (3,).
+#
+# `state` is a `vmwbc.model.dynamics.DynamicsState`; `frame = state.frames[task.frame]` gives:
+#
+# - `frame.placement.translation`, the hand's position $p(q)$, world axes;
+# - `frame.velocity_world`, its spatial velocity $[v; \omega] = J \dot q$, (6,);
+# - `frame.jacobian_world`, its Jacobian $J$ (6, n_v), linear rows first; `frame.drift_world`,
+#   $\dot J \dot q$ (6,), the same order.
+#
+# Here is one of the grader's made-up states (a 9-DoF "robot"):
+
+# %%
+task, state, t = example_task(), example_state(0), 0.6
+frame = state.frames[task.frame]
+print("hand at", np.round(frame.placement.translation, 4), " desired",
+      np.round(task.reference(t).position, 4))
+print("J:", frame.jacobian_world.shape, " weights at t = 0.6 s:", np.round(task.weights(t), 4))
+
+
+# %% [markdown]
+# ## Your function
+#
+# Write `term(task, state, t)` that returns `A, b, w`: the (3, n_v) matrix, the (3,) target and
+# the (3,) weights.
+
+# %% tags=["solution"]
+def term(task, state, t):
+    frame = state.frames[task.frame]
+    desired = task.reference(t)
+    error = desired.position - frame.placement.translation           # ε
+    error_rate = desired.velocity - frame.velocity_world[:3]         # ε̇
+    xi_star = desired.acceleration + task.kp * error + task.kd * error_rate   # eq. 3
+    jacobian = frame.jacobian_world[:3]                              # A = J_p: the linear rows
+    target = xi_star - frame.drift_world[:3]                         # b = ξ* − J̇q̇ (eq. 2)
+    weights = task.weights(t)                                        # the diagonal of W, once
+    return jacobian, target, weights
+
+
+
+answer = term
+
+
+# %% tags=["exercise"]
+def term(task, state, t):
+    # return A (3, n_v), b (3,), w (3,) of the hand task's term at time t
+    ...
+
+
+answer = None  # when your function is ready: answer = term
+
+# %%
+term_feedback = grade_task_term(answer)
+term_feedback
+
+# %% [markdown]
+# ## On the iCub
+#
+# Once your term passes, the cell below evaluates it on the real iCub model standing still, for a
+# left-hand trajectory 10 cm forward in 2 s, and compares it with the library's. At rest the drift
+# is zero, and half-way to the middle waypoint ($t = 0.5$ s) the target is mostly the
+# trajectory's feedforward acceleration and the PD on the lag behind it.
+
+# %%
+from vmwbc import (
+    HandPositionTask,
+    VarianceWeights,
+    WaypointTrajectory,
+    compute_dynamics,
+    load_posture,
+    load_robot,
+)
+
+if term_feedback.passed:
+    robot = load_robot()
+    q0 = robot.standing_configuration(load_posture())
+    icub = compute_dynamics(robot.model, robot.data, q0, np.zeros(robot.nv), robot.frame_ids,
+                            ["left_hand"])
+    start = robot.frame_position(q0, "left_hand")
+    offsets = np.array([[0.0, 0.0, 0.0], [0.05, 0.02, 0.0], [0.10, 0.0, 0.0]])
+    reach = WaypointTrajectory(start + offsets, np.array([0.0, 1.0, 2.0]))
+    left = HandPositionTask("left_hand", "left_hand", reach, VarianceWeights(reach))
+    a, b, w = answer(left, icub, 0.5)
+    reference = left.term(icub, 0.5)
+    print("A:", a.shape, " b:", np.round(b, 4) + 0.0, " w:", np.round(w, 4) + 0.0)
+    print("the same as HandPositionTask.term:",
+          np.allclose(a, reference.matrix) and np.allclose(b, reference.target)
+          and np.allclose(w, reference.weights))
+else:
+    print("Solve the exercise above to try your term on the iCub.")

@@ -1,0 +1,115 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 4 — The friction-cone rows of one sole
+#
+# *§II-A, eq. 4 ($G\mathbb{X} \preceq \mathbf{h}$). Lesson: `notebooks/03_whole_body_qp` §4.*
+#
+# A sole in contact exerts a wrench $w = [f_x, f_y, f_z, m_x, m_y, m_z]$ on the robot, in the
+# sole's own frame ($z$ is the normal). The ground can only **push** ($f_z \ge f_{min}$, with
+# $f_{min} \ge 0$) and friction holds only inside the cone $\lVert (f_x, f_y) \rVert \le \mu f_z$.
+# A QP takes linear inequalities only, so the cone is replaced by a **pyramid**:
+#
+# $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z.$$
+#
+# Write these as rows $G w \le h$: every row reads *(something linear in $w$) ≤ (a number)*, so
+# $f_z \ge f_{min}$ becomes $-f_z \le -f_{min}$, and $|f_x| \le \mu f_z$ is two rows. The grader
+# judges your rows by what they do, on a set of test wrenches: accept those well inside the cone,
+# whatever their moment, and reject those that pull, press too lightly or slide. Row order and
+# scale are yours.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vmwbc.course import grade_friction_rows
+from vmwbc.wbc import constraints
+
+np.set_printoptions(precision=4, suppress=True)
+
+
+# %% tags=["solution"]
+def friction_rows(mu, f_min):
+    rows = np.array([                      # G
+        [0.0, 0.0, -1.0, 0.0, 0.0, 0.0],   # −f_z ≤ −f_min
+        [1.0, 0.0, -mu, 0.0, 0.0, 0.0],    # f_x ≤ μ f_z
+        [-1.0, 0.0, -mu, 0.0, 0.0, 0.0],   # −f_x ≤ μ f_z
+        [0.0, 1.0, -mu, 0.0, 0.0, 0.0],    # f_y ≤ μ f_z
+        [0.0, -1.0, -mu, 0.0, 0.0, 0.0],   # −f_y ≤ μ f_z
+    ])
+    bound = np.array([-f_min, 0.0, 0.0, 0.0, 0.0])   # h
+    return rows, bound
+
+
+answer = friction_rows
+
+
+# %% tags=["exercise"]
+def friction_rows(mu, f_min):
+    # return G (k, 6) and h (k,) such that G @ w <= h exactly for the wrenches w in the pyramid
+    ...
+
+
+answer = None  # when your function is ready: answer = friction_rows
+
+# %%
+friction_feedback = grade_friction_rows(answer)
+friction_feedback
+
+# %% [markdown]
+# ## The library's rows
+#
+# `vmwbc.wbc.constraints.friction_cones(n_soles, mu, f_min)` gives the rows the QP uses, for all soles
+# at once: one block of five rows per sole, on that sole's 6 wrench entries (`np.kron` puts the
+# blocks on the diagonal). Once your rows pass, the cell below checks that they agree with the
+# library's on many random wrenches.
+
+# %%
+library = constraints.friction_cones(1, 0.5, 5.0)
+print("library G:")
+print(library.blocks["wrench"])
+print("library h:", library.bound)
+
+if friction_feedback.passed:
+    g, h = answer(0.5, 5.0)
+    rng = np.random.default_rng(0)
+    wrenches = rng.normal(size=(2000, 6)) * [40.0, 40.0, 60.0, 5.0, 5.0, 5.0] + [0, 0, 50, 0, 0, 0]
+    yours = np.all(wrenches @ np.asarray(g).T <= np.asarray(h) + 1e-9, axis=1)
+    theirs = np.all(wrenches @ library.blocks["wrench"].T <= library.bound + 1e-9, axis=1)
+    print(f"inside the pyramid: {theirs.sum()} of {len(wrenches)} random wrenches; "
+          f"your rows agree on {np.sum(yours == theirs)}")
+
+# %% [markdown]
+# ## Pyramid or cone?
+#
+# The library's pyramid touches the cone along the x and y axes, so it lets through a little more
+# than the cone, diagonally: up to $\sqrt 2\,\mu f_z$. A pyramid *inscribed* in the cone ($\mu$
+# replaced by $\mu/\sqrt 2$) is safe but lets through less. The grader accepts both. Seen from
+# above at $f_z = 1$:
+
+# %%
+mu = 0.5
+angle = np.linspace(0.0, 2.0 * np.pi, 200)
+fig, ax = plt.subplots(figsize=(4, 4))
+ax.plot(mu * np.cos(angle), mu * np.sin(angle), label="cone  ‖f_xy‖ ≤ μ f_z")
+ax.plot([mu, -mu, -mu, mu, mu], [mu, mu, -mu, -mu, mu], label="pyramid (the library's)")
+inner = mu / np.sqrt(2.0)
+ax.plot([inner, -inner, -inner, inner, inner], [inner, inner, -inner, -inner, inner], "--",
+        label="inscribed pyramid")
+ax.set(xlabel="f_x / f_z", ylabel="f_y / f_z", aspect="equal", title="μ = 0.5")
+ax.legend(fontsize=8, loc="upper right")
+plt.show()

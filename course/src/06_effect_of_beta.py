@@ -1,0 +1,134 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 6 — The effect of β
+#
+# *§II-C, eq. 6; §III-C ("ZMP balancing 10× more important"). Lesson:
+# `notebooks/02_variance_to_weights`.*
+#
+# β, the *maximum weight factor*, scales a task's whole weight profile: $W = (1 - \bar V)/\beta$.
+# Here you find what it does, first to the weights, then to the compromise between two tasks that
+# disagree.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vmwbc.course import grade_trade_off, grade_weight_bounds
+
+np.set_printoptions(precision=4, suppress=True)
+
+
+# %% [markdown]
+# ## 6a. The range of the weights
+#
+# The scaled variance $\bar V$ lies in $[0, c]$, with the clamp $c = 0.99$ of §II-C. Write
+# `weight_bounds(beta, max_scaled_variance=0.99)` that returns `(smallest, largest)`: the range of
+# a task's weight for that β.
+
+# %% tags=["solution"]
+def weight_bounds(beta, max_scaled_variance=0.99):
+    return (1.0 - max_scaled_variance) / beta, 1.0 / beta
+
+
+answer = weight_bounds
+
+
+# %% tags=["exercise"]
+def weight_bounds(beta, max_scaled_variance=0.99):
+    # return (smallest weight, largest weight) of eq. 6
+    ...
+
+
+answer = None  # when your function is ready: answer = weight_bounds
+
+# %%
+grade_weight_bounds(answer)
+
+
+# %% [markdown]
+# ## 6b. A conflict in one DoF
+#
+# Reduce the whole-body QP to one unknown $x$ (say, the hand's lateral position) and two tasks
+# that disagree: the hand wants $x = a$, with weight $1/\beta$ (a waypoint: zero variance), and
+# balance wants $x = b$, with weight $w_b$. The QP's answer is the weighted least-squares
+# compromise
+#
+# $$x^* = \arg\min_x\ \tfrac{1}{\beta}(x - a)^2 + w_b\,(x - b)^2 .$$
+#
+# Write `trade_off(beta, hand_target, balance_target, balance_weight=1.0)` that returns $x^*$.
+# Solve it as the QP does, as a least-squares problem: stack the two tasks' rows $A x = t$ with
+# $A = [1; 1]$, $t = [a; b]$, scale each row by the **square root** of its weight (so that the
+# squared residuals are weighted by $w$ once), and call `np.linalg.lstsq`.
+
+# %% tags=["solution"]
+def trade_off(beta, hand_target, balance_target, balance_weight=1.0):
+    w = np.array([1.0 / beta, balance_weight])       # the hand's weight: 1/β
+    rows = np.array([[1.0], [1.0]])                  # A: both tasks act on x
+    targets = np.array([hand_target, balance_target])
+    root = np.sqrt(w)                                # rows scaled by √w: residuals weighted by w
+    x, *_ = np.linalg.lstsq(root[:, None] * rows, root * targets, rcond=None)
+    return float(x[0])
+
+
+answer = trade_off
+
+
+# %% tags=["exercise"]
+def trade_off(beta, hand_target, balance_target, balance_weight=1.0):
+    # return the compromise x* of the two tasks
+    ...
+
+
+answer = None  # when your function is ready: answer = trade_off
+
+# %%
+trade_off_feedback = grade_trade_off(answer)
+trade_off_feedback
+
+# %% [markdown]
+# ## 6c. Analysis
+#
+# The hand's **share** of the conflict is how far it gets from balance's target toward its own:
+# $s = (x^* - b)/(a - b)$. Once 6b passes, the cell below tabulates it for the balance scenario's
+# numbers ($w_b = 1$) and draws it against β.
+
+# %%
+betas = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0])
+if trade_off_feedback.passed:
+    shares = np.array([answer(b, 1.0, 0.0, 1.0) for b in betas])   # a = 1, b = 0: x* is s
+    for beta, share in zip(betas, shares, strict=True):
+        print(f"β = {beta:6.1f}: hand weight {1 / beta:7.3f}, the hand gets {share:.3f} "
+              "of the conflict")
+    fig, ax = plt.subplots(figsize=(6, 3))
+    grid = np.geomspace(0.05, 200.0, 100)
+    ax.semilogx(grid, [answer(b, 1.0, 0.0, 1.0) for b in grid])
+    ax.semilogx(betas, shares, "ko")
+    ax.set(xlabel="β", ylabel="hand's share of the conflict", ylim=(0, 1))
+    plt.show()
+else:
+    print("Solve 6b above to see the analysis.")
+
+# %% [markdown]
+# **What it says.** The share is $1/(1 + \beta w_b)$: at β = 1 the two tasks split the conflict
+# evenly; at β = 10, the balance scenario's value, the hand gets only 1/11 of it, and balance is
+# held ten times more firmly. β *divides*: the larger it is, the less the task matters. Variable
+# weights then act on top of this: where the variance is high the hand's weight falls a further
+# factor of up to 100 (the clamp 0.99), to $0.01/\beta$, and its share with it.
+#
+# **To think about.** The sentence after eq. 6 says "β < 1 means the variable weight task is less
+# important". Which of your results contradicts it?

@@ -1,0 +1,101 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 7 — Close the loop: your weights and your term drive the iCub
+#
+# *§III-C and §IV-C. Exercises 2 and 3 first; lesson: `notebooks/06_balance_perturbation`.*
+#
+# Your `weights` of exercise 2 (eqs. 5–6) and your `term` of exercise 3 (eqs. 2–3) have passed
+# their graders on made-up inputs. Here they replace the library's own code inside the controller
+# (`run_scenario(..., weight_map=weights, hand_term=term)`) and drive the simulated iCub through
+# the balance perturbation of §III-C: a wide sweep of the right hand beside a CoP balancing task
+# ten times more important (β = 10), with variable weights. The grader runs it twice, once with the
+# library's code and once with yours, and compares the runs: a correct pair gives the same run.
+# Then you watch your run in the viewer.
+
+# %%
+import numpy as np
+
+from vmwbc import notebook_viewer
+from vmwbc.course import grade_closed_loop
+
+np.set_printoptions(precision=4, suppress=True)
+
+
+# %% [markdown]
+# ## Your two functions
+#
+# Paste your `weights` from exercise 2 and your `term` from exercise 3, then set
+# `answer = (weights, term)`. The run takes about as long as it simulates (9.6 s), twice.
+
+# %% tags=["solution"]
+def weights(variance, beta, max_scaled_variance=0.99):
+    variance = np.asarray(variance, dtype=float)
+    largest = variance.max()                      # one scalar over all DoF and times (eq. 5)
+    if largest == 0.0:                            # never varies: every weight at its maximum
+        return np.full_like(variance, 1.0 / beta)
+    scaled = np.minimum(variance / largest, max_scaled_variance)
+    return (1.0 - scaled) / beta                  # eq. 6: β divides
+
+
+
+
+def term(task, state, t):
+    frame = state.frames[task.frame]
+    desired = task.reference(t)
+    error = desired.position - frame.placement.translation           # ε
+    error_rate = desired.velocity - frame.velocity_world[:3]         # ε̇
+    xi_star = desired.acceleration + task.kp * error + task.kd * error_rate   # eq. 3
+    jacobian = frame.jacobian_world[:3]                              # A = J_p: the linear rows
+    target = xi_star - frame.drift_world[:3]                         # b = ξ* − J̇q̇ (eq. 2)
+    weights = task.weights(t)                                        # the diagonal of W, once
+    return jacobian, target, weights
+
+
+
+answer = (weights, term)
+
+
+# %% tags=["exercise"]
+def weights(variance, beta, max_scaled_variance=0.99):
+    ...  # your function of exercise 2
+
+
+def term(task, state, t):
+    ...  # your function of exercise 3
+
+
+answer = None  # when both are ready: answer = (weights, term)
+
+# %%
+recording = "results/closed_loop_yours.rrd"  # beside this notebook
+loop_feedback = grade_closed_loop(answer, recording=recording)
+loop_feedback
+
+# %% [markdown]
+# ## Watch your run
+#
+# Once the grader says ✔, the viewer below plays back the run your code drove: the right hand's
+# sweep, its weights falling to $(1 - 0.99)/\beta$ at the apex where the variance is highest, the
+# CoP held inside the feet. Outside Jupyter, the recording is `results/closed_loop_yours.rrd`
+# beside this notebook: `.venv/bin/rerun course/exercises/results/closed_loop_yours.rrd`.
+
+# %%
+if loop_feedback.passed:
+    viewer = notebook_viewer(recording)
+else:
+    viewer = "Solve the cell above to watch your run."
+viewer
