@@ -1,0 +1,26 @@
+"""Each lesson is written as a Jupytext percent-format ``.py`` paired with the ``.ipynb`` that
+keeps its outputs: the two must hold the same cells."""
+
+from pathlib import Path
+
+import jupytext
+import nbformat
+import pytest
+
+NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
+PAIRED = [path for path in sorted(NOTEBOOKS.glob("*.ipynb"))
+          if "py:percent" in nbformat.read(path, as_version=4).metadata.get("jupytext", {})
+          .get("formats", "")]
+
+
+def test_the_lessons_are_paired():
+    assert len(PAIRED) >= 3
+
+
+@pytest.mark.parametrize("notebook", PAIRED, ids=lambda path: path.stem)
+def test_a_lesson_and_its_source_hold_the_same_cells(notebook):
+    stored = nbformat.read(notebook, as_version=4)
+    source = jupytext.read(notebook.with_suffix(".py"))
+    assert [(c.cell_type, c.source) for c in stored.cells] == [
+        (c.cell_type, c.source) for c in source.cells], (
+        f"{notebook.name} and its .py differ: run .venv/bin/jupytext --sync {notebook}")
