@@ -5,11 +5,12 @@
     python3 bootstrap.py lock                  # re-resolve pyproject.toml into requirements.lock
 
 Only Python ≥ 3.11 with pip is needed. The first call creates `.venv/` and installs the package
-in editable mode with its dev extra, every dependency at the version `requirements.lock` pins
-(the versions the stored notebook outputs were made with); later calls reinstall only when
-`pyproject.toml` or the lock changed, so they start at once. Outside the repo, the set-up writes
-Rerun's own user setting that turns its analytics off (`~/.config/rerun/`; `rerun analytics
-enable` undoes it), and the first run caches the iCub's cleaned URDFs in `~/.cache/vmwbc`.
+in editable mode with its dev and cluster (Dask) extras, every dependency at the version
+`requirements.lock` pins (the versions the stored notebook outputs were made with); later calls
+reinstall only when `pyproject.toml` or the lock changed, so they start at once. Outside the
+repo, the set-up writes Rerun's own user setting that turns its analytics off
+(`~/.config/rerun/`; `rerun analytics enable` undoes it), and the first run caches the iCub's
+cleaned URDFs in `~/.cache/vmwbc`.
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ def set_up() -> None:
     print("bootstrap.py: installing vmwbc and its locked dependencies (about a minute)",
           flush=True)
     pip = [str(BIN / "python"), "-m", "pip", "install", "--disable-pip-version-check", "-q"]
-    subprocess.run([*pip, "-c", str(LOCK), "-e", f"{ROOT}[dev]"], check=True)
+    subprocess.run([*pip, "-c", str(LOCK), "-e", f"{ROOT}[dev,cluster]"], check=True)
     print("bootstrap.py: turning off Rerun's analytics (its user setting in ~/.config/rerun/)",
           flush=True)
     subprocess.run([str(BIN / "rerun"), "analytics", "disable"], check=True,
@@ -65,7 +66,7 @@ def lock() -> None:
     venv.create(scratch, with_pip=True, clear=True)
     python = str(scratch / BIN.name / "python")
     subprocess.run([python, "-m", "pip", "install", "--disable-pip-version-check", "-q",
-                    f"{ROOT}[dev]"], check=True)
+                    f"{ROOT}[dev,cluster]"], check=True)
     frozen = subprocess.run([python, "-m", "pip", "freeze", "--all", "--exclude", "pip",
                              "--exclude", "vmwbc"], check=True, capture_output=True, text=True)
     LOCK.write_text("# Every package the README's commands install, at the version the stored\n"

@@ -17,6 +17,7 @@ from vmwbc.runs.scenario import known_scenarios
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report Ctrl-C
+EXIT_STUDY_INTERRUPTED = 1  # a worker process died: the finished variants are saved
 #: The scenarios ``vmwbc bench`` times: a two-hand one and the balance perturbation.
 BENCH_SCENARIOS = ("constrained_configuration", "balance_perturbation")
 
@@ -126,32 +127,93 @@ def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
         save_json(target, report)
 
 
-def robustness(args: argparse.Namespace) -> None:
-    """Run the paper's scenarios with their goals moved by 2 cm, count where each claim holds."""
-    from vmwbc.studies.robustness import counts_table
-    from vmwbc.studies.robustness import robustness as run_variants
+def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
+                  target: Path | None = None, figure: Path | None = None) -> int:
+    """Run a study into ``out`` (resuming), print its summary, write its collated JSON and
+    summary there, and also to ``target`` and its claim map to ``figure`` if asked.
 
-    print_and_save(args, lambda: run_variants(jobs=args.jobs),
-                   lambda report: counts_table(report["counts"]))
+    Returns the exit code: 0, or :data:`EXIT_STUDY_INTERRUPTED` when a worker process died.
+    """
+    from vmwbc.files import save_json, save_text
+    from vmwbc.studies.engine import StudyInterruptedError, check_cluster, collate, run_study
+    from vmwbc.studies.study import load_study
+    from vmwbc.studies.summaries import offset_grid_axes, summary
+
+    study = load_study(name_or_path)
+    if args.cluster:
+        check_cluster(args.cluster)
+    axes = offset_grid_axes([{"variant": variant.values} for variant in study.variants])
+    if figure is not None and len(axes) != 2:
+        raise VmwbcInputError(f"--figure: got a study whose goals move along {len(axes)} axes, "
+                              "expected a claim map's two")
+    writable_directory(out)
+    try:
+        run = run_study(study, out, jobs=args.jobs, cluster=args.cluster)
+    except StudyInterruptedError as error:
+        print(f"vmwbc: error: {error}", file=sys.stderr)
+        return EXIT_STUDY_INTERRUPTED
+    collated = collate(study, run.results)
+    text = summary(collated)
+    print(text)
+    executor = f"Dask cluster {args.cluster}" if args.cluster else f"{args.jobs} local processes"
+    print(f"{study.name}: {len(study.variants)} variants, {run.ran} run now and {run.reused} "
+          f"found in {out}, in {run.wall_time_s:.0f} s on {executor}"
+          + (f" ({run.runs_per_minute:.1f} runs per minute)" if run.ran else ""))
+    save_json(out / "study.json", collated)
+    save_text(out / "summary.md", text)
+    for path in (target, figure):
+        if path is not None:
+            print(f"Written: {path}")
+    if target is not None:
+        save_json(target, collated)
+    if figure is not None:
+        from vmwbc.files import write_atomically
+        from vmwbc.views.claim_maps import claim_map_figure
+
+        drawn = claim_map_figure(study.title, run.results, axes)
+        write_atomically(figure, lambda path: drawn.savefig(path, dpi=90))
+    return 0
 
 
-def pushes(args: argparse.Namespace) -> None:
-    """Push the robot harder and harder during the balance perturbation, both weightings."""
-    from vmwbc.studies.push_sweep import push_sweep, push_table
+def study(args: argparse.Namespace) -> int:
+    """Run a study file's variants, both weightings each, and print where the claims hold."""
+    target = writable_file(Path(args.json), "--json") if args.json else None
+    figure = writable_file(Path(args.figure), "--figure") if args.figure else None
+    return run_one_study(args.file, Path(args.out), args, target, figure)
 
-    print_and_save(args, lambda: push_sweep(jobs=args.jobs), push_table)
+
+#: The short commands for the shipped studies of ``data/studies/`` they run.
+SHORT_STUDIES = {
+    "robustness": ("the claims with goals moved by 2 cm", ("robustness",)),
+    "sensitivity": ("β, α_l and the conflict timed together or staggered",
+                    ("sensitivity_beta", "sensitivity_alpha_l", "conflict")),
+    "pushes": ("the largest push survived, both weightings", ("pushes",)),
+}
 
 
-def sensitivity(args: argparse.Namespace) -> None:
-    """β and α_l in the balance perturbation, and the synchronised conflict (notebook 07)."""
-    from vmwbc.studies.sensitivity import sensitivity_report, sensitivity_table
-
-    print_and_save(args, lambda: sensitivity_report(jobs=args.jobs), sensitivity_table)
+def short_study(args: argparse.Namespace) -> int:
+    """Run the shipped studies of a short command, each into ``--out``/NAME."""
+    _, names = SHORT_STUDIES[args.command]
+    folder = writable_directory(Path(args.json_dir), "--json-dir") if args.json_dir else None
+    for name in names:
+        code = run_one_study(name, Path(args.out) / name, args,
+                             folder / f"{name}.json" if folder else None)
+        if code:
+            return code
+    return 0
 
 
 def bench(args: argparse.Namespace) -> None:
-    """Time the fast and the cvxpy paths side by side and print the table of figures."""
-    from vmwbc.studies.bench import bench_scenario, report
+    """Time the fast and the cvxpy paths side by side and print the table of figures; with
+    ``--study``, time a study on the local pool and on a local Dask cluster instead."""
+    from vmwbc.studies.bench import bench_scenario, executor_report, executor_speed, report
+
+    if args.study:
+        from vmwbc.studies.study import load_study
+
+        loaded = load_study(args.study)
+        print_and_save(args, lambda: executor_speed(loaded, args.jobs), executor_report)
+        return
 
     def run_all() -> list[dict[str, object]]:
         results = []
@@ -190,6 +252,14 @@ def add_jobs_argument(command: argparse.ArgumentParser) -> None:
     """The ``--jobs`` option: how many runs go in parallel."""
     command.add_argument("--jobs", type=positive_int, default=min(2, os.cpu_count() or 1),
                          help="runs in parallel (default: 2, or 1 on a single core)")
+
+
+def add_executor_arguments(command: argparse.ArgumentParser) -> None:
+    """``--jobs`` and ``--cluster``: where a study's variants run."""
+    add_jobs_argument(command)
+    command.add_argument("--cluster", metavar="ADDRESS",
+                         help="run on a Dask cluster: tcp://HOST:PORT of its scheduler, or "
+                              "local:N to start N local workers (needs vmwbc[cluster])")
 
 
 def positive_int(text: str) -> int:
@@ -234,22 +304,29 @@ def build_parser() -> argparse.ArgumentParser:
                               "(repeatable)")
     add_qp_argument(command)
     command.set_defaults(handler=run)
-    for name, handler, what, json_help in [
-        ("robustness", robustness, "the claims with goals moved by 2 cm",
-         "every variant's runs and claims (the README's figures come from data/robustness.json)"),
-        ("pushes", pushes, "the largest push survived, both weightings",
-         "the figures (notebook 07 reads data/pushes.json)"),
-        ("sensitivity", sensitivity, "β, α_l and the synchronised conflict",
-         "the runs (notebook 07 reads data/sensitivity.json)"),
-    ]:
-        command = commands.add_parser(name, help=what)
-        command.add_argument("--json", help=f"also write {json_help} to this JSON file")
-        add_jobs_argument(command)
-        command.set_defaults(handler=handler)
+    command = commands.add_parser("study", help="run a study file: variants × both weightings")
+    command.add_argument("file", help="a name in data/studies/ or a path to a study TOML file")
+    command.add_argument("--out", required=True,
+                         help="output folder: one JSON per finished variant (a study resumes)")
+    command.add_argument("--json", help="also write the collated results to this JSON file")
+    command.add_argument("--figure", help="also draw a goal grid's claim map into this PNG")
+    add_executor_arguments(command)
+    command.set_defaults(handler=study)
+    for name, (what, names) in SHORT_STUDIES.items():
+        command = commands.add_parser(name, help=f"{what} (vmwbc study {', '.join(names)})")
+        command.add_argument("--out", default="results",
+                             help="each study goes into OUT/NAME (default: results/)")
+        command.add_argument("--json-dir", help="also write each study's results to "
+                             "DIR/NAME.json (the stored ones: --json-dir data)")
+        add_executor_arguments(command)
+        command.set_defaults(handler=short_study)
     command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
     command.add_argument("--json", help="also write the figures to this JSON file")
     command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),
                          choices=known_scenarios(), help="default: %(default)s")
+    command.add_argument("--study", help="instead, runs per minute of this study on the local "
+                         "pool and on a local Dask cluster of --jobs workers")
+    add_jobs_argument(command)
     command.set_defaults(handler=bench)
     command = commands.add_parser("demo", help="run the controller standing or reaching")
     command.add_argument("name", choices=("standing", "reaching"))

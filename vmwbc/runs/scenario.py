@@ -112,6 +112,15 @@ class Scenario:
             moved.append(replace(hand, waypoints=waypoints))
         return replace(self, hands=tuple(moved))
 
+    def with_hands(self, **values: float) -> Scenario:
+        """The same scenario with every hand's ``values`` set (``beta``, ``alpha_l``, ``kp``…)."""
+        return replace(self, hands=tuple(replace(hand, **values) for hand in self.hands))
+
+    def with_time_scale(self, scale: float) -> Scenario:
+        """The same scenario with every waypoint time multiplied by ``scale``."""
+        return replace(self, hands=tuple(replace(hand, times=hand.times * scale)
+                                         for hand in self.hands))
+
 
 def known_scenarios() -> list[str]:
     """The names of the scenarios shipped in ``data/scenarios/``."""
@@ -142,10 +151,10 @@ def load_scenario(name_or_path: str) -> Scenario:
         raise ScenarioError(f"{path}: not valid TOML: {error}") from None
     except (OSError, UnicodeDecodeError) as error:
         raise ScenarioError(f"{path}: cannot read the file: {error}") from None
-    return _parse(_Table(data, str(path), ""), path)
+    return _parse(CheckedTable(data, str(path), ""), path)
 
 
-def _parse(top: _Table, path: Path) -> Scenario:
+def _parse(top: CheckedTable, path: Path) -> Scenario:
     balance = top.table("balance")
     hands = top.table("tasks")
     name = top.string("name")
@@ -188,7 +197,7 @@ def _parse(top: _Table, path: Path) -> Scenario:
 MAX_DISTANCE_M = 10.0
 
 
-def _hand(table: _Table, name: str) -> HandTaskSpec:
+def _hand(table: CheckedTable, name: str) -> HandTaskSpec:
     times = table.array("times", ndim=1)
     waypoints = table.array("waypoints", ndim=2, columns=3)
     via = table.array("via", ndim=2, columns=3) if "via" in table else None
@@ -224,26 +233,32 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
     return spec
 
 
-class _Table:
-    """A TOML table whose values are taken one key at a time, each checked on the way."""
+class CheckedTable:
+    """A TOML table whose values are taken one key at a time, each checked on the way.
+
+    A bad value raises :attr:`error` (a :class:`ScenarioError` here; study files use their own)
+    as one line: ``file: key: got …, expected …``.
+    """
+
+    error: type[VmwbcInputError] = ScenarioError
 
     def __init__(self, data: Any, file: str, prefix: str) -> None:
         self.file, self.prefix = file, prefix
         if not isinstance(data, dict):
-            raise ScenarioError(f"{file}: {prefix.rstrip('.')}: got {data!r}, expected a table")
+            raise self.error(f"{file}: {prefix.rstrip('.')}: got {data!r}, expected a table")
         self.data, self.used = data, set()
 
     def __contains__(self, key: str) -> bool:
         return key in self.data
 
     def fail(self, key: str, got: str, expected: str) -> NoReturn:
-        raise ScenarioError(f"{self.file}: {self.prefix}{key}: got {got}, expected {expected}")
+        raise self.error(f"{self.file}: {self.prefix}{key}: got {got}, expected {expected}")
 
     def get(self, key: str) -> Any:
         if key not in self.data:
             typo = difflib.get_close_matches(key, [k for k in self.data if k not in self.used], 1)
             hint = f" (is {typo[0]!r} a typo for it?)" if typo else ""
-            raise ScenarioError(
+            raise self.error(
                 f"{self.file}: {self.prefix}{key}: missing, expected it to be set{hint}")
         self.used.add(key)
         return self.data[key]
@@ -255,8 +270,8 @@ class _Table:
                 self.fail(key, "an unknown task", f"one of {', '.join(allowed)}")
         return list(self.data)
 
-    def table(self, key: str) -> _Table:
-        return _Table(self.get(key), self.file, f"{self.prefix}{key}.")
+    def table(self, key: str) -> CheckedTable:
+        return type(self)(self.get(key), self.file, f"{self.prefix}{key}.")
 
     def string(self, key: str) -> str:
         value = self.get(key)

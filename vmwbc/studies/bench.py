@@ -1,4 +1,5 @@
-"""``vmwbc bench``: where a control step's time goes, the fast path beside the cvxpy reference.
+"""``vmwbc bench``: where a control step's time goes, the fast path beside the cvxpy reference;
+``vmwbc bench --study FILE``: a study's runs per minute on the local pool and on Dask.
 
 Three runs of each scenario, in one process:
 
@@ -26,6 +27,8 @@ from vmwbc.runs.control_loop import ControlStep
 from vmwbc.runs.monitor import StepSample
 from vmwbc.runs.runner import RunEvent, RunSetup, run_scenario
 from vmwbc.runs.scenario import load_scenario
+from vmwbc.studies.engine import run_study, without_wall_clock
+from vmwbc.studies.study import Study
 from vmwbc.wbc.controller import WholeBodyQP
 
 #: The speed targets: fast control step (model + assembly + solve) median, ms; the least
@@ -212,4 +215,36 @@ def report(results: list[dict[str, object]]) -> str:
         lines += [f"- target {name}: {'met' if met else '**not met**'}"
                   for name, met in targets_met(result).items()]
         lines.append("")
+    return "\n".join(lines)
+
+
+def executor_speed(study: Study, jobs: int = 2) -> dict[str, object]:
+    """Runs per minute of ``study`` on ``jobs`` local processes and on a local Dask cluster of
+    ``jobs`` workers, one after the other in this call, each from an empty output folder; and
+    whether the two gave the same results (wall-clock fields aside).
+
+    The Dask figure includes starting and stopping the cluster, as a user's run has it.
+    """
+    timings, results = {}, {}
+    for executor, cluster in (("local pool", None), ("Dask local cluster", f"local:{jobs}")):
+        with tempfile.TemporaryDirectory() as folder:
+            run = run_study(study, Path(folder), jobs=jobs, cluster=cluster, progress=False)
+        timings[executor] = {"wall_time_s": run.wall_time_s,
+                             "runs_per_minute": run.runs_per_minute}
+        results[executor] = without_wall_clock(run.results)
+    local, dask = timings.values()
+    return {"study": study.name, "runs": study.runs, "workers": jobs, "executors": timings,
+            "dask_over_local": dask["runs_per_minute"] / local["runs_per_minute"],
+            "same_results": results["local pool"] == results["Dask local cluster"]}
+
+
+def executor_report(result: dict[str, object]) -> str:
+    """:func:`executor_speed` as Markdown."""
+    lines = [f"### {result['study']}: {result['runs']} runs on {result['workers']} workers", "",
+             "| executor | wall time, s | runs per minute |", "|---|---|---|"]
+    lines += [f"| {name} | {t['wall_time_s']:.1f} | {t['runs_per_minute']:.1f} |"
+              for name, t in result["executors"].items()]
+    lines += ["", f"- Dask / local pool, runs per minute: **{result['dask_over_local']:.2f}**",
+              f"- the same results from both: **{'yes' if result['same_results'] else 'NO'}**",
+              ""]
     return "\n".join(lines)

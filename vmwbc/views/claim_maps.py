@@ -1,0 +1,104 @@
+"""Claim maps: one heat map per claim of §IV over a grid of moved goals.
+
+Each cell of a map is one variant of a goal-grid study (its goals moved by the cell's offset);
+it is green where the claim holds, and where it does not, its colour says which weighting's run
+made it fail and how (``static: reached`` for a claim that static weights miss a goal,
+``variable: fell``, ``variable: missed right``…).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch, Rectangle
+
+from vmwbc.runs.claims import joints_at_limit
+
+HOLDS = "holds"
+AXIS_NAMES = "xyz"
+
+
+def outcome(run: dict[str, Any]) -> str:
+    """How a run went, in two words: fell, CoP out, missed a hand, or reached."""
+    if run["balance"]["lost"]:
+        return "fell"
+    if run["balance"]["cop_outside_support"]:
+        return "CoP left support"
+    missed = [hand.split("_")[0] for hand, task in run["tasks"].items()
+              if not task["goal_reached"]]
+    if not missed:
+        return "reached"
+    return "missed " + (" and ".join(missed) if len(missed) < len(run["tasks"]) else "all")
+
+
+def failure(claim: str, runs: dict[str, dict[str, Any]]) -> str:
+    """Why ``claim`` fails on a pair of runs: the weighting it is about, and that run's outcome."""
+    weights = claim.split(":")[0]
+    if weights in runs:
+        return f"{weights}: {outcome(runs[weights])}"
+    # The joint claim is about both runs: no joint pinned under static, or one still pinned.
+    if not joints_at_limit(runs["static"]):
+        return "static: no joint at a limit"
+    return "variable: a joint still at its limit"
+
+
+def cell_labels(results: Sequence[dict[str, Any]]) -> dict[str, list[str]]:
+    """For each claim, each variant's label: :data:`HOLDS` or its :func:`failure`."""
+    labels: dict[str, list[str]] = {}
+    for result in results:
+        runs = {run["weights"]: run for run in result["runs"]}
+        for claim in result["claims"]:
+            labels.setdefault(claim["claim"], []).append(
+                HOLDS if claim["holds"] else failure(claim["claim"], runs))
+    return labels
+
+
+def claim_map_figure(title: str, results: Sequence[dict[str, Any]],
+                     axes: Sequence[int]) -> Figure:
+    """One heat map per claim over the goal offsets along ``axes`` (two of 0 x, 1 y, 2 z)."""
+    offsets = np.array([result["variant"]["goal_offset"] for result in results]) * 100.0
+    columns, rows = (np.unique(offsets[:, axis]) for axis in axes)
+    labels = cell_labels(results)
+    kinds = [HOLDS, *sorted({label for claim in labels.values() for label in claim} - {HOLDS})]
+    colours = ["#4daf4a", "#e41a1c", "#377eb8", "#984ea3", "#ff7f00", "#a65628", "#f781bf",
+               "#999999", "#ffff33"]
+    colour_map = ListedColormap(colours[:len(kinds)])
+    figure = Figure(figsize=(4.2 * len(labels), 4.6), layout="constrained")
+    for ax, (claim, claim_labels) in zip(figure.subplots(1, len(labels), squeeze=False)[0],
+                                         labels.items(), strict=True):
+        grid = np.full((len(rows), len(columns)), np.nan)
+        for offset, label in zip(offsets, claim_labels, strict=True):
+            grid[np.searchsorted(rows, offset[axes[1]]),
+                 np.searchsorted(columns, offset[axes[0]])] = kinds.index(label)
+        step = (columns[1] - columns[0]) / 2 if len(columns) > 1 else 0.5
+        ax.imshow(grid, origin="lower", cmap=colour_map, vmin=-0.5, vmax=len(kinds) - 0.5,
+                  extent=(columns[0] - step, columns[-1] + step, rows[0] - step, rows[-1] + step))
+        ax.add_patch(_square(2.0, step))
+        held = claim_labels.count(HOLDS)
+        ax.set(xlabel=f"goal moved in {AXIS_NAMES[axes[0]]} (cm)",
+               ylabel=f"goal moved in {AXIS_NAMES[axes[1]]} (cm)",
+               title=f"{_wrapped(claim)}\nholds in {held}/{len(claim_labels)}")
+        ax.title.set_fontsize(8)
+    figure.legend(handles=[Patch(color=colour_map(i), label=kind) for i, kind in enumerate(kinds)],
+                  loc="outside lower center", ncols=min(len(kinds), 4), fontsize=8)
+    figure.suptitle(f"{title} (dashed: ±2 cm)", fontsize=10)
+    return figure
+
+
+def _square(half: float, step: float) -> Rectangle:
+    """The ±``half`` cm zone, around the cells' edges, dashed."""
+    edge = half + step
+    return Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, ls="--", lw=1.2)
+
+
+def _wrapped(text: str, width: int = 45) -> str:
+    words, lines = text.split(), [""]
+    for word in words:
+        if len(lines[-1]) + len(word) + 1 > width:
+            lines.append("")
+        lines[-1] = f"{lines[-1]} {word}".strip()
+    return "\n".join(lines)
