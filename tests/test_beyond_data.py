@@ -1,68 +1,55 @@
-"""The data notebook 07 loads: re-run a sample of sensitivity.json and pushes.json and check
-that it matches (robustness.json is re-run whole by test_robustness.py).
+"""The data notebook 07 and the README load: re-run a sample of each stored study and check
+that it matches (robustness.json in test_robustness.py), and that the tables derived from it are
+the README's.
 
 Each file is written by a documented command (see the notebook's table and data/README.md).
 Timing fields measure the machine, not the run, and are left out.
 """
 
-import json
 from pathlib import Path
 
 import pytest
+from stored_studies import rerun, stored
 
-from vmwbc.studies.push_sweep import FORCE_STEP, MAX_FORCE, survives
-from vmwbc.studies.sensitivity import run_conflict_case, run_sensitivity_case
+from vmwbc.studies.summaries import largest_pushes, push_table, zone_shares, zone_table
 
-DATA = Path(__file__).resolve().parents[1] / "data"
-TIMING = ("wall_time_s", "median_solve_ms")
-
-
-def stored(name):
-    return json.loads((DATA / name).read_text())
+README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+MAPS = ("map_constrained_configuration_xy", "map_constrained_configuration_xz",
+        "map_workspace_violation_xy", "map_workspace_violation_xz", "map_balance_perturbation_xy")
 
 
-def flat(value, prefix=""):
-    """Nested dicts and lists as one {"a.b.0": leaf} dict, without the timing fields."""
-    if isinstance(value, dict):
-        items = [(k, v) for k, v in value.items() if k not in TIMING]
-    elif isinstance(value, list):
-        items = list(enumerate(value))
-    else:
-        return {prefix: value}
-    return {key: leaf for k, v in items for key, leaf in flat(v, f"{prefix}.{k}").items()}
+def index(name, **values):
+    """The index of the stored variant of study ``name`` with these axis values."""
+    (found,) = [r["index"] for r in stored(name)["variants"]
+                if all(r["variant"].get(k) == v for k, v in values.items())]
+    return found
 
 
-def same(rerun, saved):
-    rerun, saved = flat(rerun), flat(saved)
-    assert rerun.keys() == saved.keys()
-    for key, value in saved.items():
-        assert rerun[key] == (value if isinstance(value, bool | str | None)
-                              else pytest.approx(value, rel=1e-6, abs=1e-9)), key
+def test_a_sensitivity_run_with_another_alpha_l_matches_the_stored_one(tmp_path):
+    rerun("sensitivity_alpha_l", [index("sensitivity_alpha_l", alpha_l=30.0)], tmp_path)
 
 
-def entry(runs, **case):
-    (run,) = [run for run in runs if all(run[k] == v for k, v in case.items())]
-    return run
+def test_a_conflict_run_matches_the_stored_one(tmp_path):
+    rerun("conflict", [index("conflict", scenario="conflict_together")], tmp_path)
 
 
-def test_a_sensitivity_run_with_another_alpha_l_matches_the_stored_one():
-    saved = entry(stored("sensitivity.json")["sensitivity"], weights="variable", alpha_l=30.0)
-    case = {k: saved[k] for k in ("weights", "beta", "alpha_l")}
-    same(run_sensitivity_case(case), saved)
+def test_the_largest_push_is_survived_and_the_next_one_is_not(tmp_path):
+    results = stored("pushes")["variants"]
+    row = largest_pushes(results)[0]  # balance_perturbation, static, +y
+    forces = [row["largest_push_survived_n"], row["largest_push_survived_n"] + 10.0]
+    rerun("pushes", [r["index"] for r in results if r["variant"]["scenario"] == row["scenario"]
+                     and r["variant"]["push"]["force"] in forces], tmp_path)
+    assert push_table(largest_pushes(results), results[0]["variant"]["push"]).strip() in README
 
 
-def test_a_conflict_run_matches_the_stored_one():
-    saved = entry(stored("sensitivity.json")["conflict"], timing="together", weights="variable")
-    case = {k: saved[k] for k in ("timing", "stagger_s", "weights")}
-    same(run_conflict_case(case), saved)
+@pytest.mark.parametrize("name", MAPS)
+def test_the_readme_shows_each_claim_map_s_shares(name):
+    results = stored(name)["variants"]
+    assert len(results) == 81
+    assert zone_table(results[0]["variant"]["scenario"], zone_shares(results)).strip() in README
+    assert (Path(__file__).resolve().parents[1] / "data" / "images" / f"{name}.png").exists()
 
 
-def test_a_largest_push_is_survived_and_the_next_one_is_not():
-    row = stored("pushes.json")[0]
-    sign = 1.0 if row["direction"] == "+y" else -1.0
-    force = row["largest_push_survived_n"]
-    if force is not None:
-        assert survives(row["scenario"], row["weights"], sign * force)
-    stronger = FORCE_STEP if force is None else force + FORCE_STEP
-    if stronger <= MAX_FORCE:
-        assert not survives(row["scenario"], row["weights"], sign * stronger)
+def test_a_claim_map_cell_matches_the_stored_one(tmp_path):
+    name = "map_constrained_configuration_xy"
+    rerun(name, [index(name, goal_offset=[0.01, -0.03, 0.0])], tmp_path)

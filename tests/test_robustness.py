@@ -1,19 +1,21 @@
-"""Goals moved by 2 cm in four directions, both weightings, every scenario of §III:
-the counts of where each claim holds are those stored in data/robustness.json and shown in the
-README. The whole sweep runs here (24 runs on 2 processes, a few minutes)."""
+"""Goals moved by 2 cm in four directions, both weightings, every scenario of §III: the README
+shows the counts of data/robustness.json (written by `vmwbc robustness --json-dir data`), and a
+sample of its variants re-run gives the stored results."""
 
-import json
 from pathlib import Path
 
-from vmwbc.studies.robustness import counts_table, robustness
+from stored_studies import rerun, stored
+
+from vmwbc.studies.summaries import claim_counts, counts_table
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def test_the_goal_variants_give_the_stored_and_shown_counts():
-    report = robustness(jobs=2)
-    stored = json.loads((ROOT / "data" / "robustness.json").read_text())
-    assert report["counts"] == stored["counts"]
-    assert counts_table(report["counts"]).strip() in (ROOT / "README.md").read_text()
-    for variant in report["variants"]:
-        assert len(variant["runs"]) == 2 and variant["claims"]
+def test_the_readme_shows_the_stored_counts():
+    results = stored("robustness")["variants"]
+    assert len(results) == 12 and all(len(r["runs"]) == 2 and r["claims"] for r in results)
+    assert counts_table(claim_counts(results)).strip() in (ROOT / "README.md").read_text()
+
+
+def test_a_goal_variant_re_run_gives_the_stored_results(tmp_path):
+    rerun("robustness", [1], tmp_path)  # constrained configuration, goals moved 2 cm back

@@ -127,31 +127,40 @@ def known_scenarios() -> list[str]:
     return names("scenarios")
 
 
-def scenario_path(name_or_path: str) -> Path | Traversable:
-    """The file of a scenario given by name (shipped in ``data/scenarios/``) or by path."""
+def shipped_or_file(name_or_path: str, folder: str, what: str,
+                    error: type[VmwbcInputError]) -> Path | Traversable:
+    """The TOML file of a ``what`` given by name (shipped in ``data/FOLDER/``) or by path."""
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.parent != Path():
         if not path.is_file():
-            raise ScenarioError(f"scenario: no file {name_or_path!r}, expected a TOML file")
+            raise error(f"{what}: no file {name_or_path!r}, expected a TOML file")
         return path
-    if name_or_path not in known_scenarios():
-        raise ScenarioError(
-            f"scenario: unknown {name_or_path!r}, expected one of {', '.join(known_scenarios())} "
-            "or a path to a .toml file"
-        )
-    return data_file("scenarios", f"{name_or_path}.toml")
+    shipped = names(folder)
+    if name_or_path not in shipped:
+        raise error(f"{what}: unknown {name_or_path!r}, expected one of {', '.join(shipped)} "
+                    "or a path to a .toml file")
+    return data_file(folder, f"{name_or_path}.toml")
+
+
+def read_toml(path: Path | Traversable, error: type[VmwbcInputError]) -> dict[str, Any]:
+    """The TOML file at ``path`` as a dict; unreadable or invalid, a one-line ``error``."""
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as problem:
+        raise error(f"{path}: not valid TOML: {problem}") from None
+    except (OSError, UnicodeDecodeError) as problem:
+        raise error(f"{path}: cannot read the file: {problem}") from None
+
+
+def scenario_path(name_or_path: str) -> Path | Traversable:
+    """The file of a scenario given by name (shipped in ``data/scenarios/``) or by path."""
+    return shipped_or_file(name_or_path, "scenarios", "scenario", ScenarioError)
 
 
 def load_scenario(name_or_path: str) -> Scenario:
     """Read and check a scenario: by name (see :func:`known_scenarios`) or a TOML file's path."""
     path = scenario_path(name_or_path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as error:
-        raise ScenarioError(f"{path}: not valid TOML: {error}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ScenarioError(f"{path}: cannot read the file: {error}") from None
-    return _parse(CheckedTable(data, str(path), ""), path)
+    return _parse(CheckedTable(read_toml(path, ScenarioError), str(path), ""), path)
 
 
 def _parse(top: CheckedTable, path: Path) -> Scenario:

@@ -38,7 +38,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -46,8 +45,14 @@ from typing import Any
 import numpy as np
 
 from vmwbc.errors import MAX_DURATION_S, VmwbcInputError
-from vmwbc.package_data import data_file, names
-from vmwbc.runs.scenario import CheckedTable, Scenario, load_scenario
+from vmwbc.package_data import names
+from vmwbc.runs.scenario import (
+    CheckedTable,
+    Scenario,
+    load_scenario,
+    read_toml,
+    shipped_or_file,
+)
 from vmwbc.sim.pushes import AXES, Push
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.wbc.controller import check_control_rate
@@ -130,33 +135,17 @@ def known_studies() -> list[str]:
     return names("studies")
 
 
-def study_path(name_or_path: str) -> Path:
-    """The file of a study given by name (shipped in ``data/studies/``) or by path."""
-    path = Path(name_or_path)
-    if path.suffix == ".toml" or path.parent != Path():
-        if not path.is_file():
-            raise StudyError(f"study: no file {name_or_path!r}, expected a TOML file")
-        return path
-    if name_or_path not in known_studies():
-        raise StudyError(f"study: unknown {name_or_path!r}, expected one of "
-                         f"{', '.join(known_studies())} or a path to a .toml file")
-    return Path(str(data_file("studies", f"{name_or_path}.toml")))
-
-
 def load_study(name_or_path: str) -> Study:
-    """Read and check a study file, and build its variants."""
-    path = study_path(name_or_path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as error:
-        raise StudyError(f"{path}: not valid TOML: {error}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise StudyError(f"{path}: cannot read the file: {error}") from None
+    """Read and check a study file (by name, see :func:`known_studies`, or by path), and build
+    its variants."""
+    path = Path(str(shipped_or_file(name_or_path, "studies", "study", StudyError)))
+    data = read_toml(path, StudyError)
     top = StudyTable(data, str(path), "")
     name, title = top.string("name"), top.string("title")
     scenarios = _scenarios(top, path)
-    duration = top.number("duration", 0.0, strict=True, below=MAX_DURATION_S + 1e-9) if (
-        "duration" in top) else None
+    duration = top.number("duration", 0.0, strict=True) if "duration" in top else None
+    if duration is not None and duration > MAX_DURATION_S:
+        top.fail("duration", repr(duration), f"at most {MAX_DURATION_S:g} s")
     axes = _axes(top.table("axes")) if "axes" in top else {}
     top.done()
     cells = [dict(zip(axes, values, strict=True)) for values in itertools.product(*axes.values())]

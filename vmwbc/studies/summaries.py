@@ -136,7 +136,9 @@ def push_table(rows: Sequence[dict[str, Any]], push: dict[str, Any]) -> str:
              f"at t = {push['t']:g} s) |", "|---|---|---|---|"]
     for row in rows:
         force = row["largest_push_survived_n"]
-        shown = "none" if force is None else f"{force:g} N ({force * push['duration']:g} N·s)"
+        at_least = "≥ " if force == row["strongest_push_tried_n"] else ""  # none failed
+        shown = "none" if force is None else (
+            f"{at_least}{force:g} N ({force * push['duration']:g} N·s)")
         lines.append(f"| {row['scenario']} | {row['weights']} | {row['direction']} | {shown} |")
     return "\n".join(lines) + "\n"
 

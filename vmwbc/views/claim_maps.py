@@ -23,16 +23,17 @@ AXIS_NAMES = "xyz"
 
 
 def outcome(run: dict[str, Any]) -> str:
-    """How a run went, in two words: fell, CoP out, missed a hand, or reached."""
+    """How a run went, in a few words: fell; or balanced (or the CoP left the support), and
+    reached or which hands missed."""
     if run["balance"]["lost"]:
         return "fell"
-    if run["balance"]["cop_outside_support"]:
-        return "CoP left support"
+    balance = "CoP left support" if run["balance"]["cop_outside_support"] else "balanced"
     missed = [hand.split("_")[0] for hand, task in run["tasks"].items()
               if not task["goal_reached"]]
     if not missed:
-        return "reached"
-    return "missed " + (" and ".join(missed) if len(missed) < len(run["tasks"]) else "all")
+        return f"{balance}, reached"
+    return f"{balance}, missed " + (" and ".join(missed) if len(missed) < len(run["tasks"])
+                                    else "all" if len(missed) > 1 else missed[0])
 
 
 def failure(claim: str, runs: dict[str, dict[str, Any]]) -> str:
@@ -67,7 +68,7 @@ def claim_map_figure(title: str, results: Sequence[dict[str, Any]],
     colours = ["#4daf4a", "#e41a1c", "#377eb8", "#984ea3", "#ff7f00", "#a65628", "#f781bf",
                "#999999", "#ffff33"]
     colour_map = ListedColormap(colours[:len(kinds)])
-    figure = Figure(figsize=(4.2 * len(labels), 4.6), layout="constrained")
+    figure = Figure(figsize=(4.2 * len(labels), 5.4), layout="constrained")
     for ax, (claim, claim_labels) in zip(figure.subplots(1, len(labels), squeeze=False)[0],
                                          labels.items(), strict=True):
         grid = np.full((len(rows), len(columns)), np.nan)
@@ -80,9 +81,8 @@ def claim_map_figure(title: str, results: Sequence[dict[str, Any]],
         ax.add_patch(_square(2.0, step))
         held = claim_labels.count(HOLDS)
         ax.set(xlabel=f"goal moved in {AXIS_NAMES[axes[0]]} (cm)",
-               ylabel=f"goal moved in {AXIS_NAMES[axes[1]]} (cm)",
-               title=f"{_wrapped(claim)}\nholds in {held}/{len(claim_labels)}")
-        ax.title.set_fontsize(8)
+               ylabel=f"goal moved in {AXIS_NAMES[axes[1]]} (cm)")
+        ax.set_title(f"{_wrapped(claim)}\nholds in {held}/{len(claim_labels)}", fontsize=8)
     figure.legend(handles=[Patch(color=colour_map(i), label=kind) for i, kind in enumerate(kinds)],
                   loc="outside lower center", ncols=min(len(kinds), 4), fontsize=8)
     figure.suptitle(f"{title} (dashed: ±2 cm)", fontsize=10)
