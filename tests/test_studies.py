@@ -228,3 +228,19 @@ def test_the_summaries_derive_the_largest_push_and_the_zone_shares():
     cells = [result(0, True, (x, y, 0.0), holds=abs(x) < 0.03)
              for x in (-0.04, -0.02, 0.0, 0.02, 0.04) for y in (-0.04, 0.0, 0.04)]
     assert zone_shares(cells) == {"c": {0.02: (3, 3), 0.04: (9, 15)}}
+
+
+def test_the_bench_runs_a_study_on_both_executors_with_the_same_results(tmp_path):
+    """`vmwbc bench --study`: the local pool, then a `local:2` Dask cluster started by the
+    engine, on a one-variant study; it reports both speeds and that the results agree."""
+    pytest.importorskip("distributed")
+    from vmwbc.studies.bench import executor_report, executor_speed
+
+    study = load_study(str(write(tmp_path, SMALL.replace("duration = 0.4", "duration = 0.2")
+                                 .replace("y = [-0.01, 0.01]", "y = [0.0]")
+                                 .replace("x = { from = -0.01, to = 0.01, step = 0.01 }",
+                                          "x = [0.0]"))))
+    result = executor_speed(study, jobs=2)
+    assert result["same_results"] and result["runs"] == 2
+    assert all(t["runs_per_minute"] > 0 for t in result["executors"].values())
+    assert "the same results from both: **yes**" in executor_report(result)

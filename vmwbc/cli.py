@@ -161,17 +161,16 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
           + (f" ({run.runs_per_minute:.1f} runs per minute)" if run.ran else ""))
     save_json(out / "study.json", collated)
     save_text(out / "summary.md", text)
-    for path in (target, figure):
-        if path is not None:
-            print(f"Written: {path}")
     if target is not None:
         save_json(target, collated)
+        print(f"Written: {target}")
     if figure is not None:
         from vmwbc.files import write_atomically
         from vmwbc.views.claim_maps import claim_map_figure
 
         drawn = claim_map_figure(study.title, run.results, axes)
         write_atomically(figure, lambda path: drawn.savefig(path, dpi=90))
+        print(f"Written: {figure}")
     return 0
 
 
