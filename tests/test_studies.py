@@ -244,3 +244,9 @@ def test_the_bench_runs_a_study_on_both_executors_with_the_same_results(tmp_path
     assert result["same_results"] and result["runs"] == 2
     assert all(t["runs_per_minute"] > 0 for t in result["executors"].values())
     assert "the same results from both: **yes**" in executor_report(result)
+
+
+def test_a_figure_of_a_study_that_is_not_a_goal_grid_is_refused_before_any_run(tmp_path, capsys):
+    assert main(["study", "robustness", "--out", str(tmp_path / "out"), "--figure",
+                 str(tmp_path / "map.png")]) == 2
+    assert "--figure: got" in capsys.readouterr().err and not (tmp_path / "out").exists()

@@ -137,15 +137,15 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
     from vmwbc.files import save_json, save_text
     from vmwbc.studies.engine import StudyInterruptedError, check_cluster, collate, run_study
     from vmwbc.studies.study import load_study
-    from vmwbc.studies.summaries import offset_grid_axes, summary
+    from vmwbc.studies.summaries import goal_grid_axes, summary
 
     study = load_study(name_or_path)
     if args.cluster:
         check_cluster(args.cluster)
-    axes = offset_grid_axes([{"variant": variant.values} for variant in study.variants])
-    if figure is not None and len(axes) != 2:
-        raise VmwbcInputError(f"--figure: got a study whose goals move along {len(axes)} axes, "
-                              "expected a claim map's two")
+    axes = goal_grid_axes([{"variant": variant.values} for variant in study.variants])
+    if figure is not None and not axes:
+        raise VmwbcInputError(f"--figure: got {str(figure)!r} for a study that is not a claim "
+                              "map, expected a study whose goals move on a grid of two axes")
     writable_directory(out)
     try:
         run = run_study(study, out, jobs=args.jobs, cluster=args.cluster)

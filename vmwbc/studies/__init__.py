@@ -1,4 +1,4 @@
-"""Studies made of many runs: the paper's reproduction, goals moved, β and α_l, pushes, speed."""
+"""Studies made of many runs: the paper's reproduction, study files run by one engine, speed."""
 
 from vmwbc.exports import lazy_exports
 

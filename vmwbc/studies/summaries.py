@@ -37,10 +37,14 @@ def counts_table(counts: dict[str, dict[str, list[int]]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def offset_grid_axes(results: Sequence[Result]) -> list[int]:
-    """The axes (0 x, 1 y, 2 z) along which the variants' goal offsets vary."""
+def goal_grid_axes(results: Sequence[Result]) -> list[int]:
+    """The two axes (0 x, 1 y, 2 z) of a claim map: the variants' goal offsets make a full grid
+    over them, each point once per base scenario; none (an empty list) otherwise."""
     offsets = np.array([result["variant"].get("goal_offset", [0.0] * 3) for result in results])
-    return [axis for axis in range(3) if len(np.unique(offsets[:, axis])) > 1]
+    axes = [axis for axis in range(3) if len(np.unique(offsets[:, axis])) > 1]
+    scenarios = {result["variant"]["scenario"] for result in results}
+    cells = np.prod([len(np.unique(offsets[:, axis])) for axis in axes])
+    return axes if len(axes) == 2 and len(results) == cells * len(scenarios) else []
 
 
 def zone_shares(results: Sequence[Result], zones: Sequence[float] = ZONES_M
@@ -148,7 +152,7 @@ def summary(collated: dict[str, Any]) -> str:
     cells; the largest pushes for a push axis; every run for a small study."""
     results = collated["variants"]
     parts = [counts_table(claim_counts(results))]
-    if len(offset_grid_axes(results)) == 2:
+    if goal_grid_axes(results):
         by_scenario: dict[str, list[Result]] = {}
         for result in results:
             by_scenario.setdefault(result["variant"]["scenario"], []).append(result)
