@@ -49,6 +49,8 @@ def run_variant(variant: Variant) -> dict[str, Any]:
     runs = [run_scenario(variant.scenario, weights, duration=variant.duration,
                          control_rate=variant.control_rate, pushes=variant.pushes).metrics
             for weights in WEIGHTINGS]
+    if any(run["status"] == "interrupted" for run in runs):
+        raise KeyboardInterrupt  # Ctrl-C reached the worker too: a cut run is not a result
     return {"index": variant.index, "key": variant.key, "variant": variant.values,
             "claims": check_claims(runs), "runs": runs}
 
