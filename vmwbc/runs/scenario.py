@@ -123,53 +123,72 @@ class Scenario:
             moved.append(replace(hand, waypoints=waypoints))
         return replace(self, hands=tuple(moved))
 
+    def with_hands(self, **values: float) -> Scenario:
+        """The same scenario with every hand's ``values`` set (``beta``, ``alpha_l``, ``kp``…)."""
+        return replace(self, hands=tuple(replace(hand, **values) for hand in self.hands))
+
+    def with_time_scale(self, scale: float) -> Scenario:
+        """The same scenario with every waypoint time multiplied by ``scale``."""
+        return replace(self, hands=tuple(replace(hand, times=hand.times * scale)
+                                         for hand in self.hands))
+
 
 def known_scenarios() -> list[str]:
     """The names of the scenarios shipped in ``data/scenarios/``."""
     return names("scenarios")
 
 
-def scenario_path(name_or_path: str) -> Path | Traversable:
-    """The file of a scenario given by name (shipped in ``data/scenarios/``) or by path."""
+def shipped_or_file(name_or_path: str, folder: str, what: str,
+                    error: type[VmwbcInputError]) -> Path | Traversable:
+    """The TOML file of a ``what`` given by name (shipped in ``data/FOLDER/``) or by path."""
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.parent != Path():
         if not path.is_file():
-            raise ScenarioError(f"scenario: no file {name_or_path!r}, expected a TOML file")
+            raise error(f"{what}: no file {name_or_path!r}, expected a TOML file")
         return path
-    if name_or_path not in known_scenarios():
-        raise ScenarioError(
-            f"scenario: unknown {name_or_path!r}, expected one of {', '.join(known_scenarios())} "
-            "or a path to a .toml file"
-        )
-    return data_file("scenarios", f"{name_or_path}.toml")
+    shipped = names(folder)
+    if name_or_path not in shipped:
+        raise error(f"{what}: unknown {name_or_path!r}, expected one of {', '.join(shipped)} "
+                    "or a path to a .toml file")
+    return data_file(folder, f"{name_or_path}.toml")
 
 
-#: The longest scenario file, bytes: twenty times the longest shipped one (about 3 KB), more than
+#: The longest scenario (or study) file, bytes: twenty times the longest shipped one (about 3 KB), more than
 #: hands of 49 waypoints with their control points and comments need. Only this much is read, so
 #: a huge file is refused before it is parsed or held in memory.
 MAX_SCENARIO_BYTES = 64 * 1024
 
 
-def load_scenario(name_or_path: str) -> Scenario:
-    """Read and check a scenario: by name (see :func:`known_scenarios`) or a TOML file's path."""
-    path = scenario_path(name_or_path)
+def read_toml(path: Path | Traversable, error: type[VmwbcInputError]) -> dict[str, Any]:
+    """The TOML file at ``path`` as a dict; too long (:data:`MAX_SCENARIO_BYTES`), unreadable or
+    invalid, a one-line ``error``."""
     try:
         with path.open("rb") as file:
             raw = file.read(MAX_SCENARIO_BYTES + 1)
         if len(raw) > MAX_SCENARIO_BYTES:
-            raise ScenarioError(
+            raise error(
                 f"{path}: got a file of more than {MAX_SCENARIO_BYTES} bytes, expected at most "
                 f"{MAX_SCENARIO_BYTES} (twenty times the longest shipped scenario; "
                 f"{MAX_WAYPOINTS} waypoints per hand fit in far less)")
-        data = tomllib.loads(raw.decode("utf-8"))
-    except tomllib.TOMLDecodeError as error:
-        raise ScenarioError(f"{path}: not valid TOML: {error}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ScenarioError(f"{path}: cannot read the file: {error}") from None
-    return _parse(_Table(data, str(path), ""), path)
+        return tomllib.loads(raw.decode("utf-8"))
+    except tomllib.TOMLDecodeError as problem:
+        raise error(f"{path}: not valid TOML: {problem}") from None
+    except (OSError, UnicodeDecodeError) as problem:
+        raise error(f"{path}: cannot read the file: {problem}") from None
 
 
-def _parse(top: _Table, path: Path) -> Scenario:
+def scenario_path(name_or_path: str) -> Path | Traversable:
+    """The file of a scenario given by name (shipped in ``data/scenarios/``) or by path."""
+    return shipped_or_file(name_or_path, "scenarios", "scenario", ScenarioError)
+
+
+def load_scenario(name_or_path: str) -> Scenario:
+    """Read and check a scenario: by name (see :func:`known_scenarios`) or a TOML file's path."""
+    path = scenario_path(name_or_path)
+    return _parse(CheckedTable(read_toml(path, ScenarioError), str(path), ""), path)
+
+
+def _parse(top: CheckedTable, path: Path) -> Scenario:
     balance = top.table("balance")
     hands = top.table("tasks")
     name = top.string("name")
@@ -219,7 +238,7 @@ MAX_DISTANCE_M = 10.0
 MIN_SEGMENT_S = 1e-3
 
 
-def _hand(table: _Table, name: str) -> HandTaskSpec:
+def _hand(table: CheckedTable, name: str) -> HandTaskSpec:
     times = table.array("times", ndim=1)
     waypoints = table.array("waypoints", ndim=2, columns=3)
     via = table.array("via", ndim=2, columns=3) if "via" in table else None
@@ -263,26 +282,32 @@ def _hand(table: _Table, name: str) -> HandTaskSpec:
     return spec
 
 
-class _Table:
-    """A TOML table whose values are taken one key at a time, each checked on the way."""
+class CheckedTable:
+    """A TOML table whose values are taken one key at a time, each checked on the way.
+
+    A bad value raises :attr:`error` (a :class:`ScenarioError` here; study files use their own)
+    as one line: ``file: key: got …, expected …``.
+    """
+
+    error: type[VmwbcInputError] = ScenarioError
 
     def __init__(self, data: Any, file: str, prefix: str) -> None:
         self.file, self.prefix = file, prefix
         if not isinstance(data, dict):
-            raise ScenarioError(f"{file}: {prefix.rstrip('.')}: got {data!r}, expected a table")
+            raise self.error(f"{file}: {prefix.rstrip('.')}: got {data!r}, expected a table")
         self.data, self.used = data, set()
 
     def __contains__(self, key: str) -> bool:
         return key in self.data
 
     def fail(self, key: str, got: str, expected: str) -> NoReturn:
-        raise ScenarioError(f"{self.file}: {self.prefix}{key}: got {got}, expected {expected}")
+        raise self.error(f"{self.file}: {self.prefix}{key}: got {got}, expected {expected}")
 
     def get(self, key: str) -> Any:
         if key not in self.data:
             typo = difflib.get_close_matches(key, [k for k in self.data if k not in self.used], 1)
             hint = f" (is {typo[0]!r} a typo for it?)" if typo else ""
-            raise ScenarioError(
+            raise self.error(
                 f"{self.file}: {self.prefix}{key}: missing, expected it to be set{hint}")
         self.used.add(key)
         return self.data[key]
@@ -294,8 +319,8 @@ class _Table:
                 self.fail(key, "an unknown task", f"one of {', '.join(allowed)}")
         return list(self.data)
 
-    def table(self, key: str) -> _Table:
-        return _Table(self.get(key), self.file, f"{self.prefix}{key}.")
+    def table(self, key: str) -> CheckedTable:
+        return type(self)(self.get(key), self.file, f"{self.prefix}{key}.")
 
     def string(self, key: str) -> str:
         value = self.get(key)
