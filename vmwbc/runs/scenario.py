@@ -153,9 +153,9 @@ def shipped_or_file(name_or_path: str, folder: str, what: str,
     return data_file(folder, f"{name_or_path}.toml")
 
 
-#: The longest scenario (or study) file, bytes: twenty times the longest shipped one (about 3 KB), more than
-#: hands of 49 waypoints with their control points and comments need. Only this much is read, so
-#: a huge file is refused before it is parsed or held in memory.
+#: The longest scenario (or study) file, bytes: twenty times the longest shipped scenario (about
+#: 3 KB), more than hands of 49 waypoints with their control points and comments need. Only this
+#: much is read, so a huge file is refused before it is parsed or held in memory.
 MAX_SCENARIO_BYTES = 64 * 1024
 
 
