@@ -4,7 +4,9 @@ from vmwbc.exports import lazy_exports
 
 _MODULES = {
     "figures": ["fig1_variance_and_weights", "scenario_figure"],
-    "recording": ["Recorder", "file_recording", "notebook_viewer"],
+    "notebook": ["notebook_viewer", "show_recordings"],
+    "recording": ["Recorder", "file_recording"],
+    "snapshot": ["recording_figure"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

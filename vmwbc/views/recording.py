@@ -3,7 +3,7 @@
 A :class:`Recorder` is a :class:`~vmwbc.runs.runner.RunObserver` that writes a run into a
 ``rerun.RecordingStream``: a file (:func:`file_recording`, the default), a spawned viewer
 (:func:`spawned_recording`) or a served web viewer (:func:`served_recording`); a saved file is
-shown in a notebook with :func:`notebook_viewer`. Each recording carries a :func:`blueprint`: the
+shown in a notebook by :mod:`vmwbc.views.notebook`. Each recording carries a :func:`blueprint`: the
 3D view beside the time series of Fig. 3(c) (weights, errors, distance to goal, the left arm's
 joints against their limits, the CoP).
 
@@ -185,28 +185,6 @@ def close_recording(stream: rr.RecordingStream) -> Path | None:
         return None
     stream.disconnect()  # closes the file sink: writes the footer and the last bytes
     return move_into_place(pending)
-
-
-def notebook_viewer(path: Path, width: int | str = "auto", height: int | str = 640) -> object:
-    """A Rerun viewer widget showing the saved recording ``path`` in a Jupyter notebook.
-
-    The viewer is bundled with ``rerun-notebook`` and the file is sent to it through the
-    notebook's connection: nothing is fetched from the network. Display the returned widget by
-    leaving it last in a cell.
-
-    Args:
-        path: a ``.rrd`` file (by :func:`file_recording`).
-        width: pixels, or ``"auto"`` for the cell's width.
-        height: pixels, or ``"auto"`` for 16:9 of the width.
-    """
-    from rerun_notebook import Viewer
-
-    path = Path(path)
-    if not path.is_file():
-        raise VmwbcInputError(f"notebook_viewer: got {str(path)!r}, expected a saved .rrd file")
-    viewer = Viewer(width=width, height=height)
-    viewer.send_rrd(path.read_bytes())  # queued until the widget is ready
-    return viewer
 
 
 def blueprint(hand_names: Sequence[str], joint_names: Sequence[str]) -> rrb.Blueprint:

@@ -1,0 +1,155 @@
+"""Saved recordings in a notebook: live Rerun viewers, side by side, and a picture that stays.
+
+**Where the viewer comes from.** ``rerun_notebook`` loads its widget (``widget.js``, 0.5 MB) and
+the viewer itself (``re_viewer_bg.wasm``, 67 MB) from Rerun's web site unless the environment
+variable ``RERUN_NOTEBOOK_ASSET`` says otherwise when ``rerun_notebook`` is first imported. This
+module sets it, if it is not set already, to ``serve-local``: ``rerun_notebook`` then serves the
+files installed with it (``rerun_notebook/static/``) from a small HTTP server on ``localhost``,
+started in the kernel, and the browser fetches them from there. Nothing comes from the network,
+and the notebook stores only a reference to the widget, never the viewer. (``inline`` would put
+the whole 67 MB viewer inside every widget: a kernel of about 400 MB and notebooks that
+JupyterLab struggles to reopen.) The browser must run on the kernel's machine; for a remote
+kernel, set ``RERUN_NOTEBOOK_ASSET`` before importing vmwbc: ``inline``, or the URL of a
+``widget.js`` served by ``python -m rerun_notebook serve``.
+
+**What stays in a saved notebook.** A live viewer exists only while the kernel runs: a saved
+notebook, its HTML or a repository's web page show nothing in its place. :func:`show_recordings`
+therefore also shows a picture of the recordings (:func:`~vmwbc.views.snapshot.recording_figure`)
+and the command that opens them in a browser.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+
+import ipywidgets
+import matplotlib.pyplot as plt
+import rerun.blueprint as rrb
+from IPython.display import Image, Markdown, display
+
+from vmwbc.errors import VmwbcInputError
+from vmwbc.views.snapshot import recording_figure
+
+ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
+os.environ.setdefault(ASSET_VARIABLE, "serve-local")
+
+HOSTED_ASSETS = "https://app.rerun.io/"
+"""Where ``rerun_notebook`` loads the viewer from when nothing else is set (needs the network)."""
+
+
+def _viewer_class() -> type:
+    """``rerun_notebook.Viewer``, imported quietly (its asset server prints its port)."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        import rerun_notebook
+    if rerun_notebook.ASSET_ENV.startswith(HOSTED_ASSETS):
+        raise VmwbcInputError(
+            "rerun_notebook was imported before vmwbc, with its default: the viewer would be "
+            f"loaded from {HOSTED_ASSETS}. Restart the kernel and import vmwbc first, or set "
+            f"{ASSET_VARIABLE}=serve-local before anything imports rerun_notebook")
+    return rerun_notebook.Viewer
+
+
+def notebook_viewer(path: Path, width: int | str = "auto", height: int | str = 640,
+                    layout: rrb.Blueprint | None = None) -> object:
+    """A Rerun viewer widget showing the saved recording ``path`` in a Jupyter notebook.
+
+    The file is sent to the viewer through the notebook's connection. Display the returned
+    widget by leaving it last in a cell; :func:`show_recordings` also leaves a picture of it.
+
+    Args:
+        path: a ``.rrd`` file (by :func:`~vmwbc.views.recording.file_recording`).
+        width: pixels, or ``"auto"`` for the cell's width.
+        height: pixels, or ``"auto"`` for 16:9 of the width.
+        layout: a blueprint to show the recording with instead of its own (sent after it, so
+            it becomes the active one in this viewer only).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise VmwbcInputError(f"notebook_viewer: got {str(path)!r}, expected a saved .rrd file")
+    viewer = _viewer_class()(width=width, height=height)
+    viewer.send_rrd(path.read_bytes())  # queued until the widget is ready
+    if layout is not None:
+        viewer.send_rrd(_blueprint_bytes(layout))
+    return viewer
+
+
+def _blueprint_bytes(layout: rrb.Blueprint, application_id: str = "vmwbc") -> bytes:
+    """``layout`` as a blueprint file's bytes (``.rbl``): made active and default when received.
+
+    ``Blueprint.save`` writes the blueprint alone, with that activation; a recording stream's
+    ``send_blueprint`` would also bring an empty recording that the viewer would switch to.
+    """
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "layout.rbl"
+        layout.save(application_id, path)
+        return path.read_bytes()
+
+
+def narrow_blueprint() -> rrb.Blueprint:
+    """A layout for half a notebook's width: the 3D scene above, the time series in tabs below."""
+    def series(name: str, origin: str) -> rrb.TimeSeriesView:
+        return rrb.TimeSeriesView(name=name, origin=origin,
+                                  plot_legend=rrb.PlotLegend(corner="RightTop", visible=True))
+
+    scene = rrb.Spatial3DView(name="iCub", origin="/",
+                              contents=["+ /**", "- /plots/**", "- /events/**"])
+    plots = rrb.Tabs(series("Task weights", "/plots/weights"),
+                     series("Distance to goal (m)", "/plots/distance_to_goal"),
+                     series("Task errors (m)", "/plots/errors"),
+                     series("Left arm DoF (rad)", "/plots/joints"),
+                     series("CoP (m)", "/plots/cop"),
+                     rrb.TextLogView(name="Events", origin="/events"))
+    return rrb.Blueprint(rrb.Vertical(scene, plots, row_shares=[3, 2]), collapse_panels=True)
+
+
+def live_viewers(recordings: Mapping[str, Path], height: int = 640) -> ipywidgets.Widget:
+    """One live viewer per recording, side by side, each under its title.
+
+    With more than one recording each viewer gets :func:`narrow_blueprint`; a single recording
+    keeps its own layout at the cell's full width.
+    """
+    layout = narrow_blueprint() if len(recordings) > 1 else None
+    columns = [ipywidgets.VBox([ipywidgets.HTML(f"<b>{title}</b>: {Path(path).name}"),
+                                notebook_viewer(path, height=height, layout=layout)],
+                               layout=ipywidgets.Layout(flex="1 1 0", min_width="0"))
+               for title, path in recordings.items()]
+    return ipywidgets.HBox(columns, layout=ipywidgets.Layout(width="100%"))
+
+
+def show_recordings(recordings: Mapping[str, Path] | Path, height: int = 640) -> None:
+    """Show saved recordings: live viewers side by side, then a picture of them that stays.
+
+    The live viewers run only while the notebook's kernel does; the picture
+    (:func:`~vmwbc.views.snapshot.recording_figure`) and the line under it, saying how to open
+    each file in a browser, stay in the saved notebook and its HTML.
+
+    Args:
+        recordings: a title (``"static"``, ``"variable"``) → a saved ``.rrd`` file, or one file.
+        height: the live viewers' height, pixels.
+    """
+    if isinstance(recordings, str | Path):
+        recordings = {Path(recordings).stem: Path(recordings)}
+    missing = [str(path) for path in recordings.values() if not Path(path).is_file()]
+    if missing:
+        raise VmwbcInputError(f"show_recordings: got {missing}, expected saved .rrd files")
+    viewers = live_viewers(recordings, height=height)
+    display({"application/vnd.jupyter.widget-view+json": {
+        "model_id": viewers.model_id, "version_major": 2, "version_minor": 0},
+        "text/plain": "Live Rerun viewers (shown while the notebook runs)"}, raw=True)
+    figure = recording_figure(recordings)
+    png = io.BytesIO()
+    figure.savefig(png, format="png", dpi=80)
+    plt.close(figure)
+    display(Image(data=png.getvalue(), format="png"))
+    commands = "\n".join(f"rerun --serve-web --bind 127.0.0.1 {path}"
+                         for path in recordings.values())
+    display(Markdown(
+        "Above, the live viewers (while the notebook runs) and a picture of the same "
+        "recordings, which stays when the notebook is saved. To replay a recording outside "
+        "Jupyter, open the address that this prints in a browser on this machine:\n\n"
+        f"```bash\n{commands}\n```"))
