@@ -10,6 +10,9 @@ in editable mode with its dev extra, every dependency at the version `requiremen
 `pyproject.toml` or the lock changed, so they start at once. Outside the repo, the set-up writes
 Rerun's own user setting that turns its analytics off (`~/.config/rerun/`; `rerun analytics
 enable` undoes it), and the first run caches the iCub's cleaned URDFs in `~/.cache/vmwbc`.
+The test command also needs a browser for `tests/test_browser.py`: when `/usr/bin/chromium` is
+missing it installs Debian's `chromium` package system-wide (`apt-get`, as root, about a minute
+and a half); when it cannot, it says why and those tests are skipped with that reason.
 """
 
 from __future__ import annotations
@@ -55,6 +58,32 @@ def set_up() -> None:
     STAMP.write_text(install_stamp())
 
 
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def install_chromium() -> str | None:
+    """Install Debian's chromium for the browser tests if it is missing.
+
+    Returns:
+        ``None`` once ``/usr/bin/chromium`` is there, else why it could not be installed.
+    """
+    if CHROMIUM.exists():
+        return None
+    apt = shutil.which("apt-get")
+    if apt is None:
+        return "no apt-get here: install Chromium as /usr/bin/chromium to run the browser tests"
+    if os.geteuid() != 0:
+        return "not root: `sudo apt-get install chromium` to run the browser tests"
+    print("bootstrap.py: installing Debian's chromium for the browser tests (apt-get)", flush=True)
+    environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    for arguments in (["update", "-q"], ["install", "-y", "-q", "chromium"]):
+        done = subprocess.run([apt, *arguments], env=environment, capture_output=True, text=True)
+        if done.returncode != 0:
+            last = (done.stderr.strip().splitlines() or ["no message"])[-1]
+            return f"`apt-get {' '.join(arguments)}` failed: {last}"
+    return None if CHROMIUM.exists() else f"apt-get installed chromium, but not as {CHROMIUM}"
+
+
 def lock() -> None:
     """Resolve pyproject.toml's ranges afresh in a scratch environment, and pin the result.
 
@@ -87,6 +116,10 @@ def main(argv: list[str]) -> int:
     if argv[0] == "reproduce":
         command = [str(BIN / "vmwbc"), *argv]
     else:
+        unavailable = install_chromium()
+        if unavailable is not None:
+            print(f"bootstrap.py: the browser tests will be skipped: {unavailable}", flush=True)
+            environment["VMWBC_BROWSER_UNAVAILABLE"] = unavailable
         command = [str(BIN / "python"), "-m", "pytest", *argv[1:]]
     return subprocess.run(command, cwd=ROOT, env=environment).returncode
 

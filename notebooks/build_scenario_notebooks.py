@@ -105,7 +105,7 @@ def check_cells(check: Check, holds: bool) -> list[Cell]:
 
 BASE_IMPORTS = {
     "vmwbc": ["Recorder", "check_claims", "file_recording", "load_robot", "load_scenario",
-              "notebook_viewer", "run_scenario", "scenario_figure"],
+              "run_scenario", "scenario_figure", "show_recordings"],
 }
 
 
@@ -221,16 +221,19 @@ notebook (git-ignored). Both runs take a while: the whole scenario is simulated,
 VIEWER_TEXT = """
 ## 4. Watch the runs
 
-The two recordings, in a Rerun viewer embedded in the notebook (both are loaded: pick one in the
-viewer's recording list). Outside Jupyter, open a file with `rerun FILE.rrd`, or serve it to a
-browser with `rerun --serve-web FILE.rrd`.
+`show_recordings` shows the two recordings side by side, static on the left and variable on the
+right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
+paths and variance tubes above, the time series below (pick one in the tabs). Drag a viewer's
+time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
+machine: nothing comes from the network.
+
+Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
+notebook is saved, where a live viewer does not.
 """
 
 VIEWER = code('''
 # NBVAL_IGNORE_OUTPUT
-viewer = notebook_viewer(OUT / f"{scenario.name}_static.rrd")
-viewer.send_rrd((OUT / f"{scenario.name}_variable.rrd").read_bytes())
-viewer
+show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in runs})
 ''')
 
 
@@ -986,9 +989,9 @@ from vmwbc import (
     file_recording,
     known_scenarios,
     load_scenario,
-    notebook_viewer,
     results_table,
     run_scenario,
+    show_recordings,
 )
 
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -1065,14 +1068,17 @@ help_text = subprocess.run([Path(sys.executable).parent / "vmwbc", "run", "--hel
 print(help_text)
 '''),
     md("""
-In Jupyter, `notebook_viewer(path)` embeds the viewer, with the recording sent through the
-notebook's connection. The layout is that of Fig. 3(c): the robot in 3D with its goals, paths and
-variance tubes beside the time series of the weights, errors, distances to goal, left-arm joints
-and CoP. Drag the time cursor to replay the run.
+In Jupyter, `show_recordings(path)` embeds the viewer, with the recording sent through the
+notebook's connection; the viewer is installed with `rerun-notebook` and served from this
+machine, so nothing comes from the network. The layout is that of Fig. 3(c): the robot in 3D with
+its goals, paths and variance tubes beside the time series of the weights, errors, distances to
+goal, left-arm joints and CoP. Drag the time cursor to replay the run. Under the viewer, a picture
+of the same recording, drawn from the file: it stays when the notebook is saved, where a live
+viewer does not.
 """),
     code('''
 # NBVAL_IGNORE_OUTPUT
-notebook_viewer(path)
+show_recordings(path)
 '''),
     md("""
 ## 4. The results table
@@ -1161,6 +1167,21 @@ def execute(nb: nbformat.NotebookNode, allow_errors: bool) -> None:
                    resources={"metadata": {"path": str(HERE)}}).execute()
 
 
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
+
+def drop_live_widgets(nb: nbformat.NotebookNode) -> None:
+    """Remove the outputs that only a running kernel can show (the live viewers' widgets).
+
+    Stored, they would read "Error displaying widget: model not found" in JupyterLab and nothing
+    on a web page; the picture that ``show_recordings`` leaves under them stays.
+    """
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = [output for output in cell.outputs
+                            if WIDGET_VIEW not in output.get("data", {})]
+
+
 def errors(nb: nbformat.NotebookNode) -> list[str]:
     """The error outputs of an executed notebook, as one line each."""
     return [f"{output.ename}: {output.evalue}" for cell in nb.cells if cell.cell_type == "code"
@@ -1193,6 +1214,7 @@ def build(number: str, run: bool = True) -> dict[str, bool]:
         if problems:
             nbformat.write(nb, target)
             raise SystemExit(f"{name}: errors in the executed notebook:\n" + "\n".join(problems))
+        drop_live_widgets(nb)
     nbformat.write(nb, target)
     print(f"wrote notebooks/{target.name}" + (" (executed)" if run else ""))
     return verdicts

@@ -27,6 +27,7 @@ import numpy as np
 import pytest
 from PIL import Image
 from playwright.sync_api import Browser, Locator, Page, Playwright, Route, sync_playwright
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from rerun.chunk import RrdReader
 
 from vmwbc import Recorder, file_recording, load_scenario, run_scenario
@@ -163,7 +164,7 @@ def offline_page(browser: Browser) -> OfflinePage:
 
 def screenshot(target: Page | Locator) -> np.ndarray:
     """A page's or an element's screenshot, as an RGB array."""
-    return np.asarray(Image.open(BytesIO(target.screenshot())).convert("RGB"))
+    return np.asarray(Image.open(BytesIO(target.screenshot(timeout=60_000))).convert("RGB"))
 
 
 def wait_until(judge: Judge, target: Page | Locator, shot: Path,
@@ -175,12 +176,15 @@ def wait_until(judge: Judge, target: Page | Locator, shot: Path,
         Whether it said yes, what it said last, and the seconds waited; the last screenshot is
         saved to ``shot``.
     """
-    start = time.monotonic()
+    start, image, ok, detail = time.monotonic(), None, False, "no screenshot yet"
     while True:
-        image = screenshot(target)
-        ok, detail = judge(image)
+        try:
+            image = screenshot(target)
+            ok, detail = judge(image)
+        except PlaywrightTimeout:  # the page is too busy to be shot (the viewer is compiling)
+            pass
         waited = time.monotonic() - start
-        if ok or waited > timeout_s:
+        if image is not None and (ok or waited > timeout_s):
             shot.parent.mkdir(parents=True, exist_ok=True)
             Image.fromarray(image).save(shot)
             return ok, detail, waited
@@ -235,7 +239,11 @@ def jupyterlab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, 
     port = free_port()
     environment = {key: value for key, value in os.environ.items()
                    if key != "RERUN_NOTEBOOK_ASSET"}  # what the package sets is under test
+    settings = folder / ".config" / "lab" / "user-settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True)
+    (settings / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
     environment |= {"JUPYTER_CONFIG_DIR": str(folder / ".config"),
+                    "JUPYTER_RUNTIME_DIR": str(folder / ".runtime"),
                     "JUPYTERLAB_WORKSPACES_DIR": str(folder / ".workspaces"),
                     "RERUN_ANALYTICS": "0", "OMP_NUM_THREADS": "1"}
     server = subprocess.Popen(
@@ -313,26 +321,29 @@ NARROW_SCENE = Region(0.0, 0.1, 1.0, 0.55)
 """Where :func:`vmwbc.views.notebook.narrow_blueprint` puts the 3D view and the weights tab."""
 NARROW_PLOTS = Region(0.0, 0.65, 1.0, 0.97)
 ERROR_BOXES = ("Click to show javascript error", "Error displaying widget")
+RELEASE_CHECK = "https://api.github.com/repos/rerun-io/rerun/releases/latest"
+"""The viewer's own check for a newer Rerun, which it makes wherever it runs (blocked here)."""
+
+
+KERNEL_IDLE = "() => document.body.innerText.includes('(ipykernel) | Idle')"
+RUNNING = r"""() => [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
+                      .some(prompt => prompt.textContent.includes('[*]'))"""
 
 
 def run_all(lab: OfflinePage, url: str) -> None:
-    """Open the notebook at ``url`` and run all its cells from JupyterLab's Run menu."""
+    """Open the notebook at ``url`` once its kernel is idle, and run all its cells (Run menu)."""
     page = lab.page
     page.goto(url)
-    page.wait_for_selector(".jp-Notebook .jp-Cell", timeout=120_000)
-    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']",
-                           timeout=120_000)
+    page.wait_for_function(KERNEL_IDLE, timeout=180_000)
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+    page.wait_for_function(RUNNING, timeout=60_000)
 
 
 def wait_for_the_kernel(lab: OfflinePage, timeout_s: float = 600.0) -> None:
-    """Wait until no cell is queued or running, and the last one has run."""
-    lab.page.wait_for_function(
-        r"""() => {
-            const prompts = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];
-            return prompts.length > 0 && prompts.every(p => /\[\d+\]/.test(p.textContent));
-        }""", timeout=timeout_s * 1000)
+    """Wait until no cell is queued or running any more."""
+    lab.page.wait_for_function(f"() => !({RUNNING})() && ({KERNEL_IDLE})()",
+                               timeout=timeout_s * 1000)
 
 
 def check_viewers(lab: OfflinePage, count: int, scene: Region, plots: Region,
@@ -360,7 +371,8 @@ def assert_no_errors(lab: OfflinePage, name: str) -> None:
     failed = lab.page.locator("[data-mime-type='application/vnd.jupyter.error']").count()
     assert not boxes, f"{name}: the page shows {boxes}"
     assert failed == 0, f"{name}: {failed} cells failed"
-    assert not lab.blocked, f"{name}: the page asked for {lab.blocked}"
+    elsewhere = [url for url in lab.blocked if url != RELEASE_CHECK]
+    assert not elsewhere, f"{name}: the page asked for {elsewhere}"
 
 
 def test_lesson_00_in_jupyterlab_draws_the_run_offline(

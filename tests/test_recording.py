@@ -16,7 +16,6 @@ os.environ.setdefault("RERUN_ANALYTICS", "0")  # no network here: never try to s
 import rerun as rr
 from rerun.chunk import RrdReader
 
-from vmwbc.errors import VmwbcInputError
 from vmwbc.files import partial_path
 from vmwbc.frames import HANDS, LEFT_ARM_JOINTS
 from vmwbc.model.robot import load_robot
@@ -29,7 +28,6 @@ from vmwbc.views.recording import (
     blueprint,
     close_recording,
     file_recording,
-    notebook_viewer,
 )
 
 RERUN = Path(sys.executable).parent / "rerun"
@@ -229,11 +227,3 @@ def test_file_appears_only_when_complete(tmp_path: Path) -> None:
     assert close_recording(stream) == path
     assert path.exists() and not partial_path(path).exists()
     verify(path)
-
-
-def test_notebook_viewer(recorded: tuple[Path, RunResult], tmp_path: Path) -> None:
-    from rerun_notebook import Viewer
-
-    assert isinstance(notebook_viewer(recorded[0], width=800, height=450), Viewer)
-    with pytest.raises(VmwbcInputError, match=r"expected a saved \.rrd file"):
-        notebook_viewer(tmp_path / "missing.rrd")

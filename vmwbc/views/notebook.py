@@ -151,5 +151,6 @@ def show_recordings(recordings: Mapping[str, Path] | Path, height: int = 640) ->
     display(Markdown(
         "Above, the live viewers (while the notebook runs) and a picture of the same "
         "recordings, which stays when the notebook is saved. To replay a recording outside "
-        "Jupyter, open the address that this prints in a browser on this machine:\n\n"
+        "Jupyter, run this in the notebook's folder (`rerun` is installed beside vmwbc) and "
+        "open the address it prints in a browser on this machine:\n\n"
         f"```bash\n{commands}\n```"))

@@ -1,0 +1,105 @@
+"""vmwbc.views.notebook and .snapshot: the viewer from the installed files, a picture that stays."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from IPython.display import Image, Markdown
+
+os.environ.setdefault("RERUN_ANALYTICS", "0")  # no network here: never try to send analytics
+
+from vmwbc.errors import VmwbcInputError
+from vmwbc.runs.runner import RunResult, run_scenario
+from vmwbc.runs.scenario import load_scenario
+from vmwbc.views import notebook
+from vmwbc.views.recording import Recorder, file_recording
+from vmwbc.views.snapshot import read_hand_tracks, recording_figure
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, RunResult]:
+    path = tmp_path_factory.mktemp("notebook") / "run.rrd"
+    result = run_scenario(load_scenario("workspace_violation"), "variable", duration=0.5,
+                          observers=[Recorder(file_recording(path), chunk_steps=40)])
+    return path, result
+
+
+def in_fresh_python(code: str, **environment: str) -> subprocess.CompletedProcess:
+    """Run ``code`` in a new interpreter, without ``RERUN_NOTEBOOK_ASSET`` unless given."""
+    base = {key: value for key, value in os.environ.items() if key != "RERUN_NOTEBOOK_ASSET"}
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=300, env=base | environment)
+
+
+def test_the_viewer_is_served_from_the_installed_files_unless_the_user_says_otherwise() -> None:
+    code = ("import os, vmwbc.views.notebook, rerun_notebook\n"
+            "print(os.environ['RERUN_NOTEBOOK_ASSET'], rerun_notebook.ESM_MOD)")
+    served = in_fresh_python(code)
+    assert served.returncode == 0, served.stderr
+    setting, module = served.stdout.split()[-2:]
+    assert setting == "serve-local"
+    assert module.startswith("http://localhost:") and module.endswith("/widget.js")
+    chosen = in_fresh_python("import os, vmwbc.views.notebook; "
+                             "print(os.environ['RERUN_NOTEBOOK_ASSET'])",
+                             RERUN_NOTEBOOK_ASSET="https://example.invalid/widget.js")
+    assert chosen.stdout.split() == ["https://example.invalid/widget.js"]
+
+
+def test_a_viewer_imported_before_vmwbc_is_refused_with_the_remedy(recorded: tuple) -> None:
+    done = in_fresh_python(
+        "import rerun_notebook\nfrom vmwbc.views.notebook import notebook_viewer\n"
+        f"notebook_viewer({str(recorded[0])!r})")
+    assert done.returncode != 0
+    assert "Restart the kernel and import vmwbc first" in done.stderr
+
+
+def test_notebook_viewer_queues_the_recording_then_the_layout(recorded: tuple,
+                                                              tmp_path: Path) -> None:
+    from rerun_notebook import Viewer
+
+    viewer = notebook.notebook_viewer(recorded[0], width=800, height=450)
+    assert isinstance(viewer, Viewer)
+    assert [len(buffers[0]) for _, buffers in viewer._event_queue] == [
+        recorded[0].stat().st_size]
+    narrow = notebook.notebook_viewer(recorded[0], layout=notebook.narrow_blueprint())
+    (_, first), (_, second) = narrow._event_queue
+    assert bytes(first[0]) == recorded[0].read_bytes()
+    assert bytes(second[0])[:4] == b"RRF2"  # a blueprint file of its own
+    with pytest.raises(VmwbcInputError, match=r"expected a saved \.rrd file"):
+        notebook.notebook_viewer(tmp_path / "missing.rrd")
+
+
+def test_the_picture_is_read_back_from_the_recording(recorded: tuple[Path, RunResult]) -> None:
+    path, result = recorded
+    tracks = read_hand_tracks(path)
+    assert set(tracks) == set(result.samples[0].hands)
+    for name, track in tracks.items():
+        positions = np.array([sample.hands[name].position for sample in result.samples])
+        weights = np.array([sample.hands[name].weights for sample in result.samples])
+        np.testing.assert_allclose(track.positions, positions, atol=1e-6)  # float32 in Rerun
+        for k, axis in enumerate("xyz"):
+            np.testing.assert_allclose(track.weights[axis], weights[:, k], atol=1e-12)
+        np.testing.assert_allclose(track.times, [sample.t for sample in result.samples],
+                                   atol=1e-9)
+        assert track.goal is not None and len(track.waypoints) >= 2 and len(track.path) > 2
+    figure = recording_figure({"static": path, "variable": path})
+    assert len(figure.axes) == 4
+
+
+def test_show_recordings_leaves_the_viewers_a_picture_and_the_command(
+        recorded: tuple, monkeypatch: pytest.MonkeyPatch) -> None:
+    shown: list[object] = []
+    monkeypatch.setattr(notebook, "display", lambda item, **_: shown.append(item))
+    notebook.show_recordings({"static": recorded[0], "variable": recorded[0]})
+    bundle, picture, how = shown
+    assert notebook.WIDGET_VIEW in bundle
+    assert isinstance(picture, Image) and picture.data[:4] == b"\x89PNG"
+    assert isinstance(how, Markdown)
+    assert f"rerun --serve-web --bind 127.0.0.1 {recorded[0]}" in how.data
+    with pytest.raises(VmwbcInputError, match=r"expected saved \.rrd files"):
+        notebook.show_recordings(Path("missing.rrd"))
