@@ -10,9 +10,11 @@ times) for CI to keep. A recording without the robot is shown to fail that judge
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -106,6 +108,19 @@ def free_port() -> int:
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
         return sock.getsockname()[1]
+
+
+def start_server(command: list[str], **options: object) -> subprocess.Popen:
+    """Start a server in a process group of its own (``rerun`` runs its binary as a child)."""
+    return subprocess.Popen(command, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, **options)
+
+
+def stop_server(server: subprocess.Popen) -> None:
+    """End the server's whole process group, and wait for it."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(server.pid, signal.SIGTERM)
+    server.wait(timeout=30)
 
 
 def wait_for_port(port: int, process: subprocess.Popen, timeout_s: float = 60.0) -> None:
@@ -246,17 +261,16 @@ def jupyterlab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, 
                     "JUPYTER_RUNTIME_DIR": str(folder / ".runtime"),
                     "JUPYTERLAB_WORKSPACES_DIR": str(folder / ".workspaces"),
                     "RERUN_ANALYTICS": "0", "OMP_NUM_THREADS": "1"}
-    server = subprocess.Popen(
+    server = start_server(
         [str(BIN / "jupyter"), "lab", "--no-browser", "--ip", "127.0.0.1", f"--port={port}",
          "--IdentityProvider.token=", "--ServerApp.password=", "--allow-root",
          f"--ServerApp.root_dir={folder}"],
-        cwd=folder, env=environment, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        cwd=folder, env=environment)
     try:
         wait_for_port(port, server)
         yield f"http://127.0.0.1:{port}", folder
     finally:
-        server.terminate()
-        server.wait(timeout=30)
+        stop_server(server)
 
 
 # ---- rerun --serve-web ------------------------------------------------------------------------
@@ -270,11 +284,10 @@ def serve_and_watch(browser: Browser, recording: Path, name: str,
                     judge: Judge) -> tuple[OfflinePage, tuple[bool, str, float]]:
     """Serve ``recording`` with ``rerun --serve-web --bind 127.0.0.1`` and watch it."""
     web, grpc = free_port(), free_port()
-    server = subprocess.Popen(
+    server = start_server(
         [str(BIN / "rerun"), "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port",
          str(web), "--port", str(grpc), str(recording)],
-        env={**os.environ, "RERUN_ANALYTICS": "0"},
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        env={**os.environ, "RERUN_ANALYTICS": "0"})
     try:
         wait_for_port(web, server)
         wait_for_port(grpc, server)
@@ -285,8 +298,7 @@ def serve_and_watch(browser: Browser, recording: Path, name: str,
         offline.page.context.close()
         return offline, result
     finally:
-        server.terminate()
-        server.wait(timeout=30)
+        stop_server(server)
 
 
 def test_served_web_viewer_draws_the_robot_and_the_plots(

@@ -38,6 +38,8 @@ from vmwbc.views.snapshot import recording_figure
 ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
 os.environ.setdefault(ASSET_VARIABLE, "serve-local")
 
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+"""The output type of a live widget (kept by a running notebook only)."""
 HOSTED_ASSETS = "https://app.rerun.io/"
 """Where ``rerun_notebook`` loads the viewer from when nothing else is set (needs the network)."""
 
@@ -138,7 +140,7 @@ def show_recordings(recordings: Mapping[str, Path] | Path, height: int = 640) ->
     if missing:
         raise VmwbcInputError(f"show_recordings: got {missing}, expected saved .rrd files")
     viewers = live_viewers(recordings, height=height)
-    display({"application/vnd.jupyter.widget-view+json": {
+    display({WIDGET_VIEW: {
         "model_id": viewers.model_id, "version_major": 2, "version_minor": 0},
         "text/plain": "Live Rerun viewers (shown while the notebook runs)"}, raw=True)
     figure = recording_figure(recordings)
