@@ -33,6 +33,7 @@ from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from rerun.chunk import RrdReader
 
 from vmwbc import Recorder, file_recording, load_scenario, run_scenario
+from vmwbc.views.recording import AXIS_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "results" / "browser"
@@ -58,8 +59,8 @@ pytestmark = pytest.mark.browser
 
 ROBOT_RED = ((110, 200), (20, 90), (20, 90))
 """The iCub's dark red covers, shaded (RGB ranges): not a colour of the plots or of the tasks."""
-WEIGHT_GREEN = (60, 170, 60)
-"""The y weights' colour (``vmwbc.views.recording.AXIS_COLORS``)."""
+CURVE_COLORS = np.array(list(AXIS_COLORS.values()))
+"""The weights' colours per axis (a static run's curves lie on top of each other)."""
 
 
 @dataclass(frozen=True)
@@ -87,8 +88,9 @@ def robot_pixels(image: np.ndarray) -> int:
 
 
 def weight_pixels(image: np.ndarray) -> int:
-    """How many pixels are drawn in the y weights' green (within 30 per channel)."""
-    distance = np.abs(image[..., :3].astype(int) - np.array(WEIGHT_GREEN)).max(axis=-1)
+    """How many pixels are drawn in a weight curve's colour (within 30 per channel)."""
+    rgb = image[..., None, :3].astype(int)
+    distance = np.abs(rgb - CURVE_COLORS).max(axis=-1).min(axis=-1)
     return int((distance <= 30).sum())
 
 
@@ -199,9 +201,10 @@ def wait_until(judge: Judge, target: Page | Locator, shot: Path,
         except PlaywrightTimeout:  # the page is too busy to be shot (the viewer is compiling)
             pass
         waited = time.monotonic() - start
-        if image is not None and (ok or waited > timeout_s):
-            shot.parent.mkdir(parents=True, exist_ok=True)
-            Image.fromarray(image).save(shot)
+        if ok or waited > timeout_s:
+            if image is not None:
+                shot.parent.mkdir(parents=True, exist_ok=True)
+                Image.fromarray(image).save(shot)
             return ok, detail, waited
         time.sleep(2.0)
 
@@ -343,9 +346,10 @@ RUNNING = r"""() => [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt'
 
 
 def run_all(lab: OfflinePage, url: str) -> None:
-    """Open the notebook at ``url`` once its kernel is idle, and run all its cells (Run menu)."""
+    """Open the notebook at ``url`` alone (``?reset``: no tab of an earlier test restored), and
+    once its kernel is idle run all its cells from the Run menu."""
     page = lab.page
-    page.goto(url)
+    page.goto(f"{url}?reset")
     page.wait_for_function(KERNEL_IDLE, timeout=180_000)
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
@@ -409,7 +413,8 @@ def test_two_runs_side_by_side_in_jupyterlab(
 
     url, folder = jupyterlab
     runs = {title: str(recordings[title]) for title in ("static", "variable")}
-    notebook = nbformat.v4.new_notebook()
+    notebook = nbformat.v4.new_notebook(metadata={"kernelspec": {
+        "name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}})
     notebook.cells = [nbformat.v4.new_code_cell(
         "from pathlib import Path\nfrom vmwbc import show_recordings\n\n"
         f"show_recordings({{title: Path(path) for title, path in {runs!r}.items()}})")]
