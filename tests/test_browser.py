@@ -366,7 +366,11 @@ def check_viewers(lab: OfflinePage, count: int, scene: Region, plots: Region,
                   name: str) -> list[float]:
     """Wait until ``count`` embedded viewers each draw their run; the seconds each took."""
     page, start = lab.page, time.monotonic()
-    page.wait_for_selector(".rerun_notebook canvas", timeout=600_000)
+    boxes = json.dumps(ERROR_BOXES)
+    page.wait_for_function(f"""() => document.querySelector('.rerun_notebook canvas')
+        || {boxes}.some(box => document.body.innerText.includes(box))""", timeout=300_000)
+    shown = [box for box in ERROR_BOXES if box in page.inner_text("body")]
+    assert not shown, f"{name}: the page shows {shown} where the viewer should be"
     viewers = page.locator(".rerun_notebook")
     assert viewers.count() == count, f"{viewers.count()} embedded viewers, expected {count}"
     seconds = []
