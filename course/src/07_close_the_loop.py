@@ -29,7 +29,7 @@
 # %%
 import numpy as np
 
-from vmwbc import notebook_viewer
+from vmwbc import show_recordings
 from vmwbc.course import grade_closed_loop
 
 np.set_printoptions(precision=4, suppress=True)
@@ -95,7 +95,6 @@ loop_feedback
 
 # %%
 if loop_feedback.passed:
-    viewer = notebook_viewer(recording)
+    show_recordings(recording)
 else:
-    viewer = "Solve the cell above to watch your run."
-viewer
+    print("Solve the cell above to watch your run.")
