@@ -1027,21 +1027,28 @@ Per hand task: whether it came within the goal margin (`goal_reached`, when: `re
 and `deactivated_at_s`), its closest and final distances to goal; the balance (`lost` if a foot
 tilted more than 5° or the waist dropped more than 5 cm; whether the CoP commanded by the QP left
 the polygon of support); the left-arm joints' distances to their limits (Fig. 3(c)); the QP's
-failures. Timings (`wall_time_s`, `qp.median_solve_ms`) depend on the machine, so they are left
-out here and the rest is rounded.
+failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
+timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
+the QP bounds the joints' accelerations so that they stop at their limits within a short horizon,
+and a joint driven hard against its limit may end a few hundredths of a degree past it.
 """),
     code('''
-def rounded(value):
-    """`value` with its floats rounded to 4 decimals, for printing."""
-    if isinstance(value, dict):
-        return {key: rounded(item) for key, item in value.items()}
-    return round(value, 4) if isinstance(value, float) else value
-
-
-metrics = rounded(result.metrics)
-metrics.pop("wall_time_s")
-metrics["qp"].pop("median_solve_ms")
-print(json.dumps(metrics, indent=1))
+metrics = result.metrics
+for name, task in metrics["tasks"].items():
+    when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "not reached"
+    deactivated = task["deactivated_at_s"]
+    print(f"{name}: {when}, closest {100 * task['min_goal_distance_m']:.1f} cm, final "
+          f"{100 * task['final_goal_distance_m']:.1f} cm"
+          + (f", deactivated at {deactivated:.2f} s" if deactivated is not None else ""))
+balance = metrics["balance"]
+print(f"balance: {'lost' if balance['lost'] else 'kept'}; commanded CoP left the support: "
+      f"{balance['cop_outside_support']}; largest foot tilt {balance['max_foot_tilt_deg']:.2f}°; "
+      f"smallest CoP margin {100 * balance['min_cop_margin_m']:.1f} cm")
+for joint, distance in metrics["joints"].items():
+    print(f"{joint}: closest to a limit {distance['min_limit_distance_deg']:.2f}°, at the end "
+          f"{distance['final_limit_distance_deg']:.2f}°")
+print(f"QP: {metrics['qp']['failures']} failures in {metrics['qp']['steps']} steps")
+print("keys of the JSON:", ", ".join(metrics))
 '''),
     md("""
 ## 3. Its recording
@@ -1097,8 +1104,8 @@ print(results_table([result.metrics], claims))
 '''),
     md("""
 `vmwbc reproduce` does the whole job: the four scenarios (the three of §III and the balance
-perturbation with hard CoP limits), each run static and variable on two processes (about a
-minute), and writes into `results/` (git-ignored; `--out DIR` to change):
+perturbation with hard CoP limits), each run static and variable, eight runs on two processes,
+and writes into `results/` (git-ignored; `--out DIR` to change):
 
 - `SCENARIO_WEIGHTS.json` and `SCENARIO_WEIGHTS.rrd`: each run's metrics and recording;
 - `SCENARIO.png`: each scenario's figure in the layout of Figs. 3(c)–5(c);
