@@ -977,7 +977,6 @@ In this notebook you will:
 The notebooks 04–06 then take each scenario in turn, static against variable.
 """),
     code('''
-import json
 import os
 import subprocess
 import sys
