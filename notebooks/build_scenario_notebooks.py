@@ -40,7 +40,7 @@ PAPER = '*Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization 
 #: The verdicts of the last build (used when ``notebooks/results/NN_verdicts.json`` is absent).
 LAST_VERDICTS: dict[str, dict[str, bool]] = {
     "04": {"A1": True, "A2": False, "A3": True, "A4": True, "A5": True, "B1": True,
-           "B2": True, "B3": False},
+           "B2": False, "B3": False},
     "05": {"C1": True, "C2": True, "C3": True, "C4": True, "C5": True, "C6": True,
            "C7": True},
     "06": {"D1": True, "D2": False, "D3": True, "D4": True, "D5": True, "D6": True,
@@ -388,7 +388,8 @@ holds = (reached(variable, "left_hand") and reached(variable, "right_hand")
           "is back at $1/\\beta$, after the start), read from the variable run's samples. Take "
           "the right hand's last peak before it reaches its goal (or before the run ends): the "
           "left hand's weight should peak again only after it, the right hand's weight having "
-          "increased first.",
+          "increased first, and *approximately 0.25 s* before: we count a lead within a factor "
+          "of two of the paper's, from 0.125 s to 0.5 s.",
           '''
 run, t = runs["variable"], times(runs["variable"])
 peaks = {}
@@ -407,8 +408,9 @@ if before:
     print(f"right hand: last peak before {t_ref:.2f} s at {before[-1]:.2f} s; the left hand's"
           f" weight peaks next {lead:.2f} s later" + ("" if after else " or later (the run ends)")
           + " (the paper: ≈ 0.25 s)")
-    holds = lead > 0
-''', "the right hand's weight does not rise before the left's."),
+    holds = 0.125 <= lead <= 0.5
+''', "the right hand's weight does not rise about 0.25 s before the left's: the printed lead "
+       "says by how much it does."),
     Check("B3", "[...] forcing the robot to dedicate more DoF to its execution and causing the "
           "left arm elbow pitch, shoulder pitch and shoulder roll to deviate. These deviations "
           "pull the left arm DoF away from their limit values, freeing these articulations for "
