@@ -315,10 +315,14 @@ opposite = np.sign(yaw["left_hand"]) == -np.sign(yaw["right_hand"]) != 0
 low, high = sorted([yaw["left_hand"], yaw["right_hand"]])
 between = low - 0.5 <= yaw["both hands"] <= high + 0.5
 print(f"opposite directions alone: {bool(opposite)}, between the two together: {bool(between)}")
+if not opposite:
+    print("so: the hands alone do not turn the torso opposite ways")
+if not between:
+    print(f"so: together the yaw ends at {yaw['both hands']:.1f}°, outside [{low:.1f}°, "
+          f"{high:.1f}°], beyond what either hand asks for alone")
 holds = bool(opposite and between)
-''', "the hands alone do not turn the torso opposite ways, or together it turns "
-          "beyond what either asks for (the torso joints printed above say where it ends, "
-          "against their limits)."),
+''', "the lines starting with 'so:' say which part of the sentence fails, and the torso "
+          "joints printed above say where the torso ends, against its limits."),
     Check("A3", "The arm DoF attempt to compensate for this reduction in redundancy by moving to "
           "their limits, and forcing the robot into a constrained configuration. This is shown "
           "in the left arm DoF plots in Fig. 3(c).",
