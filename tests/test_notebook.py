@@ -37,14 +37,14 @@ def in_fresh_python(code: str, **environment: str) -> subprocess.CompletedProces
 
 
 def test_the_viewer_is_served_from_the_installed_files_unless_the_user_says_otherwise() -> None:
-    code = ("import os, vmwbc.views.notebook, rerun_notebook\n"
+    code = ("import os, vmwbc, rerun_notebook\n"
             "print(os.environ['RERUN_NOTEBOOK_ASSET'], rerun_notebook.ESM_MOD)")
     served = in_fresh_python(code)
     assert served.returncode == 0, served.stderr
     setting, module = served.stdout.split()[-2:]
     assert setting == "serve-local"
     assert module.startswith("http://localhost:") and module.endswith("/widget.js")
-    chosen = in_fresh_python("import os, vmwbc.views.notebook; "
+    chosen = in_fresh_python("import os, vmwbc; "
                              "print(os.environ['RERUN_NOTEBOOK_ASSET'])",
                              RERUN_NOTEBOOK_ASSET="https://example.invalid/widget.js")
     assert chosen.stdout.split() == ["https://example.invalid/widget.js"]

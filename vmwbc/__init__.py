@@ -17,10 +17,19 @@ Every public name of the subpackages is also a name of this package (``from vmwb
 run_scenario, load_scenario``), imported when first used.
 """
 
-from vmwbc import method, model, runs, sim, studies, views, wbc
-from vmwbc.errors import VmwbcInputError as VmwbcInputError
-from vmwbc.exports import lazy_exports
-from vmwbc.files import OutputError as OutputError
+import os
+
+#: The variable ``rerun_notebook`` reads, once, when it is first imported, to know where the
+#: notebook viewer's files come from. ``import vmwbc`` sets it (unless it is set already) to
+#: ``serve-local``: the installed files, served from localhost, nothing from the network
+#: (see :mod:`vmwbc.views.notebook`).
+NOTEBOOK_ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
+os.environ.setdefault(NOTEBOOK_ASSET_VARIABLE, "serve-local")
+
+from vmwbc import method, model, runs, sim, studies, views, wbc  # noqa: E402
+from vmwbc.errors import VmwbcInputError as VmwbcInputError  # noqa: E402
+from vmwbc.exports import lazy_exports  # noqa: E402
+from vmwbc.files import OutputError as OutputError  # noqa: E402
 
 _MODULES = {package.__name__.removeprefix("vmwbc."): tuple(package.__all__)
             for package in (method, model, sim, wbc, runs, views, studies)}

@@ -2,8 +2,9 @@
 
 **Where the viewer comes from.** ``rerun_notebook`` loads its widget (``widget.js``, 0.5 MB) and
 the viewer itself (``re_viewer_bg.wasm``, 67 MB) from Rerun's web site unless the environment
-variable ``RERUN_NOTEBOOK_ASSET`` says otherwise when ``rerun_notebook`` is first imported. This
-module sets it, if it is not set already, to ``serve-local``: ``rerun_notebook`` then serves the
+variable ``RERUN_NOTEBOOK_ASSET`` says otherwise when ``rerun_notebook`` is first imported.
+``import vmwbc`` sets it, if it is not set already, to ``serve-local``
+(:data:`vmwbc.NOTEBOOK_ASSET_VARIABLE`): ``rerun_notebook`` then serves the
 files installed with it (``rerun_notebook/static/``) from a small HTTP server on ``localhost``,
 started in the kernel, and the browser fetches them from there. Nothing comes from the network,
 and the notebook stores only a reference to the widget, never the viewer. (``inline`` would put
@@ -22,7 +23,6 @@ from __future__ import annotations
 
 import contextlib
 import io
-import os
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -32,11 +32,9 @@ import matplotlib.pyplot as plt
 import rerun.blueprint as rrb
 from IPython.display import Image, Markdown, display
 
+from vmwbc import NOTEBOOK_ASSET_VARIABLE
 from vmwbc.errors import VmwbcInputError
 from vmwbc.views.snapshot import recording_figure
-
-ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
-os.environ.setdefault(ASSET_VARIABLE, "serve-local")
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 """The output type of a live widget (kept by a running notebook only)."""
@@ -52,7 +50,7 @@ def _viewer_class() -> type:
         raise VmwbcInputError(
             "rerun_notebook was imported before vmwbc, with its default: the viewer would be "
             f"loaded from {HOSTED_ASSETS}. Restart the kernel and import vmwbc first, or set "
-            f"{ASSET_VARIABLE}=serve-local before anything imports rerun_notebook")
+            f"{NOTEBOOK_ASSET_VARIABLE}=serve-local before anything imports rerun_notebook")
     return rerun_notebook.Viewer
 
 
