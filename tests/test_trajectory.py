@@ -52,8 +52,9 @@ def test_velocity_and_acceleration_are_continuous(trajectory):
         assert np.abs(before.acceleration - after.acceleration).max() <= 1e-3
 
 
-def test_derivatives_are_consistent():
-    trajectory = WaypointTrajectory([[0, 0, 0], [0.2, -0.1, 0.3], [0.1, 0.1, 0.1]], [0, 1.5, 4])
+@pytest.mark.parametrize("kind", [WaypointTrajectory, ThroughWaypointTrajectory])
+def test_derivatives_are_consistent(kind):
+    trajectory = kind([[0, 0, 0], [0.2, -0.1, 0.3], [0.1, 0.1, 0.1]], [0, 1.5, 4])
     t = np.linspace(0.05, 3.95, 400)
     h = 1e-6
     numeric_v = (trajectory.sample(t + h).position - trajectory.sample(t - h).position) / (2 * h)
@@ -210,17 +211,6 @@ def test_through_does_not_stop_at_a_middle_waypoint():
     stop = WaypointTrajectory(trajectory.waypoints, trajectory.times)
     assert np.linalg.norm(trajectory.sample(3.05).velocity) > 0.05
     assert np.linalg.norm(stop.sample(3.05).velocity) <= 1e-12
-
-
-def test_through_derivatives_are_consistent():
-    trajectory = ThroughWaypointTrajectory([[0, 0, 0], [0.2, -0.1, 0.3], [0.1, 0.1, 0.1]],
-                                           [0, 1.5, 4])
-    t = np.linspace(0.05, 3.95, 400)
-    h = 1e-6
-    numeric_v = (trajectory.sample(t + h).position - trajectory.sample(t - h).position) / (2 * h)
-    numeric_a = (trajectory.sample(t + h).velocity - trajectory.sample(t - h).velocity) / (2 * h)
-    np.testing.assert_allclose(trajectory.sample(t).velocity, numeric_v, atol=1e-6)
-    np.testing.assert_allclose(trajectory.sample(t).acceleration, numeric_a, atol=1e-5)
 
 
 def test_through_with_two_waypoints_is_the_minimum_jerk_segment():
