@@ -13,8 +13,10 @@ PAIRED = [path for path in sorted(NOTEBOOKS.glob("*.ipynb"))
           .get("formats", "")]
 
 
-def test_the_lessons_are_paired():
-    assert len(PAIRED) >= 3
+def test_every_lesson_is_paired():
+    lessons = sorted(NOTEBOOKS.glob("[0-9][0-9]*_*.ipynb"))
+    assert len(lessons) >= 8 and PAIRED == lessons
+    assert all(path.with_suffix(".py").is_file() for path in lessons)
 
 
 @pytest.mark.parametrize("notebook", PAIRED, ids=lambda path: path.stem)

@@ -142,3 +142,17 @@ def test_a_weight_map_is_refused_where_two_hands_share_a_normaliser():
     with pytest.raises(VmwbcInputError, match=r"^weight_map: .*one-hand scenario"):
         run_scenario(load_scenario("workspace_violation"), "variable", duration=0.1,
                      weight_map=lambda v, b, c: v)
+
+
+def test_a_runs_series_are_its_samples_by_step():
+    scenario = load_scenario("workspace_violation")
+    run = run_scenario(scenario, "variable", duration=0.3)
+    t = run.times()
+    assert t.shape == (len(run.samples),)
+    np.testing.assert_allclose(np.diff(t), 1 / scenario.control_rate)
+    error = run.hand_series("right_hand", "error")
+    assert error.shape == (len(run.samples), 3)
+    k = len(run.samples) // 2
+    np.testing.assert_array_equal(error[k], run.samples[k].hands["right_hand"].error)
+    assert run.index_at(t[k] + 0.4 / scenario.control_rate) == k
+    assert run.index_at(-1.0) == 0 and run.index_at(1e9) == len(run.samples) - 1

@@ -14,6 +14,7 @@ feet roll (the paper's loss of balance, §IV-C). The measured CoP is logged besi
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -58,6 +59,17 @@ class StepSample:
     waist_drop_m: float
     solve_time_s: float
     qp_success: bool
+
+
+def sample_times(samples: Sequence[StepSample]) -> np.ndarray:
+    """The time ``t`` of every sample, s."""
+    return np.array([sample.t for sample in samples])
+
+
+def hand_series(samples: Sequence[StepSample], hand: str, field: str) -> np.ndarray:
+    """One hand task's ``field`` of :class:`HandSample` (``weights``, ``error``,
+    ``distance_to_goal``, ``active``…) at every sample, one row per control step."""
+    return np.array([getattr(sample.hands[hand], field) for sample in samples])
 
 
 def foot_tilt_deg(rotation: np.ndarray) -> float:

@@ -25,7 +25,7 @@ from vmwbc.method.trajectory import make_trajectory
 from vmwbc.method.weights import VarianceWeights, WeightMap
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
-from vmwbc.runs.monitor import RunMonitor, StepSample
+from vmwbc.runs.monitor import RunMonitor, StepSample, hand_series, sample_times
 from vmwbc.runs.scenario import Scenario
 from vmwbc.sim.pushes import Push
 from vmwbc.sim.world import TIME_STEP, World
@@ -100,6 +100,19 @@ class RunResult:
     metrics: dict[str, object]
     samples: list[StepSample] = field(default_factory=list)
     events: list[RunEvent] = field(default_factory=list)
+
+    def times(self) -> np.ndarray:
+        """The time of every control step, s."""
+        return sample_times(self.samples)
+
+    def hand_series(self, hand: str, field: str) -> np.ndarray:
+        """One hand task's ``field`` (``weights``, ``error``, ``distance_to_goal``, ``active``…)
+        at every control step, one row per step."""
+        return hand_series(self.samples, hand, field)
+
+    def index_at(self, t: float) -> int:
+        """The index of the control step nearest the time ``t``."""
+        return int(np.argmin(np.abs(self.times() - t)))
 
 
 class BalanceTasks(NamedTuple):

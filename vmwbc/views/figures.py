@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.model.robot import Robot
-from vmwbc.runs.monitor import StepSample
+from vmwbc.runs.monitor import StepSample, hand_series
 
 DOF_NAMES = ("x", "y", "z")
 DOF_COLORS = ("tab:red", "tab:green", "tab:blue")
@@ -61,10 +61,6 @@ def fig1_variance_and_weights(trajectory: WaypointTrajectory, beta: float = 1.0,
 HAND_STYLES = {"left_hand": "-", "right_hand": "--"}
 
 
-def _hand_series(samples: list[StepSample], hand: str, field: str) -> np.ndarray:
-    return np.array([getattr(sample.hands[hand], field) for sample in samples])
-
-
 def scenario_figure(
     title: str,
     runs: dict[str, list[StepSample]],
@@ -90,14 +86,14 @@ def scenario_figure(
         for hand, style in HAND_STYLES.items():
             if hand not in samples[0].hands:
                 continue
-            weight = _hand_series(samples, hand, "weights")
-            error = _hand_series(samples, hand, "error")
+            weight = hand_series(samples, hand, "weights")
+            error = hand_series(samples, hand, "error")
             for k, dof in enumerate(DOF_NAMES):
                 label = f"{hand.split('_')[0]} {dof}"
                 ax_w.plot(t, weight[:, k], style, color=DOF_COLORS[k], label=label)
                 ax_e.plot(t, error[:, k] * 100, style, color=DOF_COLORS[k], label=label)
-            distance = _hand_series(samples, hand, "distance_to_goal")
-            active = _hand_series(samples, hand, "active")
+            distance = hand_series(samples, hand, "distance_to_goal")
+            active = hand_series(samples, hand, "active")
             ax_d.plot(t, distance * 100, style, color="k", label=hand.replace("_", " "))
             if not active.all():
                 # deactivated at the step before the first inactive sample (the runner

@@ -1,0 +1,191 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 00 — Quick start: run a scenario, open its recording, read the results
+#
+# *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III (the scenarios) and §IV (their results).*
+#
+# `vmwbc` simulates the iCub in PyBullet under a whole-body QP (eq. 4) whose hand tasks are
+# weighted by the variance of their trajectories (eqs. 5–13). The paper's three scenarios are files
+# in `data/scenarios/`; each runs with **static** weights ($W = I/\beta$) and with **variable**
+# weights (eq. 6), and §IV compares the two.
+#
+# In this notebook you will:
+#
+# 1. run one scenario — the workspace violation of §III-B, with variable weights — from Python;
+# 2. read its metrics, the numbers §IV judges a run by;
+# 3. find its Rerun recording, open it outside Jupyter, and watch it here;
+# 4. read the results table, and see how `vmwbc reproduce` writes it for all the scenarios.
+#
+# The notebooks 04–06 then take each scenario in turn, static against variable.
+
+# %%
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from vmwbc import (
+    Recorder,
+    check_claims,
+    file_recording,
+    known_scenarios,
+    load_scenario,
+    results_table,
+    run_scenario,
+    show_recordings,
+)
+
+OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
+print("scenarios:", ", ".join(known_scenarios()))
+
+# %% [markdown]
+# ## 1. Run a scenario
+#
+# `load_scenario(name)` reads and checks `data/scenarios/NAME.toml`: the hand tasks (waypoints,
+# times, β, gains), the balance tasks, the goal margin of 3 cm, and whether a hand is deactivated
+# at its goal (here it is: "the object has been picked", §III-B).
+#
+# `run_scenario(scenario, weights, observers=[...])` runs it in full and returns a `RunResult`:
+# `.metrics` (a dict, the JSON of `vmwbc run --json`), `.samples` (one `StepSample` per control
+# step: hand positions, weights, errors, CoP…) and `.events` (deactivations, falls, the end). An
+# observer follows the run step by step: the `Recorder` writes everything into a Rerun recording.
+
+# %%
+scenario = load_scenario("workspace_violation")
+path = OUT / "quickstart_workspace_violation_variable.rrd"
+recorder = Recorder(file_recording(path, recording_name="workspace_violation_variable"))
+result = run_scenario(scenario, "variable", observers=[recorder])
+print(f"{scenario.title}, variable weights: {result.metrics['status']},"
+      f" {len(result.samples)} control steps")
+for event in result.events:
+    print(f"  {event.t:.2f} s ({event.severity}): {event.text}")
+assert path.is_file() and recorder.finished
+
+# %% [markdown]
+# ## 2. Its metrics
+#
+# Per hand task: whether it came within the goal margin (`goal_reached`, when: `reached_at_s`,
+# and `deactivated_at_s`), its closest and final distances to goal; the balance (`lost` if a foot
+# tilted more than 5° or the waist dropped more than 5 cm; whether the CoP commanded by the QP left
+# the polygon of support); the left-arm joints' distances to their limits (Fig. 3(c)); the QP's
+# failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
+# timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
+# the QP bounds the joints' accelerations so that they stop at their limits within a short horizon,
+# and a joint driven hard against its limit may end a few hundredths of a degree past it.
+
+# %%
+metrics = result.metrics
+for name, task in metrics["tasks"].items():
+    when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "not reached"
+    deactivated = task["deactivated_at_s"]
+    print(f"{name}: {when}, closest {100 * task['min_goal_distance_m']:.1f} cm, final "
+          f"{100 * task['final_goal_distance_m']:.1f} cm"
+          + (f", deactivated at {deactivated:.2f} s" if deactivated is not None else ""))
+balance = metrics["balance"]
+print(f"balance: {'lost' if balance['lost'] else 'kept'}; commanded CoP left the support: "
+      f"{balance['cop_outside_support']}; largest foot tilt {balance['max_foot_tilt_deg']:.2f}°; "
+      f"smallest CoP margin {100 * balance['min_cop_margin_m']:.1f} cm")
+for joint, distance in metrics["joints"].items():
+    print(f"{joint}: closest to a limit {distance['min_limit_distance_deg']:.2f}°, at the end "
+          f"{distance['final_limit_distance_deg']:.2f}°")
+print(f"QP: {metrics['qp']['failures']} failures in {metrics['qp']['steps']} steps")
+print("keys of the JSON:", ", ".join(metrics))
+
+# %% [markdown]
+# ## 3. Its recording
+#
+# The recording is a file, `results/quickstart_workspace_violation_variable.rrd` beside this
+# notebook. Outside Jupyter, open it with the Rerun viewer installed in `.venv/` (from the
+# repository's root):
+#
+# ```bash
+# .venv/bin/rerun notebooks/results/quickstart_workspace_violation_variable.rrd
+# .venv/bin/rerun --serve-web --bind 127.0.0.1 \
+#     notebooks/results/quickstart_workspace_violation_variable.rrd
+# ```
+#
+# The first opens a window; the second serves the viewer on this machine, to open in a browser at
+# the address it prints (useful on a machine without a display). The same run from the command
+# line, recording included, is `vmwbc run workspace_violation --weights variable --rrd FILE`:
+
+# %%
+print("recording:", path)
+help_text = subprocess.run([Path(sys.executable).parent / "vmwbc", "run", "--help"],
+                           capture_output=True, text=True, check=True,
+                           env={**os.environ, "COLUMNS": "100"}).stdout   # a fixed width
+print(help_text)
+
+# %% [markdown]
+# In Jupyter, `show_recordings(path)` embeds the viewer, with the recording sent through the
+# notebook's connection; the viewer is installed with `rerun-notebook` and served from this
+# machine, so nothing comes from the network. The layout is that of Fig. 3(c): the robot in 3D with
+# its goals, paths and variance tubes beside the time series of the weights, errors, distances to
+# goal, left-arm joints and CoP. Drag the time cursor to replay the run. Under the viewer, a picture
+# of the same recording, drawn from the file: it stays when the notebook is saved, where a live
+# viewer does not.
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+show_recordings(path)
+
+# %% [markdown]
+# ## 4. The results table
+#
+# §IV compares a static and a variable run of each scenario. `vmwbc.runs.claims` holds its claims,
+# each
+# a sentence of §IV and a test of the two runs' metrics; `check_claims(runs)` says which hold and
+# `results_table(runs, claims)` writes them as Markdown. With this single run there is no pair to
+# judge yet, so the table has only the run's line: closest distance to goal per hand (with when it
+# was reached), the largest foot tilt, whether the commanded CoP left the support, QP failures.
+
+# %%
+claims = check_claims([result.metrics])
+assert claims == []   # the claims compare a static and a variable run
+print(results_table([result.metrics], claims))
+
+# %% [markdown]
+# `vmwbc reproduce` does the whole job: the four scenarios (the three of §III and the balance
+# perturbation with hard CoP limits), each run static and variable, eight runs on two processes,
+# and writes into `results/` (git-ignored; `--out DIR` to change):
+#
+# - `SCENARIO_WEIGHTS.json` and `SCENARIO_WEIGHTS.rrd`: each run's metrics and recording;
+# - `SCENARIO.png`: each scenario's figure in the layout of Figs. 3(c)–5(c);
+# - `fig1_variance_and_weights.png`: Fig. 1;
+# - `results.md`: the claims table, each claim marked holds or **no**, and the runs' table.
+#
+# ```bash
+# .venv/bin/vmwbc reproduce             # or: python3 bootstrap.py reproduce
+# ```
+#
+# The table it writes is the same call as above, on all eight runs:
+# `results_table(runs, check_claims(runs))`. Here it is for one scenario, built from a static run
+# beside the variable one above (the static run takes as long):
+
+# %%
+static = run_scenario(scenario, "static").metrics
+runs = [static, result.metrics]
+table = results_table(runs, check_claims(runs))
+(OUT / "quickstart_results.md").write_text(table)
+print(table)
+
+# %% [markdown]
+# Each line of the first table is a claim of §IV, marked **no** where it does not hold on this
+# robot; notebook 05 goes through this scenario's claims sentence by sentence, 04 and 06 through
+# the others'.
+#
+# **Next:** `01_gaussian_process_variance` for the method from its first equation, or
+# `04_constrained_configuration` for the first scenario.

@@ -1,0 +1,390 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 04 — Constrained configuration: static against variable weights
+#
+# *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-A (the scenario), §IV-A (its results) and Fig. 3.*
+#
+# Two hand tasks, each following a trajectory through a middle waypoint to a goal, stand beside
+# the waist-height task of §III-A (static weight 1) and the CoP balancing and posture tasks. The
+# two goals each need the torso turned its own way, so the torso can serve neither, and the arms
+# run to their limits: a **constrained configuration**
+# ([Conventions](../README.md#designs), design (a)). With static
+# weights $W = I/\beta$ one hand misses (§IV-A); with variable weights (eq. 6) the right hand's
+# weight rises first, the robot gives its DoF to it, and both reach.
+#
+# In this notebook you will:
+#
+# 1. load the scenario and read, from its file, why the incompatibility occurs;
+# 2. run it in full with static and with variable weights, each recorded for Rerun;
+# 3. draw the figure of Fig. 3(c): weights, errors, distances to goal, left-arm joints;
+# 4. watch both runs in the embedded Rerun viewer;
+# 5. go through §IV-A sentence by sentence, each checked against the data, its verdict written
+#    under the cell from the numbers it printed.
+
+# %%
+# %matplotlib inline
+from dataclasses import replace
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vmwbc import (
+    Recorder,
+    check_claims,
+    file_recording,
+    load_robot,
+    load_scenario,
+    run_scenario,
+    scenario_figure,
+    show_recordings,
+)
+from vmwbc.course.predictions import grade_prediction
+from vmwbc.frames import LEFT_ARM_JOINTS
+from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_move_away, reached
+from vmwbc.views.verdicts import Verdicts, degrees
+
+np.set_printoptions(precision=3, suppress=True)
+OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
+OUT.mkdir(parents=True, exist_ok=True)
+robot = load_robot()
+verdicts = Verdicts()   # each sentence's verdict, said under its cell from the runs
+
+# %% [markdown]
+# ## 1. The scenario
+#
+# §III-A: "the left and right hand tasks last 6.4 s and 6.1 s respectively, and are executed with
+# β = 1.0", through waypoints "at the beginning, middle and end of the movements". The paper does
+# not publish the waypoints; `data/scenarios/constrained_configuration.toml` holds ours. The first
+# waypoint is the hand's position when the run starts, so the file lists the middle waypoint and
+# the goal.
+
+# %%
+scenario = load_scenario("constrained_configuration")
+print(f"{scenario.title}: {scenario.duration:g} s at {scenario.control_rate:g} Hz,"
+      f" goal margin {scenario.goal_margin * 100:g} cm")
+for spec in scenario.hands:
+    print(f"{spec.name}: β = {spec.beta:g}, waypoint times {spec.times} s,"
+          f" goal {spec.goal} m")
+
+# %% [markdown]
+# The file's own comments say why the incompatibility occurs with these waypoints (they are
+# printed from the file, so they follow it when its waypoints change):
+
+# %%
+header = []
+for line in scenario.path.read_text(encoding="utf-8").splitlines():
+    if not line.startswith("#"):
+        break
+    header.append(line[2:])
+print("\n".join(header))
+
+# %% [markdown]
+# **Predict, then run.** Both hands weigh $1/\beta$ all along under static weights, and each goal
+# needs the torso turned its own way. Before running the next cells, write your answer: under
+# static weights, which hands will miss their goals (stay farther than the goal margin)?
+
+# %%
+prediction = None   # "left", "right", "both" or "neither"
+
+# %% [markdown]
+# ## 2. The static and the variable run
+#
+# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet,
+# 1 kHz physics), its whole-body QP (eq. 4) solved at the scenario's control rate. The two runs
+# differ only in the hand tasks' weights: **static** is eq. 6 with the variance forced to zero,
+# $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
+# early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
+#
+# Each run is recorded by a `Recorder` into a Rerun file (`.rrd`) in `results/` beside the
+# notebook (git-ignored). Both runs take a while: the whole scenario is simulated, step by step.
+
+# %%
+runs = {}
+for weights in ("static", "variable"):
+    path = OUT / f"{scenario.name}_{weights}.rrd"
+    recorder = Recorder(file_recording(path, recording_name=f"{scenario.name}_{weights}"))
+    runs[weights] = run_scenario(scenario, weights, observers=[recorder])
+    metrics = runs[weights].metrics
+    print(f"{weights}: {metrics['status']} after {metrics['sim_time_s']:.2f} s,"
+          f" recording {path}")
+    for name, task in metrics["tasks"].items():
+        when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "missed"
+        print(f"  {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when}")
+static, variable = runs["static"].metrics, runs["variable"].metrics
+
+# %%
+missed = [name.split("_")[0] for name, task in static["tasks"].items()
+          if not task["goal_reached"]]
+closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.1f} cm"
+                    for name, task in static["tasks"].items())
+grade_prediction(
+    prediction,
+    {"left": "the left hand misses", "right": "the right hand misses",
+     "both": "both hands miss", "neither": "both hands reach"},
+    outcome={0: "neither", 2: "both"}.get(len(missed), missed[0]),
+    why=("under static weights neither hand can take the torso from the other: the QP settles "
+         "on one compromise between the two goals, and a hand whose goal is far from it misses. "
+         f"Closest approaches under static weights: {closest}, against the "
+         f"{scenario.goal_margin * 100:.1f} cm margin."))
+
+# %% [markdown]
+# ## 3. The figure of Fig. 3(c)
+#
+# `scenario_figure` draws both runs side by side (static left, variable right), one row per
+# quantity of Fig. 3(c): the hand tasks' weights per DoF (eq. 6), their errors $\varepsilon$ per
+# DoF, their distances to goal against the 3 cm margin, and the left arm's joints against their
+# limits (dotted). Left hand solid, right hand dashed.
+
+# %%
+fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
+                      scenario.goal_margin, robot=robot)
+plt.show()
+
+# %% [markdown]
+# ## 4. Watch the runs
+#
+# `show_recordings` shows the two recordings side by side, static on the left and variable on the
+# right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
+# paths and variance tubes above, the time series below (pick one in the tabs). Drag a viewer's
+# time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
+# machine: nothing comes from the network.
+#
+# Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
+# notebook is saved, where a live viewer does not.
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in runs})
+
+# %% [markdown]
+# ## 5. §IV-A, sentence by sentence
+#
+# ### Static weights
+
+# %% [markdown]
+# **A1**, §IV:
+#
+# > When the two hand tasks are combined with static weights, [...] the left hand task achieves its goal location, contrary to the right hand task.
+#
+# Which hand comes within the goal margin of its goal under static weights?
+
+# %%
+for name, task in static["tasks"].items():
+    print(f"static, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm,"
+          f" {'reached' if task['goal_reached'] else 'missed'}")
+print(f"static run: {static['status']}")
+holds = (static["tasks"]["left_hand"]["goal_reached"]
+         and not static["tasks"]["right_hand"]["goal_reached"])
+verdicts.say("A1", holds,
+             instead=('which hand reaches and which misses (the results table only claims that at least '
+         'one misses, checked in the summary), and whether the run completed.'))
+
+# %% [markdown]
+# **Each hand alone.** To see what each hand task asks of the torso by itself, each is run alone
+# (the same scenario without the other hand, static weights, in full), and the torso yaw is read
+# from the samples.
+
+# %%
+k = 7 + robot.joint_names.index("torso_yaw")
+
+
+def largest_yaw(run):
+    """The torso yaw farthest from its start during a run, as a change from the start, °."""
+    yaw = np.degrees([sample.q[k] for sample in run.samples])
+    return float(yaw[np.argmax(np.abs(yaw - yaw[0]))] - yaw[0])
+
+
+yaw = {spec.name: largest_yaw(run_scenario(replace(scenario, hands=(spec,)), "static"))
+       for spec in scenario.hands}
+yaw["both hands"] = largest_yaw(runs["static"])
+for name, change in yaw.items():
+    print(f"static, {name}: the torso yaw turns by up to {change:+.1f}°")
+q_end = runs["static"].samples[-1].q
+for name in ("torso_pitch", "torso_roll", "torso_yaw"):
+    i = robot.joint_names.index(name)
+    low, high = np.degrees([robot.position_lower[i], robot.position_upper[i]])
+    print(f"static, both hands, at the end: {name} {np.degrees(q_end[7 + i]):+.1f}°"
+          f" (limits {low:+.0f}°, {high:+.0f}°)")
+
+# %% [markdown]
+# **A2**, §IV:
+#
+# > This occurs because individually, the hand tasks require the torso to rotate left and right; therefore, when they are combined this DoF is constrained between the two.
+#
+# Alone, the two hands turn the torso yaw in opposite directions; together, the yaw stays between the two (within 0.5°).
+
+# %%
+opposite = np.sign(yaw["left_hand"]) == -np.sign(yaw["right_hand"]) != 0
+low, high = sorted([yaw["left_hand"], yaw["right_hand"]])
+between = low - 0.5 <= yaw["both hands"] <= high + 0.5
+print(f"opposite directions alone: {bool(opposite)}, between the two together: {bool(between)}")
+if not opposite:
+    print("so: the hands alone do not turn the torso opposite ways")
+if not between:
+    print(f"so: together the yaw ends at {yaw['both hands']:.1f}°, outside [{low:.1f}°, "
+          f"{high:.1f}°], beyond what either hand asks for alone")
+holds = bool(opposite and between)
+verdicts.say("A2", holds,
+             instead=("the lines starting with 'so:' say which part of the sentence fails, and the "
+         'torso joints printed above say where the torso ends, against its limits.'))
+
+# %% [markdown]
+# **A3**, §IV:
+#
+# > The arm DoF attempt to compensate for this reduction in redundancy by moving to their limits, and forcing the robot into a constrained configuration. This is shown in the left arm DoF plots in Fig. 3(c).
+#
+# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` of `robot.position_lower` or `robot.position_upper`.
+
+# %%
+for name, joint in static["joints"].items():
+    print(f"static, {name}: {degrees(joint['final_limit_distance_deg'])}° from its nearer limit"
+          f" at the end")
+pinned = joints_at_limit(static)
+print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned}")
+holds = bool(pinned)
+verdicts.say("A3", holds,
+             instead='no left-arm joint ends at its limit.')
+
+# %% [markdown]
+# **A4**, §IV:
+#
+# > Consequently, the right hand task is no longer feasible and incurs high task errors at both the middle and goal waypoints due to its combination with the left hand task.
+#
+# The right hand's error $\|\varepsilon\|$ at its middle waypoint's time, and its distance to goal at the end of the static run, are both judged high if above the goal margin.
+
+# %%
+run, spec = runs["static"], {s.name: s for s in scenario.hands}["right_hand"]
+t_middle = spec.times[-2]
+if t_middle <= run.times()[-1]:
+    middle = float(np.linalg.norm(run.hand_series("right_hand", "error")[run.index_at(t_middle)]))
+else:
+    middle = float("nan")
+goal = static["tasks"]["right_hand"]["final_goal_distance_m"]
+print(f"static, right hand: error {middle * 100:.1f} cm at its middle waypoint"
+      f" (t = {t_middle:g} s), {goal * 100:.1f} cm from its goal at the end"
+      f" (t = {run.times()[-1]:.2f} s)")
+holds = bool(middle > scenario.goal_margin and goal > scenario.goal_margin)
+verdicts.say("A4", holds,
+             instead='the right hand is close to its middle waypoint, or to its goal, or both.')
+
+# %% [markdown]
+# ### Variable weights
+
+# %% [markdown]
+# **A5**, §IV:
+#
+# > The waypoints along the trajectory are indicated by the peaks in the task weight curves in Fig. 3(c).
+#
+# Under variable weights each hand's weights return to $1/\beta$ at each of its waypoint times (zero variance there, eqs. 8 and 6) and are lower in between.
+
+# %%
+run = runs["variable"]
+holds = True
+for spec in scenario.hands:
+    w = run.hand_series(spec.name, "weights")
+    reached_times = [float(tw) for tw in spec.times if tw <= run.times()[-1]]
+    peaks = [float(w[run.index_at(tw)].min()) for tw in reached_times]
+    print(f"variable, {spec.name}: weights at the waypoint times {reached_times}:"
+          f" {np.round(peaks, 3)}, lowest {w.min():.3f}")
+    holds &= bool(np.allclose(peaks, 1.0 / spec.beta, atol=1e-3) and w.min() < 1.0 / spec.beta)
+verdicts.say("A5", holds,
+             instead='the weights do not peak at the waypoints.')
+
+# %% [markdown]
+# **B1**, §IV:
+#
+# > In Fig. 3(b) the robot has successfully accomplished its tasks through the use of variable weights.
+#
+# Both hands come within the goal margin and the robot keeps its balance (`claims.reached`, `claims.balanced`).
+
+# %%
+for name, task in variable["tasks"].items():
+    print(f"variable, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm,"
+          f" {'reached' if task['goal_reached'] else 'missed'}")
+print(f"variable run: {variable['status']}, balance kept: {balanced(variable)}")
+holds = (reached(variable, "left_hand") and reached(variable, "right_hand")
+         and balanced(variable))
+verdicts.say("B1", holds,
+             instead="at least one hand misses, or balance is lost (see the run's status).")
+
+# %% [markdown]
+# **B2**, §IV:
+#
+# > By looking at the left arm DoF plots in Fig. 3(c) we can see that the right hand task weight increases approximately 0.25s prior to the left hand weight.
+#
+# The peaks of each hand's weight curve (the instants its smallest weight over x, y, z is back at $1/\beta$, after the start), read from the variable run's samples. Take the right hand's last peak before it reaches its goal (or before the run ends): the left hand's weight should peak again only after it, the right hand's weight having increased first, and *approximately 0.25 s* before: we count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s.
+
+# %%
+run, t = runs["variable"], runs["variable"].times()
+peaks = {}
+for spec in scenario.hands:
+    full = run.hand_series(spec.name, "weights").min(axis=1) >= 1.0 / spec.beta - 1e-3
+    starts = np.flatnonzero(full & ~np.r_[True, full[:-1]])   # where a stretch at 1/β begins
+    peaks[spec.name] = [float(t[i]) for i in starts]
+    print(f"variable, {spec.name}: weight back at 1/β at {np.round(peaks[spec.name], 2)} s")
+right = variable["tasks"]["right_hand"]
+t_ref = right["reached_at_s"] if right["goal_reached"] else float(t[-1])
+before = [p for p in peaks["right_hand"] if p <= t_ref]
+holds = bool(before)
+if before:
+    after = [p for p in peaks["left_hand"] if p > before[-1]]
+    lead = (after[0] if after else float(t[-1])) - before[-1]
+    print(f"right hand: last peak before {t_ref:.2f} s at {before[-1]:.2f} s; the left hand's"
+          f" weight peaks next {lead:.2f} s later" + ("" if after else " or later (the run ends)")
+          + " (the paper: ≈ 0.25 s)")
+    holds = 0.125 <= lead <= 0.5
+verdicts.say("B2", holds,
+             instead=("the right hand's weight does not rise about 0.25 s before the left's: the "
+         'printed lead says by how much it does.'))
+
+# %% [markdown]
+# **B3**, §IV:
+#
+# > [...] forcing the robot to dedicate more DoF to its execution and causing the left arm elbow pitch, shoulder pitch and shoulder roll to deviate. These deviations pull the left arm DoF away from their limit values, freeing these articulations for the left hand movement when its weight increases.
+#
+# How far the left-arm joints of the variable run deviate from the static run's (over the time both runs last), and `claims.joints_move_away`: some joints end at their limits under static weights, none of those under variable weights.
+
+# %%
+n = min(len(runs["static"].samples), len(runs["variable"].samples))
+for name in LEFT_ARM_JOINTS:
+    k = 7 + robot.joint_names.index(name)
+    q_s = np.array([sample.q[k] for sample in runs["static"].samples[:n]])
+    q_v = np.array([sample.q[k] for sample in runs["variable"].samples[:n]])
+    print(f"{name}: deviates up to {np.degrees(np.abs(q_v - q_s).max()):.1f}°;"
+          f" {degrees(static['joints'][name]['final_limit_distance_deg'])}° (static),"
+          f" {degrees(variable['joints'][name]['final_limit_distance_deg'])}° (variable)"
+          f" from its limit at the end")
+print(f"at a limit at the end: static {joints_at_limit(static)},"
+      f" variable {joints_at_limit(variable)}")
+holds = joints_move_away(static, variable)
+verdicts.say("B3", holds,
+             instead=('the joints pinned under static weights are pinned under variable weights too, or '
+         'none were pinned.'))
+
+# %% [markdown]
+# ## Summary
+#
+# The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
+# for these runs, then every sentence checked above.
+
+# %%
+for claim in check_claims([static, variable]):
+    print(f"{claim['scenario']}: {claim['claim']}:"
+          f" {'holds' if claim['holds'] else 'does NOT hold'}")
+print()
+print(verdicts.summary())

@@ -1,0 +1,416 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 06 — Balance perturbation: static against variable weights
+#
+# *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-C (the scenario), §IV-C (its results) and Fig. 5.*
+#
+# One right hand task sweeps wide to the right and back in front of the chest, with no middle
+# waypoint, beside **CoP (ZMP) balancing** at weight 1. The hand has $\beta = 10$: with static
+# weights $W = I/10$, balancing is ten times as important. Yet the sweep's apex is out of reach,
+# the hand's error grows there, and its PD term asks for accelerations that tip the robot over
+# (§IV-C). With variable weights the apex is where the variance is highest, the weight drops to
+# $(1 - 0.99)/\beta$, the hand lags instead of dragging the body, and it reaches its goal once the
+# variance returns to zero.
+#
+# Balancing is a *task* here ([Conventions](../README.md#balance)) (weight 1), not a constraint:
+# hard sole CoP limits would
+# let no soft task tip the robot in the model. Both are reported here: the scenario as designed,
+# then `balance_perturbation_cop_limits` with the hard limits.
+#
+# In this notebook you will:
+#
+# 1. load the scenario and read, from its file, why the sweep perturbs the balance;
+# 2. run it in full with static and with variable weights, each recorded for Rerun;
+# 3. draw the figure of Fig. 5(c): weights, errors, distance to goal, CoP against the polygon of
+#    support;
+# 4. watch both runs in the embedded Rerun viewer;
+# 5. go through §IV-C sentence by sentence, each checked against the data, its verdict written
+#    under the cell from the numbers it printed;
+# 6. run the same sweep with hard CoP limits and compare.
+
+# %%
+# %matplotlib inline
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vmwbc import (
+    Recorder,
+    check_claims,
+    file_recording,
+    load_robot,
+    load_scenario,
+    run_scenario,
+    scenario_figure,
+    show_recordings,
+)
+from vmwbc.course.predictions import grade_prediction
+from vmwbc.frames import SOLES
+from vmwbc.model.support import polygon_margin
+from vmwbc.runs.claims import balanced, reached
+from vmwbc.views.recording import sole_contact_arrows
+from vmwbc.views.verdicts import Verdicts
+
+np.set_printoptions(precision=3, suppress=True)
+OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
+OUT.mkdir(parents=True, exist_ok=True)
+robot = load_robot()
+verdicts = Verdicts()   # each sentence's verdict, said under its cell from the runs
+
+# %% [markdown]
+# ## 1. The scenario
+#
+# §III-C: "the right hand follows a sweeping trajectory from the hand's starting waypoint to its
+# end waypoint - no intermediary waypoints are considered [...] The right hand task lasts 8.6 s and
+# is executed with β = 10.0." A single segment between two waypoints would be a straight line; the
+# sweep is bent by a control point (`via`), which the path does not pass, so the variance of the
+# GP (zero at the two waypoints) peaks mid-sweep.
+
+# %%
+scenario = load_scenario("balance_perturbation")
+print(f"{scenario.title}: {scenario.duration:g} s at {scenario.control_rate:g} Hz,"
+      f" goal margin {scenario.goal_margin * 100:g} cm")
+for spec in scenario.hands:
+    print(f"{spec.name}: β = {spec.beta:g}, waypoint times {spec.times} s,"
+          f" goal {spec.goal} m")
+
+# %% [markdown]
+# The file's own comments say why the incompatibility occurs with these waypoints (they are
+# printed from the file, so they follow it when its waypoints change):
+
+# %%
+header = []
+for line in scenario.path.read_text(encoding="utf-8").splitlines():
+    if not line.startswith("#"):
+        break
+    header.append(line[2:])
+print("\n".join(header))
+
+# %% [markdown]
+# **Predict, then run.** Under static weights the hand weighs $1/\beta = 0.1$ against the CoP
+# balancing's 1: balancing is ten times as important. Before running the next cells, write your
+# answer: with static weights, will the robot keep its balance through the sweep?
+
+# %%
+prediction = None   # "yes" or "no"
+
+# %% [markdown]
+# ## 2. The static and the variable run
+#
+# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet,
+# 1 kHz physics), its whole-body QP (eq. 4) solved at the scenario's control rate. The two runs
+# differ only in the hand tasks' weights: **static** is eq. 6 with the variance forced to zero,
+# $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
+# early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
+#
+# Each run is recorded by a `Recorder` into a Rerun file (`.rrd`) in `results/` beside the
+# notebook (git-ignored). Both runs take a while: the whole scenario is simulated, step by step.
+
+# %%
+runs = {}
+for weights in ("static", "variable"):
+    path = OUT / f"{scenario.name}_{weights}.rrd"
+    recorder = Recorder(file_recording(path, recording_name=f"{scenario.name}_{weights}"))
+    runs[weights] = run_scenario(scenario, weights, observers=[recorder])
+    metrics = runs[weights].metrics
+    print(f"{weights}: {metrics['status']} after {metrics['sim_time_s']:.2f} s,"
+          f" recording {path}")
+    for name, task in metrics["tasks"].items():
+        when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "missed"
+        print(f"  {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when}")
+static, variable = runs["static"].metrics, runs["variable"].metrics
+
+# %%
+largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "error"),
+                                     axis=1).max())
+grade_prediction(
+    prediction,
+    {"yes": "the robot keeps its balance under static weights",
+     "no": "the robot loses its balance under static weights"},
+    outcome="no" if static["balance"]["lost"] else "yes",
+    why=("a small weight does not make a small demand: out of reach at the sweep's apex the "
+         "hand's error grows, its PD reference acceleration with it, and weight times squared "
+         "error is what the QP weighs against balancing. Under static weights the hand's error "
+         f"reached {largest_error * 100:.1f} cm and a foot tilted by up to "
+         f"{static['balance']['max_foot_tilt_deg']:.1f}° (a fall is a tilt over 5°)."))
+
+# %% [markdown]
+# ## 3. The figure of Fig. 5(c)
+#
+# Both runs side by side (static left, variable right): the hand task's weights per DoF, its
+# errors, its distance to goal, and in the last row the commanded CoP (red, the CoP of the QP's
+# contact wrenches) and the measured CoP (blue) against the polygon of support (grey).
+
+# %%
+fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
+                      scenario.goal_margin, cop=True)
+plt.show()
+
+# %% [markdown]
+# ## 4. Watch the runs
+#
+# `show_recordings` shows the two recordings side by side, static on the left and variable on the
+# right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
+# paths and variance tubes above, the time series below (pick one in the tabs). Drag a viewer's
+# time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
+# machine: nothing comes from the network.
+#
+# Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
+# notebook is saved, where a live viewer does not.
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in runs})
+
+# %% [markdown]
+# ## 5. §IV-C, sentence by sentence
+#
+# ### Static weights
+
+# %% [markdown]
+# **D1**, §IV:
+#
+# > Using static weights for the right hand task results in a loss of balance and ultimately a failure for both tasks; this can be seen in Fig. 5(a).
+#
+# Under static weights the run ends in a fall (a foot tilted more than 5° or the waist dropped more than 5 cm) and the hand misses its goal.
+
+# %%
+task = static["tasks"]["right_hand"]
+print(f"static: {static['status']} after {static['sim_time_s']:.2f} s, largest foot tilt"
+      f" {static['balance']['max_foot_tilt_deg']:.1f}°, hand closest"
+      f" {task['min_goal_distance_m'] * 100:.1f} cm to its goal")
+holds = static["balance"]["lost"] and not task["goal_reached"]
+verdicts.say("D1", holds,
+             instead='the robot keeps its balance, or the hand reaches.')
+
+# %% [markdown]
+# **D2**, §IV:
+#
+# > We can confirm this loss of balance by observing that the CoP moves outside of the Polygon of Support, or PoS, in Fig. 5(c).
+#
+# The CoP judged against the polygon of support is the one the QP commands, the CoP of its contact wrenches (`vmwbc.runs.monitor`: the measured CoP, a mean of contact points, can never leave their hull). The metrics' `min_cop_margin_m` is its smallest signed distance to the polygon's edges, negative outside.
+
+# %%
+balance = static["balance"]
+print(f"static: commanded CoP at least {balance['min_cop_margin_m'] * 100:.1f} cm inside the"
+      f" polygon of support; left it: {balance['cop_outside_support']}")
+holds = balance["cop_outside_support"]
+verdicts.say("D2", holds,
+             instead=('the net CoP stays inside the polygon, while a foot rolls (D1). The cell after '
+         'this one shows where the balance is lost instead: at one sole.'))
+
+
+# %% [markdown]
+# **Where the balance is lost.** The net CoP averages the two feet. Balancing is a task on that
+# net CoP, with no per-sole limit, so the QP may ask one sole for a CoP on or beyond its own edge
+# — which the ground cannot supply: that foot rolls. The observer below (a `RunObserver`, as the
+# `Recorder` is) computes each sole's commanded CoP with `recording.sole_contact_arrows` and its
+# distance to that sole's edges; the static run is run once more to collect them.
+
+# %%
+class SoleCoPs:
+    """A run observer: each sole's commanded CoP and its signed distance to the sole's edges."""
+
+    def __init__(self):
+        self.margins = []
+
+    def start(self, setup):
+        self.corners = setup.robot.sole_corners
+
+    def step(self, sample, step):
+        origins, _ = sole_contact_arrows(step)   # each sole's CoP, from the QP's wrenches
+        row = []
+        for k, sole in enumerate(SOLES):
+            placement = step.state.frames[sole].placement
+            corners = (placement.rotation @ self.corners[sole].T).T + placement.translation
+            row.append(polygon_margin(corners[:, :2], origins[k, :2]))
+        self.margins.append(row)
+
+    def event(self, event):
+        pass
+
+    def finish(self, metrics):
+        pass
+
+
+# %%
+soles = SoleCoPs()
+again = run_scenario(scenario, "static", observers=[soles])
+margins = np.array(soles.margins)
+assert again.metrics["status"] == static["status"]   # the same run again
+for k, sole in enumerate(SOLES):
+    closest = margins[:, k].min()
+    where = (f"{closest * 1000:.1f} mm inside its edges" if closest >= 0
+             else f"{-closest * 1000:.1f} mm OUTSIDE the sole")
+    print(f"static, {sole}: its commanded CoP comes at worst {where}")
+net = np.array([sample.cop_margin_m for sample in again.samples])
+print(f"static, both feet: the net CoP at least {net.min() * 100:.1f} cm inside the polygon")
+assert margins.min() < 0.002 < net.min()   # a sole's CoP reaches its edge, the net CoP does not
+
+# %% [markdown]
+# **D3**, §IV:
+#
+# > Despite the ZMP balancing being 10x more important than the right hand task, it still fails because the accumulated error at the apex of the sweeping movement generates large enough accelerations in the y direction to perturb the ZMP balancing.
+#
+# The static hand weights are $1/\beta$ against the balancing's 1, and when the static run ends (its fall) the hand's error is above the goal margin with y its largest component.
+
+# %%
+(spec,) = scenario.hands
+print(f"static hand weight 1/β = {1 / spec.beta:.1f}, CoP balancing weight"
+      f" {scenario.balance.cop_weight:.1f}")
+e = runs["static"].hand_series("right_hand", "error")[-1]
+print(f"static, at {runs['static'].times()[-1]:.2f} s: hand error (x, y, z) ="
+      f" {np.round(e * 100, 1)} cm")
+holds = bool(scenario.balance.cop_weight / (1 / spec.beta) == 10
+             and np.argmax(np.abs(e)) == 1 and np.linalg.norm(e) > scenario.goal_margin)
+verdicts.say("D3", holds,
+             instead='the error is small or not mainly along y when the robot falls.')
+
+# %% [markdown]
+# ### Variable weights
+
+# %% [markdown]
+# **D4**, §IV:
+#
+# > In the variable weight case, we can see in Fig. 5(b) that the robot successfully attains the goal position of the hand task while remaining balanced.
+#
+# The hand comes within the goal margin, no fall, the commanded CoP never leaves the polygon of support.
+
+# %%
+task = variable["tasks"]["right_hand"]
+print(f"variable: {variable['status']}, hand closest {task['min_goal_distance_m'] * 100:.2f} cm"
+      + (f", reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else ", missed"))
+holds = reached(variable, "right_hand") and balanced(variable)
+verdicts.say("D4", holds,
+             instead='the hand misses or the balance is lost.')
+
+# %% [markdown]
+# **D5**, §IV:
+#
+# > The task error plot shows that, the right hand task incurs a large amount of error as in the static case [...]
+#
+# The largest hand error $\|\varepsilon\|$ of the variable run is at least as large as the static run's (which ends at its fall).
+
+# %%
+largest = {w: float(np.linalg.norm(r.hand_series("right_hand", "error"), axis=1).max())
+           for w, r in runs.items()}
+print("largest hand error: " + ", ".join(f"{w} {e * 100:.1f} cm" for w, e in largest.items()))
+holds = largest["variable"] >= largest["static"]
+verdicts.say("D5", holds,
+             instead="the variable run's error stays smaller than the static run's.")
+
+# %% [markdown]
+# **D6**, §IV:
+#
+# > [...] but because this occurs during a period of high variance, this error only partially perturbs the ZMP balancing.
+#
+# The sweep's apex (the rightmost point of its reference) is where its variance is highest: there the y weight should be at its floor, $(1 - 0.99)/\beta$ (eq. 6 with the 0.99 clamp), and it is still low when the error is largest.
+
+# %%
+run, t = runs["variable"], runs["variable"].times()
+(spec,) = scenario.hands
+floor = (1.0 - scenario.max_scaled_variance) / spec.beta
+apex = int(np.argmin(run.hand_series("right_hand", "reference")[:, 1]))
+worst = int(np.argmax(np.linalg.norm(run.hand_series("right_hand", "error"), axis=1)))
+w = run.hand_series("right_hand", "weights")
+print(f"apex at {t[apex]:.2f} s: weights (x, y, z) {w[apex]}, floor (1 − 0.99)/β = {floor:.3f}")
+print(f"largest error at {t[worst]:.2f} s, y weight then {w[worst, 1]:.4f}"
+      f" (static: 1/β = {1 / spec.beta:.1f})")
+holds = bool(np.isclose(w[apex, 1], floor, rtol=0.05) and w[worst, 1] < 0.1 / spec.beta)
+verdicts.say("D6", holds,
+             instead=('the y weight is not at its floor at the apex, or not low when the error is '
+         'largest.'))
+
+# %% [markdown]
+# **D7**, §IV:
+#
+# > The CoP is deviated somewhat from its goal location in order to compensate for some of the right hand error but it remains safely within the PoS as shown in Fig. 5(c).
+#
+# The commanded CoP moves from its initial position (by more than 1 mm), less than under static weights, and stays inside the polygon of support.
+
+# %%
+moved = {}
+for w, r in runs.items():
+    cop = np.array([sample.commanded_cop for sample in r.samples])
+    moved[w] = float(np.nanmax(np.linalg.norm(cop - cop[0], axis=1)))
+print("largest CoP displacement: " + ", ".join(f"{w} {m * 100:.2f} cm" for w, m in moved.items()))
+print(f"variable: commanded CoP at least {variable['balance']['min_cop_margin_m'] * 100:.1f} cm"
+      f" inside the polygon of support")
+holds = bool(0.001 < moved["variable"] < moved["static"]
+             and not variable["balance"]["cop_outside_support"])
+verdicts.say("D7", holds,
+             instead=('the CoP does not move, moves more than under static weights, or leaves the '
+         'polygon.'))
+
+# %% [markdown]
+# ## 6. With hard sole CoP limits
+#
+# `balance_perturbation_cop_limits` is the same sweep with each sole's CoP held inside the sole by
+# the QP (a hard constraint, `cop_limits = true`). It is judged by the same claims. Both runs again,
+# in full (not recorded):
+
+# %%
+variant = load_scenario("balance_perturbation_cop_limits")
+limits = {w: run_scenario(variant, w).metrics for w in ("static", "variable")}
+
+# %% [markdown]
+# **E1**, §IV:
+#
+# > [with hard sole CoP limits] Using static weights for the right hand task results in a loss of balance and ultimately a failure for both tasks [...]
+#
+# The claim of the results table for §IV-C's static run: balance lost or the CoP out of the polygon, and the hand misses.
+
+# %%
+for w, m in limits.items():
+    task = m["tasks"]["right_hand"]
+    print(f"hard CoP limits, {w}: {m['status']}, largest foot tilt"
+          f" {m['balance']['max_foot_tilt_deg']:.2f}°, hand closest"
+          f" {task['min_goal_distance_m'] * 100:.2f} cm"
+          + (f", reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else ""))
+holds = not balanced(limits["static"]) and not reached(limits["static"], "right_hand")
+verdicts.say("E1", holds,
+             instead=('with the sole CoP held inside each sole by the QP, the static run keeps its '
+         'balance (and see whether its hand reaches): the failure of §IV-C needs balance '
+         'to be a task.'))
+
+# %% [markdown]
+# **E2**, §IV:
+#
+# > [with hard sole CoP limits] In the variable weight case [...] the robot successfully attains the goal position of the hand task while remaining balanced.
+#
+# As D4, with the hard limits.
+
+# %%
+holds = reached(limits["variable"], "right_hand") and balanced(limits["variable"])
+print(f"hard CoP limits, variable: reached {reached(limits['variable'], 'right_hand')},"
+      f" balanced {balanced(limits['variable'])}")
+verdicts.say("E2", holds,
+             instead='the hand misses or the balance is lost with the hard limits.')
+
+# %% [markdown]
+# ## Summary
+#
+# The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
+# for these runs, and for the variant with hard CoP limits, then every sentence checked above.
+
+# %%
+for claim in check_claims([static, variable, *limits.values()]):
+    print(f"{claim['scenario']}: {claim['claim']}:"
+          f" {'holds' if claim['holds'] else 'does NOT hold'}")
+print()
+print(verdicts.summary())
