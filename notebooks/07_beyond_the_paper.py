@@ -37,6 +37,7 @@
 # %%
 # %matplotlib inline
 import json
+from itertools import pairwise
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -100,6 +101,17 @@ def table(runs, columns):
 
 table(by_beta, ("weights", "beta"))
 
+# what the text below says of this table
+static_by_beta = {run["beta"]: run for run in by_beta if run["weights"] == "static"}
+fell = [beta for beta, run in static_by_beta.items() if run["balance"]["lost"]]
+assert fell == [1.0, 3.0, 10.0] and static_by_beta[30.0]["tasks"]["right_hand"]["goal_reached"]
+assert all(static_by_beta[beta]["tasks"]["right_hand"]["min_goal_distance_m"] > 0.16
+           and static_by_beta[beta]["balance"]["min_cop_margin_m"] > 0 for beta in fell)
+variable_by_beta = [run for run in by_beta if run["weights"] == "variable"]
+assert all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
+           for run in variable_by_beta)
+assert np.all(np.diff([run["balance"]["min_cop_margin_m"] for run in variable_by_beta]) > 0)
+
 # %%
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
 for weights, marker in (("static", "s"), ("variable", "o")):
@@ -146,15 +158,20 @@ t = np.linspace(0.0, balance_scenario.duration, 961)
 
 fig, ax = plt.subplots(figsize=(7, 3.4))
 print(" α_l   l_k   max variance (m²)   time with the y weight < 5 % of 1/β (s)")
+low_times = []
 for alpha in ALPHAS:
     (task,) = hand_tasks(balance_scenario.with_hands(alpha_l=alpha), robot, q0, "variable")
     w_y = np.array([task.weighting(s)[1] for s in t]) * task.weighting.beta   # W_y β, in [0.01, 1]
     low = float(np.mean(w_y < 0.05) * t[-1])
     print(f"{alpha:4g}  {2 / alpha:4.2f}   {task.trajectory.max_variance:14.2e}   {low:10.1f}")
     ax.plot(t, w_y, label=f"α_l = {alpha:g}")
+    low_times.append(low)
+    assert np.isclose(w_y.min(), 1 - balance_scenario.max_scaled_variance, rtol=1e-3)  # the clamp
 ax.set(xlabel="t (s)", ylabel="β · weight, y", title="Right-hand y weight of the sweep (β factored out)")
 ax.legend(fontsize=8)
 plt.show()
+sweep = balance_scenario.hands[0].times[-1]   # the text above: low around the middle only at
+assert low_times[0] < sweep / 4 < sweep / 2 < low_times[-1]   # small α_l, most of the sweep at large
 
 
 # %% [markdown]
@@ -176,6 +193,9 @@ fig, ax = plt.subplots(figsize=(7, 3.4))
 grid = {alpha: [largest_relative_variance(n, alpha) for n in counts] for alpha in ALPHAS}
 for i, n in enumerate(counts):
     print(f"{n:3d} " + "".join(f"   {grid[alpha][i]:9.3f}" for alpha in ALPHAS))
+# the text below: the variance collapses with N_λ, sooner for smaller α_l
+assert all(np.all(np.diff(grid[alpha]) <= 1e-12) for alpha in ALPHAS)
+assert all(np.all(np.array(grid[a]) <= np.array(grid[b]) + 1e-12) for a, b in pairwise(ALPHAS))
 for alpha in ALPHAS:
     ax.plot(counts, np.maximum(grid[alpha], 1e-6), marker="o", label=f"α_l = {alpha:g}")
 ax.set(xlabel="number of waypoints $N_\\lambda$", ylabel="max variance / $\\sigma_k^2$ (floor 1e-6)",
@@ -194,7 +214,12 @@ plt.show()
 # The runs (variable weights, β = 10) with α_l ∈ {1, 3, 10, 30}; the static run does not depend on α_l (the study runs it in every variant all the same, so that the claims are checked on each pair).
 
 # %%
-table([run for run in by_alpha if run["weights"] == "variable"], ("weights", "alpha_l"))
+by_alpha_variable = [run for run in by_alpha if run["weights"] == "variable"]
+table(by_alpha_variable, ("weights", "alpha_l"))
+assert all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
+           for run in by_alpha_variable)
+margins = [run["balance"]["min_cop_margin_m"] for run in by_alpha_variable]
+assert max(margins) - min(margins) < 0.01   # within a centimetre of each other
 
 # %% [markdown]
 #
@@ -340,7 +365,9 @@ for stagger, scenario in CONFLICTS.items():
     left, right = hand_tasks(scenario, robot, q0, "variable")
     w_l = np.array([left.weighting(s) for s in t_c])
     w_r = np.array([right.weighting(s) for s in t_c])
-    print(f"right hand {stagger:g} s ahead: max |W_left − W_right| = {np.abs(w_l - w_r).max():.1e}")
+    gap = np.abs(w_l - w_r).max()
+    print(f"right hand {stagger:g} s ahead: max |W_left − W_right| = {gap:.1e}")
+    assert gap < 1e-3 if stagger == 0.0 else gap > 0.5   # as the text below says
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), sharey=True)
 for ax, (stagger, scenario) in zip(axes, CONFLICTS.items(), strict=True):
@@ -370,12 +397,25 @@ together = {run["weights"]: run for run in conflict if run["scenario"] == "confl
 gap = max(abs(together["static"]["tasks"][h]["final_goal_distance_m"]
               - together["variable"]["tasks"][h]["final_goal_distance_m"]) for h in together["static"]["tasks"])
 print(f"\ntimed together: final distances, static vs variable, differ by {100 * gap:.1f} cm at most")
+print("timed together, smallest CoP margin: " + ", ".join(
+    f"{weights} {100 * run['balance']['min_cop_margin_m']:.2f} cm" for weights, run in together.items()))
+# what the text below says of these runs
+for run in conflict:
+    hands = run["tasks"].values()
+    if run["scenario"] == "conflict_together":
+        assert not any(task["goal_reached"] for task in hands)
+        assert all(0.03 < task["final_goal_distance_m"] < 0.04 for task in hands)
+    else:
+        right, left = run["tasks"]["right_hand"], run["tasks"]["left_hand"]
+        assert right["deactivated_at_s"] < left["reached_at_s"] and not run["balance"]["lost"]
+assert (together["variable"]["balance"]["min_cop_margin_m"]
+        > together["static"]["balance"]["min_cop_margin_m"])
 
 # %% [markdown]
 #
 # **Timed together, static and variable weights fail the same way**: neither hand gets within 3 cm of its goal, both stop about 3.5 cm short, the robot pulled between the two goals into the same local minimum as the static run of §IV-B. At the goals the variances are zero for both hands, so the variable weights are $1/\beta$ for both, exactly the static weights: there is no variance left to trade. The one difference between the two runs is along the way (the variable run perturbs balance less: a larger CoP margin), not at the end.
 #
-# **Staggered by 0.6 s, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows. (The 0.1 s of §III-B is not enough with these goals: both hands then stop 3.2–3.5 cm short with either weighting.) What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
+# **Staggered by 0.6 s, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows. What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
 #
 #
 # ## Summary
