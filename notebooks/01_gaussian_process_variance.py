@@ -263,14 +263,20 @@ for b in (0.5, 1.0, 10.0):
 # %%
 fig1_variance_and_weights(trajectory)
 plt.show()
+t, w = trajectory.sample_times, trajectory.weights(trajectory.sample_times)
+print("smallest weight per DoF (x, y, z):", np.round(w.min(axis=0), 2))
+for start, end in zip(trajectory.times[:-1], trajectory.times[1:], strict=True):
+    inside = (t > start) & (t < end)
+    print(f"between the waypoints at {start:g} s and {end:g} s the x weight is lowest at"
+          f" {t[inside][np.argmin(w[inside, 0])]:.2f} s")
 
 
 # %% [markdown]
 # What to see:
 #
 # - Every weight **peaks at $1/\beta = 1$ at each waypoint** (0, 2, 4 and 6 s), where the variance is zero: there the task must be followed.
-# - **Between waypoints the weights dip**, deepest half-way between them (1, 3 and 5 s): there the task may give way to others. The three dips are alike because each segment only feels its two end waypoints.
-# - **x, the DoF that varies most**, has the largest $\sigma_k^2$, so its scaled variance reaches the clamp $0.99$ and its weight dips to $0.01$. y and z are scaled by the same maximum and dip only to about $0.62$ and $0.70$.
+# - **Between waypoints the weights dip**, deepest near half-way between them (the cell above prints where): there the task may give way to others. The three dips are alike because each segment only feels its two end waypoints.
+# - **x, the DoF that varies most**, has the largest $\sigma_k^2$, so its scaled variance reaches the clamp $0.99$ and its weight dips to $0.01$. y and z are scaled by the same maximum and dip less (the cell above prints how far).
 
 # %% [markdown]
 # ## 7. What if there are more waypoints?

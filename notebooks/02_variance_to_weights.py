@@ -292,7 +292,7 @@ plt.show()
 # What the plot shows, and the cell below checks:
 #
 # - both hands' weights are $1/\beta = 1$ at each of their own waypoints, and dip in between;
-# - the right hand reaches its middle waypoint and its goal earlier (3.05 s and 6.1 s against 3.2 s and 6.4 s), so at 6.1 s its weight is back to 1 while the left hand is still in its last segment, with a weight below 1;
+# - the right hand's trajectory ends first (§III-A: 6.1 s against 6.4 s), so at its goal its weight is back to 1 while the left hand is still in its last segment, with a weight below 1 (the cell below prints both hands' waypoint times);
 # - after its last waypoint each trajectory is at rest, its variance zero again, and the weights stay at $1/\beta$ ([Conventions](../README.md#reached): the static equilibrium comes back).
 
 # %%

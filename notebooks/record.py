@@ -48,8 +48,10 @@ def record(source: Path) -> None:
     if target.exists():  # keep the stored notebook's metadata (its pairing) and cell ids
         stored = nbformat.read(target, as_version=4)
         nb.metadata = stored.metadata
+        ids = {(cell.cell_type, cell.source): cell.id for cell in stored.cells}
+        for cell in nb.cells:
+            cell.id = ids.get((cell.cell_type, cell.source), cell.id)
     NotebookClient(nb, timeout=1800, kernel_name="python3", record_timing=False,
-                   store_widget_state=False,
                    resources={"metadata": {"path": str(HERE)}}).execute()
     drop_live_widgets(nb)
     nbformat.write(nb, target)
