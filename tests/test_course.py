@@ -113,29 +113,13 @@ def test_the_task_term_grader_takes_a_task_term_too():
 
 
 # --- Exercise 5: the scenario ----------------------------------------------------------------
+# (the verdicts on made-up runs are in tests/test_graders.py; here the reading, and real runs)
 
-def _metrics(reached, lost=False, outside=False):
-    return {"sim_time_s": 2.0,
-            "tasks": {"right_hand": {"goal_reached": reached, "reached_at_s": 1.5 if reached
-                                     else None, "min_goal_distance_m": 0.01 if reached else 0.2}},
-            "balance": {"lost": lost, "cop_outside_support": outside, "max_foot_tilt_deg": 6.0,
-                        "min_cop_margin_m": -0.01}}
-
-
-def _runner(static, variable):
-    calls = []
-
-    def run(scenario, weights):
-        calls.append(weights)
-        outcome = {"static": static, "variable": variable}[weights]
-        if isinstance(outcome, Exception):
-            raise outcome
-        return outcome
-    return run, calls
+def never(scenario, weights):
+    raise RuntimeError("no run expected")
 
 
 def test_the_scenario_grader_reads_and_limits_before_it_runs():
-    never, _ = _runner(RuntimeError("no run expected"), RuntimeError("no run expected"))
     rejects(grade_scenario("name = 'x'\ntitle = ", run=never), "cannot be read",
             "not valid TOML")
     rejects(grade_scenario(TEMPLATE.replace("posture_kp = 10.0\n", ""), run=never),
@@ -148,23 +132,6 @@ def test_the_scenario_grader_reads_and_limits_before_it_runs():
     rejects(grade_scenario(b"name = 'x'", run=never), "expected the text of a scenario file")
 
 
-def test_the_scenario_grader_judges_the_two_runs():
-    run, calls = _runner(_metrics(True), _metrics(True))
-    rejects(grade_scenario(TEMPLATE, run=run), "static weights already succeed")
-    assert calls == ["static"]          # no second run when the first already says no
-    run, _ = _runner(_metrics(False, lost=True), _metrics(False))
-    rejects(grade_scenario(TEMPLATE, run=run), "variable weights fail too",
-            "robot fell at 2.0 s", "missed its goal (closest 20.0 cm)")
-    run, _ = _runner(_metrics(False), _metrics(True, outside=True))
-    rejects(grade_scenario(TEMPLATE, run=run), "variable weights fail too",
-            "the CoP left the polygon of support")
-    run, _ = _runner(_metrics(False), RuntimeError("QP exploded"))
-    rejects(grade_scenario(TEMPLATE, run=run), "the run failed", "QP exploded")
-    run, _ = _runner(_metrics(True, lost=True), _metrics(True))
-    feedback = grade_scenario(TEMPLATE, run=run)
-    assert feedback.passed and "balance lost" in feedback.message
-
-
 def test_the_template_is_rejected_on_a_real_run():
     rejects(grade_scenario(TEMPLATE), "static weights already succeed",
             "right hand reached its goal")
@@ -175,6 +142,11 @@ def test_the_solution_scenario_passes_on_real_runs():
     assert feedback.passed, feedback
     assert "static weights fail" in feedback.message and "variable weights succeed" in (
         feedback.message)
+    for weights, run in feedback.runs.items():  # the peak error is read off the run's samples
+        error = run.series.task_error["right_hand"]
+        assert len(error) == round(run.metrics["sim_time_s"] * 200)
+        assert (f"- {weights} weights: " in feedback.message
+                and f"peak task error {100 * error.max():.1f} cm" in feedback.message), feedback
 
 
 # --- The notebooks ---------------------------------------------------------------------------

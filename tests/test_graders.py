@@ -7,6 +7,7 @@ rejected), and correct variants (another but equivalent formula, lists instead o
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -20,7 +21,9 @@ from vmwbc.course import (
     grade_weight_bounds,
     grade_weights,
 )
-from vmwbc.course.scenario_design import TEMPLATE
+from vmwbc.course.scenario_design import TEMPLATE, Run
+from vmwbc.runs.monitor import RunSeries
+from vmwbc.views.figures import static_vs_variable_figure
 from vmwbc.wbc.constraints import friction_cones
 
 # --- Exercise 1a: the kernel -----------------------------------------------------------------
@@ -306,16 +309,43 @@ def test_every_grader_has_a_catalogue_of_at_least_six_wrong_answers(grader):
 
 # --- Exercise 5: the scenario ----------------------------------------------------------------
 
+GOAL_MARGIN = 0.03
 
 
-def _metrics(reached_at=None):
-    return {"sim_time_s": 2.5,
-            "tasks": {"right_hand": {"goal_reached": reached_at is not None,
-                                     "reached_at_s": reached_at,
-                                     "min_goal_distance_m": 0.01 if reached_at is not None
-                                     else 0.2}},
-            "balance": {"lost": False, "cop_outside_support": False, "max_foot_tilt_deg": 0.4,
-                        "min_cop_margin_m": 0.012}}
+def _run(closest, closest_at, peak, peak_at, tilt=0.4, margin=0.012, lost=False, start=0.16):
+    """A stand-in run of the right hand alone, at 200 Hz for 2.5 s (up to the fall if ``lost``):
+    the distance to the goal falls from ``start`` to ``closest`` at ``closest_at`` and rises
+    again, the task error peaks at ``peak`` at ``peak_at``; its metrics are those the monitor
+    keeps of these series."""
+    t = np.arange(round((2.0 if lost else 2.5) * 200)) / 200
+    slope = (start - closest) / closest_at if closest_at > 0 else 0.05
+    distance = closest + slope * np.abs(t - closest_at)
+    error = peak * np.exp(-((t - peak_at) / 0.3) ** 2)
+    margin_series = margin + 0.02 * np.abs(t - 1.0)
+    tilt_series = tilt * t / t[-1]
+    series = RunSeries(t, {"right_hand": distance}, {"right_hand": error}, margin_series,
+                       tilt_series)
+    inside = np.flatnonzero(distance <= GOAL_MARGIN)
+    reached_at = float(t[inside[0]]) if inside.size else None
+    metrics = {"sim_time_s": len(t) / 200,
+               "tasks": {"right_hand": {"goal_reached": reached_at is not None,
+                                        "reached_at_s": reached_at,
+                                        "min_goal_distance_m": float(distance.min())}},
+               "balance": {"lost": lost, "cop_outside_support": bool(margin_series.min() < 0),
+                           "max_foot_tilt_deg": float(tilt_series.max()),
+                           "min_cop_margin_m": float(margin_series.min())}}
+    return Run(metrics, series)
+
+
+def _runner(**runs):
+    calls = []
+
+    def run(scenario, weights):
+        calls.append(weights)
+        if isinstance(runs[weights], Exception):
+            raise runs[weights]
+        return runs[weights]
+    return run, calls
 
 
 def _never(scenario, weights):
@@ -332,17 +362,108 @@ def test_the_scenario_grader_keeps_the_papers_settings(key, value):
 
 
 def test_a_goal_reached_at_the_start_is_no_reach():
-    runs = {"static": _metrics(None), "variable": _metrics(0.0)}
-    feedback = grade_scenario(TEMPLATE, run=lambda scenario, weights: runs[weights])
+    run, _ = _runner(static=_run(0.2, 1.0, 0.1, 1.0), variable=_run(0.01, 0.0, 0.1, 1.0))
+    feedback = grade_scenario(TEMPLATE, run=run)
     assert not feedback.passed and "from the start" in feedback.message, feedback
-    runs["variable"] = _metrics(1.2)
-    feedback = grade_scenario(TEMPLATE, run=lambda scenario, weights: runs[weights])
-    assert feedback.passed and "reached its goal at 1.2 s (closest 1.0 cm)" in feedback.message
+    variable = _run(0.01, 1.2, 0.1, 1.0)
+    run, _ = _runner(static=_run(0.2, 1.0, 0.1, 1.0), variable=variable)
+    feedback = grade_scenario(TEMPLATE, run=run)
+    reached_at = variable.metrics["tasks"]["right_hand"]["reached_at_s"]
+    assert feedback.passed and f"reached its goal at {reached_at:.1f} s (closest 1.0 cm at " \
+        "1.2 s" in feedback.message, feedback
 
 
-def test_the_scenario_feedback_gives_both_runs_numbers():
-    runs = {"static": _metrics(None), "variable": _metrics(None)}
-    feedback = grade_scenario(TEMPLATE, run=lambda scenario, weights: runs[weights])
-    assert not feedback.passed
-    assert feedback.message.count("closest 20.0 cm") == 2, feedback
-    assert "largest foot tilt 0.4°, smallest CoP margin 1.2 cm" in feedback.message, feedback
+def test_the_scenario_grader_judges_the_balance():
+    run, _ = _runner(static=_run(0.2, 1.0, 0.1, 1.0), variable=_run(0.01, 1.2, 0.1, 1.0,
+                                                                    margin=-0.004))
+    feedback = grade_scenario(TEMPLATE, run=run)
+    assert not feedback.passed and "variable weights fail too" in feedback.message, feedback
+    assert "the CoP left the polygon of support" in feedback.message
+    run, _ = _runner(static=_run(0.01, 1.2, 0.1, 1.0, lost=True),
+                     variable=_run(0.01, 1.2, 0.1, 1.0))
+    feedback = grade_scenario(TEMPLATE, run=run)
+    assert feedback.passed and "balance lost: the robot fell" in feedback.message, feedback
+
+
+def _numbers(run):
+    """What the feedback must say of a stand-in run, read off its series with numpy."""
+    series = run.series
+    distance, error = series.distance_to_goal["right_hand"], series.task_error["right_hand"]
+    fragments = [f"closest {100 * distance.min():.1f} cm at {series.t[distance.argmin()]:.1f} s",
+                 f"peak task error {100 * error.max():.1f} cm at "
+                 f"{series.t[error.argmax()]:.1f} s",
+                 f"largest foot tilt {series.foot_tilt_deg.max():.1f}°",
+                 f"smallest CoP margin {100 * series.cop_margin_m.min():.1f} cm"]
+    if run.metrics["balance"]["lost"]:
+        fragments.append(f"the robot fell at {series.t[-1] + 1 / 200:.1f} s")
+    return fragments
+
+
+#: Stand-in numbers: (closest, closest_at, peak, peak_at, tilt, margin), two sets for each run,
+#: so that no fixed text passes.
+NUMBERS = {"static": [(0.012, 1.35, 0.071, 0.85, 0.3, 0.018), (0.25, 0.9, 0.43, 1.65, 3.1, 0.004)],
+           "variable": [(0.004, 2.05, 0.19, 1.2, 0.7, 0.026), (0.021, 1.6, 0.33, 0.55, 1.9, 0.009)]}
+#: Each branch of the verdict: whether static and variable succeed (reach, no fall), the words.
+BRANCHES = {"static already succeeds": (True, True, "static weights already succeed",
+                                        "the tasks do not conflict"),
+            "both fail": (False, False, "variable weights fail too",
+                          "must stay reachable"),
+            "static fails, variable succeeds": (False, True, "correct: static weights fail; "
+                                                "variable weights succeed")}
+
+
+def _stand_in(numbers, succeeds, falls):
+    closest, closest_at, peak, peak_at, tilt, margin = numbers
+    if not succeeds and not falls:
+        closest = max(closest, 0.1)  # a miss: never within the goal margin
+    if succeeds:
+        closest = min(closest, 0.02)
+    return _run(closest, closest_at, peak, peak_at, tilt, margin, lost=falls)
+
+
+@pytest.mark.parametrize("branch", list(BRANCHES))
+@pytest.mark.parametrize("k", [0, 1])
+def test_the_scenario_feedback_gives_both_runs_numbers_in_each_branch(branch, k):
+    static_succeeds, variable_succeeds, *words = BRANCHES[branch]
+    runs = {"static": _stand_in(NUMBERS["static"][k], static_succeeds,
+                                falls=not static_succeeds and k == 1),
+            "variable": _stand_in(NUMBERS["variable"][k], variable_succeeds, falls=False)}
+    run, calls = _runner(**runs)
+    feedback = grade_scenario(TEMPLATE, run=run)
+    assert calls == ["static", "variable"]          # both runs, whatever the first says
+    assert feedback.passed == (not static_succeeds and variable_succeeds), feedback
+    assert set(feedback.runs) == {"static", "variable"}
+    for fragment in words:
+        assert fragment in feedback.message, feedback
+    for weights, stand_in in runs.items():
+        line = next(line for line in feedback.message.splitlines()
+                    if line.startswith(f"- {weights} weights: "))
+        for fragment in _numbers(stand_in):
+            assert fragment in line, (fragment, line)
+        assert ("reached its goal at" in line) == stand_in.metrics["tasks"]["right_hand"][
+            "goal_reached"], line
+
+
+def test_the_scenario_grader_names_the_run_that_failed():
+    run, _ = _runner(static=_run(0.2, 1.0, 0.1, 1.0), variable=RuntimeError("QP exploded"))
+    feedback = grade_scenario(TEMPLATE, run=run)
+    assert not feedback.passed and "the variable run failed" in feedback.message, feedback
+    assert "QP exploded" in feedback.message
+
+
+def test_the_scenario_figure_draws_the_series_it_is_given():
+    runs = {"static": _run(0.2, 1.1, 0.3, 0.7, lost=True).series,
+            "variable": _run(0.01, 1.6, 0.2, 1.3).series}
+    figure = static_vs_variable_figure(runs, GOAL_MARGIN)
+    ax_d, ax_e, ax_c, ax_f = figure.axes
+    drawn = {(ax, line.get_label()): line for ax in figure.axes for line in ax.lines}
+    for weights, series in runs.items():
+        expected = {(ax_d, f"{weights}, right hand"): series.distance_to_goal["right_hand"] * 100,
+                    (ax_e, f"{weights}, right hand"): series.task_error["right_hand"] * 100,
+                    (ax_c, weights): series.cop_margin_m * 100,
+                    (ax_f, weights): series.foot_tilt_deg}
+        for key, values in expected.items():
+            np.testing.assert_allclose(drawn[key].get_xdata(), series.t)
+            np.testing.assert_allclose(drawn[key].get_ydata(), values)
+    assert drawn[(ax_d, "goal margin")].get_ydata()[0] == 100 * GOAL_MARGIN
+    plt.close(figure)

@@ -3,24 +3,37 @@
 The student's answer is the text of a scenario file (the TOML of ``data/scenarios/``). The grader
 writes it to a temporary file, reads it with :func:`vmwbc.runs.scenario.load_scenario` (so a bad
 value is reported as the scenario loader words it), refuses runs longer than
-:data:`MAX_DURATION`, then runs it with static weights and, if those fail, with variable
-weights, and judges both with the checks of :mod:`vmwbc.runs.claims`: a run *succeeds* when every
-hand reaches its goal after its trajectory has started and balance is kept (no fall, the CoP
-never left the support). The paper's settings (:data:`PAPER_SETTINGS`) are fixed: a design that
-changes the goal margin, the clamp or the control rate is refused before it runs.
+:data:`MAX_DURATION`, then runs it with static and with variable weights and judges both with
+the checks of :mod:`vmwbc.runs.claims`: a run *succeeds* when every hand reaches its goal after
+its trajectory has started and balance is kept (no fall, the CoP never left the support). The
+paper's settings (:data:`PAPER_SETTINGS`) are fixed: a design that changes the goal margin, the
+clamp or the control rate is refused before it runs.
+
+Whatever the verdict, once both runs are made its message gives the numbers of both (each hand's
+closest approach and when, its peak task error, the largest foot tilt, the smallest CoP margin,
+a fall and when), and a notebook shows it with
+:func:`~vmwbc.views.figures.static_vs_variable_figure` of the two runs below it, so that the
+student sees what to change in the next try.
 """
 
 from __future__ import annotations
 
+import io
 import tempfile
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import matplotlib.pyplot as plt
+import numpy as np
+
 from vmwbc.course.feedback import Feedback, correct, describe_type, not_solved, not_yet
 from vmwbc.runs.claims import balanced, reached
+from vmwbc.runs.monitor import RunSeries
 from vmwbc.runs.runner import run_scenario
 from vmwbc.runs.scenario import Scenario, ScenarioError, load_scenario
+from vmwbc.views.figures import static_vs_variable_figure
 
 EXERCISE = "Exercise 5"
 #: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).
@@ -56,12 +69,44 @@ kd = 12.6
 '''
 
 Metrics = dict[str, Any]
-Runner = Callable[[Scenario, str], Metrics]
 
 
-def run_metrics(scenario: Scenario, weights: str) -> Metrics:
-    """The metrics of one run of ``scenario`` (what ``vmwbc run --json`` writes)."""
-    return run_scenario(scenario, weights).metrics
+@dataclass(frozen=True)
+class Run:
+    """One run as the grader judges and shows it: its metrics (reached, balance kept) and its
+    series over time (when the closest approach came, the peak task error, the figure)."""
+
+    metrics: Metrics
+    series: RunSeries
+
+
+Runner = Callable[[Scenario, str], Run]
+
+
+def simulate(scenario: Scenario, weights: str) -> Run:
+    """One run of ``scenario`` with ``weights`` ('static' or 'variable') on the simulated iCub."""
+    result = run_scenario(scenario, weights)
+    return Run(result.metrics, RunSeries.from_samples(result.samples))
+
+
+@dataclass(frozen=True, repr=False)
+class ScenarioFeedback(Feedback):
+    """A verdict on a scenario with the two runs it was judged on. A notebook shows the verdict,
+    then :func:`~vmwbc.views.figures.static_vs_variable_figure` of the runs."""
+
+    runs: dict[str, Run] = field(default_factory=dict, compare=False, kw_only=True)
+
+    def _ipython_display_(self) -> None:
+        from IPython.display import Image, display
+
+        display({"text/markdown": self._repr_markdown_(), "text/plain": str(self)}, raw=True)
+        figure = static_vs_variable_figure({weights: run.series
+                                            for weights, run in self.runs.items()},
+                                           PAPER_SETTINGS["goal_margin"])
+        png = io.BytesIO()
+        figure.savefig(png, format="png", dpi=90)
+        plt.close(figure)
+        display(Image(data=png.getvalue(), format="png"))
 
 
 def reached_after_start(run: Metrics, hand: str) -> bool:
@@ -75,37 +120,51 @@ def succeeded(run: Metrics) -> bool:
     return all(reached_after_start(run, hand) for hand in run["tasks"]) and balanced(run)
 
 
-def summary(run: Metrics) -> str:
-    """One run in words and numbers: each hand's closest approach, then the balance."""
+def summary(run: Run) -> str:
+    """One run in words and numbers: for each hand whether it reached its goal, its closest
+    approach and when, its peak task error ‖ε‖ and when; then the balance."""
+    metrics, series = run.metrics, run.series
     parts = []
-    for hand, task in run["tasks"].items():
-        side, closest = hand.split("_")[0], 100 * task["min_goal_distance_m"]
-        if reached_after_start(run, hand):
+    for hand, task in metrics["tasks"].items():
+        side = hand.split("_")[0]
+        closest = int(np.argmin(series.distance_to_goal[hand]))
+        peak = int(np.argmax(series.task_error[hand]))
+        numbers = (f"closest {100 * task['min_goal_distance_m']:.1f} cm at "
+                   f"{series.t[closest]:.1f} s, peak task error "
+                   f"{100 * series.task_error[hand][peak]:.1f} cm at {series.t[peak]:.1f} s")
+        if reached_after_start(metrics, hand):
             parts.append(f"{side} hand reached its goal at {task['reached_at_s']:.1f} s "
-                         f"(closest {closest:.1f} cm)")
+                         f"({numbers})")
         elif task["goal_reached"]:
-            parts.append(f"{side} hand was within the margin of its goal from the start: a goal "
-                         "must be somewhere to go")
+            parts.append(f"{side} hand was within the margin of its goal from the start "
+                         f"({numbers}): a goal must be somewhere to go")
         else:
-            parts.append(f"{side} hand missed its goal (closest {closest:.1f} cm)")
-    balance = run["balance"]
+            parts.append(f"{side} hand missed its goal ({numbers})")
+    balance = metrics["balance"]
     numbers = (f"largest foot tilt {balance['max_foot_tilt_deg']:.1f}°, smallest CoP margin "
                f"{100 * balance['min_cop_margin_m']:.1f} cm")
     if balance["lost"]:
-        parts.append(f"balance lost: the robot fell at {run['sim_time_s']:.1f} s ({numbers})")
+        parts.append(f"balance lost: the robot fell at {metrics['sim_time_s']:.1f} s ({numbers})")
     elif balance["cop_outside_support"]:
         parts.append(f"balance lost: the CoP left the polygon of support ({numbers})")
     else:
         parts.append(f"balance kept ({numbers})")
-    return ", ".join(parts)
+    return "; ".join(parts)
 
 
-def grade_scenario(answer: Any, run: Runner = run_metrics) -> Feedback:
+def both_runs(verdict: Feedback, runs: dict[str, Run]) -> ScenarioFeedback:
+    """``verdict`` with both runs' numbers under it, and the runs to draw."""
+    lines = "\n".join(f"- {weights} weights: {summary(run)}" for weights, run in runs.items())
+    return ScenarioFeedback(verdict.passed, f"{verdict.message}\n\n{lines}", verdict.exercise,
+                            runs=runs)
+
+
+def grade_scenario(answer: Any, run: Runner = simulate) -> Feedback:
     """Exercise 5: ``answer`` is a scenario's TOML text; static must fail and variable succeed.
 
     Args:
         answer: the text of the scenario file.
-        run: how a run is made, ``run(scenario, weights) -> metrics``; the default simulates it
+        run: how a run is made, ``run(scenario, weights) -> Run``; the default simulates it
             (tests pass a stand-in).
     """
     if answer is None:
@@ -130,19 +189,22 @@ def grade_scenario(answer: Any, run: Runner = run_metrics) -> Feedback:
         return not_yet(EXERCISE, f"the scenario lasts {scenario.duration:g} s (its longest "
                                  f"trajectory plus extra_time), keep it ≤ {MAX_DURATION:g} s so "
                                  "that it runs quickly: shorten the times or extra_time")
-    try:
-        static = run(scenario, "static")
-        if succeeded(static):
-            return not_yet(EXERCISE, f"static weights already succeed ({summary(static)}): the "
-                                     "tasks do not conflict — make the path between the "
-                                     "waypoints demand what the robot cannot give")
-        variable = run(scenario, "variable")
-    except Exception as error:  # a run that cannot even start says so, it does not raise
-        return not_yet(EXERCISE, f"the run failed: {type(error).__name__}: {error}")
-    if not succeeded(variable):
-        return not_yet(EXERCISE, f"static weights fail ({summary(static)}), but variable "
-                                 f"weights fail too ({summary(variable)}): the goals and the "
-                                 "waypoints themselves must stay reachable, only the path "
-                                 "between them may be hard")
-    return correct(EXERCISE, f"static weights fail ({summary(static)}); variable weights "
-                             f"succeed ({summary(variable)})")
+    runs = {}
+    for weights in ("static", "variable"):
+        try:
+            runs[weights] = run(scenario, weights)
+        except Exception as error:  # a run that cannot even start says so, it does not raise
+            return not_yet(EXERCISE, f"the {weights} run failed: {type(error).__name__}: "
+                                     f"{error}")
+    static, variable = (runs[weights].metrics for weights in ("static", "variable"))
+    if succeeded(static):
+        verdict = not_yet(EXERCISE, "static weights already succeed: the tasks do not conflict "
+                                    "— make the path between the waypoints demand what the "
+                                    "robot cannot give")
+    elif not succeeded(variable):
+        verdict = not_yet(EXERCISE, "static weights fail, but variable weights fail too: the "
+                                    "goals and the waypoints themselves must stay reachable, "
+                                    "only the path between them may be hard")
+    else:
+        verdict = correct(EXERCISE, "static weights fail; variable weights succeed")
+    return both_runs(verdict, runs)

@@ -14,6 +14,7 @@ feet roll (the paper's loss of balance, §IV-C). The measured CoP is logged besi
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -58,6 +59,39 @@ class StepSample:
     waist_drop_m: float
     solve_time_s: float
     qp_success: bool
+
+
+@dataclass(frozen=True)
+class RunSeries:
+    """A run's samples as time series, one value per control step: what a small figure of the
+    run draws and what the metrics keep only the extremes of.
+
+    Attributes:
+        t: the control instants, s.
+        distance_to_goal: per hand, its distance to its goal, m.
+        task_error: per hand, the norm of its task error ‖ε‖ (reference minus hand position), m.
+        cop_margin_m: the commanded CoP's margin inside the polygon of support (< 0 outside), m.
+        foot_tilt_deg: the larger of the two soles' tilts, degrees.
+    """
+
+    t: np.ndarray
+    distance_to_goal: dict[str, np.ndarray]
+    task_error: dict[str, np.ndarray]
+    cop_margin_m: np.ndarray
+    foot_tilt_deg: np.ndarray
+
+    @classmethod
+    def from_samples(cls, samples: Sequence[StepSample]) -> RunSeries:
+        """The series of a run's samples (``run_scenario(...).samples``)."""
+        hands = samples[0].hands if samples else {}
+        return cls(
+            t=np.array([sample.t for sample in samples]),
+            distance_to_goal={hand: np.array([sample.hands[hand].distance_to_goal
+                                              for sample in samples]) for hand in hands},
+            task_error={hand: np.array([np.linalg.norm(sample.hands[hand].error)
+                                        for sample in samples]) for hand in hands},
+            cop_margin_m=np.array([sample.cop_margin_m for sample in samples]),
+            foot_tilt_deg=np.array([sample.max_foot_tilt_deg for sample in samples]))
 
 
 def foot_tilt_deg(rotation: np.ndarray) -> float:

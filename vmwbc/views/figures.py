@@ -1,8 +1,10 @@
 """Figures in the layout of the paper: Fig. 1 (a trajectory, its variance and its weights) and
 Figs. 3(c)–5(c) (a scenario's task weights, errors, distances to goal and more, static beside
-variable)."""
+variable), and a small figure of the same comparison for the course's scenario exercise."""
 
 from __future__ import annotations
+
+from collections.abc import Mapping
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -11,7 +13,7 @@ from matplotlib.figure import Figure
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.model.robot import Robot
-from vmwbc.runs.monitor import StepSample
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, RunSeries, StepSample
 
 DOF_NAMES = ("x", "y", "z")
 DOF_COLORS = ("tab:red", "tab:green", "tab:blue")
@@ -135,4 +137,44 @@ def scenario_figure(
             ax.plot(*measured.T, color="tab:blue", lw=0.8, label="measured CoP")
             ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal")
             ax.legend(fontsize=6, loc="upper right")
+    return figure
+
+
+WEIGHTING_STYLES = {"static": "-", "variable": "--"}
+HAND_COLORS = {"left_hand": "tab:purple", "right_hand": "tab:blue"}
+
+
+def static_vs_variable_figure(runs: Mapping[str, RunSeries], goal_margin: float) -> Figure:
+    """A small Figs. 3(c)–5(c): the runs of one scenario on shared axes, static solid, variable
+    dashed, one colour per hand.
+
+    Rows: each hand's distance to its goal against the goal margin; its task error ‖ε‖ (eq. 3's
+    ε, reference minus position); the commanded CoP's margin inside the polygon of support
+    (below zero it is outside); the largest foot tilt against the 5° at which balance is lost.
+
+    Args:
+        runs: a weighting ('static', 'variable') → that run's series.
+        goal_margin: the distance within which a goal is reached, m.
+    """
+    figure, (ax_d, ax_e, ax_c, ax_f) = plt.subplots(4, 1, figsize=(6, 6.4), sharex=True,
+                                                    layout="constrained")
+    for weights, series in runs.items():
+        style = WEIGHTING_STYLES[weights]
+        for hand, distance in series.distance_to_goal.items():
+            label = f"{weights}, {hand.replace('_', ' ')}"
+            ax_d.plot(series.t, distance * 100, style, color=HAND_COLORS[hand], label=label)
+            ax_e.plot(series.t, series.task_error[hand] * 100, style, color=HAND_COLORS[hand],
+                      label=label)
+        ax_c.plot(series.t, series.cop_margin_m * 100, style, color="k", label=weights)
+        ax_f.plot(series.t, series.foot_tilt_deg, style, color="k", label=weights)
+    for ax, limit, label in ((ax_d, goal_margin * 100, "goal margin"),
+                             (ax_c, 0.0, "edge of the support"),
+                             (ax_f, MAX_FOOT_TILT_DEG, "balance lost")):
+        ax.axhline(limit, color="tab:red", ls=":", lw=1.0, label=label)
+    ax_d.set(ylabel="distance to\ngoal [cm]", yscale="log")
+    ax_e.set(ylabel="task error\n‖ε‖ [cm]")
+    ax_c.set(ylabel="CoP margin\n[cm]")
+    ax_f.set(ylabel="foot tilt [°]", xlabel="time [s]")
+    for ax in (ax_d, ax_e, ax_c, ax_f):
+        ax.legend(fontsize=6, ncol=2, loc="best")
     return figure
