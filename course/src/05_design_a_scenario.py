@@ -48,8 +48,8 @@ print(f"the grader runs scenarios of at most {MAX_DURATION:g} s")
 #
 # Set `answer` to the text of your scenario: edit a copy of `TEMPLATE` (for instance with
 # `TEMPLATE.replace(...)`) or write your own. The grader reads it with
-# `vmwbc.runs.scenario.load_scenario`, which names any bad key or value, then runs it with static
-# weights and, if those fail, with variable weights (a few seconds each).
+# `vmwbc.runs.scenario.load_scenario`, which names any bad key or value, then runs it twice, with
+# static and with variable weights (a few seconds each), and says what both runs did.
 
 # %% tags=["solution"]
 answer = '''
@@ -95,7 +95,15 @@ grade_scenario(answer)
 # at the goal the weight recovers and the hand gets there.
 
 # %% [markdown] tags=["exercise"]
-# **After each try**, read the grader's numbers for both runs: each hand's closest approach and
-# when it reached its goal, the largest foot tilt and the smallest CoP margin. A design that works
-# has static weights lose a goal or the balance *between* the waypoints, where variable weights
-# let the hand give way, while both weightings can still reach the goal itself.
+# **After each try**, the grader's verdict is followed by one line per run, static then variable,
+# whatever the verdict: for each hand, whether it reached its goal and when, its closest approach
+# to the goal and when it came, and its peak task error $\lVert\varepsilon\rVert$ (the reference
+# minus the hand's position) and when; then the balance: kept, or lost because the robot fell
+# (and when) or because the commanded CoP left the polygon of support, with the largest foot tilt
+# and the smallest CoP margin. Below it, a figure draws the two runs on shared time axes, static
+# solid and variable dashed: each hand's distance to its goal against the goal margin, its task
+# error, the CoP margin against the edge of the support, and the foot tilt against the tilt at
+# which balance is lost. A design that works has static weights lose a goal or the balance
+# *between* the waypoints, where variable weights let the hand give way, while both weightings
+# can still reach the goal itself: compare when the static run goes wrong with when the task
+# error is at its peak.
