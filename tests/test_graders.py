@@ -21,7 +21,7 @@ from vmwbc.course import (
     grade_weight_bounds,
     grade_weights,
 )
-from vmwbc.course.scenario_design import TEMPLATE, Run
+from vmwbc.course.scenario_design import PAPER_SETTINGS, TEMPLATE, Run
 from vmwbc.runs.monitor import RunSeries
 from vmwbc.views.figures import static_vs_variable_figure
 from vmwbc.wbc.constraints import friction_cones
@@ -309,7 +309,7 @@ def test_every_grader_has_a_catalogue_of_at_least_six_wrong_answers(grader):
 
 # --- Exercise 5: the scenario ----------------------------------------------------------------
 
-GOAL_MARGIN = 0.03
+GOAL_MARGIN = PAPER_SETTINGS["goal_margin"]
 
 
 def _run(closest, closest_at, peak, peak_at, tilt=0.4, margin=0.012, lost=False, start=0.16):
@@ -449,6 +449,13 @@ def test_the_scenario_grader_names_the_run_that_failed():
     feedback = grade_scenario(TEMPLATE, run=run)
     assert not feedback.passed and "the variable run failed" in feedback.message, feedback
     assert "QP exploded" in feedback.message
+
+
+def test_the_scenario_grader_refuses_a_run_without_a_control_step():
+    short = TEMPLATE.replace("[0.0, 2.0]", "[0.0, 0.001]").replace("extra_time = 0.5 ",
+                                                                    "extra_time = 0.0 ")
+    feedback = grade_scenario(short)  # a real run: it makes no step at all
+    assert not feedback.passed and "shorter than one control step" in feedback.message, feedback
 
 
 def test_the_scenario_figure_draws_the_series_it_is_given():

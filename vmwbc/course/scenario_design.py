@@ -94,7 +94,7 @@ class ScenarioFeedback(Feedback):
     """A verdict on a scenario with the two runs it was judged on. A notebook shows the verdict,
     then :func:`~vmwbc.views.figures.static_vs_variable_figure` of the runs."""
 
-    runs: dict[str, Run] = field(default_factory=dict, compare=False, kw_only=True)
+    runs: dict[str, Run] = field(compare=False, kw_only=True)
 
     def _ipython_display_(self) -> None:
         from IPython.display import Image, display
@@ -196,6 +196,10 @@ def grade_scenario(answer: Any, run: Runner = simulate) -> Feedback:
         except Exception as error:  # a run that cannot even start says so, it does not raise
             return not_yet(EXERCISE, f"the {weights} run failed: {type(error).__name__}: "
                                      f"{error}")
+        if not len(runs[weights].series.t):
+            return not_yet(EXERCISE, f"the scenario lasts {scenario.duration:g} s, shorter than "
+                                     f"one control step ({1 / scenario.control_rate:g} s): "
+                                     "nothing was run")
     static, variable = (runs[weights].metrics for weights in ("static", "variable"))
     if succeeded(static):
         verdict = not_yet(EXERCISE, "static weights already succeed: the tasks do not conflict "

@@ -3,7 +3,8 @@
 The paper judges a run by the hands' distances to their goals (a goal is reached within 3.0 cm)
 and, for the balance perturbation, by the CoP against the polygon of support (Figs. 3–5(c)).
 :class:`RunMonitor` turns each control step into a :class:`StepSample` of those quantities, keeps
-the extremes for the run's metrics, and says when the robot has fallen.
+the extremes for the run's metrics, and says when the robot has fallen; :class:`RunSeries`
+turns a run's samples into time series.
 
 The CoP judged against the polygon of support is the one the QP *commands*, the CoP of its contact
 wrenches :math:`w_e`: the measured CoP is a weighted mean of the contact points, so it can never

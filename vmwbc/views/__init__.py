@@ -4,7 +4,7 @@ from vmwbc.exports import lazy_exports
 
 _MODULES = {
     "explore": ["draw_fig1", "fig1_sliders"],
-    "figures": ["fig1_variance_and_weights", "scenario_figure"],
+    "figures": ["fig1_variance_and_weights", "scenario_figure", "static_vs_variable_figure"],
     "notebook": ["notebook_viewer", "show_recordings"],
     "recording": ["Recorder", "file_recording"],
     "snapshot": ["recording_figure"],
