@@ -3,7 +3,8 @@
 The paper judges a run by the hands' distances to their goals (a goal is reached within 3.0 cm)
 and, for the balance perturbation, by the CoP against the polygon of support (Figs. 3–5(c)).
 :class:`RunMonitor` turns each control step into a :class:`StepSample` of those quantities, keeps
-the extremes for the run's metrics, and says when the robot has fallen.
+the extremes for the run's metrics, and says when the robot has fallen; :class:`RunSeries`
+turns a run's samples into time series.
 
 The CoP judged against the polygon of support is the one the QP *commands*, the CoP of its contact
 wrenches :math:`w_e`: the measured CoP is a weighted mean of the contact points, so it can never
@@ -70,6 +71,39 @@ def hand_series(samples: Sequence[StepSample], hand: str, field: str) -> np.ndar
     """One hand task's ``field`` of :class:`HandSample` (``weights``, ``error``,
     ``distance_to_goal``, ``active``…) at every sample, one row per control step."""
     return np.array([getattr(sample.hands[hand], field) for sample in samples])
+
+
+@dataclass(frozen=True)
+class RunSeries:
+    """A run's samples as time series, one value per control step: what a small figure of the
+    run draws and what the metrics keep only the extremes of.
+
+    Attributes:
+        t: the control instants, s.
+        distance_to_goal: per hand, its distance to its goal, m.
+        task_error: per hand, the norm of its task error ‖ε‖ (reference minus hand position), m.
+        cop_margin_m: the commanded CoP's margin inside the polygon of support (< 0 outside), m.
+        foot_tilt_deg: the larger of the two soles' tilts, degrees.
+    """
+
+    t: np.ndarray
+    distance_to_goal: dict[str, np.ndarray]
+    task_error: dict[str, np.ndarray]
+    cop_margin_m: np.ndarray
+    foot_tilt_deg: np.ndarray
+
+    @classmethod
+    def from_samples(cls, samples: Sequence[StepSample]) -> RunSeries:
+        """The series of a run's samples (``run_scenario(...).samples``)."""
+        hands = samples[0].hands if samples else {}
+        return cls(
+            t=sample_times(samples),
+            distance_to_goal={hand: hand_series(samples, hand, "distance_to_goal")
+                              for hand in hands},
+            task_error={hand: np.linalg.norm(hand_series(samples, hand, "error"), axis=1)
+                        for hand in hands},
+            cop_margin_m=np.array([sample.cop_margin_m for sample in samples]),
+            foot_tilt_deg=np.array([sample.max_foot_tilt_deg for sample in samples]))
 
 
 def foot_tilt_deg(rotation: np.ndarray) -> float:
