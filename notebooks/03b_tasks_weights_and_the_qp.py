@@ -1,0 +1,507 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 03b — Tasks, weights and the QP: the cost of eq. 4, and one solve
+#
+# *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §II-A (eqs. 2–4), §II-C (the weights $W_i$ of eq. 6) and §III (the simulated 32-DoF iCub).*
+#
+# Lesson 03a built the constraints of eq. 4,
+#
+# $$\underset{\mathbb{X}}{\operatorname{argmin}}\ \frac12 \sum_{i=1}^{n_T} w_i T_i + w_0 T_0 \quad\text{subject to}\quad G\mathbb{X} \preceq \mathbf{h},\quad A\mathbb{X} = \mathbf{b}, \qquad (4)$$
+#
+# over $\mathbb{X} = [\ddot q, \mathbf{w}_e, \boldsymbol\tau]$: the equations of motion and the rigid contacts, friction cones, the CoP inside each sole, torque and joint limits. This lesson writes its **cost**, then solves it once and reads the solution.
+#
+# In this lesson you will:
+#
+# 1. set up the tasks of a two-hand reach and the model at one state;
+# 2. write a hand task's **term** (eq. 2 with $\xi^*$ of eq. 3), and see the slip in the paper's eq. 2;
+# 3. write the balance tasks' terms, after three short primers: the linear inverted pendulum, its $\omega$, and the capture point;
+# 4. see the weights $W_i$ **enter once**, and why the regularisation $T_0$ is needed;
+# 5. **solve once** and inspect the solution: the dynamics residual, the contact forces, the active inequality rows;
+# 6. **trade one task against another** by changing one hand's weight.
+#
+# An optional appendix compares the two ways `vmwbc` solves the same problem: the readable cvxpy formulation, and the fast dense path. No simulation runs here: everything happens at one (or two) states of the model.
+
+# %%
+from itertools import pairwise
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pinocchio as pin
+from IPython.display import Markdown, display
+
+from vmwbc import ControllerSettings, Scenario, WholeBodyQP, load_posture, load_robot
+from vmwbc.frames import GRAVITY
+from vmwbc.runs.runner import balance_tasks, hand_tasks
+from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
+from vmwbc.wbc import dense_qp
+from vmwbc.wbc.layout import joint_selection
+from vmwbc.wbc.tasks import sole_wrench_to_world
+
+np.set_printoptions(precision=4, suppress=True)
+
+
+def clean(x):
+    # x rounded for printing, without the sign of a rounded-away -0
+    return np.round(x, 4) + 0.0
+
+
+def blocks_of(solution):
+    # the three blocks of X in a solution, by name
+    return {"qdd": solution.qdd, "wrench": solution.wrench, "tau": solution.tau}
+
+
+# %% [markdown]
+# ## 1. The tasks, and the model at one state
+#
+# We take a two-hand reaching task in the spirit of the **constrained configuration** scenario (§III-A), written down here rather than read from `data/scenarios/` so that this lesson's numbers do not move when the scenario files are tuned. It is a `Scenario` like the ones the files hold, and its tasks are built exactly as `vmwbc.runs.runner` builds them:
+#
+# - `hand_tasks`: the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
+# - `balance_tasks`: the waist height task of §III-A (static weight 1), CoP balancing (weight 1) and a posture task (weight $10^{-4}$) that only decides what the others leave free.
+#
+# `WholeBodyQP(robot, tasks, settings)` builds eq. 4 for them, with the constraints of lesson 03a (here with the hard sole CoP limits, as `run_scenario` sets them for this scenario). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
+
+# %%
+def reach(name, side):
+    # a hand task: an intermediate waypoint at 3.0 s, the goal far forward at 6.0 s (β = 1)
+    return HandTaskSpec(name, times=np.array([0.0, 3.0, 6.0]),
+                        waypoints=np.array([[0.40, side * 0.25, 0.75], [0.55, side * 0.20, 0.78]]),
+                        via=None, beta=1.0, kp=40.0, kd=12.6)
+
+scenario = Scenario(
+    name="notebook_reach", title="two-hand reach (lesson 03b)", claims="constrained_configuration",
+    path=Path("notebooks/03b_tasks_weights_and_the_qp.ipynb"),
+    hands=(reach("left_hand", +1.0), reach("right_hand", -1.0)),
+    balance=BalanceSpec(waist_height_weight=1.0, cop_weight=1.0, cop_limits=True, posture_kp=10.0),
+    control_rate=200.0, goal_margin=0.03, max_scaled_variance=0.99, deactivate_at_goal=False,
+    shared_normalizer=True, extra_time=1.0)
+robot = load_robot()
+q0 = robot.standing_configuration(load_posture())
+v0 = np.zeros(robot.nv)
+hands = hand_tasks(scenario, robot, q0, "variable")
+balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
+                        scenario.balance.cop_weight, scenario.balance.posture_kp)
+tasks = [*hands, *balance]
+settings = ControllerSettings(cop_limits=scenario.balance.cop_limits)   # as run_scenario does
+qp = WholeBodyQP(robot, tasks, settings)
+layout, soles = qp.layout, qp.soles
+state = qp.dynamics(q0, v0)
+M, h = state.mass_matrix, state.nonlinear_effects
+J_c = np.vstack([state.frames[s].jacobian_local for s in soles])        # as in lesson 03a
+S = joint_selection(robot.nv, robot.na)
+print("tasks:", ", ".join(task.name for task in tasks))
+print("frames computed:", ", ".join(state.frames), f"; X has {layout.size} entries")
+
+# %% [markdown]
+# ## 2. A task's term (eqs. 2–3)
+#
+# A motion task asks the acceleration of a frame to follow a reference acceleration $\xi_i^*$, given by a feedforward PD controller (eq. 3):
+#
+# $$\xi_i^* = \xi_{des_i} + K_p \epsilon_i + K_d \dot\epsilon_i \qquad (3)$$
+#
+# with $\xi_{des}$ the trajectory's acceleration, $\epsilon = r_{des}(t) - p(q)$ the position error and $\dot\epsilon$ its rate.
+#
+# **A slip in the paper's eq. 2.** The paper prints the task error as
+#
+# $$T_i(\mathbf{q}, \dot{\mathbf{q}}, \xi_i^*, \mathbb{X}) = \left\| \left(J_i(\mathbf{q})\dot{\mathbf{q}} + \dot{J}_i(\mathbf{q}, \dot{\mathbf{q}})\dot{\mathbf{q}} - \xi_i^* \right) \right\|^2, \qquad (2,\ \text{as printed})$$
+#
+# whose first term, $J_i\dot q$, is the frame's *velocity*. That cannot be meant: the next sentence calls $T_i$ "an acceleration task error", $\xi_i^*$ is "the reference task-space acceleration", and $J_i \dot q$ does not contain the unknown $\mathbb{X}$ at all, so the QP could not change it. Differentiating the frame's velocity $J_i\dot q$ gives its acceleration $J_i\ddot q + \dot J_i\dot q$, and that is what `vmwbc` uses ([Conventions](../README.md#weights-once)):
+#
+# $$T_i = \left\lVert J_i \ddot q + \dot J_i \dot q - \xi_i^* \right\rVert^2_{W_i},$$
+#
+# weighted per DoF by the diagonal $W_i$ of eq. 6 (the $w_i$ of eq. 4, one per DoF). Each task returns it as a `TaskTerm`: the block of 𝕏 it acts on, a matrix $A_i$, a target $b_i$ and the diagonal of $W_i$, meaning
+#
+# $$T_i = (A_i \mathbb{X}_{block} - b_i)^T W_i (A_i \mathbb{X}_{block} - b_i), \qquad A_i = J_i,\ \ b_i = \xi_i^* - \dot J_i \dot q.$$
+#
+# We rebuild the left hand's term by hand at $t = 1.5$ s. At our state the robot is still at rest while the references have already moved on for 1.5 s: the hands lag their trajectories, as they do in the paper's experiments where errors accumulate.
+
+# %%
+t = 1.5
+left, right = hands
+frame = state.frames[left.frame]
+desired = left.reference(t)                                   # r_des, ṙ_des, r̈_des = ξ_des
+epsilon = desired.position - frame.placement.translation
+epsilon_rate = desired.velocity - frame.velocity_world[:3]
+xi_star = desired.acceleration + left.kp * epsilon + left.kd * epsilon_rate   # eq. 3
+
+term = left.term(state, t)
+assert term.block == "qdd"                                    # J q̈: the term acts on q̈
+np.testing.assert_array_equal(term.matrix, frame.jacobian_world[:3])
+np.testing.assert_allclose(term.target, xi_star - frame.drift_world[:3])
+np.testing.assert_allclose(term.weights, left.weighting(t))   # the diagonal of W_i, eq. 6
+print(f"K_p = {left.kp}, K_d = {left.kd};  A: {term.matrix.shape}, b: {term.target.shape},"
+      f" W: {clean(term.weights)}")
+
+# %% [markdown]
+# ## 3. The balance tasks
+#
+# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task of §III-C is different: it acts on the contact wrenches, and to read it we need a model of balance. Three short primers first.
+#
+# ### Primer: the linear inverted pendulum (LIP)
+#
+# Lump the whole robot into its centre of mass $c$, kept at a constant height $z_c$, carried from the CoP $p$ on the ground (lesson 03a) by a massless leg. The ground's force on it points from $p$ to $c$; its vertical part holds the weight, $F_z = m g$, so its horizontal part is $m g\,(c - p)/z_c$, and the horizontal motion of the CoM is
+#
+# $$\ddot c = \omega^2 (c - p), \qquad \omega = \sqrt{g / z_c}$$
+#
+# (horizontal $c$ and $p$, in the ground plane). It is linear, and unstable: the CoM accelerates *away* from the CoP, the more the further it is. $\omega$ (1/s) sets how fast; for the iCub $z_c$ is the height of its CoM standing.
+#
+# ### Primer: the capture point
+#
+# With the CoP held still, the LIP's solution is $c(t) - p = (c_0 - p)\cosh\omega t + (\dot c_0/\omega)\sinh\omega t$. Its diverging part has a name: the **capture point**
+#
+# $$\xi = c + \dot c/\omega,$$
+#
+# whose motion follows from the LIP: $\dot\xi = \dot c + \ddot c/\omega = \omega(\xi - p)$, while the CoM follows it stably, $\dot c = -\omega(c - \xi)$. So the capture point runs away from the CoP, and the CoM chases the capture point. If the CoP is put *on* the capture point, $\xi$ stays where it is and the CoM comes to rest above it: it is the point where the robot must press to stop. If it lies outside the polygon of support, no CoP can reach it, and the robot cannot stop without stepping. (This $\xi$ is not the $\xi_i^*$ of eq. 3, a reference acceleration; the two names come from two literatures.)
+#
+# The robot swaying forward at 0.3 m/s, its CoM above the CoP: the CoP kept under the CoM's starting point lets it run away; the CoP on the capture point stops it.
+
+# %%
+cop_task = balance.cop
+z_c = robot.center_of_mass(q0)[2]
+omega = np.sqrt(GRAVITY / z_c)
+assert np.isclose(cop_task.omega, omega)                      # the task's ω is the LIP's
+
+def lip_com(c0, c0_rate, p, t):
+    # the LIP's CoM (one horizontal axis) under a CoP held at p
+    return p + (c0 - p) * np.cosh(omega * t) + c0_rate / omega * np.sinh(omega * t)
+
+c0, c0_rate = 0.0, 0.3                                        # m, m/s
+xi0 = c0 + c0_rate / omega                                    # the capture point
+times = np.linspace(0.0, 1.5, 151)
+fig, ax = plt.subplots(figsize=(6, 3))
+for p, label in ((c0, "CoP at the CoM's start"), (xi0, "CoP on the capture point")):
+    ax.plot(times, lip_com(c0, c0_rate, p, times) * 100, label=label)
+ax.axhline(xi0 * 100, color="k", lw=0.8, ls=":", label="capture point ξ")
+ax.set(xlabel="t (s)", ylabel="CoM x (cm)", ylim=(-2, 3 * xi0 * 100))
+ax.legend(fontsize=8)
+plt.show()
+
+runaway = lip_com(c0, c0_rate, c0, 0.5) - c0
+settled = lip_com(c0, c0_rate, xi0, 1.5) - xi0
+np.testing.assert_allclose(lip_com(c0, c0_rate, xi0, times) - xi0,
+                           (c0 - xi0) * np.exp(-omega * times), atol=1e-12)   # ċ = −ω(c − ξ)
+display(Markdown(
+    f"The iCub's CoM stands at $z_c$ = {z_c:.3f} m, so $\\omega$ = {omega:.2f} s⁻¹"
+    f" (a time constant $1/\\omega$ of {1000 / omega:.0f} ms). At {c0_rate} m/s the capture point"
+    f" lies {xi0 * 100:.1f} cm ahead of the CoM. With the CoP at the CoM's start the CoM has gone"
+    f" {runaway * 100:.0f} cm after 0.5 s, and keeps accelerating; with the CoP on the capture point"
+    f" it is {abs(settled) * 1000:.2f} mm from it after 1.5 s, and closing in."))
+
+# %% [markdown]
+# ### The CoP task's term
+#
+# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$. The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$; divided by the robot's weight $mg$ ($\approx F_z$) it is in metres, and multiplied by $\omega^2$ it becomes the CoM acceleration that a CoP offset causes in the LIP, $\omega^2\,\delta p$: m/s², the units of the hand tasks, so that the weights compare like for like ([Conventions](../README.md#balance)).
+#
+# A CoP pinned to a fixed target $p_0$ cannot stop the CoM from running away (the primer). So $p_{ref}$ moves with the capture point,
+#
+# $$p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0) \quad\Rightarrow\quad \dot\xi = \omega(\xi - p_{ref}) = -k_\xi(\xi - p_0),$$
+#
+# which brings the capture point, and with it the CoM and the CoP, back to $p_0$ (the paper's (0, 0), the initial CoP). At rest over $p_0$, $p_{ref} = p_0$. We check the term on our state, and the rows of every term:
+
+# %%
+cop_term = cop_task.term(state, t)
+to_world = sole_wrench_to_world(state, soles)                          # local wrenches → [F; τ_O]
+x_ref, y_ref = cop_task.cop_reference(state)
+by_hand = np.array([-to_world[4] - x_ref * to_world[2], to_world[3] - y_ref * to_world[2]])
+np.testing.assert_allclose(cop_term.matrix, omega**2 / (robot.total_mass * GRAVITY) * by_hand)
+np.testing.assert_allclose(cop_task.capture_point(state), state.com[:2] + state.com_velocity[:2] / omega)
+assert cop_term.block == "wrench"
+
+costs, rows = qp.terms(state, t)
+for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
+    name = task if isinstance(task, str) else task.name
+    print(f"{name:13s} block {c.block:6s} {c.matrix.shape[0]:2d} rows,"
+          f" weights in [{c.weights.min():.2g}, {c.weights.max():.2g}]")
+
+# %% [markdown]
+# The last three terms are the regularisation $T_0$, one per block of 𝕏 (section 4).
+#
+# ## 4. The weights enter once, and $T_0$
+#
+# ### The weights enter once
+#
+# Eq. 4 sums $w_i T_i$; with per-DoF weights $W_i$ the term is $(A\mathbb{X} - b)^T W_i (A\mathbb{X} - b)$: **$W_i$ appears once, not squared** ([Conventions](../README.md#weights-once)). Written as a least-squares residual, it is $\lVert W_i^{1/2} (A\mathbb{X} - b)\rVert^2$: the cvxpy formulation folds $\sqrt{W_i}$ into its parameters for exactly this reason. Expanded, the term adds $A^T W_i A$ to the QP's Hessian and $-A^T W_i b$ to its gradient. A weight twice as large doubles the term's pull — not quadruples it.
+#
+# ### The regularisation $T_0$
+#
+# Tasks constrain few directions of 𝕏 (a hand task has 3 rows), so the task terms alone leave the cost flat along many directions: infinitely many minimisers. §II-A adds "a regularization task, $T_0$, … to ensure a unique optimization solution with $w_0 \ll w_i$". `vmwbc` uses the authors' values ([Conventions](../README.md#authors-numbers)), the weights printed above:
+#
+# $$w_0 T_0 = 10^{-7}\lVert\ddot q\rVert^2 + 10^{-9}\lVert\mathbf{w}_e\rVert^2 + 10^{-8}\lVert\boldsymbol\tau\rVert^2.$$
+#
+# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular (τ, for one, appears in no task at all); with it, it is positive definite, and the QP is strictly convex: one minimiser.
+
+# %%
+def hessian(terms):
+    # Σ A^T W A of the terms, over all of X
+    H = np.zeros((layout.size, layout.size))
+    for c in terms:
+        block = layout.block(c.block)
+        H[block, block] += c.matrix.T @ np.diag(c.weights) @ c.matrix    # W once
+    return H
+
+H_tasks, H_all = hessian(costs[:len(tasks)]), hessian(costs)
+rank = np.linalg.matrix_rank(H_tasks)
+smallest = np.linalg.eigvalsh(H_all).min()
+print(f"tasks only: rank {rank} of {layout.size};"
+      f" with T0: smallest eigenvalue {smallest:.1e}")
+assert rank < layout.size and smallest > 0.0
+
+# %% [markdown]
+# ## 5. One solve
+#
+# `qp.solve(state, t)` assembles all of the above and solves it (how, the appendix says). It returns a `QPSolution` with the three blocks of 𝕏 and a status.
+#
+# **The dynamics residual.** The solution must satisfy the equations of motion to machine precision, $M\ddot q + h - S^T\boldsymbol\tau - J_c^T\mathbf{w}_e \approx 0$, and keep the soles still.
+
+# %%
+solution = qp.solve(state, t)
+assert solution.success
+residual = M @ solution.qdd + h - S.T @ solution.tau - J_c.T @ solution.wrench
+drift = np.concatenate([state.frames[s].drift_local for s in soles])
+print("status:", solution.status)
+print(f"max |M q̈ + h − Sᵀτ − J_cᵀ w_e| below 1e-6: {np.abs(residual).max() < 1e-6}")
+assert np.abs(residual).max() < 1e-6
+assert np.abs(J_c @ solution.qdd + drift).max() < 1e-6        # the soles do not accelerate
+
+# %% [markdown]
+# The soles carry the robot: their normal forces add up to its weight plus what the vertical acceleration of its CoM asks for.
+
+# %%
+forces = solution.wrench.reshape(2, 6)
+for sole, w in zip(soles, forces, strict=True):
+    print(f"{sole}: f_z = {w[2]:6.1f} N")
+print(f"sum {forces[:, 2].sum():.1f} N, weight {robot.total_mass * GRAVITY:.1f} N")
+np.testing.assert_allclose(forces[:, 2].sum(), robot.total_mass * GRAVITY, rtol=0.05)
+
+
+# %% [markdown]
+# **Which inequalities are active?** A row of $G\mathbb{X} \preceq \mathbf{h}$ is *active* when it holds with equality: the solution is pressed against it, and without it the solution would be different. We evaluate every inequality group of `qp.terms` at the solution and name each row that has no slack left, after its group and its place in it.
+
+# %%
+def row_name(row, k):
+    # the name of row k of the inequality group `row`
+    if row.name in ("joint_limits", "torque_limits"):
+        side = "upper" if k < robot.na else "lower"
+        return f"{row.name}: {robot.joint_names[k % robot.na]} {side}"
+    if row.name == "friction":
+        face = ("f_z >= f_min", "f_x <= mu f_z", "-f_x <= mu f_z",
+                "f_y <= mu f_z", "-f_y <= mu f_z")[k % 5]
+        return f"friction: {soles[k // 5]} {face}"
+    edge = ("CoP x <= x+ (toe)", "CoP x >= x- (heel)", "CoP y <= y+", "CoP y >= y-")[k % 4]
+    return f"sole_cop: {soles[k // 4]} {edge}"
+
+def active_rows(qp, state, t, solution, tol=1e-7):
+    # the inequality rows that hold with equality at the solution, by name
+    x = blocks_of(solution)
+    active = []
+    for row in qp.terms(state, t)[1]:
+        if row.equality:
+            continue
+        slack = row.bound - sum(matrix @ x[block] for block, matrix in row.blocks.items())
+        assert slack.min() > -1e-6                                # every inequality holds
+        active += [row_name(row, k) for k in np.flatnonzero(slack < tol)]
+    return active
+
+n_inequality = sum(row.bound.size for row in rows if not row.equality)
+print("inequality rows:", n_inequality, "; active at this state:",
+      active_rows(qp, state, t, solution) or "none")
+
+# %% [markdown]
+# None: standing still, with the hands only a little behind their references, the robot is far from every limit, and the solution is decided by the tasks alone. To see constraints at work, take a second state: the same posture, but the body **swaying forward** at 0.3 m/s, feet still on the ground — the velocity $\dot q$ of least norm with $J_c \dot q = 0$ (soles at rest) and a CoM velocity of 0.3 m/s along x. The capture point is then ahead of the CoM (the primer), and the CoP task asks for a CoP ahead of it; the cell shows whether the hard sole CoP limits let it have it.
+
+# %%
+J_com = pin.jacobianCenterOfMass(robot.model, robot.data, q0)
+v_sway = np.linalg.lstsq(np.vstack([J_c, J_com]),
+                         np.concatenate([np.zeros(12), [0.3, 0.0, 0.0]]), rcond=None)[0]
+sway = qp.dynamics(q0, v_sway)
+assert np.abs(J_c @ v_sway).max() < 1e-12
+toe = robot.sole_corners["left_sole"][:, 0].max()
+print("CoM velocity:", clean(sway.com_velocity), " capture point (x, y):",
+      clean(cop_task.capture_point(sway)), " CoP the task asks for:",
+      clean(cop_task.cop_reference(sway)))
+
+sway_solution = qp.solve(sway, t)
+assert sway_solution.success
+active = active_rows(qp, sway, t, sway_solution)
+print("active rows:")
+for name in active:
+    print("   ", name)
+cop = cop_task.cop(sole_wrench_to_world(sway, soles) @ sway_solution.wrench)
+print("CoP of the solution (x, y):", clean(cop), f" toe at x = {toe:.4f}")
+assert any(name.startswith("sole_cop") for name in active)
+
+# %% [markdown]
+# The solution presses the soles' CoPs against the edges the cell lists: the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`, the balance-perturbation setting) the same QP places the CoP beyond the toes, which the real feet cannot do (lesson 03a's primer): the robot would start to tip over. We check it:
+
+# %%
+free = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=False))
+free_solution = free.solve(sway, t)
+assert free_solution.success
+free_cop = cop_task.cop(sole_wrench_to_world(sway, soles) @ free_solution.wrench)
+print("without the sole CoP rows, CoP (x, y):", clean(free_cop))
+print("beyond the toes:", bool(free_cop[0] > toe))
+assert free_cop[0] > toe
+
+
+# %% [markdown]
+# ## 6. Trading one task against another
+#
+# Task weights decide the compromise when tasks cannot all be met. Back at the standing state, we scale the **left hand's** weight by changing its β (eq. 6: weights $\propto 1/\beta$) and look at each task's remaining error $\lVert A_i\mathbb{X} - b_i\rVert$ (m/s² for the hands, the waist and the CoP, rad/s² for the posture), and at the weighted cost of all the other terms together. The hands share the torso and compete with balance and posture for the same joints.
+
+# %%
+def task_errors(qp, state, t, solution):
+    # ‖A_i x − b_i‖ of each task at the solution
+    x = blocks_of(solution)
+    errors = {}
+    for task in qp.tasks:
+        c = task.term(state, t)
+        errors[task.name] = float(np.linalg.norm(c.matrix @ x[c.block] - c.target))
+    return errors
+
+def weighted_cost(c, solution):
+    # ½ (A x − b)ᵀ W (A x − b) of one term
+    r = c.matrix @ blocks_of(solution)[c.block] - c.target
+    return 0.5 * float(r @ (c.weights * r))
+
+def trend(values):
+    # how a sequence moves from one entry to the next: "rises", "falls", or both in turn
+    moves = ["rises" if b > a else "falls" for a, b in pairwise(values)]
+    return moves[0] if len(set(moves)) == 1 else ", then ".join(moves)
+
+betas = (10.0, 1.0, 0.1)                 # left-hand weight ×0.1, ×1, ×10
+table, others = [], []
+for beta in betas:
+    left.weighting.beta = beta
+    sol = qp.solve(state, t)
+    table.append(task_errors(qp, state, t, sol))
+    others.append(sum(weighted_cost(c, sol) for c in qp.terms(state, t)[0][1:]))  # all but left
+left.weighting.beta = 1.0                # back to the scenario's β
+
+print("left weight ×" + "".join(f"{name:>13s}" for name in table[0]) + "   others' cost")
+for beta, errors, other in zip(betas, table, others, strict=True):
+    cells = "".join(f"{e:13.4f}" for e in errors.values())
+    print(f"{1 / beta:8.1f}    " + cells + f"{other:13.4f}")
+
+column = {name: [row[name] for row in table] for name in table[0]}
+assert column["left_hand"][0] > column["left_hand"][1] > column["left_hand"][2]   # its error falls
+assert others[0] < others[1] < others[2]                      # the rest of the cost rises
+display(Markdown(
+    f"Raising the left hand's weight from ×{1 / betas[0]:g} to ×{1 / betas[-1]:g} brings its error"
+    f" from {column['left_hand'][0]:.2f} to {column['left_hand'][-1]:.2f} m/s², and the weighted"
+    f" cost of all the other terms together {trend(others)}"
+    f" ({others[0]:.4f} → {others[-1]:.4f}). Task by task: "
+    + "; ".join(f"the error of `{name}` {trend(values)}"
+                f" ({values[0]:.4f} → {values[-1]:.4f})"
+                for name, values in column.items() if name != "left_hand") + "."))
+
+# %% [markdown]
+# Only the first two of these are a general property of a weighted sum (the cell asserts them): raising one term's weight can only lower that term's error and raise the rest of the cost. How that rest is shared among the other tasks depends on the state, and the line above says, from the table, which of them pay and which do not. This is the lever the paper pulls: with variable weights, a hand whose trajectory has high variance at that moment (small $W$) gives way to the other tasks, and takes its accuracy back at its waypoints.
+#
+# ## Summary
+
+# %%
+display(Markdown(f"""
+- **Cost**: each task's $(A\\mathbb{{X}} - b)^T W (A\\mathbb{{X}} - b)$, with $A = J$, $b = \\xi^* - \\dot J\\dot q$ and $\\xi^*$ the PD of eq. 3 — the acceleration $J\\ddot q + \\dot J\\dot q$, where the paper's eq. 2 prints $J\\dot q$ — and $W$ once, not squared.
+- **Balance**: the CoP task's error is the CoM acceleration a CoP offset causes in the linear inverted pendulum, $\\omega^2\\delta p$ with $\\omega = \\sqrt{{g/z_c}}$ = {omega:.2f} s⁻¹ here; its reference follows the capture point $\\xi = c + \\dot c/\\omega$, the point where the CoP must be for the CoM to stop.
+- **$T_0$** makes the minimiser unique: the task terms alone leave the Hessian of rank {rank} of {layout.size}; with $T_0$ its smallest eigenvalue is {smallest:.1e}.
+- **One solve** satisfies the dynamics to machine precision; standing still, {len(active_rows(qp, state, t, solution))} of the {n_inequality} inequality rows are active; swaying forward, {len(active)} are, all of them {" and ".join(sorted({name.split(":")[0] for name in active}))} rows.
+- **Weights set the compromise**: raising the left hand's weight from ×{1 / betas[0]:g} to ×{1 / betas[-1]:g} lowers its error and raises the rest of the cost; the right hand's error {trend(column["right_hand"])}, the waist height's {trend(column["waist_height"])}.
+"""))
+
+# %% [markdown]
+# **Next:** the scenarios of §III (notebooks 04–06), where this QP runs at 200 Hz on the simulated iCub with static and with variable weights.
+#
+# ## Appendix (optional): the cvxpy formulation, and the fast path
+#
+# *Engineering, not the paper: skip it on a first reading.* `vmwbc` solves eq. 4 in two ways from the *same* terms and rows:
+#
+# - `qp="cvxpy"` formulates the problem once in cvxpy over all the unknowns of 𝕏, with a `cp.Parameter` for every matrix so that each step only assigns values (cvxpy's DPP rules). It is the **readable specification**: `controller.problem` is eq. 4 as written, $\tfrac12\sum\lVert\sqrt{W_i}(A_i x - b_i)\rVert^2$ subject to the rows of lesson 03a.
+# - `qp="dense"` (the default) solves the **same problem with τ eliminated**, as dense matrices handed to DAQP directly.
+#
+# ### The fast path eliminates τ
+#
+# The 32 **actuated** rows of the equations of motion, $M_a\ddot q - J_{c,a}^T\mathbf{w}_e - \boldsymbol\tau = -h_a$ (the rows of $M$, $J_c^T$, $h$ below the 6 base rows), give the torques as an affine function of the other two blocks:
+#
+# $$\boldsymbol\tau = T\mathbf{y} + \mathbf{t}_0, \qquad \mathbf{y} = [\ddot q;\ \mathbf{w}_e],\quad T = [M_a,\ -J_{c,a}^T],\quad \mathbf{t}_0 = h_a.$$
+#
+# Substituting it wherever τ appears leaves a QP in $\mathbf{y}$ alone, with the same minimiser. A term on $\mathbb{X}_{q̈}$ or $\mathbb{X}_{w}$ is unchanged; a term $(A\boldsymbol\tau - b)^T W (A\boldsymbol\tau - b)$ on τ (only $T_0$ has one) becomes a term in $\mathbf{y}$ with $AT$ for $A$ and $b - A\mathbf{t}_0$ for $b$. What remains of $A\mathbb{X} = \mathbf{b}$ is the 6 base rows of the dynamics and the contact rows; the inequalities keep their number, the torque limits written through $T$: $\pm(T\mathbf{y} + \mathbf{t}_0) \le \boldsymbol\tau_{max}$. `dense_qp.assemble` returns the `DenseQP` in $\mathbf{y}$ and the `TorqueMap` $(T, \mathbf{t}_0)$; we rebuild both by hand.
+
+# %%
+problem, torque_map = dense_qp.assemble(qp.layout, costs, rows)
+n_y = layout.nv + layout.n_wrench                                         # y = [q̈; w_e]
+actuated = slice(robot.nv - robot.na, robot.nv)
+T_tau = np.hstack([M[actuated], -J_c.T[actuated]])                       # τ = T y + t0
+np.testing.assert_allclose(torque_map.matrix, T_tau)
+np.testing.assert_allclose(torque_map.offset, h[actuated])
+
+H_by_hand, f_by_hand = np.zeros((n_y, n_y)), np.zeros(n_y)
+for c in costs:
+    W = np.diag(c.weights)
+    if c.block == "tau":          # a term on τ, through τ = T y + t0
+        A_y = c.matrix @ T_tau
+        H_by_hand += A_y.T @ W @ A_y
+        f_by_hand -= A_y.T @ W @ (c.target - c.matrix @ h[actuated])
+    else:                         # q̈ and w_e are the two blocks of y, in the order of X
+        block = layout.block(c.block)
+        H_by_hand[block, block] += c.matrix.T @ W @ c.matrix              # A^T W A: W once
+        f_by_hand[block] -= c.matrix.T @ W @ c.target
+np.testing.assert_allclose(problem.hessian, H_by_hand, rtol=1e-12, atol=1e-12)
+np.testing.assert_allclose(problem.gradient, f_by_hand, rtol=1e-12, atol=1e-12)
+y = np.concatenate([solution.qdd, solution.wrench])                      # the fast path's unknowns
+np.testing.assert_allclose(torque_map.torques(y), solution.tau, atol=1e-9)
+print("T:", torque_map.matrix.shape, " H:", problem.hessian.shape, " A:", problem.eq_matrix.shape,
+      " G:", problem.ineq_matrix.shape)
+print(f"H in y (T0's τ part turned into 1e-8 TᵀT): smallest eigenvalue"
+      f" {np.linalg.eigvalsh(problem.hessian).min():.1e}")
+assert np.linalg.eigvalsh(problem.hessian).min() > 0.0                   # DAQP needs H > 0
+
+# %% [markdown]
+# ### The two paths agree
+#
+# The cvxpy problem has all of 𝕏 and all the equality rows; the fast path has 32 unknowns and 32 equality rows fewer, the same inequalities. On both states, we compare the torques. (How much faster the fast path is, `vmwbc bench` measures on your machine: this lesson does not time anything.)
+
+# %%
+reference = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=scenario.balance.cop_limits,
+                                                         qp="cvxpy"))
+sizes = reference.problem.size_metrics
+print("cvxpy problem:", sizes.num_scalar_variables, "variables,",
+      sizes.num_scalar_eq_constr, "equality and", sizes.num_scalar_leq_constr,
+      "inequality constraints")
+print("constraints:", [f"{type(c).__name__} {c.shape[0]}" for c in reference.problem.constraints])
+print("DPP (parameters only re-assigned each step):", reference.problem.is_dcp(dpp=True))
+print("fast path:", problem.hessian.shape[0], "variables,", problem.eq_bound.size, "equality and",
+      problem.ineq_bound.size, "inequality constraints")
+assert (sizes.num_scalar_variables, sizes.num_scalar_eq_constr, sizes.num_scalar_leq_constr) == (
+    layout.size, problem.eq_bound.size + robot.na, problem.ineq_bound.size)
+assert problem.hessian.shape[0] == layout.size - robot.na
+
+for label, s in (("standing", state), ("swaying", sway)):
+    dense, ref = qp.solve(s, t), reference.solve(s, t)
+    assert dense.success and ref.success
+    gap = np.abs(dense.tau - ref.tau).max() / np.linalg.norm(ref.tau)
+    print(f"{label}: max |τ_dense − τ_cvxpy| / ‖τ‖ <= 1e-6: {gap <= 1e-6}")
+    assert gap <= 1e-6
+
+# %% [markdown]
+# And cvxpy's optimal value is the cost written with $W_i$ once: $\tfrac12\sum_i (A_i x - b_i)^T W_i (A_i x - b_i)$ over every term, $T_0$ included.
+
+# %%
+ref = reference.solve(state, t)
+cost = sum(weighted_cost(c, ref) for c in costs)
+np.testing.assert_allclose(reference.problem.value, cost, rtol=1e-9)
+print("cvxpy's objective = ½ Σ (A x − b)ᵀ W (A x − b):",
+      bool(np.isclose(reference.problem.value, cost)))
