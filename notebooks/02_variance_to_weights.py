@@ -354,4 +354,4 @@ fig1_sliders()
 # - **Static weights** are the same map with zero variance, $W = I/\beta$; variable weights are never above them.
 # - **Two hands with offset timings** peak at different instants: the right hand's weight returns to full slightly before the left's.
 #
-# **Next:** `03_whole_body_qp` — where these weights enter the whole-body QP of eq. 4, once, as $W$ (not $W^2$).
+# **Next:** `03a_floating_base_and_contacts`, the constraints of the whole-body QP of eq. 4, then `03b_tasks_weights_and_the_qp`, where these weights enter its cost, once, as $W$ (not $W^2$).

@@ -16,7 +16,7 @@
 # %% [markdown]
 # # Exercise 3 — The cost term of one hand task
 #
-# *§II-A, eqs. 2–4. Lesson: `notebooks/03_whole_body_qp` §5.*
+# *§II-A, eqs. 2–4. Lesson: `notebooks/03b_tasks_weights_and_the_qp` §2 and §4.*
 #
 # Every task of the whole-body QP adds one weighted least-squares term to its cost:
 #

@@ -16,7 +16,7 @@
 # %% [markdown]
 # # Exercise 4 — The friction-cone rows of one sole
 #
-# *§II-A, eq. 4 ($G\mathbb{X} \preceq \mathbf{h}$). Lesson: `notebooks/03_whole_body_qp` §4.*
+# *§II-A, eq. 4 ($G\mathbb{X} \preceq \mathbf{h}$). Lesson: `notebooks/03a_floating_base_and_contacts` §4.*
 #
 # A sole in contact exerts a wrench $w = [f_x, f_y, f_z, m_x, m_y, m_z]$ on the robot, in the
 # sole's own frame ($z$ is the normal). The ground can only **push** ($f_z \ge f_{min}$, with

@@ -16,7 +16,7 @@
 # %% [markdown]
 # # Exercise 5 — Design a scenario where static weights fail and variable weights succeed
 #
-# *§III–IV. Lesson: `notebooks/03_whole_body_qp`, and the scenarios of `data/scenarios/`.*
+# *§III–IV. Lesson: `notebooks/03a_floating_base_and_contacts` and `03b_tasks_weights_and_the_qp`, and the scenarios of `data/scenarios/`.*
 #
 # The paper's point is a comparison. With **static** weights ($W = I/\beta$ all along) a task that
 # cannot be met drags the rest of the body with it; with **variable** weights it gives way where
