@@ -197,7 +197,7 @@ print("equality rows in all:", dynamics_rows.bound.size + contact_rows.bound.siz
 #
 # ### Friction cones
 #
-# The ground can push but not pull, and friction holds only within a cone: with $f = [f_x, f_y, f_z]$ in the sole frame ($z$ the normal), $f_z \ge f_{min}$ and $\lVert f_{xy}\rVert \le \mu f_z$. The cone is not linear; a QP takes linear rows only, so the library replaces it by a pyramid
+# The ground can push but not pull, and friction holds only within a cone: with $f = [f_x, f_y, f_z]$ in the sole frame ($z$ the normal), $f_z \ge f_{min}$ and $\lVert f_{xy}\rVert \le \mu f_z$, with $\mu$ the friction coefficient and $f_{min}$ a least normal force. The cone is not linear; a QP takes linear rows only, so the library replaces it by a pyramid
 #
 # $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z,$$
 #

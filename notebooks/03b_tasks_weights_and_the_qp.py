@@ -28,7 +28,7 @@
 #
 # 1. set up the tasks of a two-hand reach and the model at one state;
 # 2. write a hand task's **term** (eq. 2 with $\xi^*$ of eq. 3), and see the slip in the paper's eq. 2;
-# 3. write the balance tasks' terms, after three short primers: the linear inverted pendulum, its $\omega$, and the capture point;
+# 3. write the balance tasks' terms, after two short primers: the linear inverted pendulum and the capture point;
 # 4. see the weights $W_i$ **enter once**, and why the regularisation $T_0$ is needed;
 # 5. **solve once** and inspect the solution: the dynamics residual, the contact forces, the active inequality rows;
 # 6. **trade one task against another** by changing one hand's weight.
@@ -113,7 +113,7 @@ print("frames computed:", ", ".join(state.frames), f"; X has {layout.size} entri
 #
 # $$\xi_i^* = \xi_{des_i} + K_p \epsilon_i + K_d \dot\epsilon_i \qquad (3)$$
 #
-# with $\xi_{des}$ the trajectory's acceleration, $\epsilon = r_{des}(t) - p(q)$ the position error and $\dot\epsilon$ its rate.
+# with $r_{des}(t)$ the task's trajectory, $\xi_{des} = \ddot r_{des}$ its acceleration, $\epsilon = r_{des}(t) - p_i(q)$ the error of the frame's position $p_i(q)$, $\dot\epsilon$ its rate, and $K_p$, $K_d$ the PD gains.
 #
 # **A slip in the paper's eq. 2.** The paper prints the task error as
 #
@@ -153,7 +153,7 @@ print(f"K_p = {left.kp}, K_d = {left.kd};  A: {term.matrix.shape}, b: {term.targ
 #
 # ### Primer: the linear inverted pendulum (LIP)
 #
-# Lump the whole robot into its centre of mass $c$, kept at a constant height $z_c$, carried from the CoP $p$ on the ground (lesson 03a) by a massless leg. The ground's force on it points from $p$ to $c$; its vertical part holds the weight, $F_z = m g$, so its horizontal part is $m g\,(c - p)/z_c$, and the horizontal motion of the CoM is
+# Lump the whole robot into its centre of mass $c$, kept at a constant height $z_c$, carried from the CoP $p$ on the ground (lesson 03a) by a massless leg. The ground's force on it points from $p$ to $c$; its vertical part holds the weight, $F_z = m g$ ($m$ the robot's mass, $g$ = 9.81 m/s²), so its horizontal part is $m g\,(c - p)/z_c$, and the horizontal motion of the CoM is
 #
 # $$\ddot c = \omega^2 (c - p), \qquad \omega = \sqrt{g / z_c}$$
 #
@@ -167,7 +167,7 @@ print(f"K_p = {left.kp}, K_d = {left.kd};  A: {term.matrix.shape}, b: {term.targ
 #
 # whose motion follows from the LIP: $\dot\xi = \dot c + \ddot c/\omega = \omega(\xi - p)$, while the CoM follows it stably, $\dot c = -\omega(c - \xi)$. So the capture point runs away from the CoP, and the CoM chases the capture point. If the CoP is put *on* the capture point, $\xi$ stays where it is and the CoM comes to rest above it: it is the point where the robot must press to stop. If it lies outside the polygon of support, no CoP can reach it, and the robot cannot stop without stepping. (This $\xi$ is not the $\xi_i^*$ of eq. 3, a reference acceleration; the two names come from two literatures.)
 #
-# The robot swaying forward at 0.3 m/s, its CoM above the CoP: the CoP kept under the CoM's starting point lets it run away; the CoP on the capture point stops it.
+# The robot swaying forward at 0.3 m/s, its CoM starting above the CoP: the CoP kept under the CoM's starting point lets it run away; the CoP on the capture point stops it.
 
 # %%
 cop_task = balance.cop
@@ -204,13 +204,14 @@ display(Markdown(
 # %% [markdown]
 # ### The CoP task's term
 #
-# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$. The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$; divided by the robot's weight $mg$ ($\approx F_z$) it is in metres, and multiplied by $\omega^2$ it becomes the CoM acceleration that a CoP offset causes in the LIP, $\omega^2\,\delta p$: m/s², the units of the hand tasks, so that the weights compare like for like ([Conventions](../README.md#balance)).
+# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$. The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$; divided by the robot's weight $mg$ ($\approx F_z$) it is in metres, and multiplied by $\omega^2$ it becomes the CoM acceleration that a CoP offset $\delta p$ causes in the LIP, $\omega^2\,\delta p$: m/s², the units of the hand tasks, so that the weights compare like for like ([Conventions](../README.md#balance)).
 #
 # A CoP pinned to a fixed target $p_0$ cannot stop the CoM from running away (the primer). So $p_{ref}$ moves with the capture point,
 #
 # $$p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0) \quad\Rightarrow\quad \dot\xi = \omega(\xi - p_{ref}) = -k_\xi(\xi - p_0),$$
 #
-# which brings the capture point, and with it the CoM and the CoP, back to $p_0$ (the paper's (0, 0), the initial CoP). At rest over $p_0$, $p_{ref} = p_0$. We check the term on our state, and the rows of every term:
+# with $k_\xi$ (1/s, `capture_point_gain`) the rate at which the capture point is brought back,
+# and so the CoM and the CoP with it, to $p_0$ (the paper's (0, 0), the initial CoP). At rest over $p_0$, $p_{ref} = p_0$. We check the term on our state, and the rows of every term:
 
 # %%
 cop_term = cop_task.term(state, t)
@@ -219,7 +220,11 @@ x_ref, y_ref = cop_task.cop_reference(state)
 by_hand = np.array([-to_world[4] - x_ref * to_world[2], to_world[3] - y_ref * to_world[2]])
 np.testing.assert_allclose(cop_term.matrix, omega**2 / (robot.total_mass * GRAVITY) * by_hand)
 np.testing.assert_allclose(cop_task.capture_point(state), state.com[:2] + state.com_velocity[:2] / omega)
+p_0, k_xi = cop_task.reference, cop_task.capture_point_gain
+np.testing.assert_allclose(cop_task.cop_reference(state),
+                           p_0 + (1 + k_xi / omega) * (cop_task.capture_point(state) - p_0))
 assert cop_term.block == "wrench"
+print(f"p_0 = {clean(p_0)} m (the CoM standing, projected), k_ξ = {k_xi} 1/s")
 
 costs, rows = qp.terms(state, t)
 for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
