@@ -50,11 +50,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from vmwbc import (
-    Recorder,
     check_claims,
-    file_recording,
     load_robot,
     load_scenario,
+    recorded_runs,
     run_scenario,
     scenario_figure,
     show_recordings,
@@ -83,23 +82,14 @@ verdicts = Verdicts()   # each sentence's verdict, said under its cell from the 
 
 # %%
 scenario = load_scenario("balance_perturbation")
-print(f"{scenario.title}: {scenario.duration:g} s at {scenario.control_rate:g} Hz,"
-      f" goal margin {scenario.goal_margin * 100:g} cm")
-for spec in scenario.hands:
-    print(f"{spec.name}: β = {spec.beta:g}, waypoint times {spec.times} s,"
-          f" goal {spec.goal} m")
+print(scenario.describe())
 
 # %% [markdown]
 # The file's own comments say why the incompatibility occurs with these waypoints (they are
 # printed from the file, so they follow it when its waypoints change):
 
 # %%
-header = []
-for line in scenario.path.read_text(encoding="utf-8").splitlines():
-    if not line.startswith("#"):
-        break
-    header.append(line[2:])
-print("\n".join(header))
+print(scenario.comments())
 
 # %% [markdown]
 # **Predict, then run.** Under static weights the hand weighs $1/\beta = 0.1$ against the CoP
@@ -118,21 +108,15 @@ prediction = None   # "yes" or "no"
 # $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
 # early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
 #
-# Each run is recorded by a `Recorder` into a Rerun file (`.rrd`) in `results/` beside the
-# notebook (git-ignored). Both runs take a while: the whole scenario is simulated, step by step.
+# `recorded_runs(scenario, OUT)` makes both runs, each recorded by a `Recorder` into a Rerun file
+# (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored): for each weighting it calls
+# `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`, as notebook 00
+# does step by step. Both runs take a while: the whole scenario is simulated, step by step.
 
 # %%
-runs = {}
-for weights in ("static", "variable"):
-    path = OUT / f"{scenario.name}_{weights}.rrd"
-    recorder = Recorder(file_recording(path, recording_name=f"{scenario.name}_{weights}"))
-    runs[weights] = run_scenario(scenario, weights, observers=[recorder])
-    metrics = runs[weights].metrics
-    print(f"{weights}: {metrics['status']} after {metrics['sim_time_s']:.2f} s,"
-          f" recording {path}")
-    for name, task in metrics["tasks"].items():
-        when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "missed"
-        print(f"  {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when}")
+runs = recorded_runs(scenario, OUT)
+for run in runs.values():
+    print(run.describe())
 static, variable = runs["static"].metrics, runs["variable"].metrics
 
 # %%

@@ -156,3 +156,23 @@ def test_a_runs_series_are_its_samples_by_step():
     np.testing.assert_array_equal(error[k], run.samples[k].hands["right_hand"].error)
     assert run.index_at(t[k] + 0.4 / scenario.control_rate) == k
     assert run.index_at(-1.0) == 0 and run.index_at(1e9) == len(run.samples) - 1
+
+
+def test_a_run_describes_how_it_ended_and_each_hands_reach():
+    run = run_scenario(load_scenario("workspace_violation"), "static", duration=0.3)
+    lines = run.describe().splitlines()
+    assert lines[0] == "static: completed after 0.30 s"
+    for line, (name, task) in zip(lines[1:], run.metrics["tasks"].items(), strict=True):
+        assert line == f"  {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, missed"
+
+
+def test_recorded_runs_makes_both_weightings_each_with_its_recording(tmp_path):
+    from vmwbc.views.recording import recorded_runs
+
+    scenario = load_scenario("workspace_violation")
+    short = scenario.with_time_scale(0.05)   # a 0.3 s trajectory, 1.3 s with extra_time
+    runs = recorded_runs(short, tmp_path)
+    assert list(runs) == ["static", "variable"]
+    for weights, run in runs.items():
+        assert run.metrics["weights"] == weights
+        verify(tmp_path / f"{scenario.name}_{weights}.rrd")

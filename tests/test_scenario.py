@@ -184,3 +184,15 @@ def test_a_bad_profile_or_torso_weight_is_refused_in_one_line(tmp_path, old, new
     message = str(error.value)
     assert message.startswith(f"{path}: {key}:") and expected in message
     assert "\n" not in message
+
+
+def test_a_scenario_describes_its_hands_and_gives_its_files_comments():
+    scenario = load_scenario("constrained_configuration")
+    lines = scenario.describe().splitlines()
+    assert lines[0].startswith(f"{scenario.title}: {scenario.duration:g} s at 200 Hz")
+    assert [line.split(":")[0] for line in lines[1:]] == [hand.name for hand in scenario.hands]
+    comments = scenario.comments().splitlines()
+    first = scenario.path.read_text(encoding="utf-8").splitlines()[0]
+    assert comments[0] == first.removeprefix("# ") and "Why the incompatibility occurs" in (
+        " ".join(comments))
+    assert not any(line.startswith(("#", "name =")) for line in comments)

@@ -114,6 +114,17 @@ class RunResult:
         """The index of the control step nearest the time ``t``."""
         return int(np.argmin(np.abs(self.times() - t)))
 
+    def describe(self) -> str:
+        """The run in a few lines: how it ended, then each hand's closest approach to its goal
+        and when it was reached."""
+        metrics = self.metrics
+        lines = [f"{metrics['weights']}: {metrics['status']} after {metrics['sim_time_s']:.2f} s"]
+        for name, task in metrics["tasks"].items():
+            when = (f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"]
+                    else "missed")
+            lines.append(f"  {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when}")
+        return "\n".join(lines)
+
 
 class BalanceTasks(NamedTuple):
     """The tasks that keep the robot standing while the hands work, by name."""

@@ -114,6 +114,25 @@ class Scenario:
         """A run lasts the longest trajectory plus ``extra_time``."""
         return max(hand.times[-1] for hand in self.hands) + self.extra_time
 
+    def describe(self) -> str:
+        """The scenario in a few lines: its duration, rate and goal margin, then each hand task's
+        β, waypoint times and goal."""
+        lines = [f"{self.title}: {self.duration:g} s at {self.control_rate:g} Hz, goal margin "
+                 f"{self.goal_margin * 100:g} cm"]
+        lines += [f"{hand.name}: β = {hand.beta:g}, waypoint times {hand.times} s, goal "
+                  f"{hand.goal} m" for hand in self.hands]
+        return "\n".join(lines)
+
+    def comments(self) -> str:
+        """The comments at the top of the scenario's file (why its waypoints are what they are),
+        without their ``#``."""
+        header = []
+        for line in self.path.read_text(encoding="utf-8").splitlines():
+            if not line.startswith("#"):
+                break
+            header.append(line[2:])
+        return "\n".join(header)
+
     def with_goal_offset(self, offset: np.ndarray) -> Scenario:
         """The same scenario with every hand's goal moved by ``offset`` (m)."""
         moved = []

@@ -6,7 +6,7 @@ _MODULES = {
     "explore": ["draw_fig1", "fig1_sliders"],
     "figures": ["fig1_variance_and_weights", "scenario_figure", "static_vs_variable_figure"],
     "notebook": ["notebook_viewer", "show_recordings"],
-    "recording": ["Recorder", "file_recording"],
+    "recording": ["Recorder", "file_recording", "recorded_runs"],
     "snapshot": ["recording_figure"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)

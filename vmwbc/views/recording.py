@@ -80,7 +80,8 @@ from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS, SOLES
 from vmwbc.model.support import support_polygon
 from vmwbc.runs.control_loop import ControlStep
 from vmwbc.runs.monitor import StepSample
-from vmwbc.runs.runner import RunEvent, RunSetup
+from vmwbc.runs.runner import WEIGHTINGS, RunEvent, RunResult, RunSetup, run_scenario
+from vmwbc.runs.scenario import Scenario
 from vmwbc.wbc.tasks import HandPositionTask
 
 AXES = ("x", "y", "z")
@@ -600,3 +601,20 @@ class Recorder:
 
         send("/plots/qp/solve_time_ms", times, rr.Scalars.columns(scalars=b["qp/solve_time_ms"]))
         send("/plots/qp/status", times, rr.Scalars.columns(scalars=b["qp/status"]))
+
+
+def recorded_runs(scenario: Scenario, folder: Path) -> dict[str, RunResult]:
+    """Run ``scenario`` with static and with variable weights, each recorded by a
+    :class:`Recorder` into ``folder/NAME_WEIGHTS.rrd``: the two runs §IV compares.
+
+    Each run is ``run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])``.
+
+    Returns:
+        The runs by weighting, ``{"static": ..., "variable": ...}``.
+    """
+    runs = {}
+    for weights in WEIGHTINGS:
+        name = f"{scenario.name}_{weights}"
+        recorder = Recorder(file_recording(Path(folder) / f"{name}.rrd", recording_name=name))
+        runs[weights] = run_scenario(scenario, weights, observers=[recorder])
+    return runs
