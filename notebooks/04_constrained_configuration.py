@@ -52,7 +52,7 @@ from vmwbc import (
     scenario_figure,
     show_recordings,
 )
-from vmwbc.course.predictions import grade_prediction
+from vmwbc.course import grade_prediction
 from vmwbc.frames import LEFT_ARM_JOINTS
 from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_move_away, reached
 from vmwbc.views.verdicts import Verdicts, degrees

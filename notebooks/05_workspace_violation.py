@@ -50,7 +50,7 @@ from vmwbc import (
     scenario_figure,
     show_recordings,
 )
-from vmwbc.course.predictions import grade_prediction
+from vmwbc.course import grade_prediction
 from vmwbc.runs.claims import balanced, one_then_the_other, reached
 from vmwbc.views.verdicts import Verdicts
 

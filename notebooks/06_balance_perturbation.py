@@ -58,7 +58,7 @@ from vmwbc import (
     scenario_figure,
     show_recordings,
 )
-from vmwbc.course.predictions import grade_prediction
+from vmwbc.course import grade_prediction
 from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from IPython.display import Markdown
 
-from vmwbc.course.predictions import grade_prediction
+from vmwbc.course import grade_prediction
 from vmwbc.errors import VmwbcInputError
 from vmwbc.views import verdicts as verdicts_module
 from vmwbc.views.verdicts import Verdicts, degrees

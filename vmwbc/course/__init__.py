@@ -11,6 +11,7 @@ from vmwbc.course.closed_loop import grade_closed_loop
 from vmwbc.course.feedback import NOT_SOLVED, Feedback
 from vmwbc.course.friction import grade_friction_rows
 from vmwbc.course.gp import grade_kernel, grade_variance
+from vmwbc.course.predictions import grade_prediction
 from vmwbc.course.scenario_design import grade_scenario
 from vmwbc.course.task_term import grade_task_term
 from vmwbc.course.weights import grade_weights
@@ -21,6 +22,7 @@ __all__ = [
     "grade_closed_loop",
     "grade_friction_rows",
     "grade_kernel",
+    "grade_prediction",
     "grade_scenario",
     "grade_task_term",
     "grade_trade_off",
