@@ -5,6 +5,7 @@ from vmwbc.exports import lazy_exports
 _MODULES = {
     "explore": ["draw_fig1", "fig1_sliders"],
     "figures": ["fig1_variance_and_weights", "scenario_figure"],
+    "joint_limits": ["limit_distances", "limit_figure", "limit_table", "weight_rises"],
     "notebook": ["notebook_viewer", "show_recordings"],
     "recording": ["Recorder", "file_recording"],
     "snapshot": ["recording_figure"],
