@@ -18,13 +18,16 @@
 #
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-A (the scenario), §IV-A (its results) and Fig. 3.*
 #
-# Two hand tasks, each following a trajectory through a middle waypoint to a goal, stand beside
-# the waist-height task of §III-A (static weight 1) and the CoP balancing and posture tasks. The
-# two goals each need the torso turned its own way, so the torso can serve neither, and the arms
-# run to their limits: a **constrained configuration**
-# ([Conventions](../README.md#designs), design (a)). With static
-# weights $W = I/\beta$ one hand misses (§IV-A); with variable weights (eq. 6) the right hand's
-# weight rises first, the robot gives its DoF to it, and both reach.
+# Two hand tasks, each following a trajectory through a middle waypoint to a goal (6.4 s and
+# 6.1 s, as in §III-A), stand beside the waist-height task of §III-A (static weight 1), the CoP
+# balancing and posture tasks, and a task that keeps the torso upright. The two goals each need
+# the torso turned its own way, so the torso can serve neither: a **constrained configuration**
+# ([Conventions](../README.md#designs), design (a)). §IV-A tells what happens: with static
+# weights $W = I/\beta$ the arms run to their limits and one hand misses; with variable weights
+# (eq. 6) the right hand's weight rises first, the robot gives its DoF to it, the left arm's
+# joints are pulled away from their limits, and both hands reach. This notebook checks each of
+# those sentences on the simulated iCub; section 6 shows why, here, the left arm's joints do not
+# leave their limits.
 #
 # In this notebook you will:
 #
@@ -33,15 +36,20 @@
 # 3. draw the figure of Fig. 3(c): weights, errors, distances to goal, left-arm joints;
 # 4. watch both runs in the embedded Rerun viewer;
 # 5. go through §IV-A sentence by sentence, each checked against the data, its verdict written
-#    under the cell from the numbers it printed.
+#    under the cell from the numbers it printed;
+# 6. see why the left-arm joints stay at their limits under both weightings, in these runs and
+#    over the goals moved by up to 4 cm.
 
 # %%
 # %matplotlib inline
+import json
 from dataclasses import replace
+from importlib.resources import files
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
@@ -53,8 +61,11 @@ from vmwbc import (
     show_recordings,
 )
 from vmwbc.course import grade_prediction
-from vmwbc.frames import LEFT_ARM_JOINTS
+from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_move_away, reached
+from vmwbc.studies.summaries import goal_grid_axes, zone_shares
+from vmwbc.views.claim_maps import claim_map_figure
+from vmwbc.views.joint_limits import limit_distances, limit_figure, limit_table, weight_rises
 from vmwbc.views.verdicts import Verdicts, degrees
 
 np.set_printoptions(precision=3, suppress=True)
@@ -176,7 +187,7 @@ holds = (static["tasks"]["left_hand"]["goal_reached"]
          and not static["tasks"]["right_hand"]["goal_reached"])
 verdicts.say("A1", holds,
              instead=('which hand reaches and which misses (the results table only claims that at least '
-         'one misses, checked in the summary), and whether the run completed.'))
+                      'one misses, checked in the summary), and whether the run completed.'))
 
 # %% [markdown]
 # **Each hand alone.** To see what each hand task asks of the torso by itself, each is run alone
@@ -225,7 +236,7 @@ if not between:
 holds = bool(opposite and between)
 verdicts.say("A2", holds,
              instead=("the lines starting with 'so:' say which part of the sentence fails, and the "
-         'torso joints printed above say where the torso ends, against its limits.'))
+                      'torso joints printed above say where the torso ends, against its limits.'))
 
 # %% [markdown]
 # **A3**, §IV:
@@ -334,7 +345,7 @@ if before:
     holds = 0.125 <= lead <= 0.5
 verdicts.say("B2", holds,
              instead=("the right hand's weight does not rise about 0.25 s before the left's: the "
-         'printed lead says by how much it does.'))
+                      'printed lead says by how much it does.'))
 
 # %% [markdown]
 # **B3**, §IV:
@@ -358,7 +369,77 @@ print(f"at a limit at the end: static {joints_at_limit(static)},"
 holds = joints_move_away(static, variable)
 verdicts.say("B3", holds,
              instead=('the joints pinned under static weights are pinned under variable weights too, or '
-         'none were pinned.'))
+                      'none were pinned.'))
+
+# %% [markdown]
+# ## 6. Why the left-arm joints stay at their limits
+#
+# B3 reads the joints at the end of the runs, as the results table does. The paper's sentence is
+# about the run itself: the deviations free the left arm "for the left hand movement when its
+# weight increases". `vmwbc.views.joint_limits` reads that too: for each left-arm joint and each of
+# its limits, the share of each run spent within `AT_LIMIT_DEG` of it (and when), and its distance
+# to that limit at the instants the left hand's weight rises back through half of $1/\beta$
+# (`weight_rises`, from the variable run).
+
+# %%
+distances = {weights: limit_distances(run.samples, robot) for weights, run in runs.items()}
+left_rises = weight_rises(runs["variable"].samples, "left_hand")
+right_rises = weight_rises(runs["variable"].samples, "right_hand")
+print(f"variable: the left hand's weight rises back at {np.round(left_rises, 2)} s,"
+      f" the right hand's at {np.round(right_rises, 2)} s")
+display(Markdown(limit_table(distances, left_rises)))
+fig = limit_figure(distances, left_rises)
+plt.show()
+
+# %% [markdown]
+# The cell below reads the same runs at those instants: which joints are at a limit in the static
+# run, whether any of them is away from it in the variable run, and what the torso's yaw does
+# meanwhile. Its conclusion is written from these numbers.
+
+# %%
+yaw_index = FREE_FLYER_NQ + robot.joint_names.index("torso_yaw")
+freed, rows = [], []
+for t_rise in left_rises:
+    at = {weights: run.at([t_rise]) for weights, run in distances.items()}
+    pinned = [(k, limit) for limit in ("lower", "upper") for k in range(len(LEFT_ARM_JOINTS))
+              if at["static"][limit][0, k] <= AT_LIMIT_DEG]
+    freed += [(t_rise, LEFT_ARM_JOINTS[k]) for k, limit in pinned
+              if at["variable"][limit][0, k] > AT_LIMIT_DEG]
+    yaw = {weights: np.degrees(run.samples[run.index_at(t_rise)].q[yaw_index])
+           for weights, run in runs.items()}
+    rows.append(f"at {t_rise:.2f} s: at a limit under static weights "
+                f"{[f'{LEFT_ARM_JOINTS[k]} ({limit})' for k, limit in pinned]}; torso yaw "
+                f"{yaw['static']:+.1f}° static, {yaw['variable']:+.1f}° variable")
+print("\n".join(rows))
+posture, floor = 1e-4, (1 - scenario.max_scaled_variance) / scenario.hands[0].beta
+display(Markdown(
+    ("**During the run, too, no joint at its limit under static weights is away from it under "
+     "variable weights** at the instants the left hand's weight rises back." if not freed else
+     f"**During the run, some joints at their limits under static weights are away from them "
+     f"under variable weights**: {freed}.")
+    + f" The left arm's joints serve the left hand only (and the posture task, of weight "
+      f"{posture:g} against the hand's smallest weight {floor:g}): lowering the left hand's "
+      "weight changes how the two hands share the *torso*, not what the left arm does. The "
+      "torso's yaw printed above shows where the leading right hand takes it."))
+
+# %% [markdown]
+# **Over goals moved by up to 4 cm.** One design could be unlucky. The claim maps of the README
+# (`data/claim_maps/map_constrained_configuration_*.json`, made by `vmwbc study`) run this scenario
+# with both goals moved on a 9 × 9 grid, 1 cm apart, in x–y and in x–z: in how many cells each
+# claim of §IV-A holds, near the design (±2 cm) and over the whole map (±4 cm), and the map of the
+# joint claim.
+
+# %%
+for plane in ("xy", "xz"):
+    name = f"map_constrained_configuration_{plane}"
+    claim_map = json.loads(files("vmwbc.data").joinpath(f"claim_maps/{name}.json").read_text())
+    print(claim_map["title"])
+    for claim, by_zone in zone_shares(claim_map["variants"]).items():
+        print("   " + "   ".join(f"±{100 * zone:g} cm: {held:2d}/{total}"
+                                 for zone, (held, total) in by_zone.items()) + f"   {claim}")
+    if plane == "xy":
+        results = claim_map["variants"]
+        display(claim_map_figure(claim_map["title"], results, goal_grid_axes(results)))
 
 # %% [markdown]
 # ## Summary

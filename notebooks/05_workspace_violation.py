@@ -194,7 +194,7 @@ for spec in scenario.hands:
     holds &= moved < 0.005 and distance > scenario.goal_margin and outwards
 verdicts.say("C2", holds,
              instead=('a hand still moves at the end, has reached, or is not held back towards the '
-         'other.'))
+                      'other.'))
 
 # %% [markdown]
 # ### Variable weights
@@ -259,7 +259,7 @@ holds = bool(largest and e_y.min() > scenario.goal_margin and e_y.min() >= 0.75 
 print(f"ratio of the smaller to the larger y error: {e_y.min() / e_y.max():.2f}")
 verdicts.say("C5", holds,
              instead=('the y errors are not the largest components, are small, or differ by more than '
-         '25 %.'))
+                      '25 %.'))
 
 # %% [markdown]
 # **C6**, §IV:
@@ -284,7 +284,7 @@ holds = (w_y["right_hand"] > w_y["left_hand"] and first[0] == "right_hand"
          and first[1]["deactivated_at_s"] is not None)
 verdicts.say("C6", holds,
              instead=('the hand with the larger $w_y$ is not the right, or does not win (see which is '
-         'first deactivated).'))
+                      'first deactivated).'))
 
 # %% [markdown]
 # **C7**, §IV:
@@ -308,7 +308,7 @@ else:
     holds = bool(left_then > scenario.goal_margin and t_left is not None and t_left > t_right)
 verdicts.say("C7", holds,
              instead=('the right hand is never deactivated, or the left hand does not recover its error '
-         'afterwards.'))
+                      'afterwards.'))
 
 # %% [markdown]
 # ## Summary

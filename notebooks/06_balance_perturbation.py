@@ -196,7 +196,7 @@ print(f"static: commanded CoP at least {balance['min_cop_margin_m'] * 100:.1f} c
 holds = balance["cop_outside_support"]
 verdicts.say("D2", holds,
              instead=('the net CoP stays inside the polygon, while a foot rolls (D1). The cell after '
-         'this one shows where the balance is lost instead: at one sole.'))
+                      'this one shows where the balance is lost instead: at one sole.'))
 
 
 # %% [markdown]
@@ -318,7 +318,7 @@ print(f"largest error at {t[worst]:.2f} s, y weight then {w[worst, 1]:.4f}"
 holds = bool(np.isclose(w[apex, 1], floor, rtol=0.05) and w[worst, 1] < 0.1 / spec.beta)
 verdicts.say("D6", holds,
              instead=('the y weight is not at its floor at the apex, or not low when the error is '
-         'largest.'))
+                      'largest.'))
 
 # %% [markdown]
 # **D7**, §IV:
@@ -339,7 +339,7 @@ holds = bool(0.001 < moved["variable"] < moved["static"]
              and not variable["balance"]["cop_outside_support"])
 verdicts.say("D7", holds,
              instead=('the CoP does not move, moves more than under static weights, or leaves the '
-         'polygon.'))
+                      'polygon.'))
 
 # %% [markdown]
 # ## 6. With hard sole CoP limits
@@ -369,8 +369,8 @@ for w, m in limits.items():
 holds = not balanced(limits["static"]) and not reached(limits["static"], "right_hand")
 verdicts.say("E1", holds,
              instead=('with the sole CoP held inside each sole by the QP, the static run keeps its '
-         'balance (and see whether its hand reaches): the failure of §IV-C needs balance '
-         'to be a task.'))
+                      'balance (and see whether its hand reaches): the failure of §IV-C needs balance '
+                      'to be a task.'))
 
 # %% [markdown]
 # **E2**, §IV:

@@ -81,7 +81,7 @@ def test_the_variants_are_the_product_of_the_axes(tmp_path):
 
 def test_the_claim_maps_are_9_by_9_grids_over_4_cm():
     maps = [name for name in known_studies() if name.startswith("map_")]
-    assert len(maps) == 6
+    assert len(maps) == 5
     for name in maps:
         offsets = [v.values["goal_offset"] for v in load_study(name).variants]
         assert len(offsets) == 81

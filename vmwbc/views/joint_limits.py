@@ -22,10 +22,10 @@ from matplotlib.figure import Figure
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.model.robot import Robot
 from vmwbc.runs.claims import AT_LIMIT_DEG
-from vmwbc.runs.monitor import StepSample
+from vmwbc.runs.monitor import StepSample, hand_series, sample_times
+from vmwbc.views.figures import WEIGHTING_STYLES
 
 LIMITS = ("lower", "upper")
-WEIGHTING_STYLES = {"static": "-", "variable": "--"}
 
 
 @dataclass(frozen=True)
@@ -59,7 +59,7 @@ def limit_distances(samples: Sequence[StepSample], robot: Robot,
     index = [robot.joint_names.index(name) for name in joints]
     angles = np.array([sample.q[FREE_FLYER_NQ:][index] for sample in samples])
     return LimitDistances(
-        t=np.array([sample.t for sample in samples]), joints=tuple(joints),
+        t=sample_times(samples), joints=tuple(joints),
         distance={"lower": np.degrees(angles - robot.position_lower[index]),
                   "upper": np.degrees(robot.position_upper[index] - angles)})
 
@@ -77,8 +77,7 @@ def weight_rises(samples: Sequence[StepSample], hand: str, level: float = 0.5) -
     The weight is that of the hand's DoF whose weight falls lowest during the run (eq. 6: the DoF
     along which its trajectory varies most); a static run's weights never move, and have none.
     """
-    t = np.array([sample.t for sample in samples])
-    weights = np.array([sample.hands[hand].weights for sample in samples])
+    t, weights = sample_times(samples), hand_series(samples, hand, "weights")
     weight = weights[:, np.argmin(weights.min(axis=0))]
     threshold = level * weight.max()
     return t[1:][(weight[:-1] < threshold) & (weight[1:] >= threshold)]
@@ -103,7 +102,8 @@ def limit_table(runs: dict[str, LimitDistances], instants: Sequence[float] = (),
                 spans = ", ".join(f"{a:.2f}–{b:.2f} s" for a, b in intervals(run.t, near[weights]))
                 cells.append(f"{near[weights].mean():.0%} ({spans or 'never'})")
             at = {weights: run.at(instants)[limit][:, k] for weights, run in runs.items()}
-            cells += [f"{at[weights][i]:.1f}" for i in range(len(instants)) for weights in runs]
+            cells += [f"{round(at[weights][i], 1) + 0.0:.1f}" for i in range(len(instants))
+                      for weights in runs]   # + 0.0: a joint a hair past its limit is 0.0, not -0.0
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
