@@ -192,10 +192,10 @@ verdicts.say("A1", holds,
 # %% [markdown]
 # **Each hand alone.** To see what each hand task asks of the torso by itself, each is run alone
 # (the same scenario without the other hand, static weights, in full), and the torso yaw is read
-# from the samples.
+# from the samples; then where the torso's three joints go with both hands, in both runs.
 
 # %%
-k = 7 + robot.joint_names.index("torso_yaw")
+k = FREE_FLYER_NQ + robot.joint_names.index("torso_yaw")
 
 
 def largest_yaw(run):
@@ -209,12 +209,13 @@ yaw = {spec.name: largest_yaw(run_scenario(replace(scenario, hands=(spec,)), "st
 yaw["both hands"] = largest_yaw(runs["static"])
 for name, change in yaw.items():
     print(f"static, {name}: the torso yaw turns by up to {change:+.1f}°")
-q_end = runs["static"].samples[-1].q
 for name in ("torso_pitch", "torso_roll", "torso_yaw"):
     i = robot.joint_names.index(name)
     low, high = np.degrees([robot.position_lower[i], robot.position_upper[i]])
-    print(f"static, both hands, at the end: {name} {np.degrees(q_end[7 + i]):+.1f}°"
-          f" (limits {low:+.0f}°, {high:+.0f}°)")
+    for weights, run in runs.items():
+        angle = np.degrees([sample.q[FREE_FLYER_NQ + i] for sample in run.samples])
+        print(f"{weights}, both hands: {name} from {angle.min():+.1f}° to {angle.max():+.1f}°,"
+              f" {angle[-1]:+.1f}° at the end (limits {low:+.0f}°, {high:+.0f}°)")
 
 # %% [markdown]
 # **A2**, §IV:
@@ -357,7 +358,7 @@ verdicts.say("B2", holds,
 # %%
 n = min(len(runs["static"].samples), len(runs["variable"].samples))
 for name in LEFT_ARM_JOINTS:
-    k = 7 + robot.joint_names.index(name)
+    k = FREE_FLYER_NQ + robot.joint_names.index(name)
     q_s = np.array([sample.q[k] for sample in runs["static"].samples[:n]])
     q_v = np.array([sample.q[k] for sample in runs["variable"].samples[:n]])
     print(f"{name}: deviates up to {np.degrees(np.abs(q_v - q_s).max()):.1f}°;"
