@@ -131,7 +131,7 @@ grade_prediction(
     prediction,
     {"left": "the left hand misses", "right": "the right hand misses",
      "both": "both hands miss", "neither": "both hands reach"},
-    outcome={0: "neither", 2: "both"}.get(len(missed), missed[0]),
+    outcome=missed[0] if len(missed) == 1 else {0: "neither", 2: "both"}[len(missed)],
     why=("under static weights neither hand can take the torso from the other: the QP settles "
          "on one compromise between the two goals, and a hand whose goal is far from it misses. "
          f"Closest approaches under static weights: {closest}, against the "

@@ -23,8 +23,9 @@ import jupytext
 import nbformat
 from nbclient import NotebookClient
 
+from vmwbc.views.notebook import WIDGET_VIEW
+
 HERE = Path(__file__).resolve().parent
-WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
 
 def lessons() -> dict[str, Path]:

@@ -24,6 +24,7 @@ from vmwbc.model.robot import Robot
 from vmwbc.runs.claims import AT_LIMIT_DEG
 from vmwbc.runs.monitor import StepSample, hand_series, sample_times
 from vmwbc.views.figures import WEIGHTING_STYLES
+from vmwbc.views.verdicts import degrees
 
 LIMITS = ("lower", "upper")
 
@@ -102,8 +103,7 @@ def limit_table(runs: dict[str, LimitDistances], instants: Sequence[float] = (),
                 spans = ", ".join(f"{a:.2f}–{b:.2f} s" for a, b in intervals(run.t, near[weights]))
                 cells.append(f"{near[weights].mean():.0%} ({spans or 'never'})")
             at = {weights: run.at(instants)[limit][:, k] for weights, run in runs.items()}
-            cells += [f"{round(at[weights][i], 1) + 0.0:.1f}" for i in range(len(instants))
-                      for weights in runs]   # + 0.0: a joint a hair past its limit is 0.0, not -0.0
+            cells += [degrees(at[weights][i], 1) for i in range(len(instants)) for weights in runs]
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

@@ -11,9 +11,10 @@ from __future__ import annotations
 from IPython.display import Markdown, display
 
 
-def degrees(value: float) -> str:
-    """An angle in degrees, 2 decimals; a joint a hair past its limit shows 0.00, not -0.00."""
-    return f"{round(value, 2) + 0.0:.2f}"
+def degrees(value: float, digits: int = 2) -> str:
+    """An angle in degrees to ``digits`` decimals; a joint a hair past its limit shows 0.00,
+    not -0.00."""
+    return f"{round(value, digits) + 0.0:.{digits}f}"
 
 
 class Verdicts(dict[str, bool]):
