@@ -225,7 +225,7 @@ print("largest variance per DoF [m²]:", np.round(lib_variance.max(axis=0), 6))
 #
 # $$\bar V_\Upsilon = \frac{V_\Upsilon}{\max(V_\Upsilon)}. \qquad (5)$$
 #
-# $\max(V_\Upsilon)$ is **one scalar**, the largest variance over all DoF and all times ([Conventions](../README.md#one-normaliser)), so the DoF stay scaled relative to one another: the x DoF, which varies most, reaches 1; y and z stay lower. A scaled variance of 1 would give a zero weight and the controller would drop the task, so §II-C bounds $\bar V_\Upsilon$ at $0.99$.
+# $\max(V_\Upsilon)$ is **one scalar**, the largest variance over all DoF and all times ([Conventions](../docs/conventions.md#one-normaliser)), so the DoF stay scaled relative to one another: the x DoF, which varies most, reaches 1; y and z stay lower. A scaled variance of 1 would give a zero weight and the controller would drop the task, so §II-C bounds $\bar V_\Upsilon$ at $0.99$.
 #
 # Each DoF then gets its diagonal entry of the weight matrix, with a **maximum weight factor** $\beta$:
 #
@@ -248,7 +248,7 @@ print("weights at the waypoints:")
 print(np.round(W[trajectory.waypoint_samples], 4))
 
 # %% [markdown]
-# **β divides.** Eq. 6 divides by $\beta$, so $\beta > 1$ makes a task *less* important, yet the sentence after eq. 6 says the opposite ("$\beta < 1$ means the variable weight task is less important"). The formula agrees with the balance scenario ($\beta = 10$ makes balancing ten times more important than the hand) and with the authors' code, so `vmwbc` implements the formula ([Conventions](../README.md#beta-divides)). The next notebook, `02_variance_to_weights`, treats this and the other choices of eqs. 5–6 in depth.
+# **β divides.** Eq. 6 divides by $\beta$, so $\beta > 1$ makes a task *less* important, yet the sentence after eq. 6 says the opposite ("$\beta < 1$ means the variable weight task is less important"). The formula agrees with the balance scenario ($\beta = 10$ makes balancing ten times more important than the hand) and with the authors' code, so `vmwbc` implements the formula ([Conventions](../docs/conventions.md#beta-divides)). The next notebook, `02_variance_to_weights`, treats this and the other choices of eqs. 5–6 in depth.
 
 # %%
 for b in (0.5, 1.0, 10.0):
@@ -321,7 +321,7 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# The numbers match the [Conventions](../README.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then a numerically meaningless $10^{-4}\sigma_k^2$ or less, and beyond about 30 waypoints $K$ is singular in double precision. **The method as published suits trajectories with few waypoints**, like the paper's scenarios (three or four). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
+# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then a numerically meaningless $10^{-4}\sigma_k^2$ or less, and beyond about 30 waypoints $K$ is singular in double precision. **The method as published suits trajectories with few waypoints**, like the paper's scenarios (three or four). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
 #
 # ## 8. Variance from demonstrations (§II-B)
 #

@@ -73,7 +73,7 @@ print("variance at the waypoints below 1e-12 max(V_Υ):", bool(np.all(V[ws] <= 1
 #
 # $$\bar V_\Upsilon = \frac{V_\Upsilon}{\max(V_\Upsilon)}. \qquad (5)$$
 #
-# $\max(V_\Upsilon)$ is **one scalar**: the largest variance over all DoF and all times of the task ([Conventions](../README.md#one-normaliser); the authors' code did the same). The paper adds that eq. 5 "also ensures that the DoF variances are scaled relative to one another": the DoF that varies most reaches 1, the others stay below in proportion.
+# $\max(V_\Upsilon)$ is **one scalar**: the largest variance over all DoF and all times of the task ([Conventions](../docs/conventions.md#one-normaliser); the authors' code did the same). The paper adds that eq. 5 "also ensures that the DoF variances are scaled relative to one another": the DoF that varies most reaches 1, the others stay below in proportion.
 #
 # Dividing each DoF by *its own* maximum would lose exactly that: every DoF would reach 1 somewhere, and a DoF along which the hand hardly moves would become as free to deviate as the main direction of motion.
 
@@ -127,7 +127,7 @@ print(f"weights in [{W.min():.4f}, {W.max():.4f}]")
 print("weights at the waypoints:\n", W[ws])
 
 # %% [markdown]
-# The map is **monotonic**: more variance never gives more weight. On a grid of variances from 0 to $\max(V_\Upsilon)$, the weight decreases linearly until the scaled variance reaches the clamp, and then stays flat at $(1 - 0.99)/\beta$. The authors' later code used a clamp of 0.8 in its balance sequence ([Conventions](../README.md#authors-numbers)); it is a parameter, `max_scaled_variance`.
+# The map is **monotonic**: more variance never gives more weight. On a grid of variances from 0 to $\max(V_\Upsilon)$, the weight decreases linearly until the scaled variance reaches the clamp, and then stays flat at $(1 - 0.99)/\beta$. The authors' later code used a clamp of 0.8 in its balance sequence ([Conventions](../docs/conventions.md#authors-numbers)); it is a parameter, `max_scaled_variance`.
 
 # %%
 grid = np.linspace(0.0, 1.0, 201) * V.max()           # variances from 0 to max(V_Υ)
@@ -166,7 +166,7 @@ assert 0.0 * a / (0.0 + w0) == 0.0                # w = 0: the task vanished
 #
 # The sentence right after eq. 6 says the opposite: "assuming all tasks have a baseline weight of 1, $\beta < 1$ means the variable weight task is less important than the other tasks, while $\beta > 1$ the inverse." With the formula, $\beta = 0.5$ gives weights up to 2: *more* important than a baseline task of weight 1 — and outside the $[0, 1]$ range §II-C wanted.
 #
-# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing being 10x more important than the right hand task": with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../README.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
+# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing being 10x more important than the right hand task": with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
 
 # %%
 balance_weight = 1.0                     # the baseline weight of the other tasks (§II-C)
@@ -196,7 +196,7 @@ assert np.isclose((1 / 10) / (1 / 10 + 1), 1 / 11)   # β = 10: the hand gets 1/
 #
 # ## 5. Static weights: $W = I/\beta$
 #
-# The paper compares every scenario run "with both static and variable task weights" (§III). The static weights are the *same* task with its variance forced to zero ([Conventions](../README.md#static-weights)): $\bar V_\Upsilon = 0$ in eq. 6, so $W = I/\beta$ at every instant — the weight the variable task has only at its waypoints. `VarianceWeights(trajectory, beta, variable=False)` gives them.
+# The paper compares every scenario run "with both static and variable task weights" (§III). The static weights are the *same* task with its variance forced to zero ([Conventions](../docs/conventions.md#static-weights)): $\bar V_\Upsilon = 0$ in eq. 6, so $W = I/\beta$ at every instant — the weight the variable task has only at its waypoints. `VarianceWeights(trajectory, beta, variable=False)` gives them.
 
 # %%
 variable = VarianceWeights(trajectory, beta=1.0)
@@ -218,7 +218,7 @@ print("static, x:  ", W_sta[:, 0])
 #
 # ## 6. Two hands, normalised together
 #
-# In the scenarios of §III-A and §III-B two hand tasks run together. Eq. 5's scalar is then taken over **both hands** ([Conventions](../README.md#one-normaliser): the authors' code used one maximum across the two), so that the hands' weights are scaled relative to one another just as the DoF of one hand are. `vmwbc.runs.runner.hand_tasks` does this when the scenario says `shared_normalizer = true`.
+# In the scenarios of §III-A and §III-B two hand tasks run together. Eq. 5's scalar is then taken over **both hands** ([Conventions](../docs/conventions.md#one-normaliser): the authors' code used one maximum across the two), so that the hands' weights are scaled relative to one another just as the DoF of one hand are. `vmwbc.runs.runner.hand_tasks` does this when the scenario says `shared_normalizer = true`.
 #
 # First a clean example of why it matters. Two hands leave at the same time through a middle waypoint, one travelling 10 cm, the other 30 cm. Variance scales with the square of the distance (σ_k², eq. 12), so the short movement has a ninth of the long one's variance.
 
@@ -293,7 +293,7 @@ plt.show()
 #
 # - both hands' weights are $1/\beta = 1$ at each of their own waypoints, and dip in between;
 # - the right hand's trajectory ends first (§III-A: 6.1 s against 6.4 s), so at its goal its weight is back to 1 while the left hand is still in its last segment, with a weight below 1 (the cell below prints both hands' waypoint times);
-# - after its last waypoint each trajectory is at rest, its variance zero again, and the weights stay at $1/\beta$ ([Conventions](../README.md#reached): the static equilibrium comes back).
+# - after its last waypoint each trajectory is at rest, its variance zero again, and the weights stay at $1/\beta$ ([Conventions](../docs/conventions.md#reached): the static equilibrium comes back).
 
 # %%
 for task in (left, right):

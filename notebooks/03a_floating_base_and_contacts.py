@@ -264,7 +264,7 @@ plt.show()
 #
 # The same condition, one foot at a time: each sole's CoP must stay under that sole. In the sole frame it is $(-m_y/f_z,\ m_x/f_z)$ (the formula above, with the sole's own wrench at its origin), and since $f_z > 0$ the limits of the contact face's rectangle $[x_-, x_+]\times[y_-, y_+]$ are linear in the wrench: $x_- f_z \le -m_y \le x_+ f_z$, $y_- f_z \le m_x \le y_+ f_z$ — 4 rows per sole. If a sole's CoP reaches an edge, that foot starts to tip over it. (The two feet's net CoP is the $f_z$-weighted mean of the soles' CoPs, so it then stays in the polygon of support too.)
 #
-# In the constrained-configuration scenario these are hard constraints (`cop_limits = true`); in the balance-perturbation scenario they are off, because there balance is a *task* that a demanding hand can perturb ([Conventions](../README.md#balance)).
+# In the constrained-configuration scenario these are hard constraints (`cop_limits = true`); in the balance-perturbation scenario they are off, because there balance is a *task* that a demanding hand can perturb ([Conventions](../docs/conventions.md#balance)).
 
 # %%
 corners = robot.sole_corners["left_sole"]                                 # (4, 3), sole frame

@@ -120,7 +120,7 @@ print("frames computed:", ", ".join(state.frames), f"; X has {layout.size} entri
 #
 # $$T_i(\mathbf{q}, \dot{\mathbf{q}}, \xi_i^*, \mathbb{X}) = \left\| \left(J_i(\mathbf{q})\dot{\mathbf{q}} + \dot{J}_i(\mathbf{q}, \dot{\mathbf{q}})\dot{\mathbf{q}} - \xi_i^* \right) \right\|^2, \qquad (2,\ \text{as printed})$$
 #
-# whose first term, $J_i\dot q$, is the frame's *velocity*. That cannot be meant: the next sentence calls $T_i$ "an acceleration task error", $\xi_i^*$ is "the reference task-space acceleration", and $J_i \dot q$ does not contain the unknown $\mathbb{X}$ at all, so the QP could not change it. Differentiating the frame's velocity $J_i\dot q$ gives its acceleration $J_i\ddot q + \dot J_i\dot q$, and that is what `vmwbc` uses ([Conventions](../README.md#weights-once)):
+# whose first term, $J_i\dot q$, is the frame's *velocity*. That cannot be meant: the next sentence calls $T_i$ "an acceleration task error", $\xi_i^*$ is "the reference task-space acceleration", and $J_i \dot q$ does not contain the unknown $\mathbb{X}$ at all, so the QP could not change it. Differentiating the frame's velocity $J_i\dot q$ gives its acceleration $J_i\ddot q + \dot J_i\dot q$, and that is what `vmwbc` uses ([Conventions](../docs/conventions.md#weights-once)):
 #
 # $$T_i = \left\lVert J_i \ddot q + \dot J_i \dot q - \xi_i^* \right\rVert^2_{W_i},$$
 #
@@ -205,7 +205,7 @@ display(Markdown(
 # %% [markdown]
 # ### The CoP task's term
 #
-# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$. The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$; divided by the robot's weight $mg$ ($\approx F_z$) it is in metres, and multiplied by $\omega^2$ it becomes the CoM acceleration that a CoP offset $\delta p$ causes in the LIP, $\omega^2\,\delta p$: m/s², the units of the hand tasks, so that the weights compare like for like ([Conventions](../README.md#balance)).
+# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$. The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$; divided by the robot's weight $mg$ ($\approx F_z$) it is in metres, and multiplied by $\omega^2$ it becomes the CoM acceleration that a CoP offset $\delta p$ causes in the LIP, $\omega^2\,\delta p$: m/s², the units of the hand tasks, so that the weights compare like for like ([Conventions](../docs/conventions.md#balance)).
 #
 # A CoP pinned to a fixed target $p_0$ cannot stop the CoM from running away (the primer). So $p_{ref}$ moves with the capture point,
 #
@@ -240,11 +240,11 @@ for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
 #
 # ### The weights enter once
 #
-# Eq. 4 sums $w_i T_i$; with per-DoF weights $W_i$ the term is $(A\mathbb{X} - b)^T W_i (A\mathbb{X} - b)$: **$W_i$ appears once, not squared** ([Conventions](../README.md#weights-once)). Written as a least-squares residual, it is $\lVert W_i^{1/2} (A\mathbb{X} - b)\rVert^2$: the cvxpy formulation folds $\sqrt{W_i}$ into its parameters for exactly this reason. Expanded, the term adds $A^T W_i A$ to the QP's Hessian and $-A^T W_i b$ to its gradient. A weight twice as large doubles the term's pull — not quadruples it.
+# Eq. 4 sums $w_i T_i$; with per-DoF weights $W_i$ the term is $(A\mathbb{X} - b)^T W_i (A\mathbb{X} - b)$: **$W_i$ appears once, not squared** ([Conventions](../docs/conventions.md#weights-once)). Written as a least-squares residual, it is $\lVert W_i^{1/2} (A\mathbb{X} - b)\rVert^2$: the cvxpy formulation folds $\sqrt{W_i}$ into its parameters for exactly this reason. Expanded, the term adds $A^T W_i A$ to the QP's Hessian and $-A^T W_i b$ to its gradient. A weight twice as large doubles the term's pull — not quadruples it.
 #
 # ### The regularisation $T_0$
 #
-# Tasks constrain few directions of 𝕏 (a hand task has 3 rows), so the task terms alone leave the cost flat along many directions: infinitely many minimisers. §II-A adds "a regularization task, $T_0$, … to ensure a unique optimization solution with $w_0 \ll w_i$". `vmwbc` uses the authors' values ([Conventions](../README.md#authors-numbers)), the weights printed above:
+# Tasks constrain few directions of 𝕏 (a hand task has 3 rows), so the task terms alone leave the cost flat along many directions: infinitely many minimisers. §II-A adds "a regularization task, $T_0$, … to ensure a unique optimization solution with $w_0 \ll w_i$". `vmwbc` uses the authors' values ([Conventions](../docs/conventions.md#authors-numbers)), the weights printed above:
 #
 # $$w_0 T_0 = 10^{-7}\lVert\ddot q\rVert^2 + 10^{-9}\lVert\mathbf{w}_e\rVert^2 + 10^{-8}\lVert\boldsymbol\tau\rVert^2.$$
 #

@@ -22,7 +22,7 @@
 # 6.1 s, as in §III-A), stand beside the waist-height task of §III-A (static weight 1), the CoP
 # balancing and posture tasks, and a task that keeps the torso upright. The two goals each need
 # the torso turned its own way, so the torso can serve neither: a **constrained configuration**
-# ([Conventions](../README.md#designs), design (a)). §IV-A tells what happens: with static
+# ([Conventions](../docs/conventions.md#designs), design (a)). §IV-A tells what happens: with static
 # weights $W = I/\beta$ the arms run to their limits and one hand misses; with variable weights
 # (eq. 6) the right hand's weight rises first, the robot gives its DoF to it, the left arm's
 # joints are pulled away from their limits, and both hands reach. This notebook checks each of

@@ -19,7 +19,7 @@
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-B (the scenario), §IV-B (its results) and Fig. 4.*
 #
 # Two hand tasks, each through a middle waypoint to a goal, with goals **further apart than the
-# arms can span** while standing ([Conventions](../README.md#designs), design (b)): both tasks
+# arms can span** while standing ([Conventions](../docs/conventions.md#designs), design (b)): both tasks
 # pull the torso between
 # them. A hand within 3.0 cm of its goal is **deactivated**, its weight set to 0 ("the object has
 # been picked", §III-B). With static weights the hands rest between their goals, neither within

@@ -26,7 +26,7 @@
 # $(1 - 0.99)/\beta$, the hand lags instead of dragging the body, and it reaches its goal once the
 # variance returns to zero.
 #
-# Balancing is a *task* here ([Conventions](../README.md#balance)) (weight 1), not a constraint:
+# Balancing is a *task* here ([Conventions](../docs/conventions.md#balance)) (weight 1), not a constraint:
 # hard sole CoP limits would
 # let no soft task tip the robot in the model. Both are reported here: the scenario as designed,
 # then `balance_perturbation_cop_limits` with the hard limits.

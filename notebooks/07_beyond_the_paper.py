@@ -84,7 +84,7 @@ print("β runs:", len(by_beta), " α_l runs:", len(by_alpha), " conflict runs:",
 # %% [markdown]
 # ## 1. Sensitivity to β
 #
-# Eq. 6 sets the weights $W = \mathrm{diag}(1 - \bar\sigma^2)/\beta$: **β divides** ([Conventions](../README.md#beta-divides); the sentence after eq. 6 in the paper says the opposite, the balance scenario's "ZMP balancing 10× more important than the hand" with β = 10 agrees with the formula). In the balance perturbation the CoP task has weight 1, so β is the ratio *balance : hand*. Static weights are the same formula with the variance forced to zero: $W = I/\beta$ at every instant.
+# Eq. 6 sets the weights $W = \mathrm{diag}(1 - \bar\sigma^2)/\beta$: **β divides** ([Conventions](../docs/conventions.md#beta-divides); the sentence after eq. 6 in the paper says the opposite, the balance scenario's "ZMP balancing 10× more important than the hand" with β = 10 agrees with the formula). In the balance perturbation the CoP task has weight 1, so β is the ratio *balance : hand*. Static weights are the same formula with the variance forced to zero: $W = I/\beta$ at every instant.
 #
 # We ran the scenario (`data/scenarios/balance_perturbation.toml`: a right-hand sweep whose apex is out of reach) with β ∈ {1, 3, 10, 30}, static and variable, α_l = 10. For each run: was the goal reached (within 3 cm at some instant), how close the hand came, did the robot fall, and the smallest margin of the CoP to the edge of the polygon of support (negative: the CoP left it).
 
@@ -175,7 +175,7 @@ assert low_times[0] < sweep / 4 < sweep / 2 < low_times[-1]   # small α_l, most
 
 
 # %% [markdown]
-# **Many waypoints collapse the variance** ([Conventions](../README.md#few-waypoints)). With $N_\lambda$ waypoints, $l_k = N_\lambda/\alpha_l$ grows with $N_\lambda$ while the spacing between waypoints stays 1: past about ten waypoints at α_l = 10, the kernel is wider than the gaps, the GP interpolates between waypoints almost exactly, and the variance between them collapses to nothing. Eq. 5 then divides by a tiny maximum — the weights still reach the clamp *somewhere*, but the raw variance between waypoints, relative to the per-DoF path variance $\sigma_k^2$, is what says whether the trajectory carries any information. We measure it on a straight 0.3 m path cut into $N_\lambda$ equal segments.
+# **Many waypoints collapse the variance** ([Conventions](../docs/conventions.md#few-waypoints)). With $N_\lambda$ waypoints, $l_k = N_\lambda/\alpha_l$ grows with $N_\lambda$ while the spacing between waypoints stays 1: past about ten waypoints at α_l = 10, the kernel is wider than the gaps, the GP interpolates between waypoints almost exactly, and the variance between them collapses to nothing. Eq. 5 then divides by a tiny maximum — the weights still reach the clamp *somewhere*, but the raw variance between waypoints, relative to the per-DoF path variance $\sigma_k^2$, is what says whether the trajectory carries any information. We measure it on a straight 0.3 m path cut into $N_\lambda$ equal segments.
 
 # %%
 
@@ -206,7 +206,7 @@ plt.show()
 
 # %% [markdown]
 #
-# The table reproduces the [Conventions](../README.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints; but the variance then says only *where* the gaps are, not how much the path spreads, and with a **shared normaliser** (§III-A and B: one maximum over both hands) a hand with many waypoints beside one with few gets almost no freedom at all. **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
+# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints; but the variance then says only *where* the gaps are, not how much the path spreads, and with a **shared normaliser** (§III-A and B: one maximum over both hands) a hand with many waypoints beside one with few gets almost no freedom at all. **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
 #
 #
 # ### α_l in the balance perturbation

@@ -101,7 +101,7 @@ class VarianceWeights:
     """Per-DoF task weights from a trajectory's variance (eqs. 5–6), or static ones.
 
     ``variable=False`` gives the *static* weights of the paper's comparison: the same mapping with
-    the variance forced to zero, so :math:`W = I/\\beta` (README, *Conventions*: static weights).
+    the variance forced to zero, so :math:`W = I/\\beta` (docs/conventions.md: static weights).
 
     ``weight_map`` replaces eqs. 5–6 by another ``weight_map(variance, beta, max_scaled_variance)``
     (a student's, in the course). Such a map normalises by the largest variance it is given, so

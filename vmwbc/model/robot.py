@@ -57,7 +57,7 @@ each hand runs along its frame's x axis, from the wrist (x = 0) through the palm
 to 0.08 m) to the finger tips (|x| ≈ 0.15 m): towards +x for the left hand but towards −x for
 the right one, the two URDF frames not being mirror images. The hand is thin along y, its palm
 face (the thumb's side) at y ≈ −0.017 m, and wide along z (thumb at z ≈ 0.1 m). The authors'
-controller put the hand task point 5 cm along the hand frame's x axis (README, *Conventions*): the
+controller put the hand task point 5 cm along the hand frame's x axis (docs/conventions.md): the
 middle of the palm's length, on the wrist axis. The same 5 cm is kept here, towards the fingers
 of each hand.
 """

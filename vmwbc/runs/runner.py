@@ -2,7 +2,7 @@
 
 The two weightings differ only in the hand tasks' weights: *variable* is eq. 6 with the
 trajectory's GP variance, *static* is the same map with the variance forced to zero,
-:math:`W = I/\\beta` (README, *Conventions*: static weights). Everything else (waypoints, gains,
+:math:`W = I/\\beta` (docs/conventions.md: static weights). Everything else (waypoints, gains,
 balance, controller) is the scenario's. A run lasts the longest trajectory plus the scenario's
 ``extra_time``; it stops early when the robot falls (status ``fell``) or on Ctrl-C (status
 ``interrupted``), and its metrics and its observers (the Rerun recording) are completed in every

@@ -34,7 +34,7 @@ FIG1_TIMES = np.array([0.0, 2.0, 4.0, 6.0])
 #: The scenarios of §III, in the paper's order.
 PAPER_SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
 #: What ``vmwbc reproduce`` runs: the paper's scenarios, and the balance perturbation with hard
-#: CoP limits, the controller option reported beside it (README, *Conventions and departures*).
+#: CoP limits, the controller option reported beside it (docs/conventions.md).
 REPRODUCED = (*PAPER_SCENARIOS, "balance_perturbation_cop_limits")
 
 
