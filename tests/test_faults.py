@@ -153,6 +153,7 @@ def test_reproduce_names_the_outputs_that_failed_and_keeps_the_others(tmp_path, 
 def test_the_exit_codes_are_in_the_help():
     text = " ".join(build_parser().format_help().split())
     assert "3 an output could not be written" in text and "4 the controller failed" in text
+    assert "5 a study's Dask scheduler did not answer" in text
 
 
 # ---- outputs that are not regular files ----------------------------------------------------

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -20,7 +22,8 @@ from pathlib import Path
 import psutil
 import pytest
 
-from vmwbc.cli import main
+from vmwbc.cli import EXIT_CLUSTER_UNREACHABLE, main
+from vmwbc.errors import MAX_VARIANTS
 from vmwbc.studies.engine import (
     StudyInterruptedError,
     run_study,
@@ -127,6 +130,56 @@ def test_a_bad_cluster_address_or_no_dask_is_one_line_and_exit_2(tmp_path, capsy
     error = capsys.readouterr().err
     assert error.count("\n") == 1 and "pip install 'vmwbc[cluster]'" in error
     assert not (tmp_path / "variants").exists()
+
+
+@pytest.mark.parametrize(("axes", "expected"), [
+    # 8001 × 8001 goal offsets: refused from the axes' lengths, before 64 million are made
+    ("[axes.goal_offset]\nx = { from = -0.04, to = 0.04, step = 0.00001 }\n"
+     "y = { from = -0.04, to = 0.04, step = 0.00001 }\n",
+     "axes.goal_offset: got 64016001 combinations (8001 x × 8001 y × 1 z), expected at most "
+     f"{MAX_VARIANTS} variants"),
+    ("[axes]\nbeta = { from = 1, to = 101, step = 1 }\n"
+     "alpha_l = { from = 1, to = 100, step = 1 }\n",
+     "axes: got 10100 combinations (1 scenarios × 101 beta × 100 alpha_l), expected at most "
+     f"{MAX_VARIANTS} variants"),
+    ("[axes.push]\nt = { from = 0, to = 10, step = 0.001 }\nforce = [10, 20]\n"
+     "duration = 0.1\naxis = \"y\"\n",
+     "axes.push: got 20002 combinations (10001 t × 2 force × 1 axis × 1 duration)"),
+])
+def test_a_study_of_too_many_variants_is_refused_from_its_axes_before_any_run(
+        tmp_path, capsys, axes, expected):
+    base = SMALL[:SMALL.index("[axes.goal_offset]")]
+    path = write(tmp_path, base + axes)
+    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and expected in error and "step too small" in error
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_largest_study_allowed_is_accepted(tmp_path):
+    path = write(tmp_path, SMALL[:SMALL.index("[axes.goal_offset]")]
+                 + "[axes]\nbeta = { from = 1, to = 100, step = 1 }\n"
+                 "alpha_l = { from = 1, to = 100, step = 1 }\n")
+    assert len(load_study(str(path)).variants) == MAX_VARIANTS
+
+
+def test_an_unreachable_cluster_is_one_line_naming_it_and_the_wait_and_exit_5(tmp_path):
+    """Dask retries for ``distributed.comm.timeouts.connect`` (set to 2 s here, 30 s by
+    default); the command then names the address and the time it tried, without a traceback."""
+    with socket.socket() as sock:  # a port of this machine that nothing listens on
+        sock.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{sock.getsockname()[1]}"
+    done = subprocess.run(
+        [sys.executable, "-m", "vmwbc.cli", "study", str(write(tmp_path, SMALL)), "--out",
+         str(tmp_path / "out"), "--cluster", address], capture_output=True, text=True,
+        timeout=300, env={**os.environ, "DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT": "2s"})
+    assert done.returncode == EXIT_CLUSTER_UNREACHABLE, done.stderr
+    assert "Traceback" not in done.stderr
+    (line,) = [line for line in done.stderr.splitlines() if line.startswith("vmwbc: error:")]
+    waited = r"(?:[2-9]|[1-9]\d+) s"  # at least the 2 s Dask was told to try for
+    assert re.search(rf"no Dask scheduler answered at {address} after {waited}", line), line
+    assert "nothing was run" in line
+    assert not list((tmp_path / "out").glob("variants/*.json"))
 
 
 def test_a_dask_cluster_gives_the_pool_s_results_and_loses_nothing_when_a_worker_dies(small,

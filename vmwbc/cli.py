@@ -3,7 +3,8 @@
 Exit codes: 0 done (a run that fell is a result, not a failure); 2 bad input, before anything is
 simulated; 3 an output could not be written (one line on stderr per output, naming it and the
 OS error; every other output is kept); 4 the controller failed (the QP failed on more than half
-of a run's steps); 130 interrupted (Ctrl-C). When several apply, the first of 130, 3, 4 wins.
+of a run's steps); 1 a study's worker process died; 5 a study's Dask scheduler did not answer
+(nothing was run); 130 interrupted (Ctrl-C). When several apply, the first of 130, 3, 4 wins.
 """
 
 from __future__ import annotations
@@ -27,10 +28,11 @@ EXIT_OUTPUT_FAILED = 3
 EXIT_CONTROLLER_FAILED = 4
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report Ctrl-C
 EXIT_STUDY_INTERRUPTED = 1  # a worker process died: the finished variants are saved
+EXIT_CLUSTER_UNREACHABLE = 5  # a study's Dask scheduler did not answer: nothing was run
 EXIT_CODES = ("Exit codes: 0 done (a fall is a result), 1 a study's worker process died (its "
               "finished variants are kept: run it again to resume), 2 bad input, 3 an output "
               "could not be written, 4 the controller failed (its QP failed on most steps), "
-              "130 interrupted")
+              "5 a study's Dask scheduler did not answer (nothing was run), 130 interrupted")
 OUTPUTS = ("Outputs: a file path (written atomically), '-' for standard output, or a device or "
            "FIFO (written in place; /dev/null discards).")
 #: The scenarios ``vmwbc bench`` times: a two-hand one and the balance perturbation.
@@ -198,10 +200,17 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
     """Run a study into ``out`` (resuming), print its summary, write its collated JSON and
     summary there, and also to ``target`` and its claim map to ``figure`` if asked.
 
-    Returns the exit code: 0, or :data:`EXIT_STUDY_INTERRUPTED` when a worker process died.
+    Returns the exit code: 0, :data:`EXIT_STUDY_INTERRUPTED` when a worker process died, or
+    :data:`EXIT_CLUSTER_UNREACHABLE` when the Dask scheduler did not answer.
     """
     from vmwbc.files import save_json, save_text
-    from vmwbc.studies.engine import StudyInterruptedError, check_cluster, collate, run_study
+    from vmwbc.studies.engine import (
+        ClusterUnreachableError,
+        StudyInterruptedError,
+        check_cluster,
+        collate,
+        run_study,
+    )
     from vmwbc.studies.study import load_study
     from vmwbc.studies.summaries import goal_grid_axes, summary
 
@@ -215,9 +224,10 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
     writable_directory(out)
     try:
         run = run_study(study, out, jobs=args.jobs, cluster=args.cluster)
-    except StudyInterruptedError as error:
+    except (StudyInterruptedError, ClusterUnreachableError) as error:
         print(f"vmwbc: error: {error}", file=sys.stderr)
-        return EXIT_STUDY_INTERRUPTED
+        return (EXIT_STUDY_INTERRUPTED if isinstance(error, StudyInterruptedError)
+                else EXIT_CLUSTER_UNREACHABLE)
     collated = collate(study, run.results)
     text = summary(collated)
     print(text)

@@ -80,6 +80,14 @@ WEIGHT_REASON = ("weights beyond 1e6 leave the other tasks to rounding and overf
                  "squared terms")
 
 
+#: The most variants a study may have. Each variant is two runs (static and variable weights) of
+#: about 3 s of CPU each on these machines: 10 000 variants are about 8 hours on 2 cores, enough
+#: for a 100 × 100 map; more is a typo in a range (a step too small), whose list of variants
+#: alone would fill the memory before the first run.
+MAX_VARIANTS = 10_000
+VARIANTS_REASON = (f"at most {MAX_VARIANTS} variants (each is two runs, about 8 hours for "
+                   f"{MAX_VARIANTS} on 2 cores): is a range's step too small?")
+
 def check_duration(name: str, value: float) -> float:
     """``value`` as a float: a run's length, > 0 and at most :data:`MAX_DURATION_S`."""
     number = check_positive(name, value)

@@ -100,7 +100,7 @@ def dask_cluster(address: str) -> Iterator[tuple[Submit, Callable]]:
         cluster = LocalCluster(n_workers=int(address.removeprefix("local:")),
                                threads_per_worker=1, processes=True, dashboard_address=None)
     try:
-        with Client(cluster or address) as client:
+        with connect(Client, cluster or address) as client:
             def submit(function: Callable, variant: Variant) -> Future:
                 # pure=False: a task is a simulation, never shared between two submissions.
                 return client.submit(function, variant, pure=False)
@@ -109,6 +109,27 @@ def dask_cluster(address: str) -> Iterator[tuple[Submit, Callable]]:
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def connect(client_class: type, cluster: Any) -> Any:
+    """A Dask client of ``cluster`` (an address or a local cluster), or a one-line error.
+
+    Dask retries a scheduler that does not answer for as long as its setting
+    ``distributed.comm.timeouts.connect`` says (30 s unless set, e.g. through the environment
+    variable ``DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT``), then raises ``OSError``.
+    """
+    start = time.perf_counter()
+    try:
+        return client_class(cluster)
+    except OSError:
+        raise ClusterUnreachableError(
+            f"no Dask scheduler answered at {cluster} after {time.perf_counter() - start:.0f} s "
+            "of trying: start one there (`dask scheduler`) or check the address; nothing was "
+            "run") from None
+
+
+class ClusterUnreachableError(RuntimeError):
+    """The Dask scheduler a study was sent to did not answer; nothing was run."""
 
 
 class StudyInterruptedError(RuntimeError):

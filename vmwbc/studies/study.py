@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from vmwbc.errors import MAX_DURATION_S, VmwbcInputError
+from vmwbc.errors import MAX_DURATION_S, MAX_VARIANTS, VARIANTS_REASON, VmwbcInputError
 from vmwbc.package_data import names
 from vmwbc.runs.scenario import (
     CheckedTable,
@@ -60,10 +60,6 @@ from vmwbc.wbc.controller import check_control_rate
 #: The axes, in the order their product is taken (the first varies slowest after the scenario).
 AXIS_NAMES = ("goal_offset", "beta", "alpha_l", "time_scale", "hand_gains", "control_rate",
               "push")
-#: The most variants a study may have: more is a typo in a range (a step too small).
-MAX_VARIANTS = 10_000
-
-
 class StudyError(VmwbcInputError):
     """A study file that cannot be read or holds a bad value."""
 
@@ -82,7 +78,7 @@ class StudyTable(CheckedTable):
             step = grid.number("step", 0.0, strict=True)
             grid.done()
             if stop < start or (stop - start) / step > MAX_VARIANTS:
-                self.fail(key, repr(value), f"from ≤ to, and at most {MAX_VARIANTS} steps")
+                self.fail(key, repr(value), f"from ≤ to, and {VARIANTS_REASON}")
             count = math.floor((stop - start) / step + 1e-9) + 1
             self.used.add(key)
             numbers = [round(start + i * step, 9) for i in range(count)]
@@ -95,6 +91,17 @@ class StudyTable(CheckedTable):
         if not numbers:
             self.fail(key, "[]", "at least one value")
         return numbers
+
+    def product(self, key: str, axes: dict[str, list[Any]]) -> list[tuple[Any, ...]]:
+        """Every combination of the ``axes``' values, counted before any is made (at most
+        :data:`~vmwbc.errors.MAX_VARIANTS`: a step too small would otherwise fill the memory)."""
+        count = math.prod(len(values) for values in axes.values())
+        if count > MAX_VARIANTS:
+            sizes = " × ".join(f"{len(values)} {name}" for name, values in axes.items())
+            where = f"{self.prefix}{key}".rstrip(".")
+            raise self.error(f"{self.file}: {where}: got {count} combinations ({sizes}), "
+                             f"expected {VARIANTS_REASON}")
+        return list(itertools.product(*axes.values()))
 
 
 @dataclass(frozen=True)
@@ -148,12 +155,9 @@ def load_study(name_or_path: str) -> Study:
         top.fail("duration", repr(duration), f"at most {MAX_DURATION_S:g} s")
     axes = _axes(top.table("axes")) if "axes" in top else {}
     top.done()
-    cells = [dict(zip(axes, values, strict=True)) for values in itertools.product(*axes.values())]
-    if len(scenarios) * len(cells) > MAX_VARIANTS:
-        top.fail("axes", f"{len(scenarios) * len(cells)} variants", f"at most {MAX_VARIANTS}")
-    variants = tuple(
-        _variant(i, scenario, text, cell, duration)
-        for i, ((scenario, text), cell) in enumerate(itertools.product(scenarios, cells)))
+    cells = top.product("axes", {"scenarios": scenarios, **axes})
+    variants = tuple(_variant(i, scenario, text, dict(zip(axes, values, strict=True)), duration)
+                     for i, ((scenario, text), *values) in enumerate(cells))
     return Study(name, title, path, duration, variants)
 
 
@@ -206,9 +210,9 @@ def _goal_offsets(table: StudyTable) -> list[list[float]]:
         points = table.array("points", ndim=2, columns=3)
         table.done()
         return points.tolist()
-    grid = [table.values(axis, -math.inf) if axis in table else [0.0] for axis in "xyz"]
+    grid = {axis: table.values(axis, -math.inf) if axis in table else [0.0] for axis in "xyz"}
     table.done()
-    return [list(point) for point in itertools.product(*grid)]
+    return [list(point) for point in table.product("", grid)]
 
 
 def _pushes(table: StudyTable) -> list[dict[str, Any]]:
@@ -221,8 +225,10 @@ def _pushes(table: StudyTable) -> list[dict[str, Any]]:
     if not axes or any(axis not in AXES for axis in axes):
         table.fail("axis", repr(table.data["axis"]), "x, y or z, or a list of them")
     table.done()
+    combinations = table.product("", {"t": times, "force": forces, "axis": axes,
+                                      "duration": durations})
     return [{"t": t, "force": force, "axis": axis, "duration": duration}
-            for t, force, axis, duration in itertools.product(times, forces, axes, durations)]
+            for t, force, axis, duration in combinations]
 
 
 def _variant(index: int, base: Scenario, text: str, values: dict[str, Any],
