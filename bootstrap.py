@@ -5,15 +5,16 @@
     python3 bootstrap.py lock                  # re-resolve pyproject.toml into requirements.lock
 
 Only Python ≥ 3.11 with pip is needed. The first call creates `.venv/` and installs the package
-in editable mode with its dev and cluster (Dask) extras, every dependency at the version
-`requirements.lock` pins (the versions the stored notebook outputs were made with); later calls
-reinstall only when `pyproject.toml` or the lock changed, so they start at once. Outside the
+in editable mode with its dev, cluster (Dask) and docs (Sphinx) extras, every dependency at the
+version `requirements.lock` pins (the versions the stored notebook outputs were made with); later
+calls reinstall only when `pyproject.toml` or the lock changed, so they start at once. Outside the
 repo, the set-up writes Rerun's own user setting that turns its analytics off
 (`~/.config/rerun/`; `rerun analytics enable` undoes it), and the first run caches the iCub's
 cleaned URDFs in `~/.cache/vmwbc`.
-The test command also needs a browser for `tests/test_browser.py`: when `/usr/bin/chromium` is
-missing it installs Debian's `chromium` package system-wide (`apt-get`, as root, about a minute
-and a half); when it cannot, it says why and those tests are skipped with that reason.
+The test command also needs a browser (`tests/test_browser.py`, `tests/test_docs.py`): when
+`/usr/bin/chromium` is missing it installs Debian's `chromium` package system-wide (`apt-get`, as
+root, about a minute and a half); when it cannot, it says why and those tests are skipped with
+that reason.
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
 STAMP = VENV / ".vmwbc-installed"
 LOCK = ROOT / "requirements.lock"
+EXTRAS = "dev,cluster,docs"
+"""The optional dependencies installed with vmwbc: the tests' tools, Dask, the documentation's."""
 
 
 def install_stamp() -> str:
@@ -51,7 +54,7 @@ def set_up() -> None:
     print("bootstrap.py: installing vmwbc and its locked dependencies (about a minute)",
           flush=True)
     pip = [str(BIN / "python"), "-m", "pip", "install", "--disable-pip-version-check", "-q"]
-    subprocess.run([*pip, "-c", str(LOCK), "-e", f"{ROOT}[dev,cluster]"], check=True)
+    subprocess.run([*pip, "-c", str(LOCK), "-e", f"{ROOT}[{EXTRAS}]"], check=True)
     print("bootstrap.py: turning off Rerun's analytics (its user setting in ~/.config/rerun/)",
           flush=True)
     subprocess.run([str(BIN / "rerun"), "analytics", "disable"], check=True,
@@ -95,7 +98,7 @@ def lock() -> None:
     venv.create(scratch, with_pip=True, clear=True)
     python = str(scratch / BIN.name / "python")
     subprocess.run([python, "-m", "pip", "install", "--disable-pip-version-check", "-q",
-                    f"{ROOT}[dev,cluster]"], check=True)
+                    f"{ROOT}[{EXTRAS}]"], check=True)
     frozen = subprocess.run([python, "-m", "pip", "freeze", "--all", "--exclude", "pip",
                              "--exclude", "vmwbc"], check=True, capture_output=True, text=True)
     LOCK.write_text("# Every package the README's commands install, at the version the stored\n"

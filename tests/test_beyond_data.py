@@ -1,6 +1,6 @@
-"""The data notebook 07 and the README load: re-run a sample of each stored study and check
+"""The data notebook 07 and the studies page load: re-run a sample of each stored study and check
 that it matches (robustness.json in test_robustness.py), and that the tables derived from it are
-the README's.
+those of the studies page (docs/studies.md).
 
 Each file is written by a documented command (see the notebook's table and data/README.md).
 Timing fields measure the machine, not the run, and are left out.
@@ -13,7 +13,7 @@ from stored_studies import rerun, stored
 
 from vmwbc.studies.summaries import largest_pushes, push_table, zone_shares, zone_table
 
-README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+STUDIES = (Path(__file__).resolve().parents[1] / "docs" / "studies.md").read_text()
 MAPS = ("map_constrained_configuration_xy", "map_constrained_configuration_xz",
         "map_workspace_violation_xy", "map_workspace_violation_xz", "map_balance_perturbation_xy")
 
@@ -39,14 +39,14 @@ def test_the_largest_push_is_survived_and_the_next_one_is_not(tmp_path):
     forces = [row["largest_push_survived_n"], row["largest_push_survived_n"] + 10.0]
     rerun("pushes", [r["index"] for r in results if r["variant"]["scenario"] == row["scenario"]
                      and r["variant"]["push"]["force"] in forces], tmp_path)
-    assert push_table(largest_pushes(results), results[0]["variant"]["push"]).strip() in README
+    assert push_table(largest_pushes(results), results[0]["variant"]["push"]).strip() in STUDIES
 
 
 @pytest.mark.parametrize("name", MAPS)
-def test_the_readme_shows_each_claim_map_s_shares(name):
+def test_the_studies_page_shows_each_claim_map_s_shares(name):
     results = stored(name)["variants"]
     assert len(results) == 81
-    assert zone_table(results[0]["variant"]["scenario"], zone_shares(results)).strip() in README
+    assert zone_table(results[0]["variant"]["scenario"], zone_shares(results)).strip() in STUDIES
     assert (Path(__file__).resolve().parents[1] / "data" / "images" / f"{name}.png").exists()
 
 

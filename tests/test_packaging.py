@@ -178,10 +178,12 @@ def _files(folder: Path) -> set[Path]:
     return {path for path in folder.rglob("*") if "__pycache__" not in path.parts}
 
 
-def test_the_readme_table_names_every_module_and_folder() -> None:
-    readme = (ROOT / "README.md").read_text()
-    table = readme[readme.index("## The package"):readme.index("## Conventions")]
-    rows = [line for line in table.splitlines() if line.startswith("| `")]
+#: The page whose table maps the package (one row per folder, naming its modules).
+PACKAGE_MAP = ROOT / "docs" / "package.md"
+
+
+def test_the_package_map_names_every_module_and_folder() -> None:
+    rows = [line for line in PACKAGE_MAP.read_text().splitlines() if line.startswith("| `")]
     for path in sorted(PACKAGE.rglob("*.py")):
         if path.name == "__init__.py" and path.parent == PACKAGE:
             continue
@@ -189,10 +191,10 @@ def test_the_readme_table_names_every_module_and_folder() -> None:
         folder = f"`vmwbc/{relative.parts[0]}/`" if len(relative.parts) > 1 else None
         if folder is None:
             assert any(f"`vmwbc/{path.name}`" in row or f"`{path.name}`" in row.split("|")[1]
-                       for row in rows), f"{relative} is not in the README's package table"
+                       for row in rows), f"{relative} is not in {PACKAGE_MAP.name}'s table"
             continue
         row = next((row for row in rows if row.startswith(f"| {folder}")), None)
-        assert row is not None, f"{folder} has no row in the README's package table"
+        assert row is not None, f"{folder} has no row in {PACKAGE_MAP.name}'s table"
         if path.name != "__init__.py" and relative.parts[1] != "tasks":
             if relative.parts[0] != "course":
                 assert f"`{path.name}`" in row, f"{relative} is not named in its folder's row"

@@ -18,8 +18,8 @@ KEYS = {"scenario", "weights", "status", "sim_time_s", "wall_time_s", "tasks", "
 TASK_KEYS = {"goal_reached", "min_goal_distance_m", "final_goal_distance_m", "reached_at_s",
              "deactivated_at_s"}
 BALANCE_KEYS = {"lost", "max_foot_tilt_deg", "waist_drop_m", "cop_outside_support"}
-#: Claims of §IV that do not hold on this robot, and why (see the README): asserted not to hold,
-#: so that a change that makes one hold is noticed and this list (and the README) updated.
+#: Claims of §IV that do not hold on this robot, and why (docs/results.md): asserted not to hold,
+#: so that a change that makes one hold is noticed and this list (and that page) updated.
 NOT_HOLDING: dict[tuple[str, str], str] = {
     ("constrained_configuration",
      "the left-arm joints at their limits under static weights move away under variable"):
@@ -98,6 +98,6 @@ def test_each_claim_of_section_iv(reproduction, scenario, claim):
     (holds,) = [c["holds"] for c in report["claims"]
                 if c["scenario"] == scenario and c["claim"] == claim]
     if (scenario, claim) in NOT_HOLDING:
-        assert not holds, f"now holds: update NOT_HOLDING and the README ({claim})"
+        assert not holds, f"now holds: update NOT_HOLDING and docs/results.md ({claim})"
     else:
         assert holds, claim

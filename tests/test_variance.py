@@ -60,7 +60,8 @@ def test_two_waypoints_peak_in_the_middle():
 
 
 def test_few_waypoints_vary_more_than_many():
-    """With α_l = 10 the variance between waypoints collapses as N_λ grows (README, Conventions)."""
+    """With α_l = 10 the variance between waypoints collapses as N_λ grows (docs/conventions.md,
+    *The method suits few waypoints*)."""
     path = np.random.default_rng(0).normal(size=(301, 3))
     peak = {n: (waypoint_variance(path, np.linspace(0, 300, n).astype(int)) /
                 np.var(path, axis=0, ddof=1)).max() for n in (3, 4, 10)}

@@ -29,7 +29,7 @@ def _show(w: np.ndarray) -> str:
 
 
 def inside_wrenches(mu: float, f_min: float) -> list[np.ndarray]:
-    """Wrenches well inside the cone (|f_xy| ≤ 0.6 μ f_z, f_z ≥ f_min + 1 N), any moment."""
+    """Wrenches well inside the cone (``|f_xy|`` ≤ 0.6 μ f_z, f_z ≥ f_min + 1 N), any moment."""
     wrenches = []
     for fz in (f_min + 1.0, f_min + 50.0, 300.0):
         for angle in np.arange(8) * np.pi / 4.0:

@@ -53,10 +53,10 @@ PALM_CENTRE_OFFSETS = {
 """Centre of the base of the palm in the URDF hand frame, in metres.
 
 The hand frames ``l_hand``/``r_hand`` sit on the wrist yaw axis. Measured on the hand meshes,
-each hand runs along its frame's x axis, from the wrist (x = 0) through the palm (|x| from 0.01
-to 0.08 m) to the finger tips (|x| ≈ 0.15 m): towards +x for the left hand but towards −x for
-the right one, the two URDF frames not being mirror images. The hand is thin along y, its palm
-face (the thumb's side) at y ≈ −0.017 m, and wide along z (thumb at z ≈ 0.1 m). The authors'
+each hand runs along its frame's x axis, from the wrist (x = 0) through the palm (``|x|`` from
+0.01 to 0.08 m) to the finger tips (``|x|`` ≈ 0.15 m): towards +x for the left hand but towards
+−x for the right one, the two URDF frames not being mirror images. The hand is thin along y, its
+palm face (the thumb's side) at y ≈ −0.017 m, and wide along z (thumb at z ≈ 0.1 m). The authors'
 controller put the hand task point 5 cm along the hand frame's x axis (docs/conventions.md): the
 middle of the palm's length, on the wrist axis. The same 5 cm is kept here, towards the fingers
 of each hand.

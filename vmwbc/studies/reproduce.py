@@ -146,8 +146,9 @@ def reproduce(
     claims table into ``out``.
 
     Returns:
-        ``{"runs": [metrics, ...], "claims": [{"scenario", "claim", "holds"}, ...], "table",
-        "failed_outputs": [message, ...]}``, a message for each output not written.
+        A dict with ``"runs"`` (each run's metrics), ``"claims"`` (each a dict with
+        ``"scenario"``, ``"claim"`` and ``"holds"``), ``"table"``, and ``"failed_outputs"`` (a
+        message for each output not written).
     """
     matplotlib.use("Agg")
     loaded = [load_scenario(name) for name in (scenarios or REPRODUCED)]
