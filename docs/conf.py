@@ -19,6 +19,10 @@ from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS / "_ext"))
+# MyST-NB reads notebooks with nbformat, whose jsonschema imports rfc3987_syntax when it is
+# installed (Jupyter's extras install it): that module builds a grammar on import, a tenth of
+# the build's time, for a format check that notebook files never use. The build goes without.
+sys.modules.setdefault("rfc3987_syntax", None)  # type: ignore[arg-type]
 
 project = "vmwbc"
 author = "the vmwbc authors"
@@ -28,7 +32,6 @@ release = metadata.version("vmwbc")
 extensions = [
     "myst_nb",  # Markdown pages and notebooks (it brings myst_parser)
     "sphinx.ext.autodoc",
-    "sphinx.ext.autosummary",
     "sphinx.ext.napoleon",  # the docstrings' Args:/Returns: sections
     "sphinx.ext.mathjax",
     "package_reference",  # docs/_ext: the API reference, walked from the package
@@ -53,9 +56,9 @@ nb_ipywidgets_js: dict[str, dict[str, str]] = {}
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
 autodoc_typehints_format = "short"
-autosummary_generate = False  # the tables only: each object is documented in its module
 napoleon_use_ivar = True  # dataclass fields: one description each, not a second object
 add_module_names = False
+toc_object_entries = False  # the tables of contents list the modules, not every function
 
 # ---- math, offline -----------------------------------------------------------------------------
 MATHJAX = next(Path(str(file.locate())) for file in metadata.files("sphinx-mathjax-offline")

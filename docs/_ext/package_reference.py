@@ -21,6 +21,7 @@ from docutils import nodes
 from docutils.parsers.rst import Parser
 from docutils.utils import new_document
 from sphinx.application import Sphinx
+from sphinx.pycode import ModuleAnalyzer
 from sphinx.util.docutils import SphinxDirective
 
 UNDERLINES = "=-~^"
@@ -52,17 +53,22 @@ def data_flow_order(package: ModuleType, subpackages: list[ModuleType]) -> list[
     return sorted(subpackages, key=rank)
 
 
-def home(package: ModuleType, name: str, modules: list[ModuleType]) -> str:
-    """The full name under which ``package.name`` is documented: the module that defines it."""
+def home(package: ModuleType, name: str, modules: list[ModuleType]) -> tuple[str, str]:
+    """Where ``package.name`` is documented (the module that defines it), and its summary: the
+    first paragraph of its docstring, or of the ``#:`` comment above a constant."""
     value = getattr(package, name)
     if inspect.ismodule(value):  # a function named as its module, which an import has shadowed
         value = getattr(value, name)
     if inspect.isclass(value) or inspect.isfunction(value):
-        return f"{value.__module__}.{value.__qualname__}"
-    holders = [module for module in modules if not is_package(module)
-               and module.__name__.startswith(f"{package.__name__}.")
-               and vars(module).get(name) is value]
-    return f"{holders[0].__name__}.{name}" if holders else f"{package.__name__}.{name}"
+        full, doc = f"{value.__module__}.{value.__qualname__}", inspect.getdoc(value) or ""
+    else:
+        holders = [module.__name__ for module in modules if not is_package(module)
+                   and module.__name__.startswith(f"{package.__name__}.")
+                   and vars(module).get(name) is value]
+        where = holders[0] if holders else package.__name__
+        full = f"{where}.{name}"
+        doc = "\n".join(ModuleAnalyzer.for_module(where).find_attr_docs().get(("", name), []))
+    return full, " ".join(doc.strip().split("\n\n")[0].split())
 
 
 def heading(text: str, level: int) -> list[str]:
@@ -79,10 +85,10 @@ def package_lines(package: ModuleType, level: int, modules: list[ModuleType],
     lines = [*heading(package.__name__, level), f".. automodule:: {package.__name__}", ""]
     public = getattr(package, "__all__", [])
     if public and not root:  # the root's names are its subpackages' names again
-        # the table names each object where it is documented, from no current module
-        lines += [".. rubric:: Public names", "", ".. currentmodule:: None", "",
-                  ".. autosummary::", ""]
-        lines += [f"   ~{home(package, name, modules)}" for name in public]
+        lines += [".. rubric:: Public names", "", ".. list-table::", "   :widths: 35 65", ""]
+        for name in public:
+            full, summary = home(package, name, modules)
+            lines += [f"   * - :py:obj:`~{full}`", f"     - {summary}"]
         lines.append("")
     inside = [module for module in modules
               if module.__name__.rpartition(".")[0] == package.__name__]
@@ -118,6 +124,5 @@ class PackageReference(SphinxDirective):
 
 def setup(app: Sphinx) -> dict[str, object]:
     app.setup_extension("sphinx.ext.autodoc")
-    app.setup_extension("sphinx.ext.autosummary")
     app.add_directive("package-reference", PackageReference)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
