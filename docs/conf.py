@@ -56,6 +56,7 @@ nb_ipywidgets_js: dict[str, dict[str, str]] = {}
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
 autodoc_typehints_format = "short"
+autodoc_use_type_comments = False  # annotations only: no source parsed for "# type:" comments
 napoleon_use_ivar = True  # dataclass fields: one description each, not a second object
 add_module_names = False
 toc_object_entries = False  # the tables of contents list the modules, not every function
