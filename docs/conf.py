@@ -38,9 +38,10 @@ extensions = [
     "repository_links",  # docs/_ext: links written with the repository's paths
 ]
 
+# docs/notebooks and docs/course are links to the repository's lessons and course (whose README
+# is the course's page); the results/ folders that runs write there, and the course's Jupytext
+# sources, are not pages.
 exclude_patterns = ["_build", "**/.ipynb_checkpoints", "**/results", "course/src"]
-# docs/notebooks and docs/course link to the repository's folders of the same names; the
-# course's README is its page.
 
 # ---- MyST and the notebooks --------------------------------------------------------------------
 myst_enable_extensions = ["dollarmath", "amsmath"]
@@ -48,8 +49,7 @@ myst_heading_anchors = 4  # `page.md#a-heading` links, as GitHub makes them
 nb_execution_mode = "off"  # the stored outputs, as recorded by notebooks/record.py
 nb_render_markdown_format = "myst"  # a cell's Markdown output may hold math
 # A widget's stored view needs the widget libraries from a CDN: show the output's picture.
-nb_mime_priority_overrides = [("html", "application/vnd.jupyter.widget-view+json", None),
-                              ("html", "application/vnd.jupyter.widget-state+json", None)]
+nb_mime_priority_overrides = [("html", "application/vnd.jupyter.widget-view+json", None)]
 nb_ipywidgets_js: dict[str, dict[str, str]] = {}
 
 # ---- the API reference -------------------------------------------------------------------------
