@@ -109,13 +109,12 @@ print("keys of the JSON:", ", ".join(metrics))
 # ## 3. Its recording
 #
 # The recording is a file, `results/quickstart_workspace_violation_variable.rrd` beside this
-# notebook. Outside Jupyter, open it with the Rerun viewer installed in `.venv/` (from the
-# repository's root):
+# notebook. Outside Jupyter, open it with the Rerun viewer installed with vmwbc, from a terminal
+# in this notebook's folder (in a clone, `source .venv/bin/activate` first):
 #
 # ```bash
-# .venv/bin/rerun notebooks/results/quickstart_workspace_violation_variable.rrd
-# .venv/bin/rerun --serve-web --bind 127.0.0.1 \
-#     notebooks/results/quickstart_workspace_violation_variable.rrd
+# rerun results/quickstart_workspace_violation_variable.rrd
+# rerun --serve-web --bind 127.0.0.1 results/quickstart_workspace_violation_variable.rrd
 # ```
 #
 # The first opens a window; the second serves the viewer on this machine, to open in a browser at
@@ -168,7 +167,7 @@ print(results_table([result.metrics], claims))
 # - `results.md`: the claims table, each claim marked holds or **no**, and the runs' table.
 #
 # ```bash
-# .venv/bin/vmwbc reproduce             # or: python3 bootstrap.py reproduce
+# vmwbc reproduce        # in a clone: python3 bootstrap.py reproduce
 # ```
 #
 # The table it writes is the same call as above, on all eight runs:

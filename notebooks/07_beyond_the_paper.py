@@ -38,26 +38,24 @@
 # %matplotlib inline
 import json
 from itertools import pairwise
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import display
 
-import vmwbc
 from vmwbc import WaypointTrajectory, load_posture, load_robot, load_scenario
+from vmwbc.package_data import data_file
 from vmwbc.runs.runner import hand_tasks
 from vmwbc.studies.study import load_study
 from vmwbc.studies.summaries import claim_counts, largest_pushes, zone_shares
 
 np.set_printoptions(precision=4, suppress=True)
-DATA = Path(vmwbc.__file__).resolve().parents[1] / "data"
 
 
 def load(name, command):
-    # data/<name> as a dict, or None (and the command that writes it) when it is not there yet
-    path = DATA / name
-    if not path.exists():
+    # data/<name> as a dict (shipped in the package), or None (and the command that writes it)
+    path = data_file(*name.split("/"))
+    if not path.is_file():
         print(f"data/{name} is not there yet: run `{command}` from the repository root")
         return None
     return json.loads(path.read_text())

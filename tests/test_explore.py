@@ -40,13 +40,33 @@ def _weight_axis(figure):
     return next(ax for ax in figure.axes if ax.get_ylabel() == "x")
 
 
+def _widget_tree(widget):
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from _widget_tree(child)
+
+
 def test_moving_a_slider_redraws_with_its_value():
+    import ipywidgets as widgets
+
     sliders = fig1_sliders()
-    by_name = {child.description: child for child in sliders.children if hasattr(child, "value")}
+    by_name = {child.description: child for child in sliders.children if hasattr(child, "value")
+               and hasattr(child, "description")}
     assert set(by_name) == {"N_λ", "α_l", "β", "clamp"}
+    picture = next(child for child in _widget_tree(sliders) if isinstance(child, widgets.Image))
+    first = picture.value
+    assert first[:4] == b"\x89PNG"
     by_name["N_λ"].value = 7
     by_name["β"].value = 2.0
-    figure = sliders.result
+    figure = sliders.figure
     assert len(figure.axes[0].collections[-1].get_offsets()) == 7  # the 7 waypoints drawn
     assert max(_weight_axis(figure).lines[1].get_ydata()) == pytest.approx(0.5)  # 1/β
-    plt.close("all")
+    assert picture.value[:4] == b"\x89PNG" and picture.value != first
+    assert plt.get_fignums() == []  # each drawing left to the Image widget alone
+
+
+def test_the_figure_is_never_captured_by_an_output_widget():
+    """nbclient mirrors an Output widget's captured outputs back to the kernel mid-cell."""
+    import ipywidgets as widgets
+
+    assert not any(isinstance(child, widgets.Output) for child in _widget_tree(fig1_sliders()))

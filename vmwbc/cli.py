@@ -401,7 +401,26 @@ def build_parser() -> argparse.ArgumentParser:
     add_qp_argument(command)
     command.add_argument("--json", help="also write the measurements to this JSON file")
     command.set_defaults(handler=demo)
+    course = commands.add_parser("course", help="hand out the course: lessons, exercises, "
+                                 "solutions").add_subparsers(dest="action", required=True)
+    command = course.add_parser("copy", help="copy the lessons, exercises and solutions into a "
+                                "new or empty folder, laid out as in the repository")
+    command.add_argument("folder", type=Path, help="where the copy goes (new or empty)")
+    command.add_argument("--no-solutions", dest="solutions", action="store_false",
+                         help="leave course/solutions/ out (for students)")
+    command.set_defaults(handler=course_copy)
     return parser
+
+
+def course_copy(args: argparse.Namespace) -> int:
+    """``vmwbc course copy FOLDER``: the shipped course, laid out as in the repository."""
+    from vmwbc.course.handout import copy_course
+
+    copied = copy_course(args.folder, solutions=args.solutions)
+    lessons = sum(path.parent.name == "notebooks" for path in copied)
+    print(f"copied {len(copied)} files into {args.folder}: {lessons} lessons in notebooks/, "
+          f"the course in course/, the pages they link to in docs/")
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

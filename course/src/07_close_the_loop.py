@@ -91,7 +91,7 @@ loop_feedback
 # Once the grader says ✔, the viewer below plays back the run your code drove: the right hand's
 # sweep, its weights falling to $(1 - 0.99)/\beta$ at the apex where the variance is highest, the
 # CoP held inside the feet. Outside Jupyter, the recording is `results/closed_loop_yours.rrd`
-# beside this notebook: `.venv/bin/rerun course/exercises/results/closed_loop_yours.rrd`.
+# beside this notebook: `rerun results/closed_loop_yours.rrd` from a terminal in this folder.
 
 # %%
 if loop_feedback.passed:

@@ -9,7 +9,10 @@ simulated.
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
+from matplotlib import pyplot as plt
 from matplotlib.figure import Figure
 
 from vmwbc.method.trajectory import WaypointTrajectory
@@ -37,21 +40,38 @@ def draw_fig1(n_waypoints: int = 4, alpha_l: float = 10.0, beta: float = 1.0,
 
 
 def fig1_sliders() -> object:
-    """The ``ipywidgets`` sliders that redraw :func:`draw_fig1`; leave it last in a cell."""
-    import ipywidgets as widgets
-    import matplotlib.pyplot as plt
+    """Sliders for N_λ, α_l, β and the clamp over :func:`draw_fig1`'s figure, redrawn on each move.
 
-    def show(**arguments: float) -> Figure:
-        figure = draw_fig1(**arguments)
-        plt.show()
-        return figure
+    Returns an ``ipywidgets.VBox``: the four sliders, then the figure as a PNG in an
+    ``ipywidgets.Image`` (its last :class:`~matplotlib.figure.Figure` is the box's ``figure``).
+    The picture is not shown through an ``ipywidgets.Output`` widget (``interact``): a notebook
+    runner (nbclient, so ``jupyter nbconvert --execute``) copies each output an Output widget
+    captures back to the kernel on the channel where the cell's reply comes, and then at times
+    misses that reply and waits for ever. An Image widget's value only goes from the kernel out.
+    """
+    import ipywidgets as widgets
 
     low, high = RANGES["n_waypoints"]
-    return widgets.interactive(
-        show,
-        n_waypoints=widgets.IntSlider(4, low, high, description="N_λ"),
-        alpha_l=widgets.FloatLogSlider(10.0, min=0.0, max=2.0, description="α_l"),
-        beta=widgets.FloatLogSlider(1.0, min=-1.0, max=1.0, description="β"),
-        max_scaled_variance=widgets.FloatSlider(0.99, min=RANGES["max_scaled_variance"][0],
-                                                max=RANGES["max_scaled_variance"][1],
-                                                step=0.001, description="clamp"))
+    controls = {
+        "n_waypoints": widgets.IntSlider(4, low, high, description="N_λ"),
+        "alpha_l": widgets.FloatLogSlider(10.0, min=0.0, max=2.0, description="α_l"),
+        "beta": widgets.FloatLogSlider(1.0, min=-1.0, max=1.0, description="β"),
+        "max_scaled_variance": widgets.FloatSlider(
+            0.99, min=RANGES["max_scaled_variance"][0], max=RANGES["max_scaled_variance"][1],
+            step=0.001, description="clamp"),
+    }
+    picture = widgets.Image(format="png")
+    panel = widgets.VBox([*controls.values(), picture])
+
+    def redraw(_change: object = None) -> None:
+        figure = draw_fig1(**{name: control.value for name, control in controls.items()})
+        png = io.BytesIO()
+        figure.savefig(png, format="png", bbox_inches="tight")
+        plt.close(figure)  # shown by the Image widget only, not again by the notebook's backend
+        picture.value = png.getvalue()
+        panel.figure = figure
+
+    for control in controls.values():
+        control.observe(redraw, names="value")
+    redraw()
+    return panel
