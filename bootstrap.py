@@ -4,8 +4,9 @@
     python3 bootstrap.py test [PYTEST ARGS...] # set up, then the whole test suite
     python3 bootstrap.py lock                  # re-resolve pyproject.toml into requirements.lock
 
-Only Python ≥ 3.11 with pip is needed. The first call creates `.venv/` and installs the package
-in editable mode with its dev and cluster (Dask) extras, every dependency at the version
+Only Python 3.11, 3.12 or 3.13 with pip and its venv module is needed (Debian and Ubuntu ship
+the venv module apart: `apt install python3-venv`). The first call creates `.venv/` and installs
+the package in editable mode with its dev and cluster (Dask) extras, every dependency at the version
 `requirements.lock` pins (the versions the stored notebook outputs were made with); later calls
 reinstall only when `pyproject.toml` or the lock changed, so they start at once. Outside the
 repo, the set-up writes Rerun's own user setting that turns its analytics off
@@ -31,6 +32,8 @@ VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
 STAMP = VENV / ".vmwbc-installed"
 LOCK = ROOT / "requirements.lock"
+#: The newest Python that pyproject.toml admits (``requires-python``).
+NEWEST_PYTHON = (3, 13)
 
 
 def install_stamp() -> str:
@@ -41,8 +44,9 @@ def install_stamp() -> str:
 
 def set_up() -> None:
     """Create `.venv/` and install vmwbc into it, unless that is already done."""
-    if sys.version_info < (3, 11):  # noqa: UP036 (this file runs before any install)
-        sys.exit(f"bootstrap.py: Python >= 3.11 is needed, this is {sys.version.split()[0]}")
+    if not (3, 11) <= sys.version_info[:2] <= NEWEST_PYTHON:
+        sys.exit(f"bootstrap.py: Python 3.11 to {'.'.join(map(str, NEWEST_PYTHON))} is needed, "
+                 f"this is {sys.version.split()[0]}")
     if not (BIN / "python").exists():
         print(f"bootstrap.py: creating the virtual environment {VENV}", flush=True)
         venv.create(VENV, with_pip=True)
@@ -54,8 +58,10 @@ def set_up() -> None:
     subprocess.run([*pip, "-c", str(LOCK), "-e", f"{ROOT}[dev,cluster]"], check=True)
     print("bootstrap.py: turning off Rerun's analytics (its user setting in ~/.config/rerun/)",
           flush=True)
+    # With CI in its environment, Rerun's CLI neither shows its analytics banner nor queues a
+    # report of this very command before writing the setting.
     subprocess.run([str(BIN / "rerun"), "analytics", "disable"], check=True,
-                   stdout=subprocess.DEVNULL)
+                   stdout=subprocess.DEVNULL, env={**os.environ, "CI": "1"})
     STAMP.write_text(install_stamp())
 
 
@@ -98,10 +104,34 @@ def lock() -> None:
                     f"{ROOT}[dev,cluster]"], check=True)
     frozen = subprocess.run([python, "-m", "pip", "freeze", "--all", "--exclude", "pip",
                              "--exclude", "vmwbc"], check=True, capture_output=True, text=True)
+    other = subprocess.run([python, "-c", OTHER_PYTHONS_PINS, str(ROOT / "pyproject.toml"),
+                            ".".join(map(str, NEWEST_PYTHON))],
+                           check=True, capture_output=True, text=True)
     LOCK.write_text("# Every package the README's commands install, at the version the stored\n"
                     "# notebook outputs were made with. Written by `python3 bootstrap.py lock`.\n"
-                    + frozen.stdout)
+                    + frozen.stdout + other.stdout)
     shutil.rmtree(scratch)
+
+
+#: Run in the scratch environment of :func:`lock`: a pin for each requirement that this Python
+#: leaves out by its marker but the newest admitted Python takes (pybullet-arm64 from 3.12 on),
+#: at the version pip picks for that Python from wheels alone.
+OTHER_PYTHONS_PINS = """
+import os, subprocess, sys, tempfile, tomllib
+from packaging.requirements import Requirement
+project = tomllib.load(open(sys.argv[1], "rb"))["project"]
+newest = {"python_version": sys.argv[2], "python_full_version": sys.argv[2] + ".0"}
+for text in project["dependencies"]:
+    wanted = Requirement(text)
+    if wanted.marker is None or wanted.marker.evaluate() or not wanted.marker.evaluate(newest):
+        continue
+    with tempfile.TemporaryDirectory() as folder:
+        subprocess.run([sys.executable, "-m", "pip", "download", "-q", "--no-deps",
+                        "--only-binary=:all:", "--python-version", sys.argv[2], "-d", folder,
+                        f"{wanted.name}{wanted.specifier}"], check=True)
+        wheel = os.listdir(folder)[0]
+    print(f"{wanted.name}=={wheel.split('-')[1]}")
+"""
 
 
 def main(argv: list[str]) -> int:

@@ -23,14 +23,15 @@ def anchors(path: Path) -> set[str]:
     return ids
 
 
-def relative_links(source: Path) -> list[str]:
-    return [link for link in LINK.findall(source.read_text())
+def relative_links(text: str) -> list[str]:
+    """The links of Markdown ``text`` that point to a file of the tree (not a URL, not ``#``)."""
+    return [link for link in LINK.findall(text)
             if not re.match(r"[a-z]+:", link) and not link.startswith("#")]
 
 
 @pytest.mark.parametrize("source", SOURCES, ids=lambda path: str(path.relative_to(ROOT)))
 def test_relative_links_resolve(source: Path) -> None:
-    for link in relative_links(source):
+    for link in relative_links(source.read_text()):
         target, _, anchor = link.partition("#")
         # course/src/ is a sibling of the exercises' and solutions' folders: links resolve alike
         path = (source.parent / target).resolve()

@@ -11,8 +11,6 @@ import numpy as np
 import pytest
 from IPython.display import Image, Markdown
 
-os.environ.setdefault("RERUN_ANALYTICS", "0")  # no network here: never try to send analytics
-
 from vmwbc.errors import VmwbcInputError
 from vmwbc.runs.runner import RunResult, run_scenario
 from vmwbc.runs.scenario import load_scenario

@@ -5,14 +5,11 @@ from __future__ import annotations
 import ast
 import json
 import os
-import shutil
 import subprocess
-import sys
 import tomllib
 from importlib import metadata
 from pathlib import Path
 
-import pytest
 from packaging.requirements import Requirement
 
 import vmwbc
@@ -113,7 +110,9 @@ def test_every_subpackage_is_in_the_wheel_list() -> None:
     listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
                  ["packages"])
     found = {_module_name(path) for path in PACKAGE.rglob("__init__.py")}
-    assert found | {"vmwbc.data"} == listed
+    shipped = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+                  ["package-dir"])  # data/, the lessons, the course, docs/
+    assert found | shipped == listed
 
 
 def test_every_public_name_resolves() -> None:
@@ -121,57 +120,51 @@ def test_every_public_name_resolves() -> None:
         assert getattr(vmwbc, name) is not None, name
 
 
-@pytest.fixture(scope="module")
-def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """vmwbc built into a wheel and installed into a folder of its own, outside the clone."""
-    work = tmp_path_factory.mktemp("wheel")
-    source = work / "source"  # a copy: the build leaves its build/ folder there, not in the clone
-    source.mkdir()
-    for name in ("pyproject.toml", "README.md"):
-        shutil.copy2(ROOT / name, source / name)
-    for name in ("vmwbc", "data"):
-        shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns("__pycache__"))
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-                    "-q", "-w", str(work / "dist"), str(source)], check=True,
-                   stdout=subprocess.DEVNULL)
-    wheel = next((work / "dist").glob("vmwbc-*.whl"))
-    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q",
-                    "--target", str(work / "site"), str(wheel)], check=True,
-                   stdout=subprocess.DEVNULL)
-    return work
+def _environment() -> dict[str, str]:
+    return {**os.environ, "MPLBACKEND": "Agg"}
 
 
-def _environment(site: Path) -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": str(site), "MPLBACKEND": "Agg"}
-
-
-def test_the_wheel_carries_its_data_and_imports_from_its_own_folder(installed: Path) -> None:
-    site = installed / "site"
+def test_the_wheel_carries_its_data_and_imports_from_its_own_folder(installed) -> None:
+    site = installed.site_packages()
     assert (site / "vmwbc" / "data" / "scenarios" / "balance_perturbation.toml").is_file()
     assert (site / "vmwbc" / "data" / "postures" / "standing.toml").is_file()
     assert not (site / "vmwbc" / "data" / "images").exists()  # the README's pictures stay out
     where = subprocess.run(
-        [sys.executable, "-c", "import vmwbc, vmwbc.data; print(vmwbc.__file__); "
-         "print(vmwbc.data.__file__)"],
-        cwd=installed, env=_environment(site), check=True, capture_output=True, text=True)
+        [str(installed.python), "-c", "import vmwbc, vmwbc.data, vmwbc.lessons; "
+         "print(vmwbc.__file__); print(vmwbc.data.__file__); print(vmwbc.lessons.__file__)"],
+        cwd=installed.work, env=_environment(), check=True, capture_output=True, text=True)
     for line in where.stdout.split():
         assert Path(line).is_relative_to(site), f"{line} is not the installed copy"
 
 
-def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed: Path) -> None:
-    site, elsewhere = installed / "site", installed / "elsewhere"
+def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed) -> None:
+    site, elsewhere = installed.site_packages(), installed.work / "elsewhere"
     elsewhere.mkdir()
     before = _files(site)
     run = subprocess.run(
-        [sys.executable, str(site / "bin" / "vmwbc"), "run", "balance_perturbation",
+        [str(installed.vmwbc), "run", "balance_perturbation",
          "--weights", "variable", "--duration", "0.2", "--json", "out/run.json",
          "--rrd", "out/run.rrd"],
-        cwd=elsewhere, env=_environment(site), capture_output=True, text=True, timeout=300)
+        cwd=elsewhere, env=_environment(), capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     metrics = json.loads((elsewhere / "out" / "run.json").read_text())
     assert metrics["scenario"] == "balance_perturbation" and metrics["status"] == "completed"
     assert (elsewhere / "out" / "run.rrd").stat().st_size > 0
     assert _files(site) == before  # the outputs went where the user asked, not into the package
+
+
+def test_the_wheel_s_requirements_are_met_by_the_lock(installed) -> None:
+    requires = subprocess.run(
+        [str(installed.python), "-c", "from importlib.metadata import requires; "
+         "print('\\n'.join(requires('vmwbc')))"],
+        check=True, capture_output=True, text=True).stdout.splitlines()
+    locked = _locked()
+    for text in requires:
+        requirement = Requirement(text)
+        if requirement.marker is not None and not requirement.marker.evaluate({"extra": ""}):
+            continue
+        version = locked.get(_normal(requirement.name))
+        assert version is not None and requirement.specifier.contains(version), text
 
 
 def _files(folder: Path) -> set[Path]:

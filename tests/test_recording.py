@@ -10,9 +10,6 @@ from typing import get_args
 
 import numpy as np
 import pytest
-
-os.environ.setdefault("RERUN_ANALYTICS", "0")  # no network here: never try to send analytics
-
 import rerun as rr
 from rerun.chunk import RrdReader
 
@@ -23,6 +20,7 @@ from vmwbc.runs.runner import RunResult, Severity, run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.views.recording import (
     EVENT_LEVELS,
+    NO_ANALYTICS,
     Recorder,
     RevoluteJointColumns,
     blueprint,
@@ -36,7 +34,7 @@ RERUN = Path(sys.executable).parent / "rerun"
 def verify(path: Path) -> None:
     """``rerun rrd verify`` accepts ``path``."""
     done = subprocess.run([str(RERUN), "rrd", "verify", str(path)], capture_output=True,
-                          text=True, timeout=120, env={**os.environ, "RERUN_ANALYTICS": "0"})
+                          text=True, timeout=120, env={**os.environ, **NO_ANALYTICS})
     assert done.returncode == 0, done.stdout + done.stderr
 
 

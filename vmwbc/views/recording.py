@@ -65,7 +65,8 @@ import sys
 import tempfile
 import threading
 import uuid
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from urllib.parse import quote
 
@@ -180,9 +181,34 @@ def _rerun_executable() -> str | None:
     return str(beside) if beside.exists() else shutil.which("rerun")
 
 
+#: The environment under which Rerun 0.41's native analytics (the usage reports of the
+#: ``rerun`` program and viewer) stay off: it reads ``CI`` (any value) for that, and no other
+#: variable (``RERUN_ANALYTICS`` is not one). Its user setting, ``rerun analytics disable``, is
+#: the user's own; vmwbc gives this environment to the viewer it starts, so that even without
+#: that setting no report is written or queued. Recording to a file or serving a web viewer
+#: from the Python SDK writes none.
+NO_ANALYTICS = {"CI": "1"}
+
+
+@contextmanager
+def no_analytics_environment() -> Iterator[None]:
+    """:data:`NO_ANALYTICS` in ``os.environ`` while a Rerun program is started, then as it was."""
+    before = {name: os.environ.get(name) for name in NO_ANALYTICS}
+    os.environ.update(NO_ANALYTICS)
+    try:
+        yield
+    finally:
+        for name, value in before.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
 def spawned_recording(application_id: str = "vmwbc", recording_name: str | None = None,
                       port: int = 9876, memory_limit: str = "25%") -> rr.RecordingStream:
-    """A recording stream sent live to a newly spawned Rerun viewer (``--spawn``).
+    """A recording stream sent live to a newly spawned Rerun viewer (``--spawn``), started with
+    its analytics off (:data:`NO_ANALYTICS`).
 
     Raises:
         VmwbcInputError: the viewer could not be started (no ``rerun`` executable, no display…).
@@ -192,8 +218,9 @@ def spawned_recording(application_id: str = "vmwbc", recording_name: str | None 
         raise VmwbcInputError("--spawn: no `rerun` executable found; save a recording instead")
     stream = _new_stream(application_id)
     try:
-        rr.spawn(port=port, memory_limit=memory_limit, hide_welcome_screen=True,
-                 executable_path=executable, recording=stream)
+        with no_analytics_environment():
+            rr.spawn(port=port, memory_limit=memory_limit, hide_welcome_screen=True,
+                     executable_path=executable, recording=stream)
         problem = None if _listening(port) else "it exited at once: is there a display?"
     except Exception as error:  # the bindings raise RuntimeError, OSError, …
         problem = " ".join(str(error).split()) or type(error).__name__

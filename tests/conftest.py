@@ -1,0 +1,77 @@
+"""The package as a user installs it: a wheel built from this tree, in a venv outside the clone.
+
+The venv is made in seconds: it holds only vmwbc's wheel, and reaches every dependency in the
+locked environment that runs the tests (``.venv/``) through a ``.pth`` file, so what it runs is
+the wheel's vmwbc with the locked versions of everything else.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import sysconfig
+import venv
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+#: What the build reads: the project file, the package and the folders it ships.
+BUILD_INPUTS = ("pyproject.toml", "README.md", "vmwbc", "data", "notebooks", "course/exercises",
+                "course/solutions", "docs")
+
+
+@dataclass(frozen=True)
+class Installed:
+    """A venv with vmwbc's wheel installed, and the course copied out of it."""
+
+    work: Path
+    venv: Path
+    course: Path
+
+    @property
+    def python(self) -> Path:
+        return self.venv / "bin" / "python"
+
+    @property
+    def vmwbc(self) -> Path:
+        return self.venv / "bin" / "vmwbc"
+
+    def site_packages(self) -> Path:
+        return Path(sysconfig.get_path("purelib", vars={"base": str(self.venv)}))
+
+
+def build_wheel(work: Path) -> Path:
+    """vmwbc's wheel, built from a copy of its inputs (the build leaves ``build/`` there)."""
+    source = work / "source"
+    for name in BUILD_INPUTS:
+        if (ROOT / name).is_dir():
+            shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns(
+                "__pycache__", "results", ".ipynb_checkpoints"))
+        else:
+            source.mkdir(exist_ok=True)
+            shutil.copy2(ROOT / name, source / name)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
+                    "-q", "-w", str(work / "dist"), str(source)], check=True,
+                   stdout=subprocess.DEVNULL)
+    return next((work / "dist").glob("vmwbc-*.whl"))
+
+
+@pytest.fixture(scope="session")
+def installed(tmp_path_factory: pytest.TempPathFactory) -> Installed:
+    """The wheel installed in a fresh venv outside the clone, and ``vmwbc course copy`` run."""
+    work = tmp_path_factory.mktemp("installed")
+    wheel = build_wheel(work)
+    target = Installed(work, work / "venv", work / "course")
+    venv.create(target.venv, with_pip=False)
+    locked = sysconfig.get_path("purelib")
+    (target.site_packages() / "locked_environment.pth").write_text(
+        f"import site; site.addsitedir({locked!r})\n")
+    subprocess.run([str(target.python), "-m", "pip", "install", "--no-deps", "--no-index", "-q",
+                    "--disable-pip-version-check", str(wheel)], check=True,
+                   stdout=subprocess.DEVNULL)
+    subprocess.run([str(target.vmwbc), "course", "copy", str(target.course)], cwd=work,
+                   check=True, stdout=subprocess.DEVNULL)
+    return target
