@@ -1,8 +1,8 @@
 """What a study's results say, as tables: where each claim holds, each run, the largest push.
 
 Every function reads the collated results of :func:`vmwbc.studies.engine.collate` (the JSON of
-``vmwbc study --json`` and of the files in ``data/``), so that the README's tables, notebook 07
-and the tests derive their figures the same way from the same data.
+``vmwbc study --json`` and of the files in ``data/``), so that the tables of docs/studies.md,
+notebook 07 and the tests derive their figures the same way from the same data.
 """
 
 from __future__ import annotations

@@ -45,8 +45,8 @@ class ControllerSettings:
     Attributes:
         friction: the friction coefficient μ of the linearised friction cone.
         cop_limits: keep each sole's CoP inside the sole (hard constraints). On by default; off
-            in the balance-perturbation scenario, where balance is a task (README,
-            *Conventions*: balance).
+            in the balance-perturbation scenario, where balance is a task
+            (docs/conventions.md#balance).
         contact_damping: K_c of the rigid-contact rows, 1/s.
         limit_horizon: T of the joint-limit acceleration bounds, s.
         min_normal_force: f_min, the least normal force of a sole in contact, N.
