@@ -87,3 +87,18 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Installed:
     subprocess.run([str(target.vmwbc), "course", "copy", str(target.course)], cwd=work,
                    check=True, stdout=subprocess.DEVNULL)
     return target
+
+
+#: The test files that take longest, longest first: with ``--dist loadfile`` each file goes whole
+#: to one worker, in this order, so that the long ones start at once on different cores and the
+#: short ones fill in around them (the slowest tests: ``--durations=20``).
+LONGEST_FIRST = ("test_course_copy.py", "test_browser.py", "test_reproduce.py", "test_docs.py",
+                 "test_controller.py", "test_beyond_data.py")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Run the files of :data:`LONGEST_FIRST` first, in that order, the rest as collected."""
+    def rank(item: pytest.Item) -> int:
+        name = item.path.name
+        return LONGEST_FIRST.index(name) if name in LONGEST_FIRST else len(LONGEST_FIRST)
+    items.sort(key=rank)  # a stable sort: the order inside each file is kept

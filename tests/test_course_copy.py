@@ -63,8 +63,10 @@ def test_every_relative_link_of_the_copy_resolves_in_the_copy(installed) -> None
 def nbval_run(installed) -> dict[str, object]:
     """nbval over the copied lessons and solutions, in the wheel's venv: failures by notebook."""
     report = installed.work / "nbval.xml"
+    # Spread over the cores like the suite (a notebook per worker at a time): the longest file of
+    # the suite would otherwise end alone on one core.
     subprocess.run([str(installed.python), "-m", "pytest", "-p", "no:cacheprovider", "-q",
-                    "--nbval", "--nbval-current-env", "--nbval-sanitize-with", str(SANITIZE),
+                    "-n", "auto", "--dist", "loadfile", "--nbval", "--nbval-current-env", "--nbval-sanitize-with", str(SANITIZE),
                     f"--junitxml={report}", "--rootdir", str(installed.course), *EXECUTED],
                    cwd=installed.course, env={**os.environ, "OMP_NUM_THREADS": "1"},
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

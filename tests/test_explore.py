@@ -49,6 +49,7 @@ def _widget_tree(widget):
 def test_moving_a_slider_redraws_with_its_value():
     import ipywidgets as widgets
 
+    open_before = set(plt.get_fignums())  # figures other tests of this worker left open
     sliders = fig1_sliders()
     by_name = {child.description: child for child in sliders.children if hasattr(child, "value")
                and hasattr(child, "description")}
@@ -62,7 +63,7 @@ def test_moving_a_slider_redraws_with_its_value():
     assert len(figure.axes[0].collections[-1].get_offsets()) == 7  # the 7 waypoints drawn
     assert max(_weight_axis(figure).lines[1].get_ydata()) == pytest.approx(0.5)  # 1/β
     assert picture.value[:4] == b"\x89PNG" and picture.value != first
-    assert plt.get_fignums() == []  # each drawing left to the Image widget alone
+    assert set(plt.get_fignums()) == open_before  # each drawing left to the Image widget
 
 
 def test_the_figure_is_never_captured_by_an_output_widget():
