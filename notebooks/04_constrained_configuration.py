@@ -21,7 +21,7 @@
 # Two hand tasks, each following a trajectory through a middle waypoint to a goal (6.4 s and
 # 6.1 s, as in §III-A), stand beside the waist-height task of §III-A (static weight 1), the CoP
 # balancing and posture tasks, and a task that keeps the torso upright. The two goals each need
-# the torso turned its own way, so the torso can serve neither: a **constrained configuration**
+# the torso turned its own way, and it can turn only one way at a time: a **constrained configuration**
 # ([Conventions](../docs/conventions.md#designs), design (a)). §IV-A tells what happens: with static
 # weights $W = I/\beta$ the arms run to their limits and one hand misses; with variable weights
 # (eq. 6) the right hand's weight rises first, the robot gives its DoF to it, the left arm's
@@ -66,13 +66,15 @@ from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_mo
 from vmwbc.studies.summaries import goal_grid_axes, zone_shares
 from vmwbc.views.claim_maps import claim_map_figure
 from vmwbc.views.joint_limits import limit_distances, limit_figure, limit_table, weight_rises
-from vmwbc.views.verdicts import Verdicts, degrees
+from vmwbc.views.verdicts import Reasons, Verdicts, degrees
+from vmwbc.wbc.tasks.posture import PostureTask
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
 OUT.mkdir(parents=True, exist_ok=True)
 robot = load_robot()
 verdicts = Verdicts()   # each sentence's verdict, said under its cell from the runs
+reasons = Reasons()     # each explanation, shown only if the runs bear it out
 
 # %% [markdown]
 # ## 1. The scenario
@@ -123,19 +125,21 @@ for run in runs.values():
 static, variable = runs["static"].metrics, runs["variable"].metrics
 
 # %%
-missed = [name.split("_")[0] for name, task in static["tasks"].items()
-          if not task["goal_reached"]]
+margin = scenario.goal_margin
+missed = {name.split("_")[0]: task["min_goal_distance_m"] - margin
+          for name, task in static["tasks"].items() if not task["goal_reached"]}
 closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.1f} cm"
                     for name, task in static["tasks"].items())
+by = "".join(f" The {name} hand misses by {miss * 1000:.0f} mm, {miss / margin:.0%} of the margin."
+             for name, miss in missed.items())
 grade_prediction(
     prediction,
     {"left": "the left hand misses", "right": "the right hand misses",
      "both": "both hands miss", "neither": "both hands reach"},
-    outcome=missed[0] if len(missed) == 1 else {0: "neither", 2: "both"}[len(missed)],
-    why=("under static weights neither hand can take the torso from the other: the QP settles "
-         "on one compromise between the two goals, and a hand whose goal is far from it misses. "
-         f"Closest approaches under static weights: {closest}, against the "
-         f"{scenario.goal_margin * 100:.1f} cm margin."))
+    outcome=next(iter(missed)) if len(missed) == 1 else {0: "neither", 2: "both"}[len(missed)],
+    why=(f"closest approaches under static weights: {closest}, against the {margin * 100:.1f} cm "
+         f"margin.{by} Section 5 (A2) shows which hand the torso serves, and section 6 how the "
+         "outcome changes when the goals are moved by 1 cm."))
 
 # %% [markdown]
 # ## 3. The figure of Fig. 3(c)
@@ -222,13 +226,17 @@ for name in ("torso_pitch", "torso_roll", "torso_yaw"):
 #
 # > This occurs because individually, the hand tasks require the torso to rotate left and right; therefore, when they are combined this DoF is constrained between the two.
 #
-# Alone, the two hands turn the torso yaw in opposite directions; together, the yaw stays between the two (within 0.5°).
+# Alone, the two hands turn the torso yaw in opposite directions; together, the yaw stays strictly between the two. *Where* between is not the paper's sentence but what decides the outcome: the cell prints the share of the way from the right hand's yaw alone to the left's, and which hand the torso serves.
 
 # %%
 opposite = np.sign(yaw["left_hand"]) == -np.sign(yaw["right_hand"]) != 0
 low, high = sorted([yaw["left_hand"], yaw["right_hand"]])
-between = low - 0.5 <= yaw["both hands"] <= high + 0.5
-print(f"opposite directions alone: {bool(opposite)}, between the two together: {bool(between)}")
+between = low < yaw["both hands"] < high
+# 0 at the right hand's yaw alone, 1 at the left hand's
+share = (yaw["both hands"] - yaw["right_hand"]) / (yaw["left_hand"] - yaw["right_hand"])
+print(f"opposite directions alone: {bool(opposite)}, strictly between the two together:"
+      f" {bool(between)}; together the yaw goes {share:.0%} of the way from the right hand's"
+      " yaw alone to the left hand's")
 if not opposite:
     print("so: the hands alone do not turn the torso opposite ways")
 if not between:
@@ -238,6 +246,13 @@ holds = bool(opposite and between)
 verdicts.say("A2", holds,
              instead=("the lines starting with 'so:' say which part of the sentence fails, and the "
                       'torso joints printed above say where the torso ends, against its limits.'))
+served, other = ("left_hand", "right_hand") if share > 0.5 else ("right_hand", "left_hand")
+reasons.say("torso", f"The torso is not shared: with both hands its yaw turns by "
+            f"{yaw['both hands']:+.1f}°, {share:.0%} of the way from the right hand's yaw alone "
+            f"({yaw['right_hand']:+.1f}°) to the left hand's ({yaw['left_hand']:+.1f}°). It serves "
+            f"the {served.replace('_', ' ')}, which reaches under static weights, while the "
+            f"{other.replace('_', ' ')} misses (A1).",
+            holds=reached(static, served) and not reached(static, other))
 
 # %% [markdown]
 # **A3**, §IV:
@@ -323,25 +338,24 @@ verdicts.say("B1", holds,
 #
 # > By looking at the left arm DoF plots in Fig. 3(c) we can see that the right hand task weight increases approximately 0.25s prior to the left hand weight.
 #
-# The peaks of each hand's weight curve (the instants its smallest weight over x, y, z is back at $1/\beta$, after the start), read from the variable run's samples. Take the right hand's last peak before it reaches its goal (or before the run ends): the left hand's weight should peak again only after it, the right hand's weight having increased first, and *approximately 0.25 s* before: we count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s.
+# The instants each hand's weight *increases* back through half of $1/\beta$ (`weight_rises`: the weight of the DoF that falls lowest), read from the variable run's samples. (Its peaks at $1/\beta$ come at the waypoint times by construction, A5, so the gap between peaks is only the file's timing, printed too.) Take the right hand's last rise before it reaches its goal (or before the run ends): the left hand's weight should rise next only after it, and *approximately 0.25 s* later: we count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
-peaks = {}
+rises = {spec.name: weight_rises(run.samples, spec.name) for spec in scenario.hands}
 for spec in scenario.hands:
-    full = run.hand_series(spec.name, "weights").min(axis=1) >= 1.0 / spec.beta - 1e-3
-    starts = np.flatnonzero(full & ~np.r_[True, full[:-1]])   # where a stretch at 1/β begins
-    peaks[spec.name] = [float(t[i]) for i in starts]
-    print(f"variable, {spec.name}: weight back at 1/β at {np.round(peaks[spec.name], 2)} s")
+    print(f"variable, {spec.name}: weight rises back through half of 1/β at"
+          f" {np.round(rises[spec.name], 2)} s; middle waypoint (a peak at 1/β) at"
+          f" {spec.times[-2]:g} s")
 right = variable["tasks"]["right_hand"]
 t_ref = right["reached_at_s"] if right["goal_reached"] else float(t[-1])
-before = [p for p in peaks["right_hand"] if p <= t_ref]
+before = [r for r in rises["right_hand"] if r <= t_ref]
 holds = bool(before)
 if before:
-    after = [p for p in peaks["left_hand"] if p > before[-1]]
+    after = [r for r in rises["left_hand"] if r > before[-1]]
     lead = (after[0] if after else float(t[-1])) - before[-1]
-    print(f"right hand: last peak before {t_ref:.2f} s at {before[-1]:.2f} s; the left hand's"
-          f" weight peaks next {lead:.2f} s later" + ("" if after else " or later (the run ends)")
+    print(f"right hand: last rise before {t_ref:.2f} s at {before[-1]:.2f} s; the left hand's"
+          f" weight rises next {lead:.2f} s later" + ("" if after else " or later (the run ends)")
           + " (the paper: ≈ 0.25 s)")
     holds = 0.125 <= lead <= 0.5
 verdicts.say("B2", holds,
@@ -384,10 +398,9 @@ verdicts.say("B3", holds,
 
 # %%
 distances = {weights: limit_distances(run.samples, robot) for weights, run in runs.items()}
-left_rises = weight_rises(runs["variable"].samples, "left_hand")
-right_rises = weight_rises(runs["variable"].samples, "right_hand")
+left_rises = rises["left_hand"]   # as in B2
 print(f"variable: the left hand's weight rises back at {np.round(left_rises, 2)} s,"
-      f" the right hand's at {np.round(right_rises, 2)} s")
+      f" the right hand's at {np.round(rises['right_hand'], 2)} s")
 display(Markdown(limit_table(distances, left_rises)))
 fig = limit_figure(distances, left_rises)
 plt.show()
@@ -399,36 +412,43 @@ plt.show()
 
 # %%
 yaw_index = FREE_FLYER_NQ + robot.joint_names.index("torso_yaw")
-freed, rows = [], []
+freed, rows, shifts = [], [], []
 for t_rise in left_rises:
     at = {weights: run.at([t_rise]) for weights, run in distances.items()}
     pinned = [(k, limit) for limit in ("lower", "upper") for k in range(len(LEFT_ARM_JOINTS))
               if at["static"][limit][0, k] <= AT_LIMIT_DEG]
     freed += [(t_rise, LEFT_ARM_JOINTS[k]) for k, limit in pinned
               if at["variable"][limit][0, k] > AT_LIMIT_DEG]
-    yaw = {weights: np.degrees(run.samples[run.index_at(t_rise)].q[yaw_index])
-           for weights, run in runs.items()}
+    yaw_at = {weights: np.degrees(run.samples[run.index_at(t_rise)].q[yaw_index])
+              for weights, run in runs.items()}
+    # how much further the variable run's torso is turned the right hand's way (A2's sign)
+    shifts.append(np.sign(yaw["right_hand"]) * (yaw_at["variable"] - yaw_at["static"]))
     rows.append(f"at {t_rise:.2f} s: at a limit under static weights "
                 f"{[f'{LEFT_ARM_JOINTS[k]} ({limit})' for k, limit in pinned]}; torso yaw "
-                f"{yaw['static']:+.1f}° static, {yaw['variable']:+.1f}° variable")
+                f"{yaw_at['static']:+.1f}° static, {yaw_at['variable']:+.1f}° variable")
 print("\n".join(rows))
-posture, floor = 1e-4, (1 - scenario.max_scaled_variance) / scenario.hands[0].beta
 display(Markdown(
-    ("**During the run, too, no joint at its limit under static weights is away from it under "
-     "variable weights** at the instants the left hand's weight rises back." if not freed else
-     f"**During the run, some joints at their limits under static weights are away from them "
-     f"under variable weights**: {freed}.")
-    + f" The left arm's joints serve the left hand only (and the posture task, of weight "
-      f"{posture:g} against the hand's smallest weight {floor:g}): lowering the left hand's "
-      "weight changes how the two hands share the *torso*, not what the left arm does. The "
-      "torso's yaw printed above shows where the leading right hand takes it."))
+    "**During the run, too, no joint at its limit under static weights is away from it under "
+    "variable weights** at the instants the left hand's weight rises back." if not freed else
+    f"**During the run, some joints at their limits under static weights are away from them "
+    f"under variable weights**: {freed}."))
+if not freed:
+    floor = (1 - scenario.max_scaled_variance) / scenario.hands[0].beta
+    reasons.say("arm", f"The left arm's joints serve the left hand only (and the posture task, of "
+                f"weight {PostureTask.weight:g} against the hand's smallest weight {floor:g}): "
+                "lowering the left hand's weight changes how the two hands share the *torso*, not "
+                f"what the left arm does. At the left hand's rises the variable run's torso yaw is "
+                f"turned up to {max(shifts):.1f}° further the right hand's way than the static "
+                "run's, with the same joints at their limits.", holds=max(shifts) > 0)
 
 # %% [markdown]
-# **Over goals moved by up to 4 cm.** One design could be unlucky. The claim maps of the README
+# **Over goals moved by up to 4 cm.** One design could be unlucky, and the static miss above is
+# narrow. The [claim maps](../docs/studies.md#claim-maps)
 # (`data/claim_maps/map_constrained_configuration_*.json`, made by `vmwbc study`) run this scenario
 # with both goals moved on a 9 × 9 grid, 1 cm apart, in x–y and in x–z: in how many cells each
-# claim of §IV-A holds, near the design (±2 cm) and over the whole map (±4 cm), and the map of the
-# joint claim.
+# claim of §IV-A holds, near the design (±2 cm) and over the whole map (±4 cm); where the design
+# itself sits (the centre cell, goals not moved) among the 8 cells 1 cm around it; and the map of
+# the joint claim.
 
 # %%
 for plane in ("xy", "xz"):
@@ -438,6 +458,20 @@ for plane in ("xy", "xz"):
     for claim, by_zone in zone_shares(claim_map["variants"]).items():
         print("   " + "   ".join(f"±{100 * zone:g} cm: {held:2d}/{total}"
                                  for zone, (held, total) in by_zone.items()) + f"   {claim}")
+    around = {}   # the static claim and the right hand's closest approach, by goal offset
+    for cell in claim_map["variants"]:
+        offset = np.asarray(cell["variant"]["goal_offset"])
+        if np.abs(offset).max() <= 0.01 + 1e-9:
+            (run,) = [run for run in cell["runs"] if run["weights"] == "static"]
+            around[tuple(offset)] = (cell["claims"][0]["holds"],
+                                     run["tasks"]["right_hand"]["min_goal_distance_m"])
+    assert claim_map["variants"][0]["claims"][0]["claim"].startswith("static")
+    centre = around.pop((0.0, 0.0, 0.0))
+    closest_around = [distance for _, distance in around.values()]
+    print(f"   the design: static right hand closest {centre[1] * 100:.1f} cm"
+          f" (margin {margin * 100:.1f} cm); in the {len(around)} cells 1 cm around it, closest"
+          f" {min(closest_around) * 100:.1f} to {max(closest_around) * 100:.1f} cm, the static"
+          f" claim holds in {sum(holds for holds, _ in around.values())}/{len(around)}")
     if plane == "xy":
         results = claim_map["variants"]
         display(claim_map_figure(claim_map["title"], results, goal_grid_axes(results)))

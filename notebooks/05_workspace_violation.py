@@ -18,8 +18,9 @@
 #
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-B (the scenario), §IV-B (its results) and Fig. 4.*
 #
-# Two hand tasks, each through a middle waypoint to a goal, with goals **further apart than the
-# arms can span** while standing ([Conventions](../docs/conventions.md#designs), design (b)): both tasks
+# Two hand tasks, each going to its goal by its middle waypoint and holding it there to the end of
+# its trajectory (the file's comments, printed below, give the times), with goals **further apart
+# than the arms can span** while standing ([Conventions](../docs/conventions.md#designs), design (b)): both tasks
 # pull the torso between
 # them. A hand within 3.0 cm of its goal is **deactivated**, its weight set to 0 ("the object has
 # been picked", §III-B). With static weights the hands rest between their goals, neither within
@@ -44,6 +45,7 @@ import numpy as np
 
 from vmwbc import (
     check_claims,
+    load_posture,
     load_robot,
     load_scenario,
     recorded_runs,
@@ -52,13 +54,15 @@ from vmwbc import (
 )
 from vmwbc.course import grade_prediction
 from vmwbc.runs.claims import balanced, one_then_the_other, reached
-from vmwbc.views.verdicts import Verdicts
+from vmwbc.views.conflict import conflict_reason, read_conflict
+from vmwbc.views.verdicts import Reasons, Verdicts
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
 OUT.mkdir(parents=True, exist_ok=True)
 robot = load_robot()
 verdicts = Verdicts()   # each sentence's verdict, said under its cell from the runs
+reasons = Reasons()     # each explanation, shown only if the runs bear it out
 
 # %% [markdown]
 # ## 1. The scenario
@@ -110,18 +114,14 @@ static, variable = runs["static"].metrics, runs["variable"].metrics
 # %%
 reached_at = {name.split("_")[0]: task["reached_at_s"] for name, task in variable["tasks"].items()
               if task["goal_reached"]}
-ends = ", ".join(f"the {spec.name.split('_')[0]} hand's at {spec.times[-1]:g} s"
-                 for spec in scenario.hands)
+conflict = read_conflict(scenario, robot, robot.standing_configuration(load_posture()),
+                         variable["tasks"])
 grade_prediction(
     prediction,
     {"left": "the left hand reaches first", "right": "the right hand reaches first",
      "neither": "neither hand reaches"},
     outcome=min(reached_at, key=reached_at.get) if reached_at else "neither",
-    why=("the hand whose trajectory ends first has its variance back at zero first, so its "
-         "weights rise first (eq. 6) and it wins the conflict over the y direction; once it is "
-         f"deactivated the other is free. The trajectories end: {ends}; reached under variable "
-         "weights: " + (", ".join(f"{hand} at {t:.2f} s" for hand, t in reached_at.items())
-                        or "none") + "."))
+    why=reasons.check("wins", *conflict_reason(conflict, scenario.shared_normalizer)))
 
 # %% [markdown]
 # ## 3. The figure of Fig. 4(c)
@@ -287,6 +287,23 @@ verdicts.say("C6", holds,
                       'first deactivated).'))
 
 # %% [markdown]
+# Why the right hand's $w_y$ is the larger: the weights over the whole conflict, from the goals'
+# time to the first deactivation, computed from the hand tasks (eqs. 5–13, known before the run)
+# and checked against the run's own samples, beside the trajectories' end times.
+
+# %%
+if conflict is not None:
+    in_conflict = (t > conflict.start) & (t <= conflict.stop)
+    for name, mean in conflict.mean_y.items():
+        sampled = float(run.hand_series(name, "weights")[in_conflict, 1].mean())
+        print(f"{name}: mean w_y {mean:.3f} over ({conflict.start:g} s, {conflict.stop:.2f} s],"
+              f" {sampled:.3f} in the run's samples; largest variance"
+              f" {conflict.largest_variance[name]:.2e} m²; trajectory ends at"
+              f" {conflict.ends[name]:g} s")
+        assert abs(sampled - mean) < 1e-3   # the run weighed its hands as computed
+reasons.say("wins", *conflict_reason(conflict, scenario.shared_normalizer))
+
+# %% [markdown]
 # **C7**, §IV:
 #
 # > Once the right hand task is deactivated, all conflicts are removed and the left hand task is able to recuperate its accumulated error and be deactivated as well.
@@ -322,3 +339,4 @@ for claim in check_claims([static, variable]):
           f" {'holds' if claim['holds'] else 'does NOT hold'}")
 print()
 print(verdicts.summary())
+print(reasons.summary())

@@ -20,9 +20,9 @@
 #
 # One right hand task sweeps wide to the right and back in front of the chest, with no middle
 # waypoint, beside **CoP (ZMP) balancing** at weight 1. The hand has $\beta = 10$: with static
-# weights $W = I/10$, balancing is ten times as important. Yet the sweep's apex is out of reach,
-# the hand's error grows there, and its PD term asks for accelerations that tip the robot over
-# (§IV-C). With variable weights the apex is where the variance is highest, the weight drops to
+# weights $W = I/10$, balancing is ten times as important. Yet the sweep's apex is out of reach:
+# the hand's error grows as the reference leaves the arm's reach on its way there, and its PD term
+# asks for accelerations that tip the robot over (§IV-C; section 5 reads *when*, against the apex). With variable weights the apex is where the variance is highest, the weight drops to
 # $(1 - 0.99)/\beta$, the hand lags instead of dragging the body, and it reaches its goal once the
 # variance returns to zero.
 #
@@ -63,13 +63,14 @@ from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached
 from vmwbc.views.recording import sole_contact_arrows
-from vmwbc.views.verdicts import Verdicts
+from vmwbc.views.verdicts import Reasons, Verdicts
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
 OUT.mkdir(parents=True, exist_ok=True)
 robot = load_robot()
 verdicts = Verdicts()   # each sentence's verdict, said under its cell from the runs
+reasons = Reasons()     # each explanation, shown only if the runs bear it out
 
 # %% [markdown]
 # ## 1. The scenario
@@ -122,16 +123,24 @@ static, variable = runs["static"].metrics, runs["variable"].metrics
 # %%
 largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "error"),
                                      axis=1).max())
+# the sweep's apex: the rightmost point of its reference (the variable run lasts the whole sweep)
+t_apex = float(runs["variable"].times()[
+    np.argmin(runs["variable"].hand_series("right_hand", "reference")[:, 1])])
+t_static_end = float(runs["static"].times()[-1])
 grade_prediction(
     prediction,
     {"yes": "the robot keeps its balance under static weights",
      "no": "the robot loses its balance under static weights"},
     outcome="no" if static["balance"]["lost"] else "yes",
-    why=("a small weight does not make a small demand: out of reach at the sweep's apex the "
-         "hand's error grows, its PD reference acceleration with it, and weight times squared "
-         "error is what the QP weighs against balancing. Under static weights the hand's error "
-         f"reached {largest_error * 100:.1f} cm and a foot tilted by up to "
-         f"{static['balance']['max_foot_tilt_deg']:.1f}° (a fall is a tilt over 5°)."))
+    why=reasons.check(
+        "demand", "a small weight does not make a small demand: once the reference leaves the "
+        "arm's reach the hand's error grows, its PD reference acceleration with it, and weight "
+        "times squared error is what the QP weighs against balancing. Under static weights the "
+        f"hand's error reached {largest_error * 100:.1f} cm and a foot tilted by up to "
+        f"{static['balance']['max_foot_tilt_deg']:.1f}° (a fall is a tilt over 5°) at "
+        f"{t_static_end:.2f} s, before the sweep's apex at {t_apex:.2f} s.",
+        holds=static["balance"]["lost"] and largest_error > scenario.goal_margin
+        and t_static_end < t_apex))
 
 # %% [markdown]
 # ## 3. The figure of Fig. 5(c)
@@ -264,6 +273,14 @@ holds = bool(scenario.balance.cop_weight / (1 / spec.beta) == 10
              and np.argmax(np.abs(e)) == 1 and np.linalg.norm(e) > scenario.goal_margin)
 verdicts.say("D3", holds,
              instead='the error is small or not mainly along y when the robot falls.')
+reference = runs["static"].hand_series("right_hand", "reference")[:, 1]
+reasons.say("before the apex", f"On this robot the error that tips the static run is not the "
+            f"one at the apex: the run ends at its fall, {t_static_end:.2f} s, "
+            f"{t_apex - t_static_end:.2f} s before the apex ({t_apex:.2f} s), its reference then "
+            f"{100 * (reference[0] - reference[-1]):.0f} cm right of the start; the error "
+            f"accumulated on the way there, {np.linalg.norm(e) * 100:.1f} cm at the fall, is enough.",
+            holds=static["balance"]["lost"] and t_static_end < t_apex
+            and np.linalg.norm(e) > scenario.goal_margin)
 
 # %% [markdown]
 # ### Variable weights
@@ -309,7 +326,7 @@ verdicts.say("D5", holds,
 run, t = runs["variable"], runs["variable"].times()
 (spec,) = scenario.hands
 floor = (1.0 - scenario.max_scaled_variance) / spec.beta
-apex = int(np.argmin(run.hand_series("right_hand", "reference")[:, 1]))
+apex = run.index_at(t_apex)
 worst = int(np.argmax(np.linalg.norm(run.hand_series("right_hand", "error"), axis=1)))
 w = run.hand_series("right_hand", "weights")
 print(f"apex at {t[apex]:.2f} s: weights (x, y, z) {w[apex]}, floor (1 − 0.99)/β = {floor:.3f}")
@@ -398,3 +415,4 @@ for claim in check_claims([static, variable, *limits.values()]):
           f" {'holds' if claim['holds'] else 'does NOT hold'}")
 print()
 print(verdicts.summary())
+print(reasons.summary())

@@ -48,8 +48,11 @@ from vmwbc.package_data import data_file
 from vmwbc.runs.runner import hand_tasks
 from vmwbc.studies.study import load_study
 from vmwbc.studies.summaries import claim_counts, largest_pushes, zone_shares
+from vmwbc.views.conflict import conflict_reason, read_conflict
+from vmwbc.views.verdicts import Reasons
 
 np.set_printoptions(precision=4, suppress=True)
+reasons = Reasons()     # each explanation, shown only if the stored runs bear it out
 
 
 def load(name, command):
@@ -136,10 +139,23 @@ plt.show()
 
 # %% [markdown]
 #
-# **Static weights fall for every β up to the paper's 10** and survive only at β = 30: with the hand's weight 1, 1/3 or 1/10 of balance's, the error accumulated at the unreachable apex drives accelerations that roll a foot (the run stops at the fall, a sole tilted by more than 5°, before the net CoP has left the polygon of support: the margin printed is still positive), and the hand never comes closer than 16 cm to its goal. Only when the hand is 30× less important than balance does the static robot stay up — and then its hand still reaches the goal, because the goal itself is reachable: the sweep is only slower to follow.
+# **Static weights fall for every β up to the paper's 10** and survive only at β = 30: with the hand's weight 1, 1/3 or 1/10 of balance's, the error accumulated once the reference leaves the arm's reach drives accelerations that roll a foot (the run stops at the fall, a sole tilted by more than 5°, before the net CoP has left the polygon of support: the margin printed is still positive; the cell below says when, against the sweep's apex), and the hand never comes closer than 16 cm to its goal. Only when the hand is 30× less important than balance does the static robot stay up — and then its hand still reaches the goal, because the goal itself is reachable: the sweep is only slower to follow.
 #
 # **Variable weights reach the goal and keep the balance for every β from 1 to 30**, even at β = 1 where the hand weighs as much as balance. The mechanism does not depend on β: at the apex the y weight falls to $(1-0.99)/\beta$, a factor 100 below its static value whatever β is, and it recovers at the goal where the hand can be served. So the paper's choice β = 10 is not delicate for the variable weights; for the static ones it sits in the failing range, which is what the comparison of §IV-C needs. The margin of the CoP grows slowly with β: a weaker hand perturbs balance less.
 #
+
+# %%
+robot = load_robot()
+q0 = robot.standing_configuration(load_posture())
+balance_scenario = load_scenario("balance_perturbation")
+(sweep_task,) = hand_tasks(balance_scenario, robot, q0, "variable")
+apex = float(sweep_task.trajectory.sample_times[np.argmin(sweep_task.trajectory.path[:, 1])])
+falls = {beta: run["sim_time_s"] for beta, run in static_by_beta.items() if run["balance"]["lost"]}
+reasons.say("apex", "Not at the apex: the static runs fall at "
+            + ", ".join(f"{t_fall:.2f} s (β = {beta:g})" for beta, t_fall in falls.items())
+            + f", all before the sweep's apex (its rightmost point) at {apex:.2f} s; the error "
+            "that tips them is the one accumulated on the way there.",
+            holds=bool(falls) and max(falls.values()) < apex)
 
 # %% [markdown]
 # ## 2. Sensitivity to α_l: first the variance profile itself
@@ -149,14 +165,11 @@ plt.show()
 # **The sweep of §III-C** has two waypoints ($N_\lambda = 2$, start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for the whole sweep.
 
 # %%
-robot = load_robot()
-q0 = robot.standing_configuration(load_posture())
-balance_scenario = load_scenario("balance_perturbation")
 t = np.linspace(0.0, balance_scenario.duration, 961)
 
 fig, ax = plt.subplots(figsize=(7, 3.4))
 print(" α_l   l_k   max variance (m²)   time with the y weight < 5 % of 1/β (s)")
-low_times = []
+low_times, largest_variances = [], []
 for alpha in ALPHAS:
     (task,) = hand_tasks(balance_scenario.with_hands(alpha_l=alpha), robot, q0, "variable")
     w_y = np.array([task.weighting(s)[1] for s in t]) * task.weighting.beta   # W_y β, in [0.01, 1]
@@ -164,6 +177,7 @@ for alpha in ALPHAS:
     print(f"{alpha:4g}  {2 / alpha:4.2f}   {task.trajectory.max_variance:14.2e}   {low:10.1f}")
     ax.plot(t, w_y, label=f"α_l = {alpha:g}")
     low_times.append(low)
+    largest_variances.append(task.trajectory.max_variance)
     assert np.isclose(w_y.min(), 1 - balance_scenario.max_scaled_variance, rtol=1e-3)  # the clamp
 ax.set(xlabel="t (s)", ylabel="β · weight, y", title="Right-hand y weight of the sweep (β factored out)")
 ax.legend(fontsize=8)
@@ -218,10 +232,24 @@ assert all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lo
            for run in by_alpha_variable)
 margins = [run["balance"]["min_cop_margin_m"] for run in by_alpha_variable]
 assert max(margins) - min(margins) < 0.01   # within a centimetre of each other
+reasons.say(
+    "alpha", "Every α_l from 1 to 30 reaches the goal and keeps the balance, with CoP margins "
+    f"within {100 * (max(margins) - min(margins)):.1f} cm of each other. Yet small α_l does "
+    f"collapse the sweep's raw variance: its largest value is {largest_variances[0]:.2e} m² at "
+    f"α_l = {ALPHAS[0]:g} against {largest_variances[ALPHAS.index(10.0)]:.2e} m² at α_l = 10 "
+    f"({grid[ALPHAS[0]][0]:.3f} of $\\sigma_k^2$ for two waypoints in the table above). It does "
+    "not matter here because the sweep is one hand, its variance divided by its own maximum "
+    "(eq. 5, no shared normaliser): the scaled variance still peaks at 1 and the y weight still "
+    "drops to the clamp at every α_l (the first plot of this section). What α_l changes is how "
+    f"long the weight stays low, {low_times[0]:.1f} s at α_l = {ALPHAS[0]:g} against "
+    f"{low_times[-1]:.1f} s at α_l = {ALPHAS[-1]:g}, and that matters little: the balance "
+    "perturbation is not sensitive to α_l. A scenario with many waypoints, or a shared "
+    "normaliser, would be (previous cell).",
+    holds=not balance_scenario.shared_normalizer and largest_variances[0] < largest_variances[-1]
+    and all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
+            for run in by_alpha_variable))
 
 # %% [markdown]
-#
-# With variable weights every α_l from 1 to 30 reaches the goal and keeps the balance, with CoP margins within a centimetre of each other. The sweep has only two waypoints, so none of these α_l collapses its variance (section 2 above), and what differs — how long the weight stays low around the apex — matters little here: the apex is unreachable for several seconds whatever the profile, and any profile that lets the hand go at the apex and takes it back at the goal works. The balance perturbation is not sensitive to α_l; a scenario with many waypoints would be (previous cell).
 #
 #
 # ## 3. Success over perturbed goals
@@ -251,7 +279,7 @@ if robustness is not None:
 #
 # ### Claim maps: where the claims hold
 #
-# Four directions are still few. The claim maps (`data/studies/map_*.toml`) move the goals on a 9 × 9 grid, 1 cm apart, over ±4 cm in x–y (and in x–z for the two-hand scenarios), 162 runs per map. Each cell is green where a claim holds; elsewhere its colour says which weighting's run made the claim fail, and how. The same maps are in the README, with the share of cells where each claim holds within ±2 cm and within ±4 cm.
+# Four directions are still few. The claim maps (`data/studies/map_*.toml`) move the goals on a 9 × 9 grid, 1 cm apart, over ±4 cm in x–y (and in x–z for the two-hand scenarios), 162 runs per map. Each cell is green where a claim holds; elsewhere its colour says which weighting's run made the claim fail, and how. The same maps are in [Studies](../docs/studies.md#claim-maps), with the share of cells where each claim holds within ±2 cm and within ±4 cm.
 
 # %%
 from vmwbc.studies.summaries import goal_grid_axes
@@ -346,7 +374,7 @@ plt.show()
 # %% [markdown]
 # As $w_1/w_2 \to \infty$ the weighted solution tends to the hierarchy "1 over 2", as $w_1/w_2 \to 0$ to "2 over 1", and in between it is a compromise that neither hierarchy can express. What this means for the paper's scenarios:
 #
-# - A **hierarchy needs the order decided in advance.** In the workspace violation (§III-B) "right hand over left hand" would let the right hand reach its goal, then (after deactivation) the left: the behaviour the variable weights found by themselves, but only because we chose the order. In the constrained configuration (§III-A) the paper's point is that the order should *change* during the motion (the right hand's weight rises 0.25 s before the left's); a fixed hierarchy cannot do that, and switching the order of a hierarchy mid-motion jumps from one end of the plot above to the other — a discontinuity in the solution, hence in the torques, unless it is smoothed (which is a weighting again).
+# - A **hierarchy needs the order decided in advance.** In the workspace violation (§III-B) "right hand over left hand" would let the right hand reach its goal, then (after deactivation) the left: the behaviour the variable weights found by themselves, but only because we chose the order. In the constrained configuration (§III-A) the paper's point is that the order should *change* during the motion (the paper: the right hand's weight rises 0.25 s before the left's; lesson 04 measures it); a fixed hierarchy cannot do that, and switching the order of a hierarchy mid-motion jumps from one end of the plot above to the other — a discontinuity in the solution, hence in the torques, unless it is smoothed (which is a weighting again).
 # - **Balance above the hand** (§III-C) would never let the sweep tip the robot, with any β: the hand would only move in what balance leaves free. That is safe, but it is not what the paper studies: a weighting lets a low-variance (important) moment of the hand borrow some balance margin, a hierarchy never does.
 # - A hierarchy costs one QP per level (or a lexicographic solver), where eq. 4 is one QP per step.
 #
@@ -354,7 +382,19 @@ plt.show()
 #
 # §V is candid: "High task variance allows one to handle conflicts between tasks but provides no guarantee that the tasks will be accomplished. If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work." Variable weights help only if the conflict happens while one of the tasks has variance to give.
 #
-# We build that case from the workspace violation (§III-B): two goals further apart than the arms can span standing, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml` (fixed there, independent of the tuning of `workspace_violation.toml`). The conflict is at the goals, where the variance is zero by construction (it vanishes at every waypoint). In §III-B the right hand's trajectory ends 0.1 s before the left's, so its weight rises first, it wins, reaches, is deactivated, and the left hand follows. Here we time both trajectories **together** (6.2 s, middle waypoints at 3.1 s): the two hands' variance profiles, hence their weights, are the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory 0.6 s shorter than the left's.
+# We build that case from the workspace violation (§III-B): two goals further apart than the arms can span standing. In §III-B itself the conflict falls while the hands hold their goals, between waypoints, with variance to give; the cell below reads from its stored run (the centre of its claim map: goals not moved) why the right hand wins there.
+
+# %%
+stored = load("claim_maps/map_workspace_violation_xy.json", "vmwbc study "
+              "data/studies/map_workspace_violation_xy.toml")
+(design,) = [cell for cell in stored["variants"] if not any(cell["variant"]["goal_offset"])]
+(design_run,) = [run for run in design["runs"] if run["weights"] == "variable"]
+violation = load_scenario("workspace_violation")
+reasons.say("wins", *conflict_reason(read_conflict(violation, robot, q0, design_run["tasks"]),
+                                     violation.shared_normalizer))
+
+# %% [markdown]
+# The case §V describes is a conflict *at* the goals, where the variance is zero by construction (it vanishes at every waypoint): written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml` (fixed there, independent of the tuning of `workspace_violation.toml`). Here we time both trajectories **together** (6.2 s, middle waypoints at 3.1 s): the two hands' variance profiles, hence their weights, are the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory 0.6 s shorter than the left's.
 
 # %%
 CONFLICTS = {0.0: load_scenario("conflict_together"), 0.6: load_scenario("conflict_staggered")}
@@ -425,3 +465,6 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 # - **A strict hierarchy** is the limit of the weighting as the weight ratio goes to infinity; it needs the order fixed in advance and jumps when the order is switched, where (variable) weights move continuously between orders.
 # - **The failure §V admits is real**: two hands whose conflict falls at their goals, timed together, have the same weights at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
 #
+
+# %%
+print(reasons.summary())

@@ -26,3 +26,27 @@ def test_a_lesson_and_its_source_hold_the_same_cells(notebook):
     assert [(c.cell_type, c.source) for c in stored.cells] == [
         (c.cell_type, c.source) for c in source.cells], (
         f"{notebook.name} and its .py differ: run .venv/bin/jupytext --sync {notebook}")
+
+
+def output_text(cell: nbformat.NotebookNode) -> str:
+    """Everything a reader of the stored notebook sees under ``cell``, as text."""
+    return "\n".join(output.get("text", "") + output.get("data", {}).get("text/markdown", "")
+                     + output.get("data", {}).get("text/plain", "")
+                     for output in cell.get("outputs", []))
+
+
+def test_a_stored_prediction_gives_nothing_of_the_outcome_away():
+    graded = {}
+    for notebook in PAIRED:
+        cells = nbformat.read(notebook, as_version=4).cells
+        graded |= {(notebook.stem, i): output_text(cell) for i, cell in enumerate(cells)
+                   if cell.cell_type == "code" and "grade_prediction(" in cell.source}
+        asked = [cell for cell in cells if cell.cell_type == "code"
+                 and cell.source.startswith("prediction = None")]
+        assert all(not cell.outputs for cell in asked), notebook.name
+    assert {stem for stem, _ in graded} >= {"04_constrained_configuration",
+                                            "05_workspace_violation", "06_balance_perturbation"}
+    for where, text in graded.items():
+        assert "make your prediction, then run the cells below" in text, where
+        for outcome in ("the runs say", "Why", "you predicted"):
+            assert outcome not in text, where

@@ -4,6 +4,9 @@ A scenario notebook asks a question about the runs to come ("under static weight
 misses its goal?") and the student writes an answer, one of a few choices, into ``prediction``
 *before* running. Once the runs are there, :func:`grade_prediction` compares the answer with the
 outcome that the notebook computed from the runs, and shows the explanation whatever the answer.
+Until an answer is given it shows neither the outcome nor the explanation, so that a notebook
+saved unanswered gives nothing away; the runs stay in the kernel, so grading again after
+answering simulates nothing.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ def grade_prediction(prediction: Any, choices: Mapping[str, str], outcome: str,
 
     Args:
         prediction: the student's answer, one of ``choices`` (case and surrounding spaces do not
-            matter), or None if not given.
+            matter), or None if not given yet: then nothing of the outcome is shown.
         choices: each answer the student may write, and what it means in words.
         outcome: the choice that the runs bore out, computed from them.
         why: the explanation of the outcome, shown with every verdict.
@@ -37,9 +40,10 @@ def grade_prediction(prediction: Any, choices: Mapping[str, str], outcome: str,
                          f"{', '.join(map(repr, choices))}")
     happened = f"the runs say: {choices[outcome]}. Why: {why}"
     if prediction is None:
-        return Feedback(False, f"not predicted: set `prediction` to one of {_choices(choices)} "
-                               f"before running the scenario, then run again — {happened}",
-                        PREDICTION)
+        return Feedback(False, "make your prediction, then run the cells below: set `prediction` "
+                               f"to one of {_choices(choices)}. If the runs are made already, run "
+                               "the prediction's cell and this one again: the runs stay in the "
+                               "kernel, nothing is simulated again.", PREDICTION)
     if not isinstance(prediction, str):
         return not_yet(PREDICTION, f"`prediction` is {describe_type(prediction)}, expected one "
                                    f"of {_choices(choices)}")
