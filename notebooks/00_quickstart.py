@@ -48,8 +48,10 @@ from vmwbc import (
     run_scenario,
     show_recordings,
 )
+from vmwbc.views.verdicts import Reasons
 
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
+reasons = Reasons()     # each explanation, shown only if the run bears it out
 print("scenarios:", ", ".join(known_scenarios()))
 
 # %% [markdown]
@@ -104,6 +106,16 @@ for joint, distance in metrics["joints"].items():
           f"{distance['final_limit_distance_deg']:.2f}°")
 print(f"QP: {metrics['qp']['failures']} failures in {metrics['qp']['steps']} steps")
 print("keys of the JSON:", ", ".join(metrics))
+off = {name: task for name, task in metrics["tasks"].items() if task["deactivated_at_s"] is not None}
+reasons.say("drift", "A hand that reaches is then deactivated, its weight set to 0 (the object has "
+            "been picked, §III-B; lesson 05 shows why it matters): nothing holds it at its goal "
+            "any more, so its final distance ("
+            + ", ".join(f"{name} {100 * task['final_goal_distance_m']:.1f} cm"
+                        for name, task in off.items())
+            + ") says where it drifted afterwards, not whether it reached.",
+            holds=bool(off) and all(task["deactivated_at_s"] == task["reached_at_s"]
+                                    and task["final_goal_distance_m"] > scenario.goal_margin
+                                    for task in off.values()))
 
 # %% [markdown]
 # ## 3. Its recording

@@ -46,7 +46,11 @@ from vmwbc.method.variance import (
     waypoint_variance,
 )
 from vmwbc.studies.reproduce import FIG1_TIMES, FIG1_WAYPOINTS
+from vmwbc.views.explore import explorer_trajectory
 from vmwbc.views.figures import DOF_COLORS, DOF_NAMES
+from vmwbc.views.verdicts import Reasons
+
+reasons = Reasons()     # each explanation, shown only if the numbers bear it out
 
 np.set_printoptions(precision=6, suppress=True)
 
@@ -267,8 +271,11 @@ t, w = trajectory.sample_times, trajectory.weights(trajectory.sample_times)
 print("smallest weight per DoF (x, y, z):", np.round(w.min(axis=0), 2))
 for start, end in zip(trajectory.times[:-1], trajectory.times[1:], strict=True):
     inside = (t > start) & (t < end)
-    print(f"between the waypoints at {start:g} s and {end:g} s the x weight is lowest at"
-          f" {t[inside][np.argmin(w[inside, 0])]:.2f} s")
+    # the clamp of eq. 5 flattens the lowest weights into a plateau: where does it lie?
+    plateau = t[inside][w[inside, 0] <= w[inside, 0].min() + 1e-12]
+    print(f"between the waypoints at {start:g} s and {end:g} s the x weight is at its lowest,"
+          f" {w[inside, 0].min():.2f}, from {plateau[0]:.2f} s to {plateau[-1]:.2f} s"
+          f" (the clamp's plateau), centred on {plateau.mean():.2f} s")
 
 
 # %% [markdown]
@@ -321,7 +328,37 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then a numerically meaningless $10^{-4}\sigma_k^2$ or less, and beyond about 30 waypoints $K$ is singular in double precision. **The method as published suits trajectories with few waypoints**, like the paper's scenarios (three or four). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
+# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then $10^{-4}\sigma_k^2$ or less (printed above for 15 waypoints), and as $N_\lambda$ grows $K$ becomes singular in double precision: the cell below prints its condition number against $1/\varepsilon$ of double precision, and where the weights of a 15-waypoint trajectory still dip.
+
+# %%
+print(" N_λ   cond(K)    numerical rank of K")
+for n in (10, 20, 25, 30):
+    centres = np.arange(1.0, n + 1.0)
+    K_n = squared_exponential(centres, centres, 1.0, n / 10.0)   # unit kernel matrix, α_l = 10
+    print(f"{n:4d}  {np.linalg.cond(K_n):9.1e}  {np.linalg.matrix_rank(K_n):4d} of {n}")
+print(f"1/ε of double precision: {1 / np.finfo(float).eps:.1e}")
+
+many = explorer_trajectory(15, 10.0)          # the sliders' trajectory with N_λ = 15, α_l = 10
+t_many, w_many = many.sample_times, many.weights(many.sample_times)
+segments = list(zip(many.times[:-1], many.times[1:], strict=True))
+lowest = [w_many[(t_many > a) & (t_many < b)].min() for a, b in segments]
+largest = [many.variance_profile[(t_many > a) & (t_many < b)].max() for a, b in segments]
+relative = many.max_variance / np.var(many.path, axis=0, ddof=1).max()
+print(f"N_λ = 15: largest variance {relative:.1e} of σ_k²; lowest weight per segment:",
+      np.round(lowest, 2))
+ends_first = np.all(np.diff(largest[: len(largest) // 2]) < 0)   # falls from the ends inwards
+reasons.say(
+    "dips", f"With {len(many.times)} waypoints the variance between them is at most "
+    f"{relative:.1e} of σ_k², yet eq. 5 divides by that maximum, so the weights still dip to the "
+    f"clamp, {min(lowest):.2f}, where it sits: in the first and last segments, whose variance is "
+    f"{largest[0] / largest[len(largest) // 2]:.0f}× the middle segment's. An end waypoint has a "
+    "neighbour on one side only, so the kernels pin the path least there; inside, the weights "
+    f"stay above {min(lowest[1:-1]):.2f}.",
+    holds=bool(lowest[0] == lowest[-1] == min(lowest) and min(lowest[1:-1]) > min(lowest)
+               and ends_first))
+
+# %% [markdown]
+# **The method as published suits trajectories with few waypoints**, like the paper's scenarios (three or four). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
 #
 # ## 8. Variance from demonstrations (§II-B)
 #
@@ -357,21 +394,28 @@ axes[1].set(xlabel="time [s]", ylabel="variance [m²]",
             title="GP variance vs demonstration variance")
 axes[1].legend(fontsize=7, ncols=2)
 plt.show()
+gp_share = V.max(axis=0) / sigma2_k                       # the same for x, y and z
+assert np.allclose(gp_share, gp_share[0])                 # as the text below says
+print("largest GP variance / σ_k² per DoF:", np.round(gp_share, 3),
+      " largest demonstration variance per DoF [m²]:", np.round(V_demo.max(axis=0), 4))
+
+# %% [markdown]
+# Both are zero (or nearly) at the waypoints and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same for every DoF in expectation (8 demonstrations give noisy estimates) — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
 
 # %% [markdown]
 # ## Explore: Fig. 1 under sliders
 #
-# Move the sliders: the number of waypoints $N_\lambda$ along one curve (2 s apart), $\alpha_l$ of eq. 13, $\beta$ and the clamp of eqs. 5–6. Each move rebuilds the trajectory, its variance and its weights and redraws Fig. 1 (a few milliseconds, nothing simulated). Watch the variance between waypoints collapse as $N_\lambda$ grows at $\alpha_l = 10$, and come back when $\alpha_l$ grows with it: $l_k = N_\lambda/\alpha_l$. The sliders need a live kernel; a saved notebook shows only this text.
+# Move the sliders: the number of waypoints $N_\lambda$ along one curve (2 s apart), $\alpha_l$ of eq. 13, $\beta$ and the clamp of eqs. 5–6. Each move rebuilds the trajectory, its variance and its weights and redraws Fig. 1 (nothing simulated: the time is matplotlib drawing the picture, printed under the cell). Watch the variance between waypoints collapse as $N_\lambda$ grows at $\alpha_l = 10$, and come back when $\alpha_l$ grows with it: $l_k = N_\lambda/\alpha_l$. The sliders need a live kernel; a saved notebook shows only this text.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
 from vmwbc import fig1_sliders
 
-fig1_sliders()
+sliders = fig1_sliders()
+print(f"one redraw: {sliders.redraw_seconds:.1f} s wall")
+sliders
 
 # %% [markdown]
-# Both are zero (or nearly) at the waypoints and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same for every DoF in expectation (8 demonstrations give noisy estimates) — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$). **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
-#
 # ## Summary
 #
 # - The waypoints are the kernel centres $c_j = j$; each path sample is mapped to a real index $m^* \in [1, N_\lambda]$.

@@ -53,7 +53,7 @@ np.set_printoptions(precision=4, suppress=True)
 # %% [markdown]
 # ## 1. A variance profile
 #
-# We start from the trajectory of Fig. 1 (four waypoints, 2 s apart) used in notebook 01. `trajectory.variance_profile` is $V_\Upsilon$: one row per path sample (every 10 ms), one column per DoF, $\boldsymbol\sigma^2_\Upsilon(t) = [\sigma^2_{\Upsilon_x}(t), \sigma^2_{\Upsilon_y}(t), \sigma^2_{\Upsilon_z}(t)]$ in m². It is zero at the waypoints (eq. 8 with a kernel centred on each), up to round-off: about $10^{-17}$ of its maximum.
+# We start from the trajectory of Fig. 1 (four waypoints, 2 s apart) used in notebook 01. `trajectory.variance_profile` is $V_\Upsilon$: one row per path sample (every 10 ms), one column per DoF, $\boldsymbol\sigma^2_\Upsilon(t) = [\sigma^2_{\Upsilon_x}(t), \sigma^2_{\Upsilon_y}(t), \sigma^2_{\Upsilon_z}(t)]$ in m². It is zero at the waypoints (eq. 8 with a kernel centred on each), up to round-off: below $10^{-12}$ of its maximum, as the cell below checks.
 
 # %%
 trajectory = WaypointTrajectory(FIG1_WAYPOINTS, FIG1_TIMES)
@@ -166,7 +166,7 @@ assert 0.0 * a / (0.0 + w0) == 0.0                # w = 0: the task vanished
 #
 # The sentence right after eq. 6 says the opposite: "assuming all tasks have a baseline weight of 1, $\beta < 1$ means the variable weight task is less important than the other tasks, while $\beta > 1$ the inverse." With the formula, $\beta = 0.5$ gives weights up to 2: *more* important than a baseline task of weight 1 — and outside the $[0, 1]$ range §II-C wanted.
 #
-# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing being 10x more important than the right hand task": with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
+# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing (balancing the centre of pressure of the contact forces, lesson 03a) being 10x more important than the right hand task": with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
 
 # %%
 balance_weight = 1.0                     # the baseline weight of the other tasks (§II-C)
@@ -312,15 +312,15 @@ middle = right.trajectory.times[1] - left.trajectory.times[1]
 display(Markdown(
     f"The left hand passes its waypoints at {left.trajectory.times.tolist()} s, the right at "
     f"{right.trajectory.times.tolist()} s. The right hand's weight returns to 1/β at its goal "
-    f"{lead:.1f} s before the left's, at {t_right_goal:g} s; its middle waypoint comes "
-    f"{abs(middle):.1f} s {'after' if middle > 0 else 'before'} the left's."))
+    f"{lead:.2f} s before the left's, at {t_right_goal:g} s; its middle waypoint comes "
+    f"{abs(middle):.2f} s {'after' if middle > 0 else 'before'} the left's."))
 
 # %% [markdown]
 # In §III-B (workspace violation) the timings are offset the same way (6.3 s and 6.2 s); there a hand that reaches within 3 cm of its goal is deactivated, its weight set to 0 (§III-B) — the one place where a weight *is* 0, on purpose, because the task is over (`HandPositionTask.deactivate`).
 #
 # ### β = 10 in the balance scenario
 #
-# §III-C runs one right hand task with $\beta = 10$ beside CoP (ZMP) balancing at weight 1. The hand's variable weights lie in $[0.001, 0.1]$, its static ones are $0.1$: balancing is at least ten times as important at every instant.
+# §III-C runs one right hand task with $\beta = 10$ beside balancing at weight 1: a task that keeps the centre of pressure (CoP) of the contact forces where it started, which the paper calls ZMP balancing (lesson 03a defines both). The hand's variable weights lie in $[0.001, 0.1]$, its static ones are $0.1$: balancing is at least ten times as important at every instant.
 
 # %%
 sc = scenarios["balance_perturbation"]
@@ -336,13 +336,15 @@ print(f"hand weights in [{w.min():.4f}, {w.max():.4f}], static {static_hand.weig
 # %% [markdown]
 # ## Explore: the weights under sliders
 #
-# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints (or a large $\alpha_l$) the variance, and with it every dip of the weights, vanishes. The sliders need a live kernel; a saved notebook shows only this text.
+# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints (or a small $\alpha_l$) the variance between waypoints collapses: the weights then dip only where eq. 5's division by the largest variance brings them back, in the first and last segments (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
 from vmwbc import fig1_sliders
 
-fig1_sliders()
+sliders = fig1_sliders()
+print(f"one redraw: {sliders.redraw_seconds:.1f} s wall")
+sliders
 
 # %% [markdown]
 # ## Summary

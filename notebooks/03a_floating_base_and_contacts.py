@@ -48,10 +48,14 @@ from vmwbc.model.support import (
     sole_corners_in_world,
     support_polygon,
 )
+from vmwbc.views.verdicts import Reasons
 from vmwbc.wbc import constraints
 from vmwbc.wbc.layout import BLOCKS, joint_selection
 
 np.set_printoptions(precision=4, suppress=True)
+
+
+reasons = Reasons()     # each explanation, shown only if the numbers bear it out
 
 
 def clean(x):
@@ -88,6 +92,18 @@ for sole in ("left_sole", "right_sole"):
 assert (robot.nq, robot.nv) == (FREE_FLYER_NQ + robot.na, FREE_FLYER_NV + robot.na)
 assert robot.na == 32
 assert np.isclose(np.linalg.norm(q0[3:FREE_FLYER_NQ]), 1.0)
+base = pin.Quaternion(np.array(q0[3:FREE_FLYER_NQ])).matrix()   # from (x, y, z, w)
+turn = pin.AngleAxis(base)
+in_front = {hand: robot.frame_position(q0, hand)[0] - q0[0] for hand in ("left_hand", "right_hand")}
+reasons.say("half turn", f"The base quaternion is a turn of {np.degrees(turn.angle):.0f}° about "
+            f"{clean(turn.axis)}: the iCub's waist frame has its own x axis pointing backwards, so "
+            "the standing configuration turns the base half-way round, its x axis along "
+            f"{clean(base[:, 0])} in the world, for the robot to face the world's +x. It does: "
+            "the hands are "
+            + " and ".join(f"{100 * dx:.0f} cm" for dx in in_front.values())
+            + " ahead of the base, along the world's x.",
+            holds=bool(np.isclose(turn.angle, np.pi) and np.isclose(abs(turn.axis[2]), 1.0)
+                       and base[0, 0] < 0 and min(in_front.values()) > 0))
 
 # %% [markdown]
 # Since $q$ and $\dot q$ differ in size, a configuration cannot be moved along a velocity by adding them, $q + \dot q\,\delta t$. Pinocchio's `integrate(model, q, v δt)` does it properly (it turns the base's angular velocity into a rotation and composes it with the quaternion), and `difference(model, q_a, q_b)` gives back the velocity, times $\delta t$, that leads from $q_a$ to $q_b$. We turn the standing robot's base about its vertical axis at 1 rad/s for 0.5 s, the joints still:

@@ -49,11 +49,13 @@ from vmwbc import ControllerSettings, Scenario, WholeBodyQP, load_posture, load_
 from vmwbc.frames import GRAVITY
 from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
+from vmwbc.views.verdicts import Reasons
 from vmwbc.wbc import dense_qp
 from vmwbc.wbc.layout import joint_selection
 from vmwbc.wbc.tasks import sole_wrench_to_world
 
 np.set_printoptions(precision=4, suppress=True)
+reasons = Reasons()     # each explanation, shown only if the numbers bear it out
 
 
 def clean(x):
@@ -150,7 +152,7 @@ print(f"K_p = {left.kp}, K_d = {left.kd};  A: {term.matrix.shape}, b: {term.targ
 # %% [markdown]
 # ## 3. The balance tasks
 #
-# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task of §III-C is different: it acts on the contact wrenches, and to read it we need a model of balance. Three short primers first.
+# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task of §III-C is different: it acts on the contact wrenches, and to read it we need a model of balance. Two short primers first.
 #
 # ### Primer: the linear inverted pendulum (LIP)
 #
@@ -271,7 +273,7 @@ assert rank < layout.size and smallest > 0.0
 #
 # `qp.solve(state, t)` assembles all of the above and solves it (how, the appendix says). It returns a `QPSolution` with the three blocks of 𝕏 and a status.
 #
-# **The dynamics residual.** The solution must satisfy the equations of motion to machine precision, $M\ddot q + h - S^T\boldsymbol\tau - J_c^T\mathbf{w}_e \approx 0$, and keep the soles still.
+# **The dynamics residual.** The solution must satisfy the equations of motion up to round-off (the cell checks it below $10^{-6}$ and prints the size of the terms it balances), $M\ddot q + h - S^T\boldsymbol\tau - J_c^T\mathbf{w}_e \approx 0$, and keep the soles still.
 
 # %%
 solution = qp.solve(state, t)
@@ -279,7 +281,8 @@ assert solution.success
 residual = M @ solution.qdd + h - S.T @ solution.tau - J_c.T @ solution.wrench
 drift = np.concatenate([state.frames[s].drift_local for s in soles])
 print("status:", solution.status)
-print(f"max |M q̈ + h − Sᵀτ − J_cᵀ w_e| below 1e-6: {np.abs(residual).max() < 1e-6}")
+print(f"max |M q̈ + h − Sᵀτ − J_cᵀ w_e| below 1e-6: {np.abs(residual).max() < 1e-6},"
+      f" where the largest term, max |h|, is {np.abs(h).max():.0f} (N or N·m)")
 assert np.abs(residual).max() < 1e-6
 assert np.abs(J_c @ solution.qdd + drift).max() < 1e-6        # the soles do not accelerate
 
@@ -351,7 +354,31 @@ print("CoP of the solution (x, y):", clean(cop), f" toe at x = {toe:.4f}")
 assert any(name.startswith("sole_cop") for name in active)
 
 # %% [markdown]
-# The solution presses the soles' CoPs against the edges the cell lists: the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`, the balance-perturbation setting) the same QP places the CoP beyond the toes, which the real feet cannot do (lesson 03a's primer): the robot would start to tip over. We check it:
+# The x rows at the toes are the CoP task's doing. The y rows have another cause, which the cell below reads from each sole's share of the contact wrench: its normal force, and its CoP across the sole (in the sole's frame, $p_y = M_x / F_z$ for a wrench at the sole's origin).
+
+# %%
+load, across = {}, {}
+for sole, wrench in zip(soles, sway_solution.wrench.reshape(2, 6), strict=True):
+    fz, mx = wrench[2], wrench[3]                    # the sole's wrench is (f, m), in its frame
+    load[sole], across[sole] = fz, mx / fz
+    edge = robot.sole_corners[sole][:, 1].min()      # the sole's y− edge, in its frame
+    print(f"{sole}: normal force {fz:.0f} N, CoP across the sole y = {mx / fz:+.4f} m"
+          f" (its y− edge at {edge:+.4f} m)")
+at_edges = all(np.isclose(across[sole], robot.sole_corners[sole][:, 1].min(), atol=1e-4)
+               for sole in soles)
+heavier, lighter = sorted(soles, key=load.get, reverse=True)
+reasons.say(
+    "y edges", f"The solution loads the feet unevenly, {load[heavier]:.0f} N on the "
+    f"{heavier.replace('_', ' ')} against {load[lighter]:.0f} N on the "
+    f"{lighter.replace('_', ' ')}, while the CoP task wants the net CoP at y = 0 (it is at "
+    f"{cop[1]:.4f} m). With that split the net CoP reaches y = 0 only with the heavier sole's CoP "
+    "as far towards the middle as it goes and the lighter's as far out: each at its y− edge, the "
+    "inner one of the left sole and the outer one of the right.",
+    holds=bool(at_edges and abs(cop[1]) < 1e-4 and load[heavier] > load[lighter]
+               and heavier == "left_sole"))
+
+# %% [markdown]
+# The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`, the balance-perturbation setting) the same QP places the CoP beyond the toes, which the real feet cannot do (lesson 03a's primer): the robot would start to tip over. We check it:
 
 # %%
 free = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=False))
@@ -424,7 +451,7 @@ display(Markdown(f"""
 - **Cost**: each task's $(A\\mathbb{{X}} - b)^T W (A\\mathbb{{X}} - b)$, with $A = J$, $b = \\xi^* - \\dot J\\dot q$ and $\\xi^*$ the PD of eq. 3 — the acceleration $J\\ddot q + \\dot J\\dot q$, where the paper's eq. 2 prints $J\\dot q$ — and $W$ once, not squared.
 - **Balance**: the CoP task's error is the CoM acceleration a CoP offset causes in the linear inverted pendulum, $\\omega^2\\delta p$ with $\\omega = \\sqrt{{g/z_c}}$ = {omega:.2f} s⁻¹ here; its reference follows the capture point $\\xi = c + \\dot c/\\omega$, the point where the CoP must be for the CoM to stop.
 - **$T_0$** makes the minimiser unique: the task terms alone leave the Hessian of rank {rank} of {layout.size}; with $T_0$ its smallest eigenvalue is {smallest:.1e}.
-- **One solve** satisfies the dynamics to machine precision; standing still, {len(active_rows(qp, state, t, solution))} of the {n_inequality} inequality rows are active; swaying forward, {len(active)} are, all of them {" and ".join(sorted({name.split(":")[0] for name in active}))} rows.
+- **One solve** satisfies the dynamics up to round-off (below 10⁻⁶); standing still, {len(active_rows(qp, state, t, solution))} of the {n_inequality} inequality rows are active; swaying forward, {len(active)} are, all of them {" and ".join(sorted({name.split(":")[0] for name in active}))} rows.
 - **Weights set the compromise**: raising the left hand's weight from ×{1 / betas[0]:g} to ×{1 / betas[-1]:g} lowers its error and raises the rest of the cost; the right hand's error {trend(column["right_hand"])}, the waist height's {trend(column["waist_height"])}.
 """))
 
@@ -436,7 +463,7 @@ display(Markdown(f"""
 # *Engineering, not the paper: skip it on a first reading.* `vmwbc` solves eq. 4 in two ways from the *same* terms and rows:
 #
 # - `qp="cvxpy"` formulates the problem once in cvxpy over all the unknowns of 𝕏, with a `cp.Parameter` for every matrix so that each step only assigns values (cvxpy's DPP rules). It is the **readable specification**: `controller.problem` is eq. 4 as written, $\tfrac12\sum\lVert\sqrt{W_i}(A_i x - b_i)\rVert^2$ subject to the rows of lesson 03a.
-# - `qp="dense"` (the default) solves the **same problem with τ eliminated**, as dense matrices handed to DAQP directly.
+# - `qp="dense"` (the default) solves the **same problem with τ eliminated**, as dense matrices handed directly to DAQP (`daqp`, a dual active-set solver for small dense QPs, Arnström, Bemporad and Axehill 2022).
 #
 # ### The fast path eliminates τ
 #

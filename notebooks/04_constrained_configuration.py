@@ -488,3 +488,4 @@ for claim in check_claims([static, variable]):
           f" {'holds' if claim['holds'] else 'does NOT hold'}")
 print()
 print(verdicts.summary())
+print(reasons.summary())

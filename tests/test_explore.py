@@ -54,14 +54,15 @@ def test_moving_a_slider_redraws_with_its_value():
                and hasattr(child, "description")}
     assert set(by_name) == {"N_λ", "α_l", "β", "clamp"}
     picture = next(child for child in _widget_tree(sliders) if isinstance(child, widgets.Image))
-    first = picture.value
-    assert first[:4] == b"\x89PNG"
+    first, drawn_in = picture.value, sliders.redraw_seconds
+    assert first[:4] == b"\x89PNG" and drawn_in > 0.0
     by_name["N_λ"].value = 7
     by_name["β"].value = 2.0
     figure = sliders.figure
     assert len(figure.axes[0].collections[-1].get_offsets()) == 7  # the 7 waypoints drawn
     assert max(_weight_axis(figure).lines[1].get_ydata()) == pytest.approx(0.5)  # 1/β
     assert picture.value[:4] == b"\x89PNG" and picture.value != first
+    assert sliders.redraw_seconds != drawn_in   # the time of the last move, not of the first
     assert plt.get_fignums() == []  # each drawing left to the Image widget alone
 
 

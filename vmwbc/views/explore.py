@@ -3,13 +3,15 @@ r"""Fig. 1 under sliders: move α_l, β, the clamp or the number of waypoints an
 The lessons on the GP variance and on the weights end with these sliders. Each move rebuilds a
 trajectory through :math:`N_\lambda` waypoints along one fixed curve (2 s apart), its variance
 (eqs. 8–13, with :math:`l_k = N_\lambda/\alpha_l`) and its weights (eqs. 5–6), and draws
-:func:`~vmwbc.views.figures.fig1_variance_and_weights`: a few milliseconds of numpy, nothing
-simulated.
+:func:`~vmwbc.views.figures.fig1_variance_and_weights`: nothing is simulated, and most of the
+time of a move (a second or two) goes to drawing the picture; the panel keeps the last redraw's
+wall time as ``redraw_seconds``.
 """
 
 from __future__ import annotations
 
 import io
+from time import perf_counter
 
 import numpy as np
 from matplotlib import pyplot as plt
@@ -43,7 +45,8 @@ def fig1_sliders() -> object:
     """Sliders for N_λ, α_l, β and the clamp over :func:`draw_fig1`'s figure, redrawn on each move.
 
     Returns an ``ipywidgets.VBox``: the four sliders, then the figure as a PNG in an
-    ``ipywidgets.Image`` (its last :class:`~matplotlib.figure.Figure` is the box's ``figure``).
+    ``ipywidgets.Image`` (its last :class:`~matplotlib.figure.Figure` is the box's ``figure``, the
+    wall time of that redraw its ``redraw_seconds``).
     The picture is not shown through an ``ipywidgets.Output`` widget (``interact``): a notebook
     runner (nbclient, so ``jupyter nbconvert --execute``) copies each output an Output widget
     captures back to the kernel on the channel where the cell's reply comes, and then at times
@@ -64,12 +67,14 @@ def fig1_sliders() -> object:
     panel = widgets.VBox([*controls.values(), picture])
 
     def redraw(_change: object = None) -> None:
+        start = perf_counter()
         figure = draw_fig1(**{name: control.value for name, control in controls.items()})
         png = io.BytesIO()
         figure.savefig(png, format="png", bbox_inches="tight")
         plt.close(figure)  # shown by the Image widget only, not again by the notebook's backend
         picture.value = png.getvalue()
         panel.figure = figure
+        panel.redraw_seconds = perf_counter() - start
 
     for control in controls.values():
         control.observe(redraw, names="value")
