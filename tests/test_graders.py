@@ -99,6 +99,8 @@ VARIANCE_WRONG = {
         p, s, a, m_of=lambda n_r, n: np.linspace(1.0, n, n_r)), "uneven segments",
         "expected 0"),
     "negative": (lambda p, s, a=10.0: -variance(p, s, a) - 1.0, "never negative"),
+    "the standard deviation": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a)),
+                               "standard deviation", "without a square root"),
 }
 
 # --- Exercise 2: the weights -----------------------------------------------------------------
@@ -112,6 +114,19 @@ def _scaled(v, c, normalizer=None):
 
 def weights(v, b, c=0.99):
     return (1.0 - _scaled(v, c)) / b
+
+
+def _two_dimensional(v, b, c=0.99):
+    v = np.asarray(v)
+    n_samples, n_dof = v.shape   # a (samples, DoF) profile only
+    top = max(v[i, k] for i in range(n_samples) for k in range(n_dof))
+    return (1 - (np.minimum(v / top, c) if top > 0 else v)) / b
+
+
+def _first_two_axes(v, b, c=0.99):
+    v = np.asarray(v)
+    top = v.max(axis=(0, 1)) if v.ndim > 1 else v.max()   # per DoF on a stack of profiles
+    return (1 - np.minimum(v / np.maximum(top, 1e-300), c)) / b
 
 
 def _per(v, axis):
@@ -142,6 +157,10 @@ WEIGHTS_WRONG = {
     "NaN without variance": (lambda v, b, c=0.99: (1 - np.minimum(v / v.max(), c)) / b,
                              "never varies"),
     "flattened": (lambda v, b, c=0.99: weights(v, b, c).ravel(), "wrong shape"),
+    "two dimensions unpacked": (lambda v, b, c=0.99: _two_dimensional(v, b, c), "shape (3,)",
+                                "assumes two dimensions"),
+    "the maximum over the first two axes": (lambda v, b, c=0.99: _first_two_axes(v, b, c),
+                                            "(2, N, 3)", "assumes two dimensions"),
 }
 
 # --- Exercise 3: the task term ---------------------------------------------------------------
@@ -185,7 +204,8 @@ TERM_WRONG = {
     "gains swapped": (lambda k, s, t: term(k, s, t, gains=(k.kd, k.kp)), "other way round"),
     "the gains hard-coded": (lambda k, s, t: term(k, s, t, gains=(40.0, 12.6)),
                              "the task's own gains"),
-    "one step late": (lambda k, s, t: term(k, s, t, late=0.005), "at t itself"),
+    "one step late": (lambda k, s, t: term(k, s, t, late=0.005), "at t itself", "t + 5 ms"),
+    "one step early": (lambda k, s, t: term(k, s, t, late=-0.005), "at t itself", "t − 5 ms"),
     "weights squared": (lambda k, s, t: term(k, s, t, change=_set(w=lambda p: p["w"] ** 2)),
                         "enter once"),
     "static weights": (lambda k, s, t: term(k, s, t, change=_set(
@@ -200,6 +220,22 @@ TERM_WRONG = {
 # --- Exercise 4: the friction rows -----------------------------------------------------------
 
 
+def _octagon(mu, f_min):
+    # eight faces, each touching the cone: a finer pyramid than the library's, wider nowhere
+    angles = np.arange(8) * np.pi / 4.0
+    faces = np.column_stack([np.cos(angles), np.sin(angles), np.full(8, -mu), np.zeros((8, 3))])
+    return (np.vstack([[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], faces]),
+            np.concatenate([[-f_min], np.zeros(8)]))
+
+
+def _widen_x(rows, mu, factor):
+    # the library's pyramid with its two f_x faces moved out to |f_x| <= factor μ f_z
+    g, h = rows
+    g = g.copy()
+    g[1:3, 2] = -factor * mu
+    return g, h
+
+
 def friction_rows(mu, f_min):
     rows = friction_cones(1, mu, f_min)
     return rows.blocks["wrench"], rows.bound
@@ -211,6 +247,7 @@ FRICTION_RIGHT = {
                                            3.0 * friction_rows(mu, f)[1][::-1]),
     "inscribed": lambda mu, f: friction_rows(mu / np.sqrt(2.0), f),
     "lists": lambda mu, f: tuple(np.asarray(x).tolist() for x in friction_rows(mu, f)),
+    "a circumscribed octagon": lambda mu, f: _octagon(mu, f),
 }
 FRICTION_WRONG = {
     "signs flipped": (lambda mu, f: tuple(-x for x in friction_rows(mu, f)), "check the signs"),
@@ -225,6 +262,13 @@ FRICTION_WRONG = {
     "three columns": (lambda mu, f: (friction_rows(mu, f)[0][:, :3], friction_rows(mu, f)[1]),
                       "expected (k, 6)"),
     "G alone": (lambda mu, f: friction_rows(mu, f)[0], "expected two values"),
+    "too strict (μ/4)": (lambda mu, f: friction_rows(mu / 4.0, f), "too narrow", "0.125 f_z"),
+    "the normal along x": (lambda mu, f: (friction_rows(mu, f)[0][:, [2, 0, 1, 3, 4, 5]],
+                                          friction_rows(mu, f)[1]), "normal is f_x"),
+    "slightly wider than the cone": (lambda mu, f: friction_rows(1.05 * mu, f),
+                                     "outside the cone", "1.05 μ f_z"),
+    "wider along x only": (lambda mu, f: _widen_x(friction_rows(mu, f), mu, 1.1),
+                           "outside the cone", "towards 0.0°", "1.1 μ f_z"),
 }
 
 # --- Exercise 6a and 6b: β ---------------------------------------------------------------------
@@ -474,3 +518,12 @@ def test_the_scenario_figure_draws_the_series_it_is_given():
             np.testing.assert_allclose(drawn[key].get_ydata(), values)
     assert drawn[(ax_d, "goal margin")].get_ydata()[0] == 100 * GOAL_MARGIN
     plt.close(figure)
+
+
+def test_the_closed_loop_names_the_half_of_the_pair_that_is_not_a_function():
+    from vmwbc.course import grade_closed_loop
+
+    feedback = grade_closed_loop((weights, None))
+    assert not feedback.passed and "the pair's term is None" in feedback.message, feedback
+    feedback = grade_closed_loop((3, term))
+    assert "the pair's weights is an int" in feedback.message, feedback

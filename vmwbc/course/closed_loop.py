@@ -70,10 +70,14 @@ def grade_closed_loop(answer: Any, recording: Path | str | None = None) -> Feedb
     """
     if answer is None:
         return not_solved(EXERCISE)
-    if not (isinstance(answer, tuple | list) and len(answer) == 2
-            and all(callable(part) for part in answer)):
+    if not (isinstance(answer, tuple | list) and len(answer) == 2):
         return not_yet(EXERCISE, f"`answer` is {describe_type(answer)}, expected the pair of "
                                  "your functions: answer = (weights, term)")
+    for part, name in zip(answer, ("weights", "term"), strict=True):
+        if not callable(part):
+            return not_yet(EXERCISE, f"the pair's {name} is {describe_type(part)}, expected your "
+                                     f"function {name} (write `answer = (weights, term)`, the "
+                                     "functions' names without parentheses)")
     weights, term = answer
     for grader, function, name in ((grade_weights, weights, "weights (exercise 2)"),
                                    (grade_task_term, term, "term (exercise 3)")):

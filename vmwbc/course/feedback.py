@@ -90,7 +90,9 @@ def fmt(value: Any, digits: int = 4) -> str:
 
 
 def describe_type(value: Any) -> str:
-    """'a str', 'a list', 'a function'… for a message."""
+    """'a str', 'a list', 'a function', 'None'… for a message."""
+    if value is None:
+        return "None"
     if callable(value):
         return "a function"
     name = type(value).__name__

@@ -5,7 +5,9 @@ local wrench :math:`w = [f_x, f_y, f_z, m_x, m_y, m_z]` (the convention of
 :func:`vmwbc.wbc.constraints.friction_cones`). The grader judges the rows by what they do, not by
 their order or scale: they must accept wrenches well inside the cone and reject wrenches that
 pull on the ground, press less than :math:`f_{min}`, or slide along any horizontal direction.
-A pyramid inscribed in the cone is accepted as well as the library's circumscribed one.
+A pyramid inscribed in the cone is accepted as well as the library's circumscribed one, whose
+faces touch the cone; a pyramid any face of which lies outside the cone is refused, since it
+lets a sole slide in the direction of that face (:func:`widest_face`).
 """
 
 from __future__ import annotations
@@ -58,8 +60,67 @@ def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
     return cases
 
 
+#: The horizontal directions in which the rows' reach is measured (every 0.25°).
+DIRECTIONS = np.arange(1440) * 2.0 * np.pi / 1440
+#: How far beyond μ f_z a face may reach before it lets a sole slide: the measurement's own error
+#: (a face between two directions is seen up to 1/cos(0.125°) − 1 = 2.4e-6 too far out), with room.
+FACE_TOLERANCE = 1e-4
+
+
 def _accepts(g: np.ndarray, h: np.ndarray, w: np.ndarray) -> bool:
     return bool(np.all(g @ w <= h + 1e-9 * max(1.0, float(np.abs(w).max()))))
+
+
+def reach(g: np.ndarray, h: np.ndarray, fz: float) -> np.ndarray:
+    """How far the rows let the tangential force go in each of :data:`DIRECTIONS`, at normal
+    force ``fz`` and no moment (inf where nothing stops it): the boundary of the pyramid's
+    section, the largest r with ``g @ [r cos θ, r sin θ, fz, 0, 0, 0] <= h``."""
+    along = g[:, :2] @ np.vstack([np.cos(DIRECTIONS), np.sin(DIRECTIONS)])   # (rows, θ)
+    room = (h - g[:, 2] * fz)[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        limits = np.where(along > 0, room / along, np.inf)
+    return limits.min(axis=0)
+
+
+def widest_face(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
+    """The direction (rad) and the reach, over μ f_z, of the face farthest from the cone.
+
+    Each face of a pyramid is nearest the normal axis along its own normal: there the reach has a
+    local minimum. A face of the library's pyramid touches the cone, its minimum is μ f_z; an
+    inscribed one lies inside, below it; a face whose minimum is above μ f_z lies outside the cone
+    in every direction near its normal, and accepts wrenches that slide there.
+    """
+    r = reach(g, h, fz) / (mu * fz)
+    local = (r <= np.roll(r, 1)) & (r <= np.roll(r, -1)) & np.isfinite(r)
+    if not local.any():
+        return 0.0, float(r.min())
+    k = np.flatnonzero(local)[np.argmax(r[local])]
+    return float(DIRECTIONS[k]), float(r[k])
+
+
+def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.ndarray) -> str:
+    """What a rejected wrench inside the cone says of the rows, in words."""
+    insides = inside_wrenches(mu, f_min)
+    no_moment = np.concatenate([w[:3], np.zeros(3)])
+    if _accepts(g, h, no_moment) and not _accepts(g, h, w):
+        return (" — because of its moment: the friction cone limits the force only, leave the "
+                "moment columns of G at zero")
+    if all(_accepts(-g, -h, inside) for inside in insides):
+        return " — check the signs: every row must read (something) ≤ h"
+    for axis, name in ((0, "f_x"), (1, "f_y")):
+        turned = [np.concatenate([np.roll(inside[:3], axis + 1), inside[3:]])
+                  for inside in insides]
+        if all(_accepts(g, h, inside) for inside in turned):
+            return (f" — your cone's normal is {name}: in the sole's frame the normal force is "
+                    "f_z, the third entry of the wrench, and the rows bound f_x and f_y by μ f_z")
+    tangential = float(np.hypot(w[0], w[1]))
+    if tangential > 0 and _accepts(g, h, np.concatenate([[0.0, 0.0], w[2:]])):
+        reached = reach(g, h, w[2])[np.argmin(np.abs(DIRECTIONS - np.arctan2(w[1], w[0])
+                                                     % (2.0 * np.pi)))]
+        return (f" — your cone is too narrow: it stops the tangential force at "
+                f"{reached / w[2]:.3g} f_z in that direction, where μ = {mu:g} allows "
+                f"{mu:g} f_z (at least {mu / np.sqrt(2.0):.3g} f_z, the inscribed pyramid)")
+    return ""
 
 
 def _check_rows(friction_rows: Any) -> str:
@@ -83,18 +144,24 @@ def _check_rows(friction_rows: Any) -> str:
                      f"h from {what}", (rows,), "one bound per row of G")
         for w in inside_wrenches(mu, f_min):
             if not _accepts(g, h, w):
-                no_moment = np.concatenate([w[:3], np.zeros(3)])
-                hint = (" — because of its moment: the friction cone limits the force only, "
-                        "leave the moment columns of G at zero" if _accepts(g, h, no_moment)
-                        else " — check the signs: every row must read (something) ≤ h")
                 raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows reject a wrench "
-                             f"inside the cone: {_show(w)}{hint}")
+                             f"inside the cone: {_show(w)}{_inside_hint(g, h, mu, f_min, w)}")
         for w, why in outside_wrenches(mu, f_min):
             if _accepts(g, h, w):
                 raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows accept {why} "
                              f"({_show(w)})")
+        for fz in (f_min + 1.0, 300.0):
+            direction, widest = widest_face(g, h, mu, fz)
+            if widest > 1.0 + FACE_TOLERANCE:
+                raise Failed(
+                    f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N a face of your "
+                    f"pyramid lies outside the cone: towards {np.degrees(direction):.1f}° in the "
+                    f"sole's x–y plane your rows let the tangential force reach {widest:.4g} μ f_z,"
+                    " so a sole slides there — each face must touch the cone (|f_x| ≤ μ f_z, as "
+                    "the library's) or cut into it")
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
-            "pulling, too light and sliding ones, for 3 values of μ and f_min")
+            "pulling, too light and sliding ones — no face of the pyramid outside the cone — for "
+            "3 values of μ and f_min")
 
 
 def grade_friction_rows(answer: Any) -> Feedback:

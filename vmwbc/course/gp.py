@@ -162,6 +162,12 @@ def _check_variance(variance: Any) -> str:
             i, k = np.unravel_index(np.argmin(value), value.shape)
             raise Failed(f"on {case.name}, at sample {i} DoF {k} the variance is "
                          f"{fmt(value[i, k])}: a variance is never negative")
+        expected = waypoint_variance(case.path, case.samples, case.alpha_l)
+        if (np.allclose(value**2, expected, rtol=1e-5, atol=tol)
+                and not np.allclose(value, expected, rtol=1e-5, atol=tol)):
+            raise Failed(f"on {case.name} your result, squared, is the variance: it looks like "
+                         "the standard deviation σ — return the posterior variance of eq. 8, "
+                         "σ² itself, without a square root")
         for j, sample in enumerate(case.samples, start=1):
             if np.abs(value[sample]).max() > tol:
                 k = int(np.argmax(np.abs(value[sample])))
@@ -170,7 +176,6 @@ def _check_variance(variance: Any) -> str:
                     f"is {fmt(value[sample, k], 3)}, expected 0 — the posterior variance must "
                     "vanish where the trajectory is certain (the kernel centres c_j = j sit on "
                     "the waypoints, and sample waypoint_samples[j − 1] maps to m = j)")
-        expected = waypoint_variance(case.path, case.samples, case.alpha_l)
         wrong = ~np.isclose(value, expected, rtol=1e-5, atol=tol)
         if wrong.any():
             i, k = np.argwhere(wrong)[0]

@@ -57,8 +57,11 @@ def example_state(seed: int = 0, nv: int = 9) -> DynamicsState:
 #: segment, at the middle waypoint and in the second segment.
 CASES = (((1.0, 40.0, 12.6), 0, 0.6), ((1.0, 40.0, 12.6), 1, 1.5),
          ((2.5, 25.0, 7.0), 2, 2.2), ((2.5, 25.0, 7.0), 3, 0.9))
-#: The step after ``t`` at which a reference sampled one control period late is looked for.
+#: One control period: a reference or weights sampled this much after ``t`` (late) or before it
+#: (early) are looked for, and named.
 LATE = 0.005
+#: Each off-by-one-step sampling the grader names, by its offset from ``t``.
+OFF_BY_ONE_STEP = {LATE: "one step later, at t + 5 ms", -LATE: "one step earlier, at t − 5 ms"}
 
 
 def _split(result: Any, what: str) -> tuple[Any, Any, Any]:
@@ -98,10 +101,11 @@ def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsSt
         "use the task's own gains task.kp and task.kd (this task's are not 40 and 12.6)":
             ff + 40.0 * error + 12.6 * error_rate - drift,
     }
-    late = task.reference(t + LATE)
-    slips["sample the reference at t itself (task.reference(t)), not one step later"] = (
-        late.acceleration + kp * (late.position - frame.placement.translation)
-        + kd * (late.velocity - frame.velocity_world[:3]) - drift)
+    for offset, when in OFF_BY_ONE_STEP.items():
+        off = task.reference(t + offset)
+        slips[f"sample the reference at t itself (task.reference(t)), not {when}"] = (
+            off.acceleration + kp * (off.position - frame.placement.translation)
+            + kd * (off.velocity - frame.velocity_world[:3]) - drift)
     for hint, value in slips.items():
         if np.allclose(got, value, rtol=1e-6, atol=1e-9):
             return f" — {hint}"
@@ -137,8 +141,9 @@ def _check_term(term: Any) -> str:
                 hint = " — w is the diagonal of W itself, not its square root"
             elif np.allclose(w, np.full(3, 1.0 / task.weighting.beta)):
                 hint = " — these are the static weights 1/β: use the variable ones, task.weights(t)"
-            elif np.allclose(w, task.weights(t + LATE)):
-                hint = " — take the weights at t itself, task.weights(t), not one step later"
+            for offset, when in OFF_BY_ONE_STEP.items():
+                if not hint and np.allclose(w, task.weights(t + offset)):
+                    hint = f" — take the weights at t itself, task.weights(t), not {when}"
             raise Failed(f"at t = {t:g} s the weights are {fmt(w)}, expected task.weights(t) = "
                          f"{fmt(expected_w)}{hint}")
         if not np.allclose(b, reference.target, rtol=1e-6, atol=1e-9):

@@ -94,6 +94,23 @@ def _weights_of(weights: Any, case: WeightCase) -> np.ndarray:
                     "one weight per sample and DoF, the shape of the variance")
 
 
+#: Why an answer right on (samples, DoF) profiles fails on another shape.
+SHAPE_HINT = (" — right on (samples, DoF) profiles, so some step assumes two dimensions: the "
+              "handout asks for a variance of any shape, and eq. 5's maximum is over every entry")
+
+
+def shape_cases() -> list[WeightCase]:
+    """Variances of other shapes than (samples, DoF), which the handout promises too: one
+    instant's (3,), and a stack of two profiles (2, N, 3)."""
+    fig1_variance = weight_cases()[0].variance
+    return [
+        WeightCase("one instant's variance, shape (3,), β = 2, clamp 0.9",
+                   fig1_variance[len(fig1_variance) // 3], 2.0, 0.9),
+        WeightCase("two profiles stacked, shape (2, N, 3), β = 1, clamp 0.99",
+                   np.stack([fig1_variance, 0.5 * fig1_variance]), 1.0, 0.99),
+    ]
+
+
 def _check_weights(weights: Any) -> str:
     cases = weight_cases()
     got = [_weights_of(weights, case) for case in cases]
@@ -105,8 +122,20 @@ def _check_weights(weights: Any) -> str:
             raise Failed(f"on {case.name}, at sample {i} DoF {k} (variance "
                          f"{fmt(case.variance[i, k])}) the weight is {fmt(value[i, k])}, "
                          f"expected {fmt(expected[i, k])}" + named_slip(got, cases, SLIPS))
+    for case in shape_cases():   # the formula is right: does it hold for any shape?
+        try:
+            value = _weights_of(weights, case)
+        except Failed as failure:
+            raise Failed(f"{failure}{SHAPE_HINT}") from None
+        expected = variance_to_weights(case.variance, case.beta, case.clamp)
+        wrong = ~np.isclose(value, expected, rtol=1e-6, atol=1e-9)
+        if wrong.any():
+            index = tuple(int(i) for i in np.argwhere(wrong)[0])
+            raise Failed(f"on {case.name}, at index {index} the weight is {fmt(value[index])}, "
+                         f"expected {fmt(expected[index])}{SHAPE_HINT}")
     return ("W = (1 − min(V / max V, clamp)) / β on 5 variance profiles, 4 values of β and 3 "
-            "clamps: 1/β at the waypoints, falling with the variance, never below (1 − clamp)/β")
+            "clamps: 1/β at the waypoints, falling with the variance, never below (1 − clamp)/β; "
+            "and on variances of shape (3,) and (2, N, 3)")
 
 
 def grade_weights(answer: Any) -> Feedback:
