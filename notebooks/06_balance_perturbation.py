@@ -126,7 +126,7 @@ largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "e
 # the sweep's apex: the rightmost point of its reference (the variable run lasts the whole sweep)
 t_apex = float(runs["variable"].times()[
     np.argmin(runs["variable"].hand_series("right_hand", "reference")[:, 1])])
-t_static_end = float(runs["static"].times()[-1])
+t_static_end = float(static["sim_time_s"])   # where the run stopped: at its fall, if it fell
 grade_prediction(
     prediction,
     {"yes": "the robot keeps its balance under static weights",
@@ -275,7 +275,7 @@ verdicts.say("D3", holds,
              instead='the error is small or not mainly along y when the robot falls.')
 reference = runs["static"].hand_series("right_hand", "reference")[:, 1]
 reasons.say("before the apex", f"On this robot the error that tips the static run is not the "
-            f"one at the apex: the run ends at its fall, {t_static_end:.2f} s, "
+            f"one at the apex: the run stops at its fall, {t_static_end:.2f} s, "
             f"{t_apex - t_static_end:.2f} s before the apex ({t_apex:.2f} s), its reference then "
             f"{100 * (reference[0] - reference[-1]):.0f} cm right of the start; the error "
             f"accumulated on the way there, {np.linalg.norm(e) * 100:.1f} cm at the fall, is enough.",
