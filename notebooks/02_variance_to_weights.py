@@ -166,7 +166,7 @@ assert 0.0 * a / (0.0 + w0) == 0.0                # w = 0: the task vanished
 #
 # The sentence right after eq. 6 says the opposite: "assuming all tasks have a baseline weight of 1, $\beta < 1$ means the variable weight task is less important than the other tasks, while $\beta > 1$ the inverse." With the formula, $\beta = 0.5$ gives weights up to 2: *more* important than a baseline task of weight 1 — and outside the $[0, 1]$ range §II-C wanted.
 #
-# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing (balancing the centre of pressure of the contact forces, lesson 03a) being 10x more important than the right hand task": with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
+# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing being 10x more important than the right hand task" (the ZMP is the centre of pressure of the contact forces, lesson 03a): with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
 
 # %%
 balance_weight = 1.0                     # the baseline weight of the other tasks (§II-C)
