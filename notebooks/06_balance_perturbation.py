@@ -51,6 +51,7 @@ import numpy as np
 
 from vmwbc import (
     check_claims,
+    load_posture,
     load_robot,
     load_scenario,
     recorded_runs,
@@ -62,6 +63,7 @@ from vmwbc.course import grade_prediction
 from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached
+from vmwbc.runs.runner import hand_tasks
 from vmwbc.views.recording import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts
 
@@ -91,6 +93,19 @@ print(scenario.describe())
 
 # %%
 print(scenario.comments())
+
+# %% [markdown]
+# The comments place the apex at the middle of the sweep. Where the reference is rightmost is
+# computed here from the trajectory, before any run, at the control instants of the runs:
+
+# %%
+(sweep,) = hand_tasks(scenario, robot, robot.standing_configuration(load_posture()), "variable")
+instants = np.arange(round(scenario.duration * scenario.control_rate)) / scenario.control_rate
+reference_y = sweep.trajectory.sample(instants).position[:, 1]
+t_apex = float(instants[np.argmin(reference_y)])
+print(f"the apex, the reference's rightmost point: t = {t_apex:.2f} s,"
+      f" {100 * (reference_y[0] - reference_y.min()):.0f} cm right of the start; the middle of"
+      f" the sweep: {sweep.trajectory.end_time / 2:g} s")
 
 # %% [markdown]
 # **Predict, then run.** Under static weights the hand weighs $1/\beta = 0.1$ against the CoP
@@ -123,9 +138,8 @@ static, variable = runs["static"].metrics, runs["variable"].metrics
 # %%
 largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "error"),
                                      axis=1).max())
-# the sweep's apex: the rightmost point of its reference (the variable run lasts the whole sweep)
-t_apex = float(runs["variable"].times()[
-    np.argmin(runs["variable"].hand_series("right_hand", "reference")[:, 1])])
+assert np.allclose(runs["variable"].hand_series("right_hand", "reference")[:, 1],   # the run's
+                   sweep.trajectory.sample(runs["variable"].times()).position[:, 1])  # reference
 t_static_end = float(static["sim_time_s"])   # where the run stopped: at its fall, if it fell
 grade_prediction(
     prediction,
