@@ -33,7 +33,8 @@
 # - the scaled variance is clamped at `max_scaled_variance` (0.99 in the paper), so no weight
 #   reaches zero;
 # - $\beta$ **divides** (the sentence after eq. 6 says the opposite; the formula, the balance
-#   scenario and the authors' code agree on dividing — see the README's Conventions).
+#   scenario and the authors' code agree on dividing — see
+#   [the conventions](../../docs/conventions.md#beta-divides)).
 #
 # And one trap: a trajectory that never varies has $\max(V_\Upsilon) = 0$.
 
