@@ -44,8 +44,9 @@ from vmwbc.wbc.tasks import TaskTerm
 
 #: DAQP's constraint senses: an inequality, an inequality active at the start, an equality.
 INEQUALITY, ACTIVE, EQUALITY = 0, 1, 5
-#: DAQP's exit flags that mean solved.
+#: DAQP's exit flags that mean solved, and the one that means no point meets the constraints.
 SOLVED = (1, 2)
+INFEASIBLE = -1
 
 
 class DenseQP(NamedTuple):
@@ -206,6 +207,8 @@ class DenseSolver:
 
     def __init__(self) -> None:
         self._sense: np.ndarray | None = None
+        #: DAQP's exit flag of the last solve (:data:`SOLVED`, or :data:`INFEASIBLE`…).
+        self.exitflag: int | None = None
 
     def solve(self, problem: DenseQP) -> tuple[np.ndarray | None, str, float]:
         """The minimiser (or None), a status ('optimal' or DAQP's exit flag), and DAQP's own
@@ -217,6 +220,7 @@ class DenseSolver:
                                           problem.constraint_matrix, problem.upper,
                                           problem.lower, self._sense)
         seconds = info["setup_time"] + info["solve_time"]
+        self.exitflag = exitflag
         if exitflag not in SOLVED:
             self._sense = None
             return None, f"daqp exit flag {exitflag}", seconds
