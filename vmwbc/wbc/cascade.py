@@ -47,6 +47,7 @@ from vmwbc.wbc.hierarchy import (
     CascadePlan,
     CascadeResult,
     Hierarchy,
+    LevelPlan,
     LevelResult,
     default_hierarchy,
     level_error,
@@ -57,6 +58,11 @@ from vmwbc.wbc.tasks import Task, TaskTerm
 
 #: cvxpy's statuses that mean a problem has no feasible point.
 INFEASIBLE = (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE)
+#: DAQP's proximal weight through cvxpy. cvxpy adds variables of no quadratic cost, so DAQP runs
+#: proximal iterations; at cvxpy's default (1e-5) they stopped short on some levels (3e-6 of ‖τ‖
+#: off the fast path on a workspace-violation state) or found a degenerate last level infeasible
+#: (the constrained configuration); at 1e-6 neither happened on the three scenarios' states.
+SOLVER_OPTIONS = {"eps_prox": 1e-6}
 
 
 class CascadeQP:
@@ -126,17 +132,25 @@ class CascadeQP:
             bound.value = row.bound
 
     def solve(self) -> CascadeResult:
-        """Solve the levels in order, each keeping the optima of those above (never raises)."""
-        results, solver_time = [], 0.0
+        """Solve the levels in order, each keeping the optima of those above (never raises).
+
+        A level below the first that the solver finds infeasible has no room left by the levels
+        above (their optimum is one of its feasible points): the solution above it stands, and
+        that level and the ones below are reported unsolved, their errors there.
+        """
+        results, solver_time, blocks = [], 0.0, None
         for index, (level, problem) in enumerate(zip(self.plan.levels, self.problems,
                                                      strict=True)):
             try:
-                problem.solve(solver=self.solver, warm_start=True)
+                problem.solve(solver=self.solver, warm_start=True, **SOLVER_OPTIONS)
             except cp.error.SolverError as error:
                 return CascadeResult(None, f"level {level.name}: solver error: {error}"
                                      .splitlines()[0], True, tuple(results), solver_time)
             stats = problem.solver_stats
             solver_time += (stats.setup_time or 0.0) + (stats.solve_time or math.nan)
+            if index > 0 and problem.status in INFEASIBLE:
+                results += [self._unsolved(below, blocks) for below in self.plan.levels[index:]]
+                break
             if problem.status != cp.OPTIMAL:
                 # The hard constraints are in every level: the first level finds them infeasible.
                 feasible = not (index == 0 and problem.status in INFEASIBLE)
@@ -149,9 +163,18 @@ class CascadeQP:
                 self._kept_residual[k].value = residual
             for k, slack in zip(level.rows, slacks, strict=True):
                 self._kept_slack[k].value = slack
-            results.append(LevelResult(level.name, level_error([*residuals, *slacks])))
-        blocks = {b: self.x[b].value.copy() for b in BLOCKS}
+            results.append(LevelResult(level.name, level_error([*residuals, *slacks]), True))
+            blocks = {b: self.x[b].value.copy() for b in BLOCKS}
         return CascadeResult(blocks, cp.OPTIMAL, True, tuple(results), solver_time)
+
+    def _unsolved(self, level: LevelPlan, blocks: dict[str, np.ndarray]) -> LevelResult:
+        """A level left no room, its error at the solution of the levels above it."""
+        residuals = [a.value @ blocks[self._cost_blocks[k]] - b.value
+                     for k, (a, b) in ((k, self._costs[k]) for k in level.costs)]
+        violations = [np.maximum(sum(self._rows[k][0][name].value @ blocks[name]
+                                     for name in self._rows[k][0]) - self._rows[k][1].value, 0.0)
+                      for k in level.rows]
+        return LevelResult(level.name, level_error([*residuals, *violations]), False)
 
 
 @dataclass(frozen=True)

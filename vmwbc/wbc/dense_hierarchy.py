@@ -2,8 +2,8 @@ r"""Strict priorities, the fast path: the cascade of :mod:`vmwbc.wbc.cascade` as
 
 The same levels, the same terms and rows, the same kept optima, written in
 :math:`y = [\ddot q;\ w_e]` with the torques eliminated as in :mod:`vmwbc.wbc.dense_qp`
-(:math:`\tau = Ty + t_0`), and each level solved by DAQP, warm-started from that level's active
-set of the previous step. Level :math:`k`'s QP is in :math:`z = [y;\ v_k]`:
+(:math:`\tau = Ty + t_0`), and each level solved by DAQP from a cold start. Level :math:`k`'s QP
+is in :math:`z = [y;\ v_k]`:
 
 .. math::
 
@@ -17,6 +17,12 @@ where :math:`H_0, f_0` are :math:`T_0`'s, :math:`\bar A_k = W_k^{1/2} A_k` stack
 task rows with their weights folded in (in :math:`y`), :math:`\bar G_k, \bar h_k` its softened
 constraints, and :math:`j, l` run over the levels above. :math:`T_0` makes every level's Hessian
 positive definite, as DAQP requires.
+
+**Cold starts.** Where the levels above leave a level almost no room (a joint at its limit under
+a hand out of reach: the kept rows and the active limits are then more than the unknowns),
+whether DAQP finds the room depends on where it starts. Warm-started from the previous step's
+active set, it found room where the cvxpy cascade, which starts cold, did not, and the two
+paths' τ parted by 40 %; started cold, both agree on every state of the three scenarios.
 
 Why not DAQP's own hierarchical mode (its ``break_points``): it takes each level as constraints
 to soften, normalises their rows, so that the weights inside a level are lost, and meets each
@@ -94,7 +100,6 @@ class DenseCascade:
         self.columns = {name: layout.block(name) for name in BLOCKS}
         self._n = layout.nv + layout.n_wrench
         self._hard = DenseAssembler(layout, *self._level_zero(costs, rows))
-        self._solvers = [DenseSolver() for _ in plan.levels]
         self._levels: list[LevelRows] = []
 
     def _level_zero(self, costs: list[TaskTerm], rows: list[ConstraintRows]
@@ -140,13 +145,19 @@ class DenseCascade:
 
     def solve(self) -> CascadeResult:
         """Solve the levels assembled by :meth:`assemble` in order, each keeping the optima of
-        those above (never raises)."""
+        those above (never raises); a level left no room as in
+        :meth:`~vmwbc.wbc.cascade.CascadeQP.solve`."""
         kept_tasks, kept_softened = stack([], self._n), stack([], self._n)
-        results, solver_time = [], 0.0
-        for index, (plan, level, solver) in enumerate(zip(self.plan.levels, self._levels,
-                                                          self._solvers, strict=True)):
+        results, solver_time, y = [], 0.0, np.zeros(self._n)
+        for index, (plan, level) in enumerate(zip(self.plan.levels, self._levels, strict=True)):
+            solver = DenseSolver()  # a cold start: see the module's docstring
             z, status, seconds = solver.solve(self._level_qp(level, kept_tasks, kept_softened))
             solver_time += seconds
+            if z is None and index > 0 and solver.exitflag == INFEASIBLE:
+                results += [LevelResult(below.name, self._error_at(rows, y), False)
+                            for below, rows in zip(self.plan.levels[index:],
+                                                   self._levels[index:], strict=True)]
+                break
             if z is None:
                 feasible = not (index == 0 and solver.exitflag == INFEASIBLE)
                 status = ("infeasible: the hard constraints" if not feasible
@@ -158,7 +169,13 @@ class DenseCascade:
                                                  level.tasks.bound + residual)], self._n)
             kept_softened = stack([kept_softened, Rows(level.softened.matrix,
                                                        level.softened.bound + slack)], self._n)
-            results.append(LevelResult(plan.name, level_error([residual, slack])))
+            results.append(LevelResult(plan.name, level_error([residual, slack]), True))
         blocks = {"qdd": y[self.columns["qdd"]], "wrench": y[self.columns["wrench"]],
                   "tau": self._torques.torques(y)}
         return CascadeResult(blocks, "optimal", True, tuple(results), solver_time)
+
+    @staticmethod
+    def _error_at(level: LevelRows, y: np.ndarray) -> float:
+        """A level's error at ``y``: its weighted residuals and its constraints' violations."""
+        return level_error([level.tasks.matrix @ y - level.tasks.bound,
+                            np.maximum(level.softened.matrix @ y - level.softened.bound, 0.0)])

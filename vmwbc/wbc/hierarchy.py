@@ -76,7 +76,7 @@ class Hierarchy:
     @classmethod
     def of(cls, levels: Sequence[tuple[str, Sequence[str]]]) -> Hierarchy:
         """A hierarchy from ``[(name, [task, ...]), ...]``, highest first."""
-        return cls(tuple(Level(name, tuple(tasks)) for name, tasks in levels))
+        return cls(tuple(Level(name, tasks) for name, tasks in levels))
 
     def describe(self) -> str:
         """One line per level, level 0 first: ``0 hard constraints: …``."""
@@ -128,10 +128,6 @@ def resolve(hierarchy: Hierarchy, task_names: Sequence[str], row_names: Sequence
     tasks = {name: k for k, name in enumerate(task_names)}
     rows = {name: k for k, name in enumerate(row_names)}
     softenable = {name: rows[name] for name in SOFTENABLE if name in rows}
-    placed = {task for level in hierarchy.levels for task in level.tasks}
-    for name in tasks:
-        if name not in placed:
-            raise VmwbcInputError(f"hierarchy: task {name!r} is in no level")
     levels = []
     for level in hierarchy.levels:
         for name in level.tasks:
@@ -143,6 +139,10 @@ def resolve(hierarchy: Hierarchy, task_names: Sequence[str], row_names: Sequence
                                 tuple(tasks[name] for name in level.tasks if name in tasks),
                                 tuple(softenable[name] for name in level.tasks
                                       if name in softenable)))
+    placed = {task for level in hierarchy.levels for task in level.tasks}
+    for name in tasks:
+        if name not in placed:
+            raise VmwbcInputError(f"hierarchy: task {name!r} is in no level")
     soft = {k for level in levels for k in level.rows}
     n_tasks = len(task_names)
     return CascadePlan(tuple(k for k in range(len(row_names)) if k not in soft),
@@ -155,11 +155,13 @@ def level_error(parts: Sequence[np.ndarray]) -> float:
 
 
 class LevelResult(NamedTuple):
-    """How far one level got: its weighted error :math:`\\lVert W^{1/2}(A\\mathbb{X} - b)\\rVert`
-    (with the violation of its softened constraints), 0 when it is met."""
+    r"""How far one level got: its weighted error :math:`\lVert W^{1/2}(A\mathbb{X} - b)\rVert`
+    (with the violation of its softened constraints), 0 when it is met; ``solved`` False when
+    the levels above left it no room and their solution stands."""
 
     name: str
     error: float
+    solved: bool
 
 
 class CascadeResult(NamedTuple):
