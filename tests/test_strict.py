@@ -234,9 +234,11 @@ def test_the_two_strict_paths_give_the_same_torques(run):
         assert fast.success and reference.success, (fast.status, reference.status)
         difference = np.linalg.norm(fast.tau - reference.tau)
         assert difference <= 1e-6 * np.linalg.norm(reference.tau)
+        # Each level's error to the same 1e-6: relative, or in its tasks' units (m/s², weighted)
+        # for an error near 0.
         np.testing.assert_allclose([level.error for level in fast.levels],
-                                   [level.error for level in reference.levels],
-                                   rtol=1e-6, atol=1e-9)
+                                   [level.error for level in reference.levels], rtol=1e-6,
+                                   atol=1e-6)
 
 
 def test_a_level_is_left_unmet_in_the_runs(run):

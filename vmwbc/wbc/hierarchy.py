@@ -157,7 +157,9 @@ def level_error(parts: Sequence[np.ndarray]) -> float:
 class LevelResult(NamedTuple):
     r"""How far one level got: its weighted error :math:`\lVert W^{1/2}(A\mathbb{X} - b)\rVert`
     (with the violation of its softened constraints), 0 when it is met; ``solved`` False when
-    the levels above left it no room and their solution stands."""
+    the levels above left it no room and their solution stands. Where there is no room, one
+    path may call the level infeasible while the other returns the point above it: the same
+    solution, not the same flag."""
 
     name: str
     error: float
