@@ -396,7 +396,8 @@ def build_parser() -> argparse.ArgumentParser:
                              "DIR/NAME.json (the stored ones: --json-dir data)")
         add_executor_arguments(command)
         command.set_defaults(handler=short_study)
-    command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths")
+    command = commands.add_parser("bench", help="time the fast and the cvxpy QP paths, soft and "
+                                  "strict")
     command.add_argument("--json", help="also write the figures to this JSON file")
     command.add_argument("--scenarios", nargs="+", default=list(BENCH_SCENARIOS),
                          choices=known_scenarios(), help="default: %(default)s")

@@ -11,7 +11,10 @@ Three runs of each scenario, in one process:
    something on a noisy machine, and the largest difference between their torques, the check
    that they compute the same solution. There the fast path runs between two cvxpy solves, which
    leave the caches cold, so its times are longer than in the plain run: the ratio is a
-   conservative one.
+   conservative one. The same states are solved by the strict hierarchy too
+   (:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`, its default levels), on its fast path and as
+   the cvxpy cascade: its control step beside the soft fast path's, as a ratio, and the largest
+   difference between its two paths' torques.
 """
 
 from __future__ import annotations
@@ -29,7 +32,8 @@ from vmwbc.runs.runner import RunEvent, RunSetup, run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.studies.engine import run_study, without_wall_clock
 from vmwbc.studies.study import Study
-from vmwbc.wbc.controller import WholeBodyQP
+from vmwbc.wbc.cascade import StrictWholeBodyQP
+from vmwbc.wbc.controller import QPSolution, WholeBodyQP
 
 #: The speed targets: fast control step (model + assembly + solve) median, ms; the least
 #: ratio of the cvxpy path's control step to the fast one's; the largest relative τ difference;
@@ -37,6 +41,10 @@ from vmwbc.wbc.controller import WholeBodyQP
 #: recording may add.
 TARGETS = {"fast_control_step_ms": 0.3, "speedup": 6.0, "tau_difference": 1e-6,
            "real_time_factor": 2.0, "recording_overhead": 1.25}
+#: The controllers the comparison run solves each state with, beside the run's own fast path:
+#: each one's name, its path and whether it is the strict hierarchy.
+COMPARED = (("cvxpy", "cvxpy", False), ("strict", "dense", True),
+            ("strict cvxpy", "cvxpy", True))
 
 
 @dataclass
@@ -74,27 +82,41 @@ class StepTimes:
 
 @dataclass
 class PathComparison(StepTimes):
-    """Step times, and every step's state re-solved by the cvxpy path, timed, τ compared."""
+    """Step times, and every step's state re-solved by the cvxpy path and by both paths of the
+    strict hierarchy, timed, their torques compared."""
 
     tau_difference: float = 0.0
-    reference: WholeBodyQP | None = None
+    strict_tau_difference: float = 0.0
+    controllers: dict[str, WholeBodyQP] = field(default_factory=dict)
 
     def start(self, setup: RunSetup) -> None:
-        """Build the cvxpy controller over the run's own tasks."""
-        settings = replace(setup.controller.settings, qp="cvxpy")
-        self.reference = WholeBodyQP(setup.robot, setup.controller.tasks, settings)
-        self.times_ms.update({"cvxpy assembly": [], "cvxpy solve": []})
+        """Build the other controllers over the run's own tasks."""
+        for name, path, strict in COMPARED:
+            settings = replace(setup.controller.settings, qp=path)
+            kind = StrictWholeBodyQP if strict else WholeBodyQP
+            self.controllers[name] = kind(setup.robot, setup.controller.tasks, settings)
+            self.times_ms.update({f"{name} assembly": [], f"{name} solve": []})
 
     def step(self, sample: StepSample, step: ControlStep) -> None:
-        """Solve the step's state with cvxpy; keep both paths' times and the τ difference."""
+        """Solve the step's state with each controller; keep the times and the τ differences."""
         super().step(sample, step)
-        reference = self.reference.solve(step.state, step.t)
-        self.times_ms["cvxpy assembly"].append(reference.assembly_time_s * 1e3)
-        self.times_ms["cvxpy solve"].append(reference.solve_time_s * 1e3)
-        fast = step.solution
-        if fast.success and reference.success:
-            difference = np.linalg.norm(reference.tau - fast.tau) / np.linalg.norm(fast.tau)
-            self.tau_difference = max(self.tau_difference, float(difference))
+        solutions = {}
+        for name, controller in self.controllers.items():
+            solutions[name] = controller.solve(step.state, step.t)
+            self.times_ms[f"{name} assembly"].append(solutions[name].assembly_time_s * 1e3)
+            self.times_ms[f"{name} solve"].append(solutions[name].solve_time_s * 1e3)
+        self.tau_difference = max(self.tau_difference,
+                                  relative_difference(solutions["cvxpy"], step.solution))
+        self.strict_tau_difference = max(
+            self.strict_tau_difference,
+            relative_difference(solutions["strict cvxpy"], solutions["strict"]))
+
+
+def relative_difference(reference: QPSolution, fast: QPSolution) -> float:
+    """‖τ_reference − τ_fast‖ / ‖τ_fast‖, 0 unless both were solved."""
+    if not (fast.success and reference.success):
+        return 0.0
+    return float(np.linalg.norm(reference.tau - fast.tau) / np.linalg.norm(fast.tau))
 
 
 @dataclass
@@ -149,7 +171,8 @@ def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
     phases["recording (mean)"] = {
         "median_ms": recorder.seconds * 1e3 / recorded["qp"]["steps"], "p95_ms": None}
     fast = plain.control_steps_ms()
-    side_by_side = {path: comparison.control_steps_ms(path) for path in ("fast", "cvxpy")}
+    side_by_side = {path: comparison.control_steps_ms(path)
+                    for path in ("fast", *(name for name, _, _ in COMPARED))}
     return {
         "scenario": name, "weights": weights, "steps": len(fast), "phases": phases,
         "fast_control_step_ms": {"median": float(np.median(fast)),
@@ -161,6 +184,8 @@ def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
                for path, values in side_by_side.items()}},
         "speedup": float(np.median(side_by_side["cvxpy"] / side_by_side["fast"])),
         "tau_difference": comparison.tau_difference,
+        "strict_over_fast": float(np.median(side_by_side["strict"] / side_by_side["fast"])),
+        "strict_tau_difference": comparison.strict_tau_difference,
         "real_time_factor": {
             "without_recording": plain_metrics["sim_time_s"] / plain_wall,
             "with_recording": recorded["sim_time_s"] / recorded_wall},
@@ -177,6 +202,8 @@ def targets_met(result: dict[str, object]) -> dict[str, bool]:
             result["fast_control_step_ms"]["median"] <= TARGETS["fast_control_step_ms"],
         "cvxpy / fast ≥ 6×": result["speedup"] >= TARGETS["speedup"],
         "τ difference ≤ 1e-6 ‖τ‖": result["tau_difference"] <= TARGETS["tau_difference"],
+        "strict paths' τ difference ≤ 1e-6 ‖τ‖":
+            result["strict_tau_difference"] <= TARGETS["tau_difference"],
         "real time ≥ 2× with recording":
             result["real_time_factor"]["with_recording"] >= TARGETS["real_time_factor"],
         "recording costs ≤ 1.25× the wall time":
@@ -209,6 +236,10 @@ def report(results: list[dict[str, object]]) -> str:
             f"**{result['speedup']:.1f}×**",
             f"- largest ‖τ_cvxpy − τ_fast‖ / ‖τ_fast‖ over the run: "
             f"**{result['tau_difference']:.1e}**",
+            f"- strict / soft fast control step, side by side (median of per-step ratios): "
+            f"**{result['strict_over_fast']:.1f}×**",
+            f"- largest ‖τ_strict cvxpy − τ_strict‖ / ‖τ_strict‖ over the run: "
+            f"**{result['strict_tau_difference']:.1e}**",
             f"- real-time factor: {rtf['without_recording']:.2f}× without recording, "
             f"{rtf['with_recording']:.2f}× with; within the recorded run, recording made it "
             f"last {result['recording_overhead']:.2f}× as long", ""]
