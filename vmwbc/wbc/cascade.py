@@ -16,9 +16,10 @@ for every task :math:`j` and softened constraint :math:`l` of the levels above. 
 task keeps its weighted residual :math:`r_j^*` at the optimum its level reached; an inequality
 (a constraint a level holds, :data:`~vmwbc.wbc.hierarchy.SOFTENABLE`) keeps its slack
 :math:`v_l^*`, as in the HQP of Escande, Mansard and Wieber (IJRR 2014). A level that cannot be
-met thus leaves its least-squares optimum to the levels below, and never fails; only level 0, the
-hard constraints in every level, can be infeasible, which the result reports
-(docs/conventions.md: strict priorities).
+met thus leaves its least-squares optimum to the levels below, and never fails; a level the
+levels above leave no room (DAQP calls its degenerate problem infeasible) keeps their solution;
+only level 0, the hard constraints in every level, can be infeasible, which the result reports
+(docs/conventions.md: strict priorities, where :math:`T_0`'s place in every level is argued).
 
 Each level's problem is built once with ``cp.Parameter`` s (DPP, as eq. 4 in
 :mod:`vmwbc.wbc.controller`), the parameters shared by all levels; a step assigns them, then
