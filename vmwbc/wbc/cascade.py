@@ -42,7 +42,12 @@ from vmwbc.frames import SOLES
 from vmwbc.model.dynamics import DynamicsState
 from vmwbc.model.robot import Robot
 from vmwbc.wbc.constraints import ConstraintRows
-from vmwbc.wbc.controller import ControllerSettings, QPSolution, WholeBodyQP
+from vmwbc.wbc.controller import (
+    ControllerSettings,
+    QPSolution,
+    WholeBodyQP,
+    assign_parameters,
+)
 from vmwbc.wbc.dense_hierarchy import DenseCascade
 from vmwbc.wbc.hierarchy import (
     CascadePlan,
@@ -123,14 +128,7 @@ class CascadeQP:
 
     def assign(self, costs: list[TaskTerm], rows: list[ConstraintRows]) -> None:
         """Give the parameters this step's values, the weights folded in (√W A, √W b)."""
-        for (a, b), term in zip(self._costs, costs, strict=True):
-            root = np.sqrt(term.weights)
-            a.value = root[:, None] * term.matrix
-            b.value = root * term.target
-        for (blocks, bound), row in zip(self._rows, rows, strict=True):
-            for name, parameter in blocks.items():
-                parameter.value = row.blocks[name]
-            bound.value = row.bound
+        assign_parameters(self._costs, self._rows, costs, rows)
 
     def solve(self) -> CascadeResult:
         """Solve the levels in order, each keeping the optima of those above (never raises).

@@ -210,14 +210,7 @@ class WholeBodyQP:
 
     def _assign(self, costs: list[TaskTerm], rows: list[constraints.ConstraintRows]) -> None:
         """Give the parameters this step's values, the weights folded in (√W A, √W b)."""
-        for (a, b), term in zip(self._cost_parameters, costs, strict=True):
-            root = np.sqrt(term.weights)
-            a.value = root[:, None] * term.matrix
-            b.value = root * term.target
-        for (blocks, bound), row in zip(self._row_parameters, rows, strict=True):
-            for name, parameter in blocks.items():
-                parameter.value = row.blocks[name]
-            bound.value = row.bound
+        assign_parameters(self._cost_parameters, self._row_parameters, costs, rows)
 
     def solve(self, state: DynamicsState, t: float) -> QPSolution:
         """Solve eq. 4 at ``state``, time ``t``; on failure return the fallback (never raise)."""
@@ -272,6 +265,22 @@ class WholeBodyQP:
         if self._last_tau is not None:
             return self._last_tau.copy()
         return state.nonlinear_effects[-self.robot.na:].copy()
+
+
+def assign_parameters(
+    cost_parameters: list[tuple[cp.Parameter, cp.Parameter]],
+    row_parameters: list[tuple[dict[str, cp.Parameter], cp.Parameter]],
+    costs: list[TaskTerm], rows: list[constraints.ConstraintRows],
+) -> None:
+    """Give each term's (√W A, √W b) and each row's blocks and bound this step's values."""
+    for (a, b), term in zip(cost_parameters, costs, strict=True):
+        root = np.sqrt(term.weights)
+        a.value = root[:, None] * term.matrix
+        b.value = root * term.target
+    for (blocks, bound), row in zip(row_parameters, rows, strict=True):
+        for name, parameter in blocks.items():
+            parameter.value = row.blocks[name]
+        bound.value = row.bound
 
 
 def check_control_rate(control_rate: float, physics_rate: float) -> int:

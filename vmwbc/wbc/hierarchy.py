@@ -25,8 +25,6 @@ import numpy as np
 from vmwbc.errors import VmwbcInputError
 from vmwbc.wbc.tasks import CoPTask, HandPositionTask, PostureTask, UprightTask, WaistHeightTask
 
-#: The name of level 0: the constraints every level keeps.
-HARD_CONSTRAINTS = "hard constraints"
 #: The inequality constraints a level may hold instead of level 0: the joint limits' margin
 #: (the acceleration bounds of a horizon) and the sole CoP limits are choices of the controller;
 #: the friction cone and the torque limits are physics the robot cannot break, and stay hard.
@@ -77,13 +75,6 @@ class Hierarchy:
     def of(cls, levels: Sequence[tuple[str, Sequence[str]]]) -> Hierarchy:
         """A hierarchy from ``[(name, [task, ...]), ...]``, highest first."""
         return cls(tuple(Level(name, tasks) for name, tasks in levels))
-
-    def describe(self) -> str:
-        """One line per level, level 0 first: ``0 hard constraints: …``."""
-        lines = [f"0 {HARD_CONSTRAINTS}: dynamics, contacts, limits"]
-        lines += [f"{k} {level.name}: {', '.join(level.tasks)}"
-                  for k, level in enumerate(self.levels, start=1)]
-        return "\n".join(lines)
 
 
 def default_hierarchy(tasks: Sequence[object]) -> Hierarchy:
