@@ -215,7 +215,8 @@ RUNS = {  # scenario, weighting: the three of the issue's comparison
     "workspace violation": ("workspace_violation", "variable"),
     "constrained configuration": ("constrained_configuration", "static"),
 }
-#: Every 10th control step (20 Hz of states): a cvxpy cascade costs ~10× a control step.
+#: Every 10th control step (20 Hz of states): a cvxpy cascade costs ~10× a control step. (At
+#: every step, `vmwbc bench` finds a few where the paths part: the xfail test below.)
 EVERY = 10
 
 
@@ -239,6 +240,33 @@ def test_the_two_strict_paths_give_the_same_torques(run):
         np.testing.assert_allclose([level.error for level in fast.levels],
                                    [level.error for level in reference.levels], rtol=1e-6,
                                    atol=1e-6)
+
+
+class CompareBetween(Compare):
+    """Solves every step's state between two instants with both strict paths."""
+
+    def __init__(self, start, stop):
+        super().__init__(1)
+        self.window = (start, stop)
+
+    def step(self, sample, step):
+        if self.window[0] <= step.t <= self.window[1]:
+            super().step(sample, step)
+
+
+@pytest.mark.xfail(strict=True, reason="open: where the levels above leave the posture level "
+                   "almost no room (joints at their limits, hands out of reach), one DAQP path "
+                   "or the other misses its optimum (Clarabel, a third opinion, sides with each "
+                   "in turn); docs/conventions.md: strict priorities")
+def test_the_two_strict_paths_agree_on_degenerate_levels():
+    """Every step of 5.78–5.85 s of the constrained configuration with variable weights, where
+    `vmwbc bench`'s every-step comparison found the two paths apart by up to 2 % of ‖τ‖."""
+    compare = CompareBetween(5.78, 5.85)
+    run_scenario(load_scenario("constrained_configuration"), "variable", observers=[compare],
+                 duration=5.85)
+    assert len(compare.checked) > 10
+    for fast, reference in compare.checked:
+        assert np.linalg.norm(fast.tau - reference.tau) <= 1e-6 * np.linalg.norm(reference.tau)
 
 
 def test_a_level_is_left_unmet_in_the_runs(run):
