@@ -66,7 +66,8 @@ def nbval_run(installed) -> dict[str, object]:
     # Spread over the cores like the suite (a notebook per worker at a time): the longest file of
     # the suite would otherwise end alone on one core.
     subprocess.run([str(installed.python), "-m", "pytest", "-p", "no:cacheprovider", "-q",
-                    "-n", "auto", "--dist", "loadfile", "--nbval", "--nbval-current-env", "--nbval-sanitize-with", str(SANITIZE),
+                    "-n", "auto", "--dist", "loadfile", "--nbval", "--nbval-current-env",
+                    "--nbval-sanitize-with", str(SANITIZE),
                     f"--junitxml={report}", "--rootdir", str(installed.course), *EXECUTED],
                    cwd=installed.course, env={**os.environ, "OMP_NUM_THREADS": "1"},
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
