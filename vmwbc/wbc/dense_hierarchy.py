@@ -22,7 +22,8 @@ positive definite, as DAQP requires.
 a hand out of reach: the kept rows and the active limits are then more than the unknowns),
 whether DAQP finds the room depends on where it starts. Warm-started from the previous step's
 active set, it found room where the cvxpy cascade, which starts cold, did not, and the two
-paths' τ parted by 40 %; started cold, both agree on every state of the three scenarios.
+paths' τ parted by 40 %; started cold, they agree but on a few degenerate states, an open
+problem (docs/conventions.md: strict priorities).
 
 Why not DAQP's own hierarchical mode (its ``break_points``): it takes each level as constraints
 to soften, normalises their rows, so that the weights inside a level are lost, and meets each
