@@ -13,10 +13,13 @@ start at once. Outside the
 repo, the set-up writes Rerun's own user setting that turns its analytics off
 (`~/.config/rerun/`; `rerun analytics enable` undoes it), and the first run caches the iCub's
 cleaned URDFs in `~/.cache/vmwbc`.
-The test command also needs a browser (`tests/test_browser.py`, `tests/test_docs.py`): when
-`/usr/bin/chromium` is missing it installs Debian's `chromium` package system-wide (`apt-get`, as
-root, about a minute and a half); when it cannot, it says why and those tests are skipped with
-that reason.
+The test command also needs a browser (`tests/test_browser.py`, `tests/test_docs.py`). When
+`/usr/bin/chromium` is missing it can install Debian's `chromium` package system-wide (`apt-get`,
+as root: about 115 MB to download, 360 MB on disk, about a minute and a half), and asks first.
+`VMWBC_CHROMIUM=install` installs it without asking (CI's `.ci/run` sets it),
+`VMWBC_CHROMIUM=skip` never installs it; unset, a terminal is asked y/N, and without a terminal
+nothing is installed. When it is not installed, the test command says why and the browser tests
+are skipped with that reason.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ import shutil
 import subprocess
 import sys
 import venv
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent
@@ -70,13 +74,46 @@ def set_up() -> None:
 
 
 CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_CHOICE = "VMWBC_CHROMIUM"
+"""The environment variable that says whether to install Chromium: ``install`` or ``skip``."""
+CHROMIUM_PACKAGE = ("Debian's chromium package system-wide, with apt-get (about 115 MB to "
+                    "download, 360 MB on disk, plus the libraries it needs that are missing; "
+                    "about a minute and a half)")
+"""What installing it means (chromium 156 and chromium-common of Debian 12, as measured)."""
 
 
-def install_chromium() -> str | None:
-    """Install Debian's chromium for the browser tests if it is missing.
+def chromium_refusal(environment: Mapping[str, str], interactive: bool,
+                     ask: Callable[[str], str] = input) -> str | None:
+    """Whether Chromium may be installed: ``None`` if so, else why not.
+
+    Args:
+        environment: where :data:`CHROMIUM_CHOICE` is read.
+        interactive: whether someone at a terminal can be asked (when the variable is unset).
+        ask: asks a question and returns the answer.
+    """
+    choice = environment.get(CHROMIUM_CHOICE, "")
+    if choice == "install":
+        return None
+    if choice == "skip":
+        return f"{CHROMIUM_CHOICE}=skip: Chromium is not installed"
+    opt_in = f"{CHROMIUM_CHOICE}=install installs {CHROMIUM_PACKAGE}"
+    if not interactive:
+        return f"no terminal to ask whether to install Chromium; {opt_in}"
+    try:
+        answer = ask(f"bootstrap.py: the browser tests need Chromium. Install {CHROMIUM_PACKAGE}"
+                     "? [y/N] ")
+    except EOFError:
+        answer = ""
+    return None if answer.strip().lower() in ("y", "yes") else f"declined; {opt_in}"
+
+
+def install_chromium(environment: Mapping[str, str] = os.environ,
+                     interactive: bool | None = None) -> str | None:
+    """Install Debian's chromium for the browser tests if it is missing, and allowed to
+    (:func:`chromium_refusal`).
 
     Returns:
-        ``None`` once ``/usr/bin/chromium`` is there, else why it could not be installed.
+        ``None`` once ``/usr/bin/chromium`` is there, else why it is not.
     """
     if CHROMIUM.exists():
         return None
@@ -85,8 +122,12 @@ def install_chromium() -> str | None:
         return "no apt-get here: install Chromium as /usr/bin/chromium to run the browser tests"
     if os.geteuid() != 0:
         return "not root: `sudo apt-get install chromium` to run the browser tests"
-    print("bootstrap.py: installing Debian's chromium for the browser tests (apt-get)", flush=True)
-    environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    refusal = chromium_refusal(environment, sys.stdin.isatty() if interactive is None
+                               else interactive)
+    if refusal is not None:
+        return refusal
+    print(f"bootstrap.py: installing {CHROMIUM_PACKAGE}", flush=True)
+    environment = {**environment, "DEBIAN_FRONTEND": "noninteractive"}
     for arguments in (["update", "-q"], ["install", "-y", "-q", "chromium"]):
         done = subprocess.run([apt, *arguments], env=environment, capture_output=True, text=True)
         if done.returncode != 0:
@@ -146,6 +187,10 @@ def main(argv: list[str]) -> int:
     if argv[0] == "lock":
         lock()
         return 0
+    if argv[0] == "test" and os.environ.get(CHROMIUM_CHOICE, "install") not in ("install", "skip"):
+        print(f"bootstrap.py: {CHROMIUM_CHOICE}={os.environ[CHROMIUM_CHOICE]!r}, expected "
+              "install or skip", file=sys.stderr)
+        return 2
     set_up()
     environment = {**os.environ, "MPLBACKEND": "Agg"}
     if argv[0] == "reproduce":
