@@ -5,6 +5,9 @@ hypothesis (every run tries the same examples, so a test cannot pass on one run 
 next) and keeps no example database. To search for new counterexamples while developing, run
 with ``HYPOTHESIS_PROFILE=explore``; add what it finds to the test as an ``@example``.
 
+A SIGTERM to pytest (a CI timeout) interrupts it as Ctrl-C does, so every fixture is torn down
+and what the fixtures started is ended (``owned_processes.py``).
+
 The package as a user installs it (:func:`installed`): a wheel built from this tree, in a venv
 outside the clone. The venv is made in seconds: it holds only vmwbc's wheel, and reaches every
 dependency in the locked environment that runs the tests (``.venv/``) through a ``.pth`` file, so
@@ -24,10 +27,12 @@ from pathlib import Path
 
 import pytest
 from hypothesis import settings
+from owned_processes import interrupt_on_sigterm
 
 settings.register_profile("reproducible", derandomize=True, database=None, print_blob=True)
 settings.register_profile("explore", max_examples=1000)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "reproducible"))
+interrupt_on_sigterm()
 
 ROOT = Path(__file__).resolve().parents[1]
 #: What the build reads: the project file, the package and the folders it ships.

@@ -1,11 +1,16 @@
 """The Rerun viewer in a real browser, offline: served by ``rerun --serve-web``, and in JupyterLab.
 
-Debian's Chromium (``/usr/bin/chromium``, installed by ``bootstrap.py test`` when missing) is
-driven headless by Playwright from PyPI; no browser is downloaded. Every request to a host other
-than this machine is blocked and written down. Each test waits until the viewer has drawn the
-robot in its 3D view and the task weights in its plots, judged from the pixels of screenshots,
-and saves its last screenshot in ``results/browser/`` (with the blocked requests and the load
-times) for CI to keep. A recording without the robot is shown to fail that judgement.
+Debian's Chromium (``/usr/bin/chromium``, installed by ``bootstrap.py test`` when missing) runs
+headless in a process group the test owns and is driven by Playwright from PyPI over its DevTools
+endpoint; no browser is downloaded. Every request to a host other than this machine is blocked and
+written down. Each test first waits for the viewer's own word that it holds the whole recording:
+its state (the Viewer Control API's ``GetStateResponse``, read through the page) lists every
+timeline of the file up to its last time, and nothing still loading. Only then does it judge the
+pixels of screenshots: the robot in the 3D view and the task weights in the plots. It saves its
+last screenshot in ``results/browser/`` (with the blocked requests and the times) for CI to keep.
+A machine too slow to get there within :data:`LOAD_LIMIT_S` gets an error saying so: its load
+average, the time waited, how far the viewer had loaded and what it had drawn. A recording
+without the robot is shown to fail the judgement.
 """
 
 from __future__ import annotations
@@ -15,9 +20,7 @@ import json
 import os
 import shutil
 import signal
-import socket
 import subprocess
-import sys
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -26,9 +29,13 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 import numpy as np
+import psutil
+import pyarrow as pa
+import pyarrow.compute as pc
 import pytest
+from owned_processes import BIN, CHROMIUM, chromium, jupyterlab_server, rerun_web_server
 from PIL import Image
-from playwright.sync_api import Browser, Locator, Page, Playwright, Route, sync_playwright
+from playwright.sync_api import Browser, Locator, Page, Route, sync_playwright
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from rerun.chunk import RrdReader
 
@@ -37,14 +44,10 @@ from vmwbc.views.recording import AXIS_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "results" / "browser"
-CHROMIUM = Path("/usr/bin/chromium")
-BIN = Path(sys.executable).parent
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
-FLAGS = ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-         "--use-angle=swiftshader", "--disable-background-networking",
-         "--disable-component-update", "--no-first-run"]
 VIEWPORT = {"width": 1600, "height": 900}
-LOAD_TIMEOUT_S = 150.0
+LOAD_LIMIT_S = 600.0
+"""How long a viewer may take to hold its recording and draw it: MEASURED."""
 
 UNAVAILABLE = os.environ.get("VMWBC_BROWSER_UNAVAILABLE")
 """Why ``bootstrap.py test`` could not install Chromium, if it could not (then the tests skip)."""
@@ -100,47 +103,154 @@ def draws_the_run(image: np.ndarray, scene: Region, plots: Region) -> tuple[bool
     return robot > 400 and weights > 150, f"{robot} robot pixels, {weights} weight-curve pixels"
 
 
+# ---- what the viewer holds --------------------------------------------------------------------
+
+TimeRanges = dict[str, tuple[int, int]]
+"""A recording's first and last time on each of its timelines (integers, as Rerun keeps them)."""
+
+
+def time_ranges(recording: Path) -> TimeRanges:
+    """The first and last time of every timeline that ``recording`` logs on."""
+    ranges: TimeRanges = {}
+    for chunk in RrdReader(recording).stream():
+        if chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        for name in chunk.timeline_names:
+            span = pc.min_max(batch.column(name).cast(pa.int64()))
+            first, last = span["min"].as_py(), span["max"].as_py()
+            known = ranges.get(name, (first, last))
+            ranges[name] = (min(known[0], first), max(known[1], last))
+    return ranges
+
+
+VIEWER_HOOK = """
+window.rerunViewers = [];
+const register = FinalizationRegistry.prototype.register;
+FinalizationRegistry.prototype.register = function (target, ...rest) {
+  if (target && typeof target.viewer_state === "function") {
+    const viewer = { handle: target, canvas: null };
+    const start = target.start;
+    target.start = function (canvas) { viewer.canvas = canvas; return start.call(this, canvas); };
+    window.rerunViewers.push(viewer);
+  }
+  return register.call(this, target, ...rest);
+};
+"""
+"""Run in every page before its own scripts: keeps each Rerun viewer's ``WebHandle`` (the wasm
+module's object behind the viewer; wasm-bindgen registers each one for finalisation when it is
+made) with the canvas it starts on, in ``window.rerunViewers``."""
+VIEWER_STATES = """() => {
+  const embedded = [...document.querySelectorAll('.rerun_notebook')];
+  return window.rerunViewers.map(viewer => {
+    let state = null;
+    try { state = Array.from(viewer.handle.viewer_state()); } catch (error) {}
+    return { element: embedded.findIndex(element => element.contains(viewer.canvas)), state };
+  });
+}"""
+"""Each viewer's state, as ``WebHandle.viewer_state`` encodes it (a ``GetStateResponse``), and
+which embedded viewer (``.rerun_notebook``) holds its canvas (-1: none, a page of its own)."""
+
+
+def protobuf_fields(message: bytes) -> Iterator[tuple[int, int | bytes]]:
+    """The (field number, value) pairs of a protocol buffer: varints and length-delimited
+    values (strings, messages); fixed-width values are skipped."""
+    def varint(at: int) -> tuple[int, int]:
+        value = shift = 0
+        while True:
+            byte = message[at]
+            value, shift, at = value | (byte & 0x7F) << shift, shift + 7, at + 1
+            if byte < 0x80:
+                return value, at
+
+    at = 0
+    while at < len(message):
+        key, at = varint(at)
+        number, wire_type = key >> 3, key & 7
+        if wire_type == 0:
+            value, at = varint(at)
+            yield number, value
+        elif wire_type == 2:
+            length, at = varint(at)
+            yield number, message[at:at + length]
+            at += length
+        else:
+            at += {1: 8, 5: 4}[wire_type]
+
+
+def int64(value: int) -> int:
+    """A protocol buffer ``int64`` read as an unsigned varint, back to its sign."""
+    return value - (1 << 64) if value >= 1 << 63 else value
+
+
+# Field numbers of rerun 0.41's viewer_control.proto and common.proto.
+STATE_RECORDINGS, STATE_LOADING = 3, 7  # GetStateResponse
+RECORDING_TIMELINES = 2  # ViewerRecording
+TIMELINE_TIMELINE, TIMELINE_TIME_RANGE = 1, 3  # ViewerTimeline
+NAME = 1  # Timeline, ViewerLoadingSource
+RANGE_START, RANGE_END = 1, 2  # TimeRange
+
+
+@dataclass(frozen=True)
+class ViewerState:
+    """What a viewer holds, from its ``GetStateResponse``.
+
+    Attributes:
+        recordings: each open recording's time range on each of its timelines.
+        loading: the sources it is still loading.
+    """
+
+    recordings: tuple[TimeRanges, ...]
+    loading: tuple[str, ...]
+
+    @classmethod
+    def decode(cls, message: bytes) -> ViewerState:
+        recordings, loading = [], []
+        for number, value in protobuf_fields(message):
+            if number == STATE_LOADING:
+                loading += [name.decode() for field, name in protobuf_fields(value)
+                            if field == NAME]
+            elif number == STATE_RECORDINGS:
+                recordings.append(dict(cls._timeline(timeline)
+                                       for field, timeline in protobuf_fields(value)
+                                       if field == RECORDING_TIMELINES))
+        return cls(tuple(recordings), tuple(loading))
+
+    @staticmethod
+    def _timeline(message: bytes) -> tuple[str, tuple[int, int]]:
+        fields = dict(protobuf_fields(message))
+        span = dict(protobuf_fields(fields.get(TIMELINE_TIME_RANGE, b"")))
+        name = dict(protobuf_fields(fields[TIMELINE_TIMELINE]))[NAME].decode()
+        return name, (int64(span.get(RANGE_START, 0)), int64(span.get(RANGE_END, 0)))
+
+    def holds(self, expected: TimeRanges) -> bool:
+        """Whether it has loaded everything, and a recording with every timeline of
+        ``expected`` over its whole range."""
+        return not self.loading and any(
+            all(recording.get(name) == span for name, span in expected.items())
+            for recording in self.recordings)
+
+    def progress(self, expected: TimeRanges) -> str:
+        """How far it has got, e.g. ``step up to 120 of 399, 1 source loading``."""
+        name, (_, last) = next(iter(expected.items()))
+        reached = [recording[name][1] for recording in self.recordings if name in recording]
+        return (f"{name} up to {max(reached) if reached else 'nothing'} of {last}, "
+                f"{len(self.loading)} source(s) loading")
+
+
+def viewer_state(page: Page, element: int = -1) -> ViewerState | None:
+    """The state of the page's viewer on its embedded viewer ``element`` (-1: its only
+    viewer), or ``None`` while that viewer has not started."""
+    for viewer in page.evaluate(VIEWER_STATES):
+        if viewer["element"] == element and viewer["state"] is not None:
+            return ViewerState.decode(bytes(viewer["state"]))
+    return None
+
+
 # ---- the browser ------------------------------------------------------------------------------
 
 Judge = Callable[[np.ndarray], tuple[bool, str]]
 """Says whether a screenshot shows what is awaited, and what it saw."""
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-def start_server(command: list[str], **options: object) -> subprocess.Popen:
-    """Start a server in a process group of its own (``rerun`` runs its binary as a child)."""
-    return subprocess.Popen(command, start_new_session=True, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, **options)
-
-
-def stop_server(server: subprocess.Popen) -> None:
-    """End the server's whole process group, and wait for it."""
-    with contextlib.suppress(ProcessLookupError):
-        os.killpg(server.pid, signal.SIGTERM)
-    server.wait(timeout=30)
-
-
-def wait_for_port(port: int, process: subprocess.Popen, timeout_s: float = 60.0) -> None:
-    """Wait until ``process`` listens on ``port`` of this machine."""
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        assert process.poll() is None, f"the server exited with code {process.returncode}"
-        try:
-            socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
-            return
-        except OSError:
-            time.sleep(0.2)
-    raise AssertionError(f"nothing listens on port {port} after {timeout_s:g} s")
-
-
-def launch_chromium(playwright: Playwright) -> Browser:
-    """Debian's Chromium, headless, with a software rasteriser and no background traffic."""
-    return playwright.chromium.launch(executable_path=str(CHROMIUM), args=FLAGS, headless=True)
 
 
 @dataclass
@@ -159,7 +269,8 @@ class OfflinePage:
 
 
 def offline_page(browser: Browser) -> OfflinePage:
-    """A new page (in a new context) that blocks every request to another host."""
+    """A new page (in a new context) that blocks every request to another host, and keeps its
+    Rerun viewers reachable (:data:`VIEWER_HOOK`)."""
     context = browser.new_context(viewport=VIEWPORT)
     blocked: list[str] = []
 
@@ -173,6 +284,7 @@ def offline_page(browser: Browser) -> OfflinePage:
             route.abort()
 
     context.route("**/*", only_local)
+    context.add_init_script(VIEWER_HOOK)
     page = context.new_page()
     errors: list[str] = []
     page.on("pageerror", lambda error: errors.append(str(error)))
@@ -184,29 +296,66 @@ def screenshot(target: Page | Locator) -> np.ndarray:
     return np.asarray(Image.open(BytesIO(target.screenshot(timeout=60_000))).convert("RGB"))
 
 
-def wait_until(judge: Judge, target: Page | Locator, shot: Path,
-               timeout_s: float = LOAD_TIMEOUT_S,
-               ) -> tuple[bool, str, float]:
-    """Screenshot ``target`` until ``judge(image)`` says yes or ``timeout_s`` passes.
+class MachineTooSlowError(Exception):
+    """The machine did not get the viewer to its recording within :data:`LOAD_LIMIT_S`."""
 
-    Returns:
-        Whether it said yes, what it said last, and the seconds waited; the last screenshot is
-        saved to ``shot``.
+
+@dataclass(frozen=True)
+class Watched:
+    """How a viewer got to its recording, in seconds from the start of the watch.
+
+    Attributes:
+        loaded_s: when its state held the whole recording.
+        drawn_s: when a screenshot showed what was awaited.
+        detail: what the judge saw on that screenshot.
+        shots: how many screenshots were judged.
     """
-    start, image, ok, detail = time.monotonic(), None, False, "no screenshot yet"
+
+    loaded_s: float
+    drawn_s: float
+    detail: str
+    shots: int
+
+
+def watch(page: Page, expected: TimeRanges, target: Page | Locator, judge: Judge, shot: Path,
+          element: int = -1, start: float | None = None) -> Watched:
+    """Wait until the viewer (:func:`viewer_state`) holds the whole recording of ``expected``,
+    then until a screenshot of ``target`` satisfies ``judge``; the last one is saved to ``shot``.
+
+    Raises:
+        MachineTooSlowError: after :data:`LOAD_LIMIT_S` from ``start`` (default: now), with
+            the load average, the time waited, how far the viewer had loaded and what it had
+            drawn.
+    """
+    start = time.monotonic() if start is None else start
+    loaded_s, ok, detail, progress = None, False, "no screenshot yet", "no viewer started"
+    shots = 0
     while True:
-        try:
-            image = screenshot(target)
-            ok, detail = judge(image)
-        except PlaywrightTimeout:  # the page is too busy to be shot (the viewer is compiling)
-            pass
+        if loaded_s is None:
+            state = viewer_state(page, element)
+            if state is not None:
+                progress = state.progress(expected)
+                if state.holds(expected):
+                    loaded_s = time.monotonic() - start
         waited = time.monotonic() - start
-        if ok or waited > timeout_s:
-            if image is not None:
+        if loaded_s is not None or waited > LOAD_LIMIT_S:
+            try:
+                image = screenshot(target)
+                ok, detail = judge(image)
+                shots += 1
                 shot.parent.mkdir(parents=True, exist_ok=True)
                 Image.fromarray(image).save(shot)
-            return ok, detail, waited
-        time.sleep(2.0)
+            except PlaywrightTimeout:  # the page is too busy to be shot
+                detail = "no screenshot: the page was too busy"
+        if loaded_s is not None and ok:
+            return Watched(round(loaded_s, 1), round(time.monotonic() - start, 1), detail, shots)
+        if waited > LOAD_LIMIT_S:
+            load = ", ".join(f"{value:.1f}" for value in os.getloadavg())
+            held = "held the whole recording" if loaded_s is not None else f"had loaded {progress}"
+            raise MachineTooSlowError(
+                f"machine too slow: after {waited:.0f} s (load average {load}) the viewer "
+                f"{held}, and had drawn {detail}")
+        time.sleep(1.0)
 
 
 def note(name: str, **facts: object) -> None:
@@ -221,14 +370,14 @@ def note(name: str, **facts: object) -> None:
 # ---- fixtures ---------------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def browser() -> Iterator[Browser]:
+def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Browser]:
+    """Debian's Chromium in a process group of this fixture's, driven through Playwright."""
     if not CHROMIUM.exists():
         pytest.fail(f"{CHROMIUM} is missing: `python3 bootstrap.py test` installs it "
                     "(apt-get install chromium), or says why it cannot")
-    with sync_playwright() as playwright:
-        chromium = launch_chromium(playwright)
-        yield chromium
-        chromium.close()
+    with sync_playwright() as playwright, \
+            chromium(tmp_path_factory.mktemp("chromium")) as endpoint:
+        yield playwright.chromium.connect_over_cdp(endpoint, timeout=120_000)
 
 
 @pytest.fixture(scope="module")
@@ -254,26 +403,8 @@ def recordings(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
 def jupyterlab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, Path]]:
     """A JupyterLab server on this machine, without token, over a fresh folder."""
     folder = tmp_path_factory.mktemp("lab")
-    port = free_port()
-    environment = {key: value for key, value in os.environ.items()
-                   if key != "RERUN_NOTEBOOK_ASSET"}  # what the package sets is under test
-    settings = folder / ".config" / "lab" / "user-settings" / "@jupyterlab" / "apputils-extension"
-    settings.mkdir(parents=True)
-    (settings / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
-    environment |= {"JUPYTER_CONFIG_DIR": str(folder / ".config"),
-                    "JUPYTER_RUNTIME_DIR": str(folder / ".runtime"),
-                    "JUPYTERLAB_WORKSPACES_DIR": str(folder / ".workspaces"),
-                    "RERUN_ANALYTICS": "0", "OMP_NUM_THREADS": "1"}
-    server = start_server(
-        [str(BIN / "jupyter"), "lab", "--no-browser", "--ip", "127.0.0.1", f"--port={port}",
-         "--IdentityProvider.token=", "--ServerApp.password=", "--allow-root",
-         f"--ServerApp.root_dir={folder}"],
-        cwd=folder, env=environment)
-    try:
-        wait_for_port(port, server)
-        yield f"http://127.0.0.1:{port}", folder
-    finally:
-        stop_server(server)
+    with jupyterlab_server(folder) as url:
+        yield url, folder
 
 
 # ---- rerun --serve-web ------------------------------------------------------------------------
@@ -284,34 +415,25 @@ FULL_PLOTS = Region(0.5, 0.06, 1.0, 0.2)
 
 
 def serve_and_watch(browser: Browser, recording: Path, name: str,
-                    judge: Judge) -> tuple[OfflinePage, tuple[bool, str, float]]:
-    """Serve ``recording`` with ``rerun --serve-web --bind 127.0.0.1`` and watch it."""
-    web, grpc = free_port(), free_port()
-    server = start_server(
-        [str(BIN / "rerun"), "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port",
-         str(web), "--port", str(grpc), str(recording)],
-        env={**os.environ, "RERUN_ANALYTICS": "0"})
-    try:
-        wait_for_port(web, server)
-        wait_for_port(grpc, server)
+                    judge: Judge) -> tuple[OfflinePage, Watched]:
+    """Serve ``recording`` with ``rerun --serve-web --bind 127.0.0.1`` and :func:`watch` it."""
+    with rerun_web_server(recording) as url:
         offline = offline_page(browser)
-        offline.page.goto(f"http://127.0.0.1:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}"
-                          "%2Fproxy")
-        result = wait_until(judge, offline.page, OUT / f"{name}.png")
-        offline.page.context.close()
-        return offline, result
-    finally:
-        stop_server(server)
+        offline.page.goto(url)
+        try:
+            return offline, watch(offline.page, time_ranges(recording), offline.page, judge,
+                                  OUT / f"{name}.png")
+        finally:
+            offline.page.context.close()
 
 
 def test_served_web_viewer_draws_the_robot_and_the_plots(
         browser: Browser, recordings: dict[str, Path]) -> None:
-    offline, (ok, detail, waited) = serve_and_watch(
+    offline, watched = serve_and_watch(
         browser, recordings["variable"], "serve_web",
         lambda image: draws_the_run(image, FULL_SCENE, FULL_PLOTS))
-    note("serve_web", drawn=ok, detail=detail, seconds=round(waited, 1),
+    note("serve_web", **vars(watched), load_average=os.getloadavg(),
          blocked=sorted(offline.blocked), page_errors=offline.errors)
-    assert ok, f"rerun --serve-web: the viewer did not draw the run in {waited:.0f} s ({detail})"
     assert all(urlparse(url).hostname not in LOCAL_HOSTS for url in offline.blocked)
 
 
@@ -321,9 +443,7 @@ def test_the_same_check_fails_on_a_recording_without_the_robot(
         weights = weight_pixels(FULL_PLOTS.of(image))
         return weights > 150, f"{weights} weight-curve pixels"
 
-    _, (plots_ok, detail, waited) = serve_and_watch(
-        browser, recordings["scalars only"], "serve_web_scalars_only", plots_drawn)
-    assert plots_ok, f"the viewer did not even draw the plots in {waited:.0f} s ({detail})"
+    serve_and_watch(browser, recordings["scalars only"], "serve_web_scalars_only", plots_drawn)
     image = np.asarray(Image.open(OUT / "serve_web_scalars_only.png").convert("RGB"))
     drawn, detail = draws_the_run(image, FULL_SCENE, FULL_PLOTS)
     note("serve_web_scalars_only", drawn=drawn, detail=detail)
@@ -338,6 +458,8 @@ NARROW_PLOTS = Region(0.0, 0.65, 1.0, 0.97)
 ERROR_BOXES = ("Click to show javascript error", "Error displaying widget")
 RELEASE_CHECK = "https://api.github.com/repos/rerun-io/rerun/releases/latest"
 """The viewer's own check for a newer Rerun, which it makes wherever it runs (blocked here)."""
+QUICKSTART_RECORDING = "quickstart_workspace_violation_variable.rrd"
+"""What lesson 00 records, in ``results/`` beside it, and shows."""
 
 
 KERNEL_IDLE = "() => document.body.innerText.includes('(ipykernel) | Idle')"
@@ -362,27 +484,26 @@ def wait_for_the_kernel(lab: OfflinePage, timeout_s: float = 600.0) -> None:
                                timeout=timeout_s * 1000)
 
 
-def check_viewers(lab: OfflinePage, count: int, scene: Region, plots: Region,
-                  name: str) -> list[float]:
-    """Wait until ``count`` embedded viewers each draw their run; the seconds each took."""
-    page, start = lab.page, time.monotonic()
+def check_viewers(lab: OfflinePage, shown: list[Path], scene: Region, plots: Region,
+                  name: str) -> list[Watched]:
+    """Wait until embedded viewer k holds the recording ``shown[k]`` and draws its run."""
+    page = lab.page
     boxes = json.dumps(ERROR_BOXES)
     page.wait_for_function(f"""() => document.querySelector('.rerun_notebook canvas')
         || {boxes}.some(box => document.body.innerText.includes(box))""", timeout=300_000)
-    shown = [box for box in ERROR_BOXES if box in page.inner_text("body")]
-    assert not shown, f"{name}: the page shows {shown} where the viewer should be"
+    start = time.monotonic()
+    errors = [box for box in ERROR_BOXES if box in page.inner_text("body")]
+    assert not errors, f"{name}: the page shows {errors} where the viewer should be"
     viewers = page.locator(".rerun_notebook")
-    assert viewers.count() == count, f"{viewers.count()} embedded viewers, expected {count}"
-    seconds = []
-    for k in range(count):
-        viewer = viewers.nth(k)
-        viewer.scroll_into_view_if_needed()
-        ok, detail, _ = wait_until(lambda image: draws_the_run(image, scene, plots), viewer,
-                                   OUT / f"{name}_viewer_{k}.png")
-        seconds.append(round(time.monotonic() - start, 1))
-        assert ok, f"{name}: embedded viewer {k} did not draw the run ({detail})"
+    assert viewers.count() == len(shown), (f"{name}: {viewers.count()} embedded viewers, "
+                                           f"expected {len(shown)}")
+    watched = []
+    for k, recording in enumerate(shown):  # a viewer's screenshot scrolls it into view
+        watched.append(watch(page, time_ranges(recording), viewers.nth(k),
+                             lambda image: draws_the_run(image, scene, plots),
+                             OUT / f"{name}_viewer_{k}.png", element=k, start=start))
     page.screenshot(path=str(OUT / f"{name}.png"))
-    return seconds
+    return watched
 
 
 def assert_no_errors(lab: OfflinePage, name: str) -> None:
@@ -402,11 +523,12 @@ def test_lesson_00_in_jupyterlab_draws_the_run_offline(
     lab = offline_page(browser)
     start = time.monotonic()
     run_all(lab, f"{url}/lab/tree/00_quickstart.ipynb")
-    seconds = check_viewers(lab, 1, FULL_SCENE, FULL_PLOTS, "jupyterlab_00_quickstart")
+    watched = check_viewers(lab, [folder / "results" / QUICKSTART_RECORDING], FULL_SCENE,
+                            FULL_PLOTS, "jupyterlab_00_quickstart")
     wait_for_the_kernel(lab)
-    note("jupyterlab_00_quickstart", viewer_drawn_after_run_all_s=seconds,
-         run_all_done_s=round(time.monotonic() - start, 1), blocked=lab.blocked,
-         page_errors=lab.errors)
+    note("jupyterlab_00_quickstart", viewers=[vars(viewer) for viewer in watched],
+         run_all_done_s=round(time.monotonic() - start, 1), load_average=os.getloadavg(),
+         blocked=lab.blocked, page_errors=lab.errors)
     assert_no_errors(lab, "00_quickstart")
     lab.page.context.close()
 
@@ -426,12 +548,83 @@ def test_two_runs_side_by_side_in_jupyterlab(
     lab = offline_page(browser)
     start = time.monotonic()
     run_all(lab, f"{url}/lab/tree/side_by_side.ipynb")
-    seconds = check_viewers(lab, 2, NARROW_SCENE, NARROW_PLOTS, "jupyterlab_side_by_side")
+    watched = check_viewers(lab, [recordings[title] for title in runs], NARROW_SCENE,
+                            NARROW_PLOTS, "jupyterlab_side_by_side")
     wait_for_the_kernel(lab)
     pictures = lab.page.locator(".jp-OutputArea-output img").count()
-    note("jupyterlab_side_by_side", viewers_drawn_after_run_all_s=seconds,
-         total_s=round(time.monotonic() - start, 1), blocked=lab.blocked,
-         page_errors=lab.errors)
+    note("jupyterlab_side_by_side", viewers=[vars(viewer) for viewer in watched],
+         total_s=round(time.monotonic() - start, 1), load_average=os.getloadavg(),
+         blocked=lab.blocked, page_errors=lab.errors)
     assert_no_errors(lab, "side_by_side")
     assert pictures == 1, f"{pictures} pictures under the viewers, expected 1"
     lab.page.context.close()
+
+
+# ---- nothing left running ---------------------------------------------------------------------
+
+INTERRUPTED_TEST = '''
+import json, os, time, urllib.request
+from pathlib import Path
+from owned_processes import chromium, jupyterlab_server, rerun_web_server
+from playwright.sync_api import sync_playwright
+
+
+def start_kernel(lab: str) -> None:
+    request = urllib.request.Request(f"{lab}/api/kernels", data=b"{}", method="POST", headers={
+        "Cookie": "_xsrf=same", "X-XSRFToken": "same", "Content-Type": "application/json"})
+    urllib.request.urlopen(request, timeout=120).close()
+
+
+def test_in_the_middle_of_a_browser_test(tmp_path):
+    (tmp_path / "lab").mkdir()
+    with jupyterlab_server(tmp_path / "lab") as lab, rerun_web_server(), \\
+            sync_playwright() as playwright, chromium(tmp_path / "profile") as endpoint:
+        start_kernel(lab)
+        page = playwright.chromium.connect_over_cdp(endpoint, timeout=120_000).new_page()
+        page.goto(lab, timeout=120_000)
+        Path(os.environ["READY"]).write_text("started")
+        time.sleep(600)
+'''
+"""A browser test in short: JupyterLab with a kernel, ``rerun --serve-web`` and Chromium driven
+by Playwright, all started by this module's helpers, then a wait to be interrupted in."""
+STARTED = {"jupyter-lab": "jupyter-lab", "kernel": "ipykernel", "rerun": "rerun --serve-web",
+           "chromium": "chromium", "playwright": "playwright"}
+"""What the interrupted test starts, by a piece of each one's command line."""
+
+
+def test_a_sigterm_to_pytest_leaves_nothing_running(tmp_path: Path) -> None:
+    (tmp_path / "conftest.py").write_text(
+        "from owned_processes import interrupt_on_sigterm\n\ninterrupt_on_sigterm()\n")
+    (tmp_path / "test_interrupted.py").write_text(INTERRUPTED_TEST)
+    ready = tmp_path / "ready"
+    environment = {**os.environ, "PYTHONPATH": str(ROOT / "tests"), "READY": str(ready),
+                   "CI": "1"}
+    run = subprocess.Popen(
+        [str(BIN / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
+         "test_interrupted.py", "--basetemp", str(tmp_path / "base")],
+        cwd=tmp_path, env=environment, start_new_session=True,
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    descendants: list[psutil.Process] = []
+    try:
+        deadline = time.monotonic() + LOAD_LIMIT_S
+        while not ready.exists():
+            assert run.poll() is None, f"the test ended before it was ready: {run.stdout.read()}"
+            assert time.monotonic() < deadline, f"not ready after {LOAD_LIMIT_S:g} s"
+            time.sleep(0.5)
+        descendants = psutil.Process(run.pid).children(recursive=True)
+        commands = [" ".join(process.cmdline()) for process in descendants]
+        missing = [kind for kind, piece in STARTED.items()
+                   if not any(piece in command for command in commands)]
+        assert not missing, f"the test did not start {missing}: {commands}"
+        run.send_signal(signal.SIGTERM)
+        output, _ = run.communicate(timeout=120)
+        left = [" ".join(process.cmdline()) for process in descendants
+                if process.is_running() and process.status() != psutil.STATUS_ZOMBIE]
+        assert not left, f"left running after a SIGTERM to pytest: {left}"
+        assert run.returncode == pytest.ExitCode.INTERRUPTED, output
+    finally:  # whatever the outcome, nothing of this test's is left either
+        if run.poll() is None:
+            run.kill()
+        for process in descendants:
+            with contextlib.suppress(psutil.NoSuchProcess):
+                process.kill()
