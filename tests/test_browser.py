@@ -46,8 +46,11 @@ ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "results" / "browser"
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 VIEWPORT = {"width": 1600, "height": 900}
-LOAD_LIMIT_S = 600.0
-"""How long a viewer may take to hold its recording and draw it: MEASURED."""
+LOAD_LIMIT_S = 900.0
+"""How long a viewer may take to hold its recording and draw it, from when its page opens. On 2
+cores at load average 8 to 11, with pytest at ``nice -n 10``, the served viewer held its
+recording after 190 s and was drawn after 540 s (a screenshot of its busy page takes up to a
+minute); this leaves room beyond that."""
 
 UNAVAILABLE = os.environ.get("VMWBC_BROWSER_UNAVAILABLE")
 """Why ``bootstrap.py test`` could not install Chromium, if it could not (then the tests skip)."""
@@ -184,8 +187,9 @@ def int64(value: int) -> int:
 
 
 # Field numbers of rerun 0.41's viewer_control.proto and common.proto.
-STATE_RECORDINGS, STATE_LOADING = 3, 7  # GetStateResponse
+STATE_RECORDINGS, STATE_VIEWS, STATE_LOADING = 3, 5, 7  # GetStateResponse
 RECORDING_TIMELINES = 2  # ViewerRecording
+VIEW_NAME = 3  # ViewerView
 TIMELINE_TIMELINE, TIMELINE_TIME_RANGE = 1, 3  # ViewerTimeline
 NAME = 1  # Timeline, ViewerLoadingSource
 RANGE_START, RANGE_END = 1, 2  # TimeRange
@@ -198,23 +202,27 @@ class ViewerState:
     Attributes:
         recordings: each open recording's time range on each of its timelines.
         loading: the sources it is still loading.
+        views: the names of the views of its active blueprint.
     """
 
     recordings: tuple[TimeRanges, ...]
     loading: tuple[str, ...]
+    views: frozenset[str]
 
     @classmethod
     def decode(cls, message: bytes) -> ViewerState:
-        recordings, loading = [], []
+        recordings, loading, views = [], [], set()
         for number, value in protobuf_fields(message):
-            if number == STATE_LOADING:
+            if number == STATE_VIEWS:
+                views.add(dict(protobuf_fields(value))[VIEW_NAME].decode())
+            elif number == STATE_LOADING:
                 loading += [name.decode() for field, name in protobuf_fields(value)
                             if field == NAME]
             elif number == STATE_RECORDINGS:
                 recordings.append(dict(cls._timeline(timeline)
                                        for field, timeline in protobuf_fields(value)
                                        if field == RECORDING_TIMELINES))
-        return cls(tuple(recordings), tuple(loading))
+        return cls(tuple(recordings), tuple(loading), frozenset(views))
 
     @staticmethod
     def _timeline(message: bytes) -> tuple[str, tuple[int, int]]:
@@ -223,19 +231,19 @@ class ViewerState:
         name = dict(protobuf_fields(fields[TIMELINE_TIMELINE]))[NAME].decode()
         return name, (int64(span.get(RANGE_START, 0)), int64(span.get(RANGE_END, 0)))
 
-    def holds(self, expected: TimeRanges) -> bool:
-        """Whether it has loaded everything, and a recording with every timeline of
-        ``expected`` over its whole range."""
-        return not self.loading and any(
+    def holds(self, expected: TimeRanges, views: frozenset[str] | None = None) -> bool:
+        """Whether it has loaded everything, a recording with every timeline of ``expected``
+        over its whole range, and, if given, a blueprint of the views ``views``."""
+        return not self.loading and (views is None or self.views == views) and any(
             all(recording.get(name) == span for name, span in expected.items())
             for recording in self.recordings)
 
     def progress(self, expected: TimeRanges) -> str:
-        """How far it has got, e.g. ``step up to 120 of 399, 1 source loading``."""
+        """How far it has got, e.g. ``step up to 120 of 399, 1 source(s) loading, ...``."""
         name, (_, last) = next(iter(expected.items()))
         reached = [recording[name][1] for recording in self.recordings if name in recording]
         return (f"{name} up to {max(reached) if reached else 'nothing'} of {last}, "
-                f"{len(self.loading)} source(s) loading")
+                f"{len(self.loading)} source(s) loading, views {sorted(self.views)}")
 
 
 def viewer_state(page: Page, element: int = -1) -> ViewerState | None:
@@ -318,9 +326,11 @@ class Watched:
 
 
 def watch(page: Page, expected: TimeRanges, target: Page | Locator, judge: Judge, shot: Path,
-          element: int = -1, start: float | None = None) -> Watched:
-    """Wait until the viewer (:func:`viewer_state`) holds the whole recording of ``expected``,
-    then until a screenshot of ``target`` satisfies ``judge``; the last one is saved to ``shot``.
+          element: int = -1, start: float | None = None,
+          views: frozenset[str] | None = None) -> Watched:
+    """Wait until the viewer (:func:`viewer_state`) holds the whole recording of ``expected``
+    (and a blueprint of the views ``views``, if given), then until a screenshot of ``target``
+    satisfies ``judge``; the last one is saved to ``shot``.
 
     Raises:
         MachineTooSlowError: after :data:`LOAD_LIMIT_S` from ``start`` (default: now), with
@@ -335,7 +345,7 @@ def watch(page: Page, expected: TimeRanges, target: Page | Locator, judge: Judge
             state = viewer_state(page, element)
             if state is not None:
                 progress = state.progress(expected)
-                if state.holds(expected):
+                if state.holds(expected, views):
                     loaded_s = time.monotonic() - start
         waited = time.monotonic() - start
         if loaded_s is not None or waited > LOAD_LIMIT_S:
@@ -455,6 +465,10 @@ def test_the_same_check_fails_on_a_recording_without_the_robot(
 NARROW_SCENE = Region(0.0, 0.1, 1.0, 0.55)
 """Where :func:`vmwbc.views.notebook.narrow_blueprint` puts the 3D view and the weights tab."""
 NARROW_PLOTS = Region(0.0, 0.65, 1.0, 0.97)
+NARROW_VIEWS = frozenset({"iCub", "Task weights", "Distance to goal (m)", "Task errors (m)",
+                          "Left arm DoF (rad)", "CoP (m)", "Events"})
+"""The views of that layout (the recording's own blueprint, which a viewer shows until the layout
+has arrived, has others: one plot per joint, the QP's)."""
 ERROR_BOXES = ("Click to show javascript error", "Error displaying widget")
 RELEASE_CHECK = "https://api.github.com/repos/rerun-io/rerun/releases/latest"
 """The viewer's own check for a newer Rerun, which it makes wherever it runs (blocked here)."""
@@ -484,9 +498,10 @@ def wait_for_the_kernel(lab: OfflinePage, timeout_s: float = 600.0) -> None:
                                timeout=timeout_s * 1000)
 
 
-def check_viewers(lab: OfflinePage, shown: list[Path], scene: Region, plots: Region,
-                  name: str) -> list[Watched]:
-    """Wait until embedded viewer k holds the recording ``shown[k]`` and draws its run."""
+def check_viewers(lab: OfflinePage, recordings: list[Path], scene: Region, plots: Region,
+                  name: str, views: frozenset[str] | None = None) -> list[Watched]:
+    """Wait until embedded viewer k holds ``recordings[k]`` (and a blueprint of the views
+    ``views``, if given), and draws its run."""
     page = lab.page
     boxes = json.dumps(ERROR_BOXES)
     page.wait_for_function(f"""() => document.querySelector('.rerun_notebook canvas')
@@ -495,13 +510,14 @@ def check_viewers(lab: OfflinePage, shown: list[Path], scene: Region, plots: Reg
     errors = [box for box in ERROR_BOXES if box in page.inner_text("body")]
     assert not errors, f"{name}: the page shows {errors} where the viewer should be"
     viewers = page.locator(".rerun_notebook")
-    assert viewers.count() == len(shown), (f"{name}: {viewers.count()} embedded viewers, "
-                                           f"expected {len(shown)}")
+    assert viewers.count() == len(recordings), (f"{name}: {viewers.count()} embedded viewers, "
+                                                f"expected {len(recordings)}")
     watched = []
-    for k, recording in enumerate(shown):  # a viewer's screenshot scrolls it into view
+    for k, recording in enumerate(recordings):  # a viewer's screenshot scrolls it into view
         watched.append(watch(page, time_ranges(recording), viewers.nth(k),
                              lambda image: draws_the_run(image, scene, plots),
-                             OUT / f"{name}_viewer_{k}.png", element=k, start=start))
+                             OUT / f"{name}_viewer_{k}.png", element=k, start=start,
+                             views=views))
     page.screenshot(path=str(OUT / f"{name}.png"))
     return watched
 
@@ -549,7 +565,7 @@ def test_two_runs_side_by_side_in_jupyterlab(
     start = time.monotonic()
     run_all(lab, f"{url}/lab/tree/side_by_side.ipynb")
     watched = check_viewers(lab, [recordings[title] for title in runs], NARROW_SCENE,
-                            NARROW_PLOTS, "jupyterlab_side_by_side")
+                            NARROW_PLOTS, "jupyterlab_side_by_side", views=NARROW_VIEWS)
     wait_for_the_kernel(lab)
     pictures = lab.page.locator(".jp-OutputArea-output img").count()
     note("jupyterlab_side_by_side", viewers=[vars(viewer) for viewer in watched],
