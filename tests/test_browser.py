@@ -608,7 +608,9 @@ STARTED = {"jupyter-lab": "jupyter-lab", "kernel": "ipykernel", "rerun": "rerun 
 """What the interrupted test starts, by a piece of each one's command line."""
 
 
-def test_a_sigterm_to_pytest_leaves_nothing_running(tmp_path: Path) -> None:
+@pytest.mark.parametrize("workers", [["-p", "no:xdist"], ["-n", "1"]],
+                         ids=["one process", "xdist workers"])
+def test_a_sigterm_to_pytest_leaves_nothing_running(tmp_path: Path, workers: list[str]) -> None:
     (tmp_path / "conftest.py").write_text(
         "from owned_processes import interrupt_on_sigterm\n\ninterrupt_on_sigterm()\n")
     (tmp_path / "test_interrupted.py").write_text(INTERRUPTED_TEST)
@@ -616,7 +618,7 @@ def test_a_sigterm_to_pytest_leaves_nothing_running(tmp_path: Path) -> None:
     environment = {**os.environ, "PYTHONPATH": str(ROOT / "tests"), "READY": str(ready),
                    "CI": "1"}
     run = subprocess.Popen(
-        [str(BIN / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
+        [str(BIN / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider", *workers,
          "test_interrupted.py", "--basetemp", str(tmp_path / "base")],
         cwd=tmp_path, env=environment, start_new_session=True,
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
