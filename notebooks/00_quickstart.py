@@ -18,9 +18,13 @@
 #
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III (the scenarios) and §IV (their results).*
 #
-# `vmwbc` simulates the iCub in PyBullet under a whole-body QP (eq. 4) whose hand tasks are
-# weighted by the variance of their trajectories (eqs. 5–13). The paper's three scenarios are files
-# in `data/scenarios/`; each runs with **static** weights ($W = I/\beta$) and with **variable**
+# `vmwbc` simulates the iCub in PyBullet under a whole-body QP (eq. 4: a quadratic program, a
+# weighted least-squares problem under constraints, solved at every control step for the joint
+# accelerations, contact forces and torques; lesson 03b) whose hand tasks are weighted by the
+# variance of their trajectories (eqs. 5–13): a hand's weight is **variable**, low where its
+# trajectory may vary (between its waypoints), full at the waypoints. The paper's three scenarios
+# are files in `data/scenarios/`; each runs with **static** weights ($W = I/\beta$, $\beta$ a
+# task's maximum weight factor: its weight is at most $1/\beta$; lesson 02) and with variable
 # weights (eq. 6), and §IV compares the two.
 #
 # In this notebook you will:
@@ -55,6 +59,11 @@ reasons = Reasons()     # each explanation, shown only if the run bears it out
 print("scenarios:", ", ".join(known_scenarios()))
 
 # %% [markdown]
+# Besides the three of §III (`constrained_configuration`, `workspace_violation`,
+# `balance_perturbation`), the list has the balance perturbation with hard CoP limits and the two
+# `conflict_*` cases of lesson 07, where the method fails (§V).
+
+# %% [markdown]
 # ## 1. Run a scenario
 #
 # `load_scenario(name)` reads and checks `data/scenarios/NAME.toml`: the hand tasks (waypoints,
@@ -82,8 +91,9 @@ assert path.is_file() and recorder.finished
 #
 # Per hand task: whether it came within the goal margin (`goal_reached`, when: `reached_at_s`,
 # and `deactivated_at_s`), its closest and final distances to goal; the balance (`lost` if a foot
-# tilted more than 5° or the waist dropped more than 5 cm; whether the CoP commanded by the QP left
-# the polygon of support); the left-arm joints' distances to their limits (Fig. 3(c)); the QP's
+# tilted more than 5° or the waist dropped more than 5 cm; whether the CoP — the centre of
+# pressure, the point of the ground through which the contact forces act — commanded by the QP
+# left the polygon of support, the region the soles cover; lesson 03a defines both); the left-arm joints' distances to their limits (Fig. 3(c)); the QP's
 # failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
 # timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
 # the QP bounds the joints' accelerations so that they stop at their limits within a short horizon,
@@ -141,17 +151,19 @@ help_text = subprocess.run([Path(sys.executable).parent / "vmwbc", "run", "--hel
 print(help_text)
 
 # %% [markdown]
-# In Jupyter, `show_recordings(path)` embeds the viewer, with the recording sent through the
-# notebook's connection; the viewer is installed with `rerun-notebook` and served from this
-# machine, so nothing comes from the network. The layout is that of Fig. 3(c): the robot in 3D with
-# its goals, paths and variance tubes beside the time series of the weights, errors, distances to
-# goal, left-arm joints and CoP. Drag the time cursor to replay the run. Under the viewer, a picture
-# of the same recording, drawn from the file: it stays when the notebook is saved, where a live
-# viewer does not.
+# In Jupyter, `show_recordings({"variable": path})` embeds the viewer (titled "variable"), with
+# the recording sent through the notebook's connection; the viewer is installed with `rerun-notebook` and served from this
+# machine, so nothing comes from the network. The live viewer's layout is that of Fig. 3(c): the
+# robot in 3D with its goals, paths and variance tubes beside the time series of the weights,
+# errors, distances to goal, left-arm joints and CoP; drag the time cursor to replay the run. A
+# saved notebook keeps no live viewer: what it keeps is the picture under it, drawn from the file,
+# which shows less: the hands seen from in front of the robot (y to the robot's left, z up), with
+# their desired paths, waypoints, goals and the paths they took, and below it each hand's task
+# weights over the run, one line per coordinate x, y, z of the hand.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
-show_recordings(path)
+show_recordings({"variable": path})
 
 # %% [markdown]
 # ## 4. The results table
@@ -184,7 +196,7 @@ print(results_table([result.metrics], claims))
 #
 # The table it writes is the same call as above, on all eight runs:
 # `results_table(runs, check_claims(runs))`. Here it is for one scenario, built from a static run
-# beside the variable one above (the static run takes as long):
+# beside the variable one above:
 
 # %%
 static = run_scenario(scenario, "static").metrics

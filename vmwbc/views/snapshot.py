@@ -143,13 +143,13 @@ def recording_figure(recordings: Mapping[str, Path]) -> Figure:
                 if axis in track.weights:
                     weights.plot(track.weight_times[axis], track.weights[axis], ls=style,
                                  color=np.array(AXIS_COLORS[axis]) / 255, label=f"{name} {axis}")
-        scene.set(title=f"{title}: {Path(path).name}", xlabel="y (m), to the robot's left",
-                  ylabel="z (m), up")
+        scene.set_title(f"{title}: {Path(path).name}", wrap=True)   # a long name on 2 lines
+        scene.set(xlabel="y (m), to the robot's left", ylabel="z (m), up")
         scene.set_aspect("equal", adjustable="box")
         scene.legend(loc="best", fontsize=7)
         weights.set(xlabel="sim time (s)", ylabel="task weight (diagonal of W)", ylim=(-0.05, None))
         weights.legend(loc="best", fontsize=7, ncols=2)
     _at_least_half_as_tall(axes[0, 0])
     figure.suptitle("Seen from the front: goals (3 cm discs), waypoints (dots), desired paths "
-                    "(dotted), the hands (solid, × at the end)", fontsize=10)
+                    "(dotted), the hands (solid, × at the end)", fontsize=10, wrap=True)
     return figure
