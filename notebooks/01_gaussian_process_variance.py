@@ -30,7 +30,7 @@
 # 4. turn variance into per-DoF weights (eqs. 5–6);
 # 5. redraw Fig. 1, see how the method behaves with more waypoints, and compare with variance from demonstrations (§II-B).
 #
-# No prior knowledge of Gaussian processes is needed: every formula is explained before the code that computes it.
+# No prior knowledge of Gaussian processes is needed: every formula is explained where the code computes it (the kernel plot of section 2 borrows $\sigma_k^2$ and $l_k$ from section 3, which explains them). A **DoF** (degree of freedom) is here one coordinate, x, y or z, of the hand's position: each gets its own variance and its own weight.
 
 # %%
 # %matplotlib inline
@@ -229,7 +229,7 @@ print("largest variance per DoF [m²]:", np.round(lib_variance.max(axis=0), 6))
 #
 # $$\bar V_\Upsilon = \frac{V_\Upsilon}{\max(V_\Upsilon)}. \qquad (5)$$
 #
-# $\max(V_\Upsilon)$ is **one scalar**, the largest variance over all DoF and all times ([Conventions](../docs/conventions.md#one-normaliser)), so the DoF stay scaled relative to one another: the x DoF, which varies most, reaches 1; y and z stay lower. A scaled variance of 1 would give a zero weight and the controller would drop the task, so §II-C bounds $\bar V_\Upsilon$ at $0.99$.
+# $\max(V_\Upsilon)$ is **one scalar**, the largest variance over all DoF and all times ([Conventions](../docs/conventions.md#one-normaliser)), so the DoF stay scaled relative to one another: the x DoF, which varies most, reaches 1 (before the clamp below, which turns it into the 0.99 printed); y and z stay lower. A scaled variance of 1 would give a zero weight and the controller would drop the task, so §II-C bounds $\bar V_\Upsilon$ at $0.99$.
 #
 # Each DoF then gets its diagonal entry of the weight matrix, with a **maximum weight factor** $\beta$:
 #
@@ -358,7 +358,7 @@ reasons.say(
                and ends_first))
 
 # %% [markdown]
-# **The method as published suits trajectories with few waypoints**, like the paper's scenarios (three or four). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
+# **The method as published suits trajectories with few waypoints**, like the paper's: its Fig. 1 has four, its scenarios two or three (lesson 02 prints their waypoint times). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
 #
 # ## 8. Variance from demonstrations (§II-B)
 #
@@ -398,14 +398,19 @@ gp_share = V.max(axis=0) / sigma2_k                       # the same for x, y an
 assert np.allclose(gp_share, gp_share[0])                 # as the text below says
 print("largest GP variance / σ_k² per DoF:", np.round(gp_share, 3),
       " largest demonstration variance per DoF [m²]:", np.round(V_demo.max(axis=0), 4))
+peaks = np.array([V_demo[ws[j]:ws[j + 1]].max(axis=0) for j in range(N_lambda - 1)])
+print("largest demonstration variance per segment (rows) and DoF (x, y, z) [m²], against the"
+      f" bumps' variance 0.05² = {0.05**2}:")
+print(np.round(peaks, 4))
+assert peaks.min() < 0.05**2 < peaks.max()               # scattered on both sides of it
 
 # %% [markdown]
-# Both are zero (or nearly) at the waypoints and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same for every DoF in expectation (8 demonstrations give noisy estimates) — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
+# Both are zero (or nearly) at the waypoints and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same $0.05^2$ m² for every DoF and segment; the peaks printed above estimate it from 8 demonstrations, and scatter on both sides of it — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
 
 # %% [markdown]
 # ## Explore: Fig. 1 under sliders
 #
-# Move the sliders: the number of waypoints $N_\lambda$ along one curve (2 s apart), $\alpha_l$ of eq. 13, $\beta$ and the clamp of eqs. 5–6. Each move rebuilds the trajectory, its variance and its weights and redraws Fig. 1 (nothing simulated: the time is matplotlib drawing the picture, printed under the cell). Watch the variance between waypoints collapse as $N_\lambda$ grows at $\alpha_l = 10$, and come back when $\alpha_l$ grows with it: $l_k = N_\lambda/\alpha_l$. The sliders need a live kernel; a saved notebook shows only this text.
+# Move the sliders: the number of waypoints $N_\lambda$ along one curve (2 s apart), $\alpha_l$ of eq. 13, $\beta$ and the clamp of eqs. 5–6. Each move rebuilds the trajectory, its variance and its weights and redraws Fig. 1 (nothing simulated: the time is matplotlib drawing the picture, printed under the cell). Watch the variance between waypoints collapse as $N_\lambda$ grows at $\alpha_l = 10$, and come back when $\alpha_l$ grows with it: $l_k = N_\lambda/\alpha_l$. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
