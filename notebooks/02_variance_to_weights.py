@@ -143,7 +143,7 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# **Why a weight of exactly 0 would make the task vanish.** Take a one-dimensional toy version of eq. 4: a task asks $x = a$ with weight $w$, and the regularisation task $T_0$ asks $x = 0$ with $w_0 = 10^{-7}$ (the controller's q̈ regularisation). The minimiser of $\tfrac12 w (x - a)^2 + \tfrac12 w_0 x^2$ is
+# **Why a weight of exactly 0 would make the task vanish.** The controller (eq. 4, lesson 03b) picks its joint accelerations $\ddot q$ by minimising a weighted sum of task errors, $\sum_i w_i T_i + w_0 T_0$, where $T_0$ is a *regularisation* task with a tiny weight that asks for small unknowns (here $\ddot q$) so that the minimiser is unique. Take a one-dimensional toy version: a task asks $x = a$ with weight $w$, and $T_0$ asks $x = 0$ with $w_0 = 10^{-7}$ (the controller's weight on $\lVert\ddot q\rVert^2$). The minimiser of $\tfrac12 w (x - a)^2 + \tfrac12 w_0 x^2$ is
 #
 # $$x^* = \frac{w}{w + w_0}\, a.$$
 #
@@ -166,7 +166,7 @@ assert 0.0 * a / (0.0 + w0) == 0.0                # w = 0: the task vanished
 #
 # The sentence right after eq. 6 says the opposite: "assuming all tasks have a baseline weight of 1, $\beta < 1$ means the variable weight task is less important than the other tasks, while $\beta > 1$ the inverse." With the formula, $\beta = 0.5$ gives weights up to 2: *more* important than a baseline task of weight 1 — and outside the $[0, 1]$ range §II-C wanted.
 #
-# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing being 10x more important than the right hand task" (the ZMP is the centre of pressure of the contact forces, lesson 03a): with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
+# The balance scenario settles it. §III-C runs the right hand with $\beta = 10$, and §IV-C speaks of "the ZMP balancing being 10x more important than the right hand task" (the centre of pressure, CoP, is the point of the ground through which the contact forces act; the ZMP, zero moment point, is the paper's name for it; lesson 03a defines both): with the balance task at weight 1, that is the formula, $1/\beta = 0.1$. The authors' controller code also divided by β ([Conventions](../docs/conventions.md#beta-divides)). **`vmwbc` implements the formula**, and the sentence is read as a slip.
 
 # %%
 balance_weight = 1.0                     # the baseline weight of the other tasks (§II-C)
@@ -267,10 +267,13 @@ for name in ("constrained_configuration", "workspace_violation"):
     assert left.weighting.normalizer == right.weighting.normalizer == maximum
     smallest = [task.weights(task.trajectory.sample_times).min() for task in (left, right)]
     assert np.isclose(min(smallest), 0.01) and max(smallest) >= 0.01
-    print(f"{name}: one normaliser for both hands: max over both hands' variances")
+    ratio = min(left.trajectory.max_variance, right.trajectory.max_variance) / maximum
+    print(f"{name}: one normaliser for both hands: max over both hands' variances;"
+          f" smaller maximum / larger = {ratio:.3f}; smallest weight: left {smallest[0]:.3f},"
+          f" right {smallest[1]:.3f}")
 
 # %% [markdown]
-# **Offset timings.** In §III-A the left hand lasts 6.4 s and the right 6.1 s, "through waypoints at the beginning, middle and end of the movements". §IV-A credits the offset with solving the constrained configuration: "the right hand task weight increases approximately 0.25 s prior to the left hand weight, forcing the robot to dedicate more DoF to its execution". The paper does not publish its waypoints: the scenario file times ours (its comments say why), and the cell after the plot reads the waypoint times from it and says when each hand's weight returns to $1/\beta$. The plot shows the three DoF of both hands; the dotted lines mark the waypoint times.
+# **Offset timings.** In §III-A the left hand lasts 6.4 s and the right 6.1 s, "through waypoints at the beginning, middle and end of the movements". §IV-A credits the offset with solving the constrained configuration: "the right hand task weight increases approximately 0.25 s prior to the left hand weight, forcing the robot to dedicate more DoF to its execution". The paper does not publish its waypoints: ours are in `data/scenarios/constrained_configuration.toml`, whose comments give the reasons for each choice ([Conventions](../docs/conventions.md#designs)), and the cell after the plot reads the waypoint times from it and says when each hand's weight returns to $1/\beta$. The plot shows the three DoF of both hands; the dotted lines mark the waypoint times.
 
 # %%
 name = "constrained_configuration"
@@ -291,7 +294,7 @@ plt.show()
 # %% [markdown]
 # What the plot shows, and the cell below checks:
 #
-# - both hands' weights are $1/\beta = 1$ at each of their own waypoints, and dip in between;
+# - both hands' weights are $1/\beta = 1$ at each of their own waypoints; in between, each DoF dips as far as its variance goes, so a DoF along which the hand hardly moves stays near 1 (the cell below prints each DoF's smallest weight);
 # - the right hand's trajectory ends first (§III-A: 6.1 s against 6.4 s), so at its goal its weight is back to 1 while the left hand is still in its last segment, with a weight below 1 (the cell below prints both hands' waypoint times);
 # - after its last waypoint each trajectory is at rest, its variance zero again, and the weights stay at $1/\beta$ ([Conventions](../docs/conventions.md#reached): the static equilibrium comes back).
 
@@ -309,14 +312,29 @@ assert np.any(left.weights(t_right_goal) < 1.0 - 1e-6)
 np.testing.assert_allclose(left.weights(left.trajectory.end_time + 0.5), 1.0, rtol=0, atol=1e-12)
 lead = left.trajectory.end_time - t_right_goal
 middle = right.trajectory.times[1] - left.trajectory.times[1]
+for task in (left, right):
+    print(f"{task.name}: smallest weight per DoF (x, y, z)", task.weights(t_plot).min(axis=0))
+paper_lead = 0.25                        # §IV-A: "approximately 0.25 s prior"
+assert (left.trajectory.end_time, t_right_goal) == (6.4, 6.1)   # the durations of §III-A
+wv_left, wv_right = tasks["workspace_violation"]   # §III-B, the text under this cell
+assert wv_left.trajectory.times[1] == wv_right.trajectory.times[1]
+assert np.isclose(abs(wv_left.trajectory.end_time - wv_right.trajectory.end_time), 0.1)
+offsets = sorted((lead, abs(middle)))
 display(Markdown(
     f"The left hand passes its waypoints at {left.trajectory.times.tolist()} s, the right at "
     f"{right.trajectory.times.tolist()} s. The right hand's weight returns to 1/β at its goal "
     f"{lead:.2f} s before the left's, at {t_right_goal:g} s; its middle waypoint comes "
-    f"{abs(middle):.2f} s {'after' if middle > 0 else 'before'} the left's."))
+    f"{abs(middle):.2f} s {'after' if middle > 0 else 'before'} the left's. The paper's "
+    f"\"approximately {paper_lead} s\" is "
+    + (f"between these two offsets of ours ({offsets[0]:.2f} and {offsets[1]:.2f} s): the paper "
+       "publishes neither its waypoint times nor the instant its lead refers to; our file keeps "
+       f"its durations, {left.trajectory.end_time:g} s and {t_right_goal:g} s, which fix the "
+       "lead at the goals."
+       if offsets[0] < paper_lead < offsets[1] else
+       f"not one of our offsets ({offsets[0]:.2f} and {offsets[1]:.2f} s).")))
 
 # %% [markdown]
-# In §III-B (workspace violation) the timings are offset the same way (6.3 s and 6.2 s); there a hand that reaches within 3 cm of its goal is deactivated, its weight set to 0 (§III-B) — the one place where a weight *is* 0, on purpose, because the task is over (`HandPositionTask.deactivate`).
+# In §III-B (workspace violation) the offset is smaller, and only at the goals: the middle waypoints coincide and the trajectories end 0.1 s apart (the waypoint times printed in "The scenarios" above). There a hand that reaches within 3 cm of its goal is deactivated, its weight set to 0 (§III-B) — the one place where a weight *is* 0, on purpose, because the task is over (`HandPositionTask.deactivate`).
 #
 # ### β = 10 in the balance scenario
 #
@@ -336,7 +354,7 @@ print(f"hand weights in [{w.min():.4f}, {w.max():.4f}], static {static_hand.weig
 # %% [markdown]
 # ## Explore: the weights under sliders
 #
-# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints (or a small $\alpha_l$) the variance between waypoints collapses: the weights then dip only where eq. 5's division by the largest variance brings them back, in the first and last segments (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text.
+# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints (or a small $\alpha_l$) the variance between waypoints collapses: the weights then dip to the clamp only in the first and last segments, where eq. 5's division by the largest variance brings them back, and much less in the segments inside (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
