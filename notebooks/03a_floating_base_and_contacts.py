@@ -40,7 +40,15 @@ import numpy as np
 import pinocchio as pin
 from IPython.display import Markdown, display
 
-from vmwbc import ControllerSettings, VariableLayout, WholeBodyQP, load_posture, load_robot
+from vmwbc import (
+    ControllerSettings,
+    VariableLayout,
+    WholeBodyQP,
+    known_scenarios,
+    load_posture,
+    load_robot,
+    load_scenario,
+)
 from vmwbc.frames import FREE_FLYER_NQ, FREE_FLYER_NV, GRAVITY
 from vmwbc.model.support import (
     convex_hull,
@@ -218,7 +226,7 @@ print("equality rows in all:", dynamics_rows.bound.size + contact_rows.bound.siz
 #
 # $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z,$$
 #
-# 5 rows per sole. This pyramid is **circumscribed** about the cone: its faces touch the cone along the x and y axes, so diagonally it lets through up to $\sqrt 2\,\mu f_z$, a little more than the cone (exercise 04 draws both, and an inscribed pyramid beside them). We check the rows on three wrenches of the left sole, each carrying half the weight: straight down (inside), with a sideways push larger than $\mu f_z$ (outside), and with a diagonal push outside the cone but inside the pyramid.
+# 5 rows per sole. This pyramid is **circumscribed** about the cone: its faces touch the cone along the x and y axes, so diagonally it lets through up to $\sqrt 2\,\mu f_z$, a little more than the cone (course exercise 04, `course/src/04_friction_cone.py`, draws both, and an inscribed pyramid beside them). We check the rows on three wrenches of the left sole, each carrying half the weight: straight down (inside), with a sideways push larger than $\mu f_z$ (outside), and with a diagonal push outside the cone but inside the pyramid.
 
 # %%
 friction_rows = constraints.friction_cones(len(soles), settings.friction, settings.min_normal_force)
@@ -280,7 +288,7 @@ plt.show()
 #
 # The same condition, one foot at a time: each sole's CoP must stay under that sole. In the sole frame it is $(-m_y/f_z,\ m_x/f_z)$ (the formula above, with the sole's own wrench at its origin), and since $f_z > 0$ the limits of the contact face's rectangle $[x_-, x_+]\times[y_-, y_+]$ are linear in the wrench: $x_- f_z \le -m_y \le x_+ f_z$, $y_- f_z \le m_x \le y_+ f_z$ — 4 rows per sole. If a sole's CoP reaches an edge, that foot starts to tip over it. (The two feet's net CoP is the $f_z$-weighted mean of the soles' CoPs, so it then stays in the polygon of support too.)
 #
-# In the constrained-configuration scenario these are hard constraints (`cop_limits = true`); in the balance-perturbation scenario they are off, because there balance is a *task* that a demanding hand can perturb ([Conventions](../docs/conventions.md#balance)).
+# A scenario file says whether they are hard constraints (`cop_limits = true`, printed for each file below); in the balance-perturbation scenario they are off, because there balance is a *task* that a demanding hand can perturb ([Conventions](../docs/conventions.md#balance)).
 
 # %%
 corners = robot.sole_corners["left_sole"]                                 # (4, 3), sole frame
@@ -298,6 +306,9 @@ beyond_toe = np.concatenate([wrench_with_cop(0.12, 0.0), wrench_with_cop(0.02, 0
 assert np.all(G_c @ centred <= h_c) and not np.all(G_c @ beyond_toe <= h_c)
 print("CoP at 2 cm: inside; CoP at 12 cm (beyond the toe, left sole): violates",
       int(np.sum(G_c @ beyond_toe > h_c)), "row")
+cop_limits = {name: load_scenario(name).balance.cop_limits for name in known_scenarios()}
+print("cop_limits:", ", ".join(f"{name} {on}" for name, on in cop_limits.items()))
+assert not cop_limits["balance_perturbation"] and cop_limits["constrained_configuration"]
 
 # %% [markdown]
 # ### Torque limits
@@ -320,7 +331,7 @@ assert torque_rows.bound.size == 2 * robot.na and len(legs) == 12
 #
 # $$\frac{2(q_- - q - \dot q T)}{T^2} \le \ddot q_j \le \frac{2(q_+ - q - \dot q T)}{T^2}.$$
 #
-# Far from its limits a joint may accelerate freely; close to a limit and moving toward it, the bound forces it to brake. The interval is never empty (its width is $2(q_+ - q_-)/T^2$), so the QP stays feasible even after an overshoot. The joint angles are $q$ after the free-flyer's 7 numbers, `q[FREE_FLYER_NQ + j]`, their rates `v[FREE_FLYER_NV + j]`.
+# Far from its limits a joint may accelerate freely; close to a limit and moving toward it, the bound forces it to brake. The interval is never empty (its width is $2(q_+ - q_-)/T^2$), so the QP stays feasible even after an overshoot: the cell ends with a joint 1° past its limit. The joint angles are $q$ after the free-flyer's 7 numbers, `q[FREE_FLYER_NQ + j]`, their rates `v[FREE_FLYER_NV + j]`.
 
 # %%
 T = settings.limit_horizon
@@ -342,13 +353,25 @@ near = constraints.joint_limits(qp.dynamics(q_near, v_near), robot.position_lowe
 print(f"1 deg from the upper limit at 1 rad/s: q̈ <= {near.bound[j]:.0f} rad/s² (it must brake)")
 assert near.bound[j] < 0.0
 
+q_past = q0.copy()
+q_past[FREE_FLYER_NQ + j] = robot.position_upper[j] + np.radians(1.0)   # 1 deg past its limit
+past = constraints.joint_limits(qp.dynamics(q_past, v0), robot.position_lower,
+                                robot.position_upper, T)
+past_upper, past_lower = past.bound[j], -past.bound[robot.na + j]
+print(f"1 deg past the upper limit, at rest: {past_lower:.0f} <= q̈ <= {past_upper:.0f} rad/s²"
+      " (not empty; it must come back)")
+assert past_lower < past_upper < 0.0
+
 # %% [markdown]
 # ## All the constraints together
 #
-# This is the list the controller assembles at every step, `qp.terms(state, t)`, and the same rows we just built one by one (with no task, the only cost terms it returns are the regularisation's, lesson 03b):
+# This is the list the controller assembles at every step, `qp.terms(state, t)`, and the same rows we just built one by one (with no task, the only cost terms it returns are the regularisation's, lesson 03b: one per block of 𝕏, each weight tiny, printed first):
 
 # %%
 costs, rows = qp.terms(state, 0.0)
+for c in costs:
+    print(f"cost term on {c.block}: weight {c.weights.max():.0e}, {c.matrix.shape[0]} rows")
+assert [c.block for c in costs] == list(BLOCKS)
 for row in rows:
     print(f"{row.name:15s} {row.bound.size:3d} {'equality' if row.equality else 'inequality'}"
           f" rows on {', '.join(row.blocks)}")
