@@ -37,6 +37,7 @@
 
 # %%
 # %matplotlib inline
+import copy
 from itertools import pairwise
 from pathlib import Path
 
@@ -76,6 +77,8 @@ def blocks_of(solution):
 # - `hand_tasks`: the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
 # - `balance_tasks`: the waist height task of §III-A (static weight 1), CoP balancing (weight 1) and a posture task (weight $10^{-4}$) that only decides what the others leave free.
 #
+# Of the `Scenario`'s fields, three do not matter at one state: `claims` names the scenario of §III whose claims a run would be judged by, `extra_time` how long a run goes on after the last goal, and `via=None` makes each segment a straight line (a `via` point would bend it). $K_d = 12.6 \approx 2\sqrt{K_p}$, with $K_p = 40$, damps the PD of eq. 3 (below) critically, without overshoot ([Conventions](../docs/conventions.md#authors-numbers)).
+#
 # `WholeBodyQP(robot, tasks, settings)` builds eq. 4 for them, with the constraints of lesson 03a (here with the hard sole CoP limits, as `run_scenario` sets them for this scenario). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
 
 # %%
@@ -83,7 +86,7 @@ def reach(name, side):
     # a hand task: an intermediate waypoint at 3.0 s, the goal far forward at 6.0 s (β = 1)
     return HandTaskSpec(name, times=np.array([0.0, 3.0, 6.0]),
                         waypoints=np.array([[0.40, side * 0.25, 0.75], [0.55, side * 0.20, 0.78]]),
-                        via=None, beta=1.0, kp=40.0, kd=12.6)
+                        via=None, beta=1.0, kp=40.0, kd=12.6)   # 12.6 ≈ 2√40: critically damped
 
 scenario = Scenario(
     name="notebook_reach", title="two-hand reach (lesson 03b)", claims="constrained_configuration",
@@ -211,10 +214,10 @@ display(Markdown(
 #
 # A CoP pinned to a fixed target $p_0$ cannot stop the CoM from running away (the primer). So $p_{ref}$ moves with the capture point,
 #
-# $$p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0) \quad\Rightarrow\quad \dot\xi = \omega(\xi - p_{ref}) = -k_\xi(\xi - p_0),$$
+# $$p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0) \quad\Rightarrow\quad \dot\xi = \omega(\xi - p_{ref}) = \omega\big((\xi - p_0) - (1 + k_\xi/\omega)(\xi - p_0)\big) = -k_\xi(\xi - p_0),$$
 #
-# with $k_\xi$ (1/s, `capture_point_gain`) the rate at which the capture point is brought back,
-# and so the CoM and the CoP with it, to $p_0$ (the paper's (0, 0), the initial CoP). At rest over $p_0$, $p_{ref} = p_0$. We check the term on our state, and the rows of every term:
+# (the primer's $\dot\xi = \omega(\xi - p)$ with the CoP at $p_{ref}$), with $k_\xi$ (1/s, `capture_point_gain`) the rate at which the capture point is brought back,
+# and so the CoM and the CoP with it, to $p_0$: the initial CoP, which the paper takes as its origin (0, 0); `vmwbc` takes the standing CoM's ground projection, printed below. At rest over $p_0$, $p_{ref} = p_0$. We check the term on our state, and the rows of every term:
 
 # %%
 cop_term = cop_task.term(state, t)
@@ -246,7 +249,7 @@ for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
 #
 # ### The regularisation $T_0$
 #
-# Tasks constrain few directions of 𝕏 (a hand task has 3 rows), so the task terms alone leave the cost flat along many directions: infinitely many minimisers. §II-A adds "a regularization task, $T_0$, … to ensure a unique optimization solution with $w_0 \ll w_i$". `vmwbc` uses the authors' values ([Conventions](../docs/conventions.md#authors-numbers)), the weights printed above:
+# Tasks constrain few directions of 𝕏 (a hand task has 3 rows), so the task terms alone leave the cost flat along many directions: infinitely many minimisers. §II-A adds "a regularization task, $T_0$, … to ensure a unique optimization solution with $w_0 \ll w_i$". `vmwbc` uses the values of the authors' later controller code (listed in [Conventions](../docs/conventions.md#authors-numbers); the paper gives none), the weights printed above:
 #
 # $$w_0 T_0 = 10^{-7}\lVert\ddot q\rVert^2 + 10^{-9}\lVert\mathbf{w}_e\rVert^2 + 10^{-8}\lVert\boldsymbol\tau\rVert^2.$$
 #
@@ -287,14 +290,17 @@ assert np.abs(residual).max() < 1e-6
 assert np.abs(J_c @ solution.qdd + drift).max() < 1e-6        # the soles do not accelerate
 
 # %% [markdown]
-# The soles carry the robot: their normal forces add up to its weight plus what the vertical acceleration of its CoM asks for.
+# The soles carry the robot: their normal forces add up to its weight $mg$ plus $m\ddot c_z$, the force the vertical acceleration of its CoM asks for (Newton's law for the whole robot; at rest, $\ddot c = J_{com}\ddot q$).
 
 # %%
 forces = solution.wrench.reshape(2, 6)
 for sole, w in zip(soles, forces, strict=True):
     print(f"{sole}: f_z = {w[2]:6.1f} N")
-print(f"sum {forces[:, 2].sum():.1f} N, weight {robot.total_mass * GRAVITY:.1f} N")
-np.testing.assert_allclose(forces[:, 2].sum(), robot.total_mass * GRAVITY, rtol=0.05)
+com_acceleration = pin.jacobianCenterOfMass(robot.model, robot.data, q0) @ solution.qdd
+weight, lift = robot.total_mass * GRAVITY, robot.total_mass * com_acceleration[2]
+print(f"sum {forces[:, 2].sum():.1f} N = weight {weight:.1f} N + m c̈_z {lift:.1f} N"
+      f" (c̈_z = {com_acceleration[2]:.3f} m/s²)")
+np.testing.assert_allclose(forces[:, 2].sum(), weight + lift, atol=1e-3)
 
 
 # %% [markdown]
@@ -330,7 +336,7 @@ print("inequality rows:", n_inequality, "; active at this state:",
       active_rows(qp, state, t, solution) or "none")
 
 # %% [markdown]
-# None: standing still, with the hands only a little behind their references, the robot is far from every limit, and the solution is decided by the tasks alone. To see constraints at work, take a second state: the same posture, but the body **swaying forward** at 0.3 m/s, feet still on the ground — the velocity $\dot q$ of least norm with $J_c \dot q = 0$ (soles at rest) and a CoM velocity of 0.3 m/s along x. The capture point is then ahead of the CoM (the primer), and the CoP task asks for a CoP ahead of it; the cell shows whether the hard sole CoP limits let it have it.
+# None: standing still, the robot is far from every limit, and the solution is decided by the tasks alone. To see constraints at work, take a second state: the same posture, but the body **swaying forward** at 0.3 m/s, feet still on the ground — the velocity $\dot q$ of least norm with $J_c \dot q = 0$ (soles at rest) and a CoM velocity of 0.3 m/s along x. The capture point is then ahead of the CoM (the primer), and the CoP task asks for a CoP ahead of it; the cell shows whether the hard sole CoP limits let it have it.
 
 # %%
 J_com = pin.jacobianCenterOfMass(robot.model, robot.data, q0)
@@ -376,6 +382,48 @@ reasons.say(
     "inner one of the left sole and the outer one of the right.",
     holds=bool(at_edges and abs(cop[1]) < 1e-4 and load[heavier] > load[lighter]
                and heavier == "left_sole"))
+
+# %% [markdown]
+# **Why the uneven split, when the tasks are mirror images?** Every split gives a net CoP at y = 0 and, with both soles' CoPs at their toes, nearly the same x: the cost can hardly tell one split from another, so a tiny pull can move the solution far. The cell below looks for such a pull in the model itself: where each toe is at $q_0$, and what the QP does when the left sole's corners are moved back until the left toe lies as far behind the right toe as it now lies ahead. The cost does not depend on the sole corners (only the CoP rows do), so we can also measure how curved the cost is along the difference of the two solutions, per newton of load moved.
+
+# %%
+def toe_x(state, robot, sole):
+    # the world x of a sole's toe edge
+    frame = state.frames[sole].placement
+    return (frame.rotation @ robot.sole_corners[sole].T)[0].max() + frame.translation[0]
+
+def stacked(solution):
+    # X = [q̈, w_e, τ] of a solution, as one vector in the layout's order
+    x = np.zeros(layout.size)
+    for name, value in blocks_of(solution).items():
+        x[layout.block(name)] = value
+    return x
+
+ahead = toe_x(sway, robot, "left_sole") - toe_x(sway, robot, "right_sole")
+behind = copy.deepcopy(robot)                           # the same robot, its left sole moved back
+behind.sole_corners["left_sole"][:, 0] -= 2 * ahead
+moved = WholeBodyQP(behind, tasks, settings)
+mirrored = moved.solve(moved.dynamics(q0, v_sway), t)
+mirrored_load = mirrored.wrench.reshape(2, 6)[:, 2]
+shift = stacked(sway_solution) - stacked(mirrored)
+curvature = shift @ hessian(qp.terms(sway, t)[0]) @ shift / (load["left_sole"] - mirrored_load[0])**2
+print(f"left toe ahead of the right toe by {ahead * 1000:.2f} mm;  normal forces (left, right):"
+      f" as is {load['left_sole']:.0f}, {load['right_sole']:.0f} N; left toe {ahead * 1000:.2f} mm"
+      f" behind instead {mirrored_load[0]:.0f}, {mirrored_load[1]:.0f} N")
+print(f"curvature of the cost along the difference: {curvature:.1e} per N²")
+reasons.say(
+    "uneven split", f"The model is not exactly mirror-symmetric: at $q_0$ the left toe is "
+    f"{ahead * 1000:.2f} mm ahead of the right. With both CoPs pressed at the toes and the CoP task "
+    "asking for more, load moved onto the sole whose toe is further forward brings the net CoP a "
+    "hair forward, which lowers the CoP task's cost. The cost is curved along that shift of load "
+    f"by only {curvature:.1e} per N², the order of $T_0$'s weights (section 4), so that small pull "
+    f"moves the load to {load['left_sole']:.0f} N against {load['right_sole']:.0f} N, until the y "
+    f"edges stop it. Put the left toe as far behind instead and the split mirrors: "
+    f"{mirrored_load[0]:.0f} N on the left, {mirrored_load[1]:.0f} N on the right. Mirror-image "
+    "tasks are not enough for a mirror-image answer: the QP's one minimiser is that of this "
+    "robot, its small asymmetries included.",
+    holds=bool(ahead > 0 and curvature < 100 * smallest
+               and np.allclose(mirrored_load[::-1], [load[s] for s in soles], atol=1.0)))
 
 # %% [markdown]
 # The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`, the balance-perturbation setting) the same QP places the CoP beyond the toes, which the real feet cannot do (lesson 03a's primer): the robot would start to tip over. We check it:
