@@ -400,7 +400,7 @@ print("largest GP variance / σ_k² per DoF:", np.round(gp_share, 3),
       " largest demonstration variance per DoF [m²]:", np.round(V_demo.max(axis=0), 4))
 peaks = np.array([V_demo[ws[j]:ws[j + 1]].max(axis=0) for j in range(N_lambda - 1)])
 print("largest demonstration variance per segment (rows) and DoF (x, y, z) [m²], against the"
-      f" bumps' variance 0.05² = {0.05**2}:")
+      f" bumps' variance 0.05² = {0.05**2:.4f}:")
 print(np.round(peaks, 4))
 assert peaks.min() < 0.05**2 < peaks.max()               # scattered on both sides of it
 
