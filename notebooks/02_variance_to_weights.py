@@ -242,7 +242,7 @@ assert np.isclose(own_short[:, 0].min(), 0.01) and shared_short[:, 0].min() > 0.
 #
 # ### The scenarios
 #
-# Now the scenarios' own hand tasks. A scenario's hand trajectory starts at the hand's position in the standing posture and passes through the waypoints of its file (`data/scenarios/*.toml`). This section prints none of the positions (the files give them, with why they were chosen) and checks only what holds whatever they are: the trajectories' durations are the paper's.
+# Now the scenarios' own hand tasks. A scenario's hand trajectory starts at the hand's position in the standing posture and passes through the waypoints of its file (`data/scenarios/*.toml`). The cell prints each trajectory's waypoints (the files say why they were chosen) and their times; the checks that follow hold whatever the positions are.
 
 # %%
 robot = load_robot()
@@ -255,7 +255,8 @@ for name, sc in scenarios.items():
     print(f"{sc.title}: shared normaliser {sc.shared_normalizer}, clamp {sc.max_scaled_variance}")
     for task in tasks[name]:
         tr = task.trajectory
-        print(f"    {task.name:10s} β = {task.weighting.beta:4.1f}, waypoint times {tr.times} s")
+        print(f"    {task.name:10s} β = {task.weighting.beta:4.1f}, waypoint times {tr.times} s,"
+              f" waypoints (x, y, z) [m]: {np.round(tr.waypoints, 2).tolist()}")
 
 # %% [markdown]
 # In both two-hand scenarios the two `VarianceWeights` share one normaliser, the larger of the two hands' maxima. The hand with the larger maximum reaches the clamp somewhere; the other is scaled against it, and reaches the clamp only if its own maximum is within 1 % of the first's (as for two mirror-image movements):

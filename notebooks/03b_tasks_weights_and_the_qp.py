@@ -253,7 +253,7 @@ for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
 #
 # $$w_0 T_0 = 10^{-7}\lVert\ddot q\rVert^2 + 10^{-9}\lVert\mathbf{w}_e\rVert^2 + 10^{-8}\lVert\boldsymbol\tau\rVert^2.$$
 #
-# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular (τ, for one, appears in no task at all); with it, it is positive definite, and the QP is strictly convex: one minimiser.
+# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular (τ, for one, appears in no task at all); with it, it is positive definite, and the QP is strictly convex: one minimiser — though along some directions the cost is barely curved (its smallest eigenvalue is printed), which section 5 meets.
 
 # %%
 def hessian(terms):
