@@ -61,7 +61,8 @@ print("scenarios:", ", ".join(known_scenarios()))
 # %% [markdown]
 # Besides the three of §III (`constrained_configuration`, `workspace_violation`,
 # `balance_perturbation`), the list has the balance perturbation with hard CoP limits and the two
-# `conflict_*` cases of lesson 07, where the method fails (§V).
+# `conflict_*` cases of lesson 07: a workspace conflict where the method fails (§V), and the same
+# conflict with the hands' timings staggered, which resolves it.
 
 # %% [markdown]
 # ## 1. Run a scenario
