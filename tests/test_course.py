@@ -192,3 +192,23 @@ def test_an_exercise_notebook_runs_unsolved_and_says_not_solved(path, tmp_path):
         assert any("not solved: replace `answer = None`" in text for text in texts), (
             cell.source, texts)
         assert not any("correct:" in text or "not yet:" in text for text in texts)
+
+
+@pytest.mark.parametrize("shape", [(), (1,), (1, 1)])
+def test_the_beta_analysis_takes_every_answer_its_grader_accepts(shape):
+    """6c draws the share from the student's trade_off: a 1-element array, which 6b accepts (the
+    natural result of the handout's np.linalg.lstsq), must not break it."""
+    cells = [cell.source for cell in jupytext.read(MAKE.SOURCES / "06_effect_of_beta.py").cells
+             if cell.cell_type == "code" and not {"solution", "exercise"} & set(
+                 cell.metadata.get("tags", []))]
+    namespace = {}
+    exec("\n".join(line for line in cells[0].splitlines() if not line.startswith("%")), namespace)
+    solution = _solutions()["06_effect_of_beta"]
+    namespace["answer"] = lambda *args: np.reshape(solution(*args), shape)
+    out = []
+    namespace["print"] = out.append
+    for source in cells[2:]:
+        exec(source, namespace)
+    namespace["plt"].close("all")
+    assert namespace["trade_off_feedback"].passed
+    assert any("β =   10.0" in line and "the hand gets 0.091" in line for line in out), out

@@ -109,14 +109,22 @@ trade_off_feedback
 
 # %%
 betas = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0])
+
+
+def share(beta):
+    """The hand's share s for a = 1, b = 0 (there x* is s), as a plain number: `.item()` also
+    unwraps a 1-element array such as `np.linalg.lstsq(...)[0]`."""
+    return np.asarray(answer(beta, 1.0, 0.0, 1.0), dtype=float).item()
+
+
 if trade_off_feedback.passed:
-    shares = np.array([answer(b, 1.0, 0.0, 1.0) for b in betas])   # a = 1, b = 0: x* is s
+    shares = np.array([share(b) for b in betas])
     for beta, share in zip(betas, shares, strict=True):
         print(f"β = {beta:6.1f}: hand weight {1 / beta:7.3f}, the hand gets {share:.3f} "
               "of the conflict")
     fig, ax = plt.subplots(figsize=(6, 3))
     grid = np.geomspace(0.05, 200.0, 100)
-    ax.semilogx(grid, [answer(b, 1.0, 0.0, 1.0) for b in grid])
+    ax.semilogx(grid, [share(b) for b in grid])
     ax.semilogx(betas, shares, "ko")
     ax.set(xlabel="β", ylabel="hand's share of the conflict", ylim=(0, 1))
     plt.show()

@@ -74,6 +74,8 @@ BOUND_SLIPS = {
     "the smallest weight is (1 − clamp)/β: divide it by β too":
         lambda c: (1.0 - c[1], 1.0 / c[0]),
     "the smallest weight is (1 − clamp)/β, not clamp/β": lambda c: (c[1] / c[0], 1.0 / c[0]),
+    "the largest weight is 1/β (zero variance, W = (1 − 0)/β), not 1: divide it by β too":
+        lambda c: ((1.0 - c[1]) / c[0], 1.0),
 }
 
 
@@ -121,6 +123,8 @@ TRADE_SLIPS = {
         lambda c: reference_trade_off(c[0], c[1], c[2], 1.0),
     "each target goes with its own task's weight: a with 1/β, b with w_b":
         lambda c: (c[3] * c[1] + c[2] / c[0]) / (1.0 / c[0] + c[3]),
+    "check the signs: both tasks pull x toward their targets, x* = (a/β + w_b b)/(1/β + w_b), "
+    "with + between the terms": lambda c: (c[1] / c[0] - c[3] * c[2]) / (1.0 / c[0] + c[3]),
 }
 
 
