@@ -75,8 +75,9 @@ friction_feedback
 #
 # `vmwbc.wbc.constraints.friction_cones(n_soles, mu, f_min)` gives the rows the QP uses, for all soles
 # at once: one block of five rows per sole, on that sole's 6 wrench entries (`np.kron` puts the
-# blocks on the diagonal). Once your rows pass, the cell below checks that they agree with the
-# library's on many random wrenches.
+# blocks on the diagonal). Once your rows pass, the cell below compares them with the library's on
+# many random wrenches. They need not accept the same ones: a pyramid narrower than the library's
+# (the inscribed one below) is allowed, and it refuses some wrenches that the library's accepts.
 
 # %%
 library = constraints.friction_cones(1, 0.5, 5.0)
@@ -90,8 +91,11 @@ if friction_feedback.passed:
     wrenches = rng.normal(size=(2000, 6)) * [40.0, 40.0, 60.0, 5.0, 5.0, 5.0] + [0, 0, 50, 0, 0, 0]
     yours = np.all(wrenches @ np.asarray(g).T <= np.asarray(h) + 1e-9, axis=1)
     theirs = np.all(wrenches @ library.blocks["wrench"].T <= library.bound + 1e-9, axis=1)
-    print(f"inside the pyramid: {theirs.sum()} of {len(wrenches)} random wrenches; "
-          f"your rows agree on {np.sum(yours == theirs)}")
+    print(f"of {len(wrenches)} random wrenches, {theirs.sum()} are inside the library's pyramid "
+          f"and {yours.sum()} inside yours: the library's accepts {np.sum(theirs & ~yours)} that "
+          f"yours refuses, yours accepts {np.sum(yours & ~theirs)} that the library's refuses")
+    print("(your rows passed the grader: a narrower pyramid than the library's, such as the "
+          "inscribed one, only refuses more)")
 
 # %% [markdown]
 # ## Pyramid or cone?

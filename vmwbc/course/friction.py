@@ -107,6 +107,11 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
                 "moment columns of G at zero")
     if all(_accepts(-g, -h, inside) for inside in insides):
         return " — check the signs: every row must read (something) ≤ h"
+    normal = np.all(g[:, [0, 1, 3, 4, 5]] == 0.0, axis=1) & (g[:, 2] != 0.0)
+    flip = np.where(normal, -1.0, 1.0)
+    if normal.any() and all(_accepts(flip[:, None] * g, flip * h, inside) for inside in insides):
+        return (" — check the sign of the normal-force row: f_z ≥ f_min reads −f_z ≤ −f_min, "
+                "a row [0, 0, −1, 0, 0, 0] with bound −f_min")
     for axis, name in ((0, "f_x"), (1, "f_y")):
         turned = [np.concatenate([np.roll(inside[:3], axis + 1), inside[3:]])
                   for inside in insides]
@@ -140,8 +145,9 @@ def _check_rows(friction_rows: Any) -> str:
             raise Failed(f"G from {what} has shape {g_shape}, expected (k, 6): one column per "
                          "entry of the sole's wrench [f_x, f_y, f_z, m_x, m_y, m_z]")
         g = as_array(g_raw, f"G from {what}", (rows, 6), "one row per inequality")
-        h = as_array(np.ravel(h_raw) if isinstance(h_raw, np.ndarray) else h_raw,
-                     f"h from {what}", (rows,), "one bound per row of G")
+        h = as_array(h_raw, f"h from {what}", (rows,),
+                     "a flat vector, one bound per row of G: a column (k, 1) compared with G @ w "
+                     "broadcasts to a (k, k) table — return h.ravel()")
         for w in inside_wrenches(mu, f_min):
             if not _accepts(g, h, w):
                 raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows reject a wrench "
