@@ -70,6 +70,8 @@ SLIPS = {
     "largest variance over all DoF and all times, not per instant":
         lambda c: (1.0 - _scaled(c.variance, c.variance.max(axis=1, keepdims=True), c.clamp))
         / c.beta,
+    "use the beta argument: the weights are (1 − V̄)/β with the β given":
+        lambda c: variance_to_weights(c.variance, 1.0, c.clamp),
     "the clamp is the max_scaled_variance argument, not a fixed 0.99":
         lambda c: (1.0 - _scaled(c.variance, c.variance.max(), 0.99)) / c.beta,
     "clamp the scaled variance V̄ at max_scaled_variance so that no weight vanishes":
@@ -79,6 +81,10 @@ SLIPS = {
                              1.0 - c.clamp),
     "normalise the variance by its largest value first (eq. 5), then clamp":
         lambda c: (1.0 - np.minimum(c.variance, c.clamp)) / c.beta,
+    "a variance that is zero everywhere leaves nothing uncertain: V̄ = 0, so every weight is "
+    "1/β, not the clamp's (1 − clamp)/β":
+        lambda c: variance_to_weights(c.variance, c.beta, c.clamp) if c.variance.max() > 0
+        else np.full(c.variance.shape, (1.0 - c.clamp) / c.beta),
 }
 
 
@@ -86,7 +92,13 @@ def _weights_of(weights: Any, case: WeightCase) -> np.ndarray:
     """The student's weights on one case, checked for shape and finiteness."""
     what = f"weights(variance, beta={case.beta:g}, max_scaled_variance={case.clamp:g}) on " \
            f"{case.name}"
-    raw = call(weights, what, case.variance.copy(), case.beta, case.clamp)
+    given = case.variance.copy()
+    raw = call(weights, what, given, case.beta, case.clamp)
+    if not np.array_equal(given, case.variance):
+        raise Failed(f"on {case.name} your function changed the variance it was given: it must "
+                     "leave its input as it is — `variance /= ...` or `np.minimum(v, c, out=v)` "
+                     "on `v = np.asarray(variance)` writes into the caller's array; compute a new "
+                     "one instead, `scaled = variance / variance.max()`")
     if case.variance.max() == 0 and not np.all(np.isfinite(np.asarray(raw, dtype=float))):
         raise Failed(f"on {case.name} the weights contain NaN or inf: a trajectory that never "
                      "varies has max(V) = 0, do not divide by it — every weight is 1/β")
