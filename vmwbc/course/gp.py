@@ -54,6 +54,8 @@ KERNEL_SLIPS = {
         lambda c: np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
     "the kernel's height is σ_k² itself, not σ_k (do not take a square root)":
         lambda c: np.sqrt(c.sigma2) * np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
+    "the kernel's height is σ_k² itself, the sigma2 argument: do not square it again":
+        lambda c: c.sigma2**2 * np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
     "the exponent must be negative: the kernel falls as m moves away from c_i":
         lambda c: c.sigma2 * np.exp(_squared_distance(c) / (2.0 * c.length**2)),
     "the distance must be squared: (m − c_i)², not |m − c_i|":
@@ -144,6 +146,14 @@ VARIANCE_SLIPS = {
         lambda c: waypoint_variance(c.path, c.samples, alpha_l=c.samples.size**2 / c.alpha_l),
     "use the alpha_l argument: l_k = N_λ / α_l with the α_l given, not a fixed 10":
         lambda c: waypoint_variance(c.path, c.samples, alpha_l=10.0),
+    "l_k = N_λ / α_l (eq. 13) with N_λ the number of waypoints, len(waypoint_samples), not "
+    "N_λ − 1": lambda c: waypoint_variance(
+        c.path, c.samples, alpha_l=c.alpha_l * c.samples.size / (c.samples.size - 1)),
+    "each DoF has its own σ_k², the variance of its own column of the path (eq. 12: "
+    "np.var(path, axis=0, ddof=1)), not one σ² over every DoF":
+        lambda c: _unit_variance(c) * np.var(c.path, ddof=1),
+    "the kernel inside the variance is eq. 7's, exp(−(m − c_i)² / (2 l_k²)): the ½ is missing":
+        lambda c: waypoint_variance(c.path, c.samples, alpha_l=c.alpha_l * np.sqrt(2.0)),
 }
 
 
