@@ -9,6 +9,7 @@ fixed seed: no robot needed) at instants where the weights differ.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -53,15 +54,28 @@ def example_state(seed: int = 0, nv: int = 9) -> DynamicsState:
                          com=np.zeros(3), com_velocity=np.zeros(3))
 
 
-#: (task parameters β, K_p, K_d; state seed; t) of the checks: two tasks, instants during a
-#: segment, at the middle waypoint and in the second segment.
+#: (task parameters β, K_p, K_d; state seed; t) of the checks: three tasks, whose gains all
+#: differ (a gain fixed to any constant is caught), at instants during a segment, at the middle
+#: waypoint and in the second segment.
 CASES = (((1.0, 40.0, 12.6), 0, 0.6), ((1.0, 40.0, 12.6), 1, 1.5),
-         ((2.5, 25.0, 7.0), 2, 2.2), ((2.5, 25.0, 7.0), 3, 0.9))
-#: One control period: a reference or weights sampled this much after ``t`` (late) or before it
-#: (early) are looked for, and named.
-LATE = 0.005
-#: Each off-by-one-step sampling the grader names, by its offset from ``t``.
-OFF_BY_ONE_STEP = {LATE: "one step later, at t + 5 ms", -LATE: "one step earlier, at t − 5 ms"}
+         ((2.5, 25.0, 7.0), 2, 2.2), ((2.5, 25.0, 7.0), 3, 0.9), ((0.5, 60.0, 9.0), 4, 1.2))
+#: The time offsets, s, at which a reference or weights sampled away from ``t`` are looked for
+#: and named: every whole millisecond up to 0.2 s either side (a control period is 5 ms).
+OFFSETS = np.array([k for k in range(-200, 201) if k != 0]) * 1e-3
+
+
+def off_by(offset: float) -> str:
+    """An offset from ``t`` in words: '10 ms later, at t + 10 ms'."""
+    ms = round(abs(offset) * 1e3)
+    return f"{ms} ms later, at t + {ms} ms" if offset > 0 else f"{ms} ms earlier, at t − {ms} ms"
+
+
+def time_offset(got: np.ndarray, at: Callable[[float], np.ndarray], t: float) -> float | None:
+    """The first of :data:`OFFSETS` d at which ``at(t + d)`` is ``got``, None if none is."""
+    for offset in OFFSETS:
+        if np.allclose(got, at(t + offset), rtol=1e-6, atol=1e-9):
+            return float(offset)
+    return None
 
 
 def _split(result: Any, what: str) -> tuple[Any, Any, Any]:
@@ -98,18 +112,37 @@ def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsSt
             ff + kp * error + kd * desired.velocity - drift,
         "K_p multiplies the position error and K_d its rate, not the other way round":
             ff + kd * error + kp * error_rate - drift,
-        "use the task's own gains task.kp and task.kd (this task's are not 40 and 12.6)":
-            ff + 40.0 * error + 12.6 * error_rate - drift,
+        "the sign of ε is flipped: ε = r_des − p (desired minus measured), like ε̇ = ṙ_des − J_p q̇":
+            ff - kp * error + kd * error_rate - drift,
     }
-    for offset, when in OFF_BY_ONE_STEP.items():
-        off = task.reference(t + offset)
-        slips[f"sample the reference at t itself (task.reference(t)), not {when}"] = (
-            off.acceleration + kp * (off.position - frame.placement.translation)
-            + kd * (off.velocity - frame.velocity_world[:3]) - drift)
     for hint, value in slips.items():
         if np.allclose(got, value, rtol=1e-6, atol=1e-9):
             return f" — {hint}"
-    return ""
+
+    def target_at(when: float) -> np.ndarray:
+        off = task.reference(when)
+        return (off.acceleration + kp * (off.position - frame.placement.translation)
+                + kd * (off.velocity - frame.velocity_world[:3]) - drift)
+
+    offset = time_offset(got, target_at, t)
+    if offset is not None:
+        return f" — sample the reference at t itself (task.reference(t)), not {off_by(offset)}"
+    return _gain_diagnosis(got - ff + drift, error, error_rate, kp, kd)
+
+
+def _gain_diagnosis(feedback: np.ndarray, error: np.ndarray, error_rate: np.ndarray, kp: float,
+                    kd: float) -> str:
+    """The gains the student's feedback ``K_p ε + K_d ε̇`` acts with, if it is of that form with
+    other gains than the task's (three equations, two unknowns: a fit is no accident)."""
+    basis = np.column_stack([error, error_rate])
+    (kp_used, kd_used), *_ = np.linalg.lstsq(basis, feedback, rcond=None)
+    if not np.allclose(basis @ [kp_used, kd_used], feedback, rtol=1e-6, atol=1e-9):
+        return ""
+    own = f"use the task's own gains task.kp = {kp:g} and task.kd = {kd:g}"
+    if np.isclose(kp_used, kp) and np.isclose(kd_used, 2.0 * np.sqrt(kp)):
+        return (f" — K_d = 2√K_p is critical damping, but the task has its own: {own} (yours "
+                f"acts with K_d = {kd_used:.4g})")
+    return f" — {own} (yours acts with K_p = {kp_used:.4g}, K_d = {kd_used:.4g})"
 
 
 def _check_term(term: Any) -> str:
@@ -141,16 +174,16 @@ def _check_term(term: Any) -> str:
                 hint = " — w is the diagonal of W itself, not its square root"
             elif np.allclose(w, np.full(3, 1.0 / task.weighting.beta)):
                 hint = " — these are the static weights 1/β: use the variable ones, task.weights(t)"
-            for offset, when in OFF_BY_ONE_STEP.items():
-                if not hint and np.allclose(w, task.weights(t + offset)):
-                    hint = f" — take the weights at t itself, task.weights(t), not {when}"
+            offset = None if hint else time_offset(w, task.weights, t)
+            if offset is not None:
+                hint = f" — take the weights at t itself, task.weights(t), not {off_by(offset)}"
             raise Failed(f"at t = {t:g} s the weights are {fmt(w)}, expected task.weights(t) = "
                          f"{fmt(expected_w)}{hint}")
         if not np.allclose(b, reference.target, rtol=1e-6, atol=1e-9):
             raise Failed(f"at t = {t:g} s the target b is {fmt(b)}, expected "
                          f"{fmt(reference.target)}" + _target_diagnosis(b, task, state, t))
     return ("A = J_p, b = ξ* − J̇q̇ with ξ* = r̈_des + K_p ε + K_d ε̇, w = task.weights(t): "
-            f"the same term as HandPositionTask.term on {len(CASES)} states of 2 tasks")
+            f"the same term as HandPositionTask.term on {len(CASES)} states of 3 tasks")
 
 
 def grade_task_term(answer: Any) -> Feedback:
