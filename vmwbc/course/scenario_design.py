@@ -19,6 +19,7 @@ student sees what to change in the next try.
 from __future__ import annotations
 
 import io
+import re
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -38,6 +39,10 @@ from vmwbc.views.figures import static_vs_variable_figure
 EXERCISE = "Exercise 5"
 #: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).
 MAX_DURATION = 8.0
+#: The shortest reach a design may ask of a hand, m: its goal at least this far from where the
+#: hand starts, so that the exercise's reach is one (a goal a few goal margins away is as good
+#: as reached before the hand has moved).
+MIN_REACH = 0.10
 #: The paper's settings (§III), which a design must keep: the 3.0 cm goal margin, the 0.99
 #: clamp of eq. 6, and the control rate the scenarios were designed at.
 PAPER_SETTINGS = {"goal_margin": 0.03, "max_scaled_variance": 0.99, "control_rate": 200.0}
@@ -68,7 +73,30 @@ kp = 40.0
 kd = 12.6
 '''
 
+#: The keys a table of a scenario may leave out, by the table's place ('tasks.*.': any hand):
+#: the loader's 'unknown key' message lists only the keys it has read, so a missing optional key
+#: such as ``via``, which the handout recommends, would not be named there.
+OPTIONAL_KEYS = {"": ("claims",), "balance.": ("torso_weight",),
+                 "tasks.*.": ("alpha_l", "profile", "via")}
+UNKNOWN_KEY = re.compile(r"(?P<table>(?:\w+\.)*)(?P<key>\w+): got an unknown key, expected only "
+                         r"(?P<keys>.*)$")
+
 Metrics = dict[str, Any]
+
+
+def every_accepted_key(message: str) -> str:
+    """The loader's 'unknown key' ``message`` with every key its table accepts, the optional
+    ones too (marked so); any other message as it is."""
+    found = UNKNOWN_KEY.search(message)
+    if found is None:
+        return message
+    table = found["table"]
+    place = "tasks.*." if table.startswith("tasks.") and table.count(".") == 2 else table
+    read = [key for key in found["keys"].split(", ") if key != "no keys"]
+    optional = [key for key in OPTIONAL_KEYS.get(place, ()) if key not in read]
+    keys = sorted([*read, *(f"{key} (optional)" for key in optional)])
+    return (f"{message[:found.start()]}{table}{found['key']}: got an unknown key, expected one of "
+            f"{', '.join(keys)}")
 
 
 @dataclass(frozen=True)
@@ -178,7 +206,7 @@ def grade_scenario(answer: Any, run: Runner = simulate) -> Feedback:
         try:
             scenario = load_scenario(str(path))
         except ScenarioError as error:
-            text = str(error).replace(str(path), "your scenario")
+            text = every_accepted_key(str(error).replace(str(path), "your scenario"))
             return not_yet(EXERCISE, f"the scenario cannot be read — {text}")
     for key, value in PAPER_SETTINGS.items():
         if getattr(scenario, key) != value:
@@ -201,7 +229,16 @@ def grade_scenario(answer: Any, run: Runner = simulate) -> Feedback:
                                      f"one control step ({1 / scenario.control_rate:g} s): "
                                      "nothing was run")
     static, variable = (runs[weights].metrics for weights in ("static", "variable"))
-    if succeeded(static):
+    start = {hand: float(distance[0])
+             for hand, distance in runs["variable"].series.distance_to_goal.items()}
+    near = [hand for hand, distance in start.items() if distance < MIN_REACH]
+    if near:
+        hand = near[0]
+        verdict = not_yet(EXERCISE, f"the {hand.split('_')[0]} hand's goal is "
+                                    f"{100 * start[hand]:.1f} cm from the start: keep every goal "
+                                    f"at least {100 * MIN_REACH:g} cm from where its hand starts,"
+                                    " so that the hand has somewhere to go")
+    elif succeeded(static):
         verdict = not_yet(EXERCISE, "static weights already succeed: the tasks do not conflict "
                                     "— make the path between the waypoints demand what the "
                                     "robot cannot give")
