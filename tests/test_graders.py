@@ -50,6 +50,7 @@ KERNEL_WRONG = {
     "/l": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / ell), "2 l_k², not l_k"),
     "no σ²": (lambda m, c, s2, ell: kernel(m, c, 1.0, ell), "multiplied by σ_k²"),
     "√σ²": (lambda m, c, s2, ell: kernel(m, c, np.sqrt(s2), ell), "not σ_k"),
+    "σ² squared": (lambda m, c, s2, ell: kernel(m, c, s2**2, ell), "do not square it again"),
     "positive exponent": (lambda m, c, s2, ell: s2 * np.exp(_d2(m, c) / (2 * ell**2)),
                           "must be negative"),
     "|m − c|": (lambda m, c, s2, ell: s2 * np.exp(-np.sqrt(_d2(m, c)) / (2 * ell**2)),
@@ -77,6 +78,21 @@ def variance(path, samples, alpha_l=10.0, ddof=1, length_of=None, unit=False, fi
     return np.maximum(1.0 - explained, 0.0)[:, None] * sigma2[None, :]
 
 
+def _variance_without_half(path, samples, alpha_l):
+    # the right variance but for the kernel exp(−d² / l²), written out as a student would
+    path = np.asarray(path, dtype=float)
+    n = len(samples)
+    centers, length = np.arange(1.0, n + 1.0), n / alpha_l
+    m = np.interp(np.arange(len(path)), samples, centers)
+
+    def k(x, y):
+        return np.exp(-(x[:, None] - y[None, :]) ** 2 / length**2)
+
+    k_star = k(m, centers)
+    explained = np.sum(k_star * np.linalg.solve(k(centers, centers), k_star.T).T, axis=1)
+    return np.maximum(1.0 - explained, 0.0)[:, None] * np.var(path, axis=0, ddof=1)[None, :]
+
+
 VARIANCE_RIGHT = {
     "the formula": variance,
     "lists": lambda p, s, a=10.0: variance(p, s, a).tolist(),
@@ -89,6 +105,12 @@ VARIANCE_WRONG = {
     "N_r denominator": (lambda p, s, a=10.0: variance(p, s, a, ddof=0), "N_r − 1 denominator"),
     "l = α/N": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: a / n),
                 "l_k = N_λ / α_l"),
+    "l = (N − 1)/α": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: (n - 1) / a),
+                      "not N_λ − 1"),
+    "one σ² for every DoF": (lambda p, s, a=10.0: variance(p, s, a, unit=True)
+                             * np.var(p, ddof=1), "its own σ_k²", "not one σ² over every DoF"),
+    "no ½ in the variance's kernel": (lambda p, s, a=10.0: _variance_without_half(p, s, a),
+                                      "the ½ is missing"),
     "unit kernel only": (lambda p, s, a=10.0: variance(p, s, a, unit=True),
                          "multiply the unit-kernel"),
     "centres off by one": (lambda p, s, a=10.0: variance(p, s, a, first_centre=0.0),
@@ -129,6 +151,15 @@ def _first_two_axes(v, b, c=0.99):
     return (1 - np.minimum(v / np.maximum(top, 1e-300), c)) / b
 
 
+def _in_place(v, b, c=0.99):
+    # right weights, but the caller's variance is scaled and clamped in place
+    v = np.asarray(v)
+    if v.max() > 0:
+        v /= v.max()
+    np.minimum(v, c, out=v)
+    return (1 - v) / b
+
+
 def _per(v, axis):
     v = np.asarray(v, dtype=float)
     return np.maximum(v.max(axis=axis, keepdims=True), 1e-300)
@@ -148,6 +179,7 @@ WEIGHTS_WRONG = {
                 "each DoF seems normalised", "one scalar"),
     "per instant": (lambda v, b, c=0.99: (1 - np.minimum(v / _per(v, 1), c)) / b,
                     "each instant seems normalised", "one scalar"),
+    "β ignored": (lambda v, b, c=0.99: weights(v, 1.0, c), "use the beta argument"),
     "the clamp ignored": (lambda v, b, c=0.99: weights(v, b, 0.99),
                           "the clamp is the max_scaled_variance argument"),
     "no clamp": (lambda v, b, c=0.99: (1 - _scaled(v, np.inf)) / b, "clamp the scaled variance"),
@@ -157,6 +189,12 @@ WEIGHTS_WRONG = {
     "NaN without variance": (lambda v, b, c=0.99: (1 - np.minimum(v / v.max(), c)) / b,
                              "never varies"),
     "flattened": (lambda v, b, c=0.99: weights(v, b, c).ravel(), "wrong shape"),
+    "a constant variance mapped to the clamp": (
+        lambda v, b, c=0.99: weights(v, b, c) if np.max(v) > 0 else np.full(np.shape(v),
+                                                                             (1 - c) / b),
+        "zero everywhere", "every weight is 1/β"),
+    "the input overwritten": (lambda v, b, c=0.99: _in_place(v, b, c),
+                              "changed the variance it was given"),
     "two dimensions unpacked": (lambda v, b, c=0.99: _two_dimensional(v, b, c), "shape (3,)",
                                 "assumes two dimensions"),
     "the maximum over the first two axes": (lambda v, b, c=0.99: _first_two_axes(v, b, c),
@@ -166,13 +204,15 @@ WEIGHTS_WRONG = {
 # --- Exercise 3: the task term ---------------------------------------------------------------
 
 
-def term(task, state, t, *, late=0.0, gains=None, change=lambda parts: None):
+def term(task, state, t, *, late=0.0, weights_late=None, gains=None,
+         change=lambda parts: None):
     frame = state.frames[task.frame]
     desired = task.reference(t + late)
-    kp, kd = (task.kp, task.kd) if gains is None else gains
+    kp, kd = (task.kp, task.kd) if gains is None else gains(task)
     parts = {"ff": desired.acceleration, "e": desired.position - frame.placement.translation,
              "de": desired.velocity - frame.velocity_world[:3], "drift": frame.drift_world[:3],
-             "J": frame.jacobian_world[:3], "w": task.weights(t + late), "kp": kp, "kd": kd}
+             "J": frame.jacobian_world[:3], "kp": kp, "kd": kd,
+             "w": task.weights(t + (late if weights_late is None else weights_late))}
     change(parts)
     xi = parts["ff"] + parts["kp"] * parts["e"] + parts["kd"] * parts["de"]
     return parts["J"], xi - parts["drift"], parts["w"]
@@ -201,11 +241,26 @@ TERM_WRONG = {
                        "feedforward"),
     "no damping": (lambda k, s, t: term(k, s, t, change=_set(kd=lambda p: 0.0)),
                    "damping term"),
-    "gains swapped": (lambda k, s, t: term(k, s, t, gains=(k.kd, k.kp)), "other way round"),
-    "the gains hard-coded": (lambda k, s, t: term(k, s, t, gains=(40.0, 12.6)),
-                             "the task's own gains"),
+    "gains swapped": (lambda k, s, t: term(k, s, t, gains=lambda k: (k.kd, k.kp)),
+                      "other way round"),
+    "the gains hard-coded": (lambda k, s, t: term(k, s, t, gains=lambda k: (40.0, 12.6)),
+                             "the task's own gains", "K_p = 40, K_d = 12.6"),
+    "K_p fixed": (lambda k, s, t: term(k, s, t, gains=lambda k: (100.0, k.kd)),
+                  "the task's own gains", "K_p = 100"),
+    "K_d fixed": (lambda k, s, t: term(k, s, t, gains=lambda k: (k.kp, 12.6)),
+                  "the task's own gains", "K_d = 12.6"),
+    "K_d = 2√K_p": (lambda k, s, t: term(k, s, t, gains=lambda k: (k.kp, 2 * np.sqrt(k.kp))),
+                    "critical damping", "task.kd = 12.6"),
+    "the sign of ε flipped": (lambda k, s, t: term(k, s, t, change=_set(e=lambda p: -p["e"])),
+                              "the sign of ε is flipped"),
     "one step late": (lambda k, s, t: term(k, s, t, late=0.005), "at t itself", "t + 5 ms"),
     "one step early": (lambda k, s, t: term(k, s, t, late=-0.005), "at t itself", "t − 5 ms"),
+    "the reference 10 ms late": (lambda k, s, t: term(k, s, t, late=0.01, weights_late=0.0),
+                                 "task.reference(t)", "10 ms later, at t + 10 ms"),
+    "the reference 10 ms early": (lambda k, s, t: term(k, s, t, late=-0.01, weights_late=0.0),
+                                  "task.reference(t)", "10 ms earlier, at t − 10 ms"),
+    "the weights 10 ms late": (lambda k, s, t: term(k, s, t, weights_late=0.01),
+                               "task.weights(t)", "10 ms later, at t + 10 ms"),
     "weights squared": (lambda k, s, t: term(k, s, t, change=_set(w=lambda p: p["w"] ** 2)),
                         "enter once"),
     "static weights": (lambda k, s, t: term(k, s, t, change=_set(
@@ -236,6 +291,15 @@ def _widen_x(rows, mu, factor):
     return g, h
 
 
+def _flip_normal_row(rows):
+    # f_z ≤ −f_min instead of f_z ≥ f_min: the row of f_z alone multiplied by −1, not its bound
+    g, h = rows
+    g = g.copy()
+    normal = np.flatnonzero(np.all(g[:, [0, 1, 3, 4, 5]] == 0, axis=1))
+    g[normal] *= -1
+    return g, h
+
+
 def friction_rows(mu, f_min):
     rows = friction_cones(1, mu, f_min)
     return rows.blocks["wrench"], rows.bound
@@ -262,6 +326,10 @@ FRICTION_WRONG = {
     "three columns": (lambda mu, f: (friction_rows(mu, f)[0][:, :3], friction_rows(mu, f)[1]),
                       "expected (k, 6)"),
     "G alone": (lambda mu, f: friction_rows(mu, f)[0], "expected two values"),
+    "the normal-force row flipped": (lambda mu, f: _flip_normal_row(friction_rows(mu, f)),
+                                     "the sign of the normal-force row"),
+    "h a column": (lambda mu, f: (friction_rows(mu, f)[0], friction_rows(mu, f)[1][:, None]),
+                   "h from", "(5, 1), expected (5,)", "h.ravel()"),
     "too strict (μ/4)": (lambda mu, f: friction_rows(mu / 4.0, f), "too narrow", "0.125 f_z"),
     "the normal along x": (lambda mu, f: (friction_rows(mu, f)[0][:, [2, 0, 1, 3, 4, 5]],
                                           friction_rows(mu, f)[1]), "normal is f_x"),
@@ -278,6 +346,12 @@ def trade_off(beta, a, b, w):
     return (a / beta + w * b) / (1.0 / beta + w)
 
 
+def _lstsq(beta, a, b, w):
+    # the handout's way, whose natural result is x of shape (1,), not a float
+    root = np.sqrt([1.0 / beta, w])
+    return np.linalg.lstsq(root[:, None] * np.ones((2, 1)), root * [a, b], rcond=None)[0]
+
+
 BOUNDS_RIGHT = {
     "the formula": lambda b, c=0.99: ((1 - c) / b, 1 / b),
     "a list": lambda b, c=0.99: [(1 - c) / b, 1 / b],
@@ -291,11 +365,14 @@ BOUNDS_WRONG = {
     "the floor not divided by β": (lambda b, c=0.99: (1 - c, 1 / b), "divide it by β too"),
     "clamp/β": (lambda b, c=0.99: (c / b, 1 / b), "not clamp/β"),
     "one number": (lambda b, c=0.99: 1 / b, "expected two numbers"),
+    "largest = 1": (lambda b, c=0.99: ((1 - c) / b, 1.0), "the largest weight is 1/β", "not 1"),
 }
 TRADE_RIGHT = {
     "the formula": trade_off,
     "the share": lambda beta, a, b, w: b + (a - b) / (1.0 + beta * w),
     "a 1-element array": lambda beta, a, b, w: np.array([trade_off(beta, a, b, w)]),
+    "np.linalg.lstsq(...)[0], shape (1,)": lambda beta, a, b, w: _lstsq(beta, a, b, w),
+    "a nested list [[x*]]": lambda beta, a, b, w: [[trade_off(beta, a, b, w)]],
 }
 TRADE_WRONG = {
     "β multiplies": (lambda beta, a, b, w: trade_off(1 / beta, a, b, w), "β must divide"),
@@ -311,6 +388,8 @@ TRADE_WRONG = {
     "weights swapped": (lambda beta, a, b, w: (w * a + b / beta) / (1 / beta + w),
                         "its own task's weight"),
     "two numbers": (lambda beta, a, b, w: np.array([1.0, 2.0]), "expected one number"),
+    "a sign flipped": (lambda beta, a, b, w: (a / beta - w * b) / (1 / beta + w),
+                       "check the signs"),
 }
 
 CATALOGUE = {
@@ -405,6 +484,26 @@ def test_the_scenario_grader_keeps_the_papers_settings(key, value):
     assert not feedback.passed and f"keep the paper's {key}" in feedback.message, feedback
 
 
+def test_the_unknown_key_message_names_every_key_a_hand_accepts():
+    hand = "kd = 12.6\n"
+    feedback = grade_scenario(TEMPLATE.replace(hand, f"{hand}gain = 3.0\n"), run=_never)
+    assert not feedback.passed, feedback
+    assert ("tasks.right_hand.gain: got an unknown key, expected one of alpha_l (optional), beta, "
+            "kd, kp, profile (optional), times, via (optional), waypoints") in feedback.message, \
+        feedback
+
+
+@pytest.mark.parametrize(("line", "value"), [("kd = 12.6\n", 'profile = "stop"'),
+                                             ("kd = 12.6\n", "alpha_l = 5.0"),
+                                             ("kd = 12.6\n", "via = [[0.3, -0.3, 0.65]]"),
+                                             ("posture_kp = 10.0\n", "torso_weight = 0.5")])
+def test_every_optional_key_the_message_names_is_read(line, value):
+    feedback = grade_scenario(TEMPLATE.replace(line, f"{line}{value}\n"),
+                              run=_runner(static=_run(0.2, 1.0, 0.1, 1.0),
+                                          variable=_run(0.01, 1.2, 0.1, 1.0))[0])
+    assert feedback.passed, feedback
+
+
 def test_a_goal_reached_at_the_start_is_no_reach():
     run, _ = _runner(static=_run(0.2, 1.0, 0.1, 1.0), variable=_run(0.01, 0.0, 0.1, 1.0))
     feedback = grade_scenario(TEMPLATE, run=run)
@@ -415,6 +514,13 @@ def test_a_goal_reached_at_the_start_is_no_reach():
     reached_at = variable.metrics["tasks"]["right_hand"]["reached_at_s"]
     assert feedback.passed and f"reached its goal at {reached_at:.1f} s (closest 1.0 cm at " \
         "1.2 s" in feedback.message, feedback
+
+
+def test_a_goal_near_the_start_is_no_reach():
+    static, variable = _run(0.2, 1.0, 0.1, 1.0, start=0.3), _run(0.01, 1.2, 0.1, 1.0, start=0.06)
+    feedback = grade_scenario(TEMPLATE, run=_runner(static=static, variable=variable)[0])
+    assert not feedback.passed and "goal is 6.0 cm from the start" in feedback.message, feedback
+    assert "at least 10 cm" in feedback.message and "- variable weights: " in feedback.message
 
 
 def test_the_scenario_grader_judges_the_balance():
@@ -518,6 +624,14 @@ def test_the_scenario_figure_draws_the_series_it_is_given():
             np.testing.assert_allclose(drawn[key].get_ydata(), values)
     assert drawn[(ax_d, "goal margin")].get_ydata()[0] == 100 * GOAL_MARGIN
     plt.close(figure)
+
+
+def test_the_closed_loop_refuses_weights_that_overwrite_their_input_before_it_runs():
+    from vmwbc.course import grade_closed_loop
+
+    feedback = grade_closed_loop((_in_place, term))   # refused by exercise 2's checks: no run
+    assert not feedback.passed and "changed the variance it was given" in feedback.message, \
+        feedback
 
 
 def test_the_closed_loop_names_the_half_of_the_pair_that_is_not_a_function():
