@@ -111,20 +111,20 @@ trade_off_feedback
 betas = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0])
 
 
-def share(beta):
+def hand_share(beta):
     """The hand's share s for a = 1, b = 0 (there x* is s), as a plain number: `.item()` also
     unwraps a 1-element array such as `np.linalg.lstsq(...)[0]`."""
     return np.asarray(answer(beta, 1.0, 0.0, 1.0), dtype=float).item()
 
 
 if trade_off_feedback.passed:
-    shares = np.array([share(b) for b in betas])
+    shares = np.array([hand_share(b) for b in betas])
     for beta, share in zip(betas, shares, strict=True):
         print(f"β = {beta:6.1f}: hand weight {1 / beta:7.3f}, the hand gets {share:.3f} "
               "of the conflict")
     fig, ax = plt.subplots(figsize=(6, 3))
     grid = np.geomspace(0.05, 200.0, 100)
-    ax.semilogx(grid, [share(b) for b in grid])
+    ax.semilogx(grid, [hand_share(b) for b in grid])
     ax.semilogx(betas, shares, "ko")
     ax.set(xlabel="β", ylabel="hand's share of the conflict", ylim=(0, 1))
     plt.show()
