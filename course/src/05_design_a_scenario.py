@@ -32,9 +32,10 @@
 # happen *between* waypoints, and the waypoints themselves (the goal above all) must stay easy. A
 # hand segment can be bent into a sweep by a control point, `via = [[x, y, z]]`, one per segment:
 # the path bulges toward it without passing through it, and its apex is not a waypoint. With
-# `cop_limits = false` the robot can really topple. Keep the run short: the grader refuses a
-# scenario longer than 8 s (its longest `times` plus `extra_time`), and each run costs about as
-# much wall time as it simulates.
+# `cop_limits = false` the robot can really topple. Keep each goal at least 10 cm from where its
+# hand starts: a goal nearer is reached before the hand has moved, and the grader refuses it. Keep
+# the run short: the grader refuses a scenario longer than 8 s (its longest `times` plus
+# `extra_time`), and each run costs about as much wall time as it simulates.
 
 # %%
 from vmwbc.course import grade_scenario
