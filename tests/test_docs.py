@@ -16,8 +16,6 @@ import importlib
 import json
 import os
 import pkgutil
-import signal
-import socket
 import subprocess
 import sys
 import time
@@ -27,6 +25,7 @@ from urllib.parse import urlparse
 
 import pytest
 from bs4 import BeautifulSoup
+from owned_processes import end_owned, free_port, start_owned, wait_for_port
 
 import vmwbc
 
@@ -155,34 +154,18 @@ def test_the_api_reference_documents_every_public_name(site: Path) -> None:
 
 # ---- in a browser ------------------------------------------------------------------------------
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 @contextlib.contextmanager
 def served(folder: Path) -> Iterator[str]:
     """``folder`` served over HTTP on 127.0.0.1 by a server in its own process group, ended on
-    every way out."""
+    every way out (:mod:`owned_processes`)."""
     port = free_port()
-    server = subprocess.Popen(
-        [sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1",
-         "--directory", str(folder)],
-        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    server = start_owned([sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1",
+                          "--directory", str(folder)])
     try:
-        for _ in range(300):
-            assert server.poll() is None, f"the server exited with code {server.returncode}"
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
-                break
-            except OSError:
-                time.sleep(0.1)
+        wait_for_port(port, server)
         yield f"http://127.0.0.1:{port}"
     finally:
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(server.pid, signal.SIGTERM)
-        server.wait(timeout=30)
+        end_owned(server)
 
 
 UNAVAILABLE = os.environ.get("VMWBC_BROWSER_UNAVAILABLE")
