@@ -26,6 +26,8 @@ SANITIZE = ROOT / "tests" / "nbval_sanitize.cfg"
 EXECUTED = sorted([*(f"notebooks/{path.name}" for path in ROOT.glob("notebooks/[0-9]*.ipynb")),
                    *(f"course/solutions/{path.name}" for path in
                      ROOT.glob("course/solutions/*.ipynb"))])
+#: The pages of docs/ that lessons and exercises link to, which the wheel carries with them.
+LINKED_PAGES = ("docs/conventions.md", "docs/studies.md")
 #: The lessons whose last cell shows ipywidgets sliders.
 SLIDERS = ["notebooks/01_gaussian_process_variance.ipynb", "notebooks/02_variance_to_weights.ipynb"]
 #: A limit for one lesson's pre-execution; each takes well under a minute on two cores.
@@ -36,7 +38,7 @@ def test_the_copy_holds_every_lesson_exercise_solution_and_linked_page(installed
     copied = {str(path.relative_to(installed.course)) for path in installed.course.rglob("*")
               if path.is_file()}
     wanted = {*EXECUTED, *(f"course/exercises/{path.name}" for path in
-                          ROOT.glob("course/exercises/*.ipynb")), "docs/conventions.md"}
+                          ROOT.glob("course/exercises/*.ipynb")), *LINKED_PAGES}
     assert copied == wanted
     for name in EXECUTED:
         assert (installed.course / name).read_bytes() == (ROOT / name).read_bytes(), name
