@@ -19,19 +19,22 @@
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-A (the scenario), §IV-A (its results) and Fig. 3.*
 #
 # Two hand tasks, each following a trajectory through a middle waypoint to a goal (6.4 s and
-# 6.1 s, as in §III-A), stand beside the waist-height task of §III-A (static weight 1), the CoP
-# balancing and posture tasks, and a task that keeps the torso upright. The two goals each need
-# the torso turned its own way, and it can turn only one way at a time: a **constrained configuration**
-# ([Conventions](../docs/conventions.md#designs), design (a)). §IV-A tells what happens: with static
-# weights $W = I/\beta$ the arms run to their limits and one hand misses; with variable weights
-# (eq. 6) the right hand's weight rises first, the robot gives its DoF to it, the left arm's
-# joints are pulled away from their limits, and both hands reach. This notebook checks each of
-# those sentences on the simulated iCub; section 6 shows why, here, the left arm's joints do not
-# leave their limits.
+# 6.1 s, as in §III-A), stand beside the waist-height task of §III-A (static weight 1), the
+# balancing task that keeps the CoP (centre of pressure: the point of the soles through which
+# the ground pushes back) inside the feet, a posture task, and a task that keeps the torso
+# upright. The two goals each need the torso turned its own way, and it can turn only one way at
+# a time: a **constrained configuration** ([Conventions](../docs/conventions.md#designs), design
+# (a)). §IV-A tells what happens: with static weights $W = I/\beta$ (β *divides* the weight, so a
+# larger β makes a task less important: [Conventions](../docs/conventions.md#beta-divides)) the
+# arms run to their limits and a hand misses (which one is your prediction below); with variable
+# weights (eq. 6) the right hand's weight rises first, the robot gives its DoF to it, the left
+# arm's joints are pulled away from their limits, and both hands reach. This notebook checks each
+# of those sentences on the simulated iCub; section 6 looks at the left arm's joints during the
+# runs.
 #
 # In this notebook you will:
 #
-# 1. load the scenario and read, from its file, why the incompatibility occurs;
+# 1. load the scenario and its waypoints;
 # 2. run it in full with static and with variable weights, each recorded for Rerun;
 # 3. draw the figure of Fig. 3(c): weights, errors, distances to goal, left-arm joints;
 # 4. watch both runs in the embedded Rerun viewer;
@@ -53,6 +56,7 @@ from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
+    load_posture,
     load_robot,
     load_scenario,
     recorded_runs,
@@ -63,11 +67,11 @@ from vmwbc import (
 from vmwbc.course import grade_prediction
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_move_away, reached
+from vmwbc.runs.runner import hand_tasks
 from vmwbc.studies.summaries import goal_grid_axes, zone_shares
 from vmwbc.views.claim_maps import claim_map_figure
 from vmwbc.views.joint_limits import limit_distances, limit_figure, limit_table, weight_rises
 from vmwbc.views.verdicts import Reasons, Verdicts, degrees
-from vmwbc.wbc.tasks.posture import PostureTask
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -90,15 +94,20 @@ scenario = load_scenario("constrained_configuration")
 print(scenario.describe())
 
 # %% [markdown]
-# The file's own comments say why the incompatibility occurs with these waypoints (they are
-# printed from the file, so they follow it when its waypoints change):
+# The file's comments are design notes (how these waypoints were chosen, and the designs tried
+# before them); this lesson does not rely on them, and reads everything it says from the runs.
+# What the lesson needs from the file is its data, printed above, and where the two goals lie
+# across the body's midline (y = 0, positive to the robot's left):
 
 # %%
-print(scenario.comments())
+for spec in scenario.hands:
+    side = "left" if spec.goal[1] > 0 else "right"
+    print(f"{spec.name}: goal {abs(spec.goal[1]) * 100:.0f} cm to the robot's {side} of the"
+          f" midline, at height z = {spec.goal[2]:.2f} m")
 
 # %% [markdown]
-# **Predict, then run.** Both hands weigh $1/\beta$ all along under static weights, and each goal
-# needs the torso turned its own way. Before running the next cells, write your answer: under
+# **Predict, then run.** Both hands weigh $1/\beta$ all along under static weights, and each
+# goal lies across the body from its hand. Before running the next cells, write your answer: under
 # static weights, which hands will miss their goals (stay farther than the goal margin)?
 
 # %%
@@ -145,8 +154,8 @@ grade_prediction(
 # ## 3. The figure of Fig. 3(c)
 #
 # `scenario_figure` draws both runs side by side (static left, variable right), one row per
-# quantity of Fig. 3(c): the hand tasks' weights per DoF (eq. 6), their errors $\varepsilon$ per
-# DoF, their distances to goal against the 3 cm margin, and the left arm's joints against their
+# quantity of Fig. 3(c): the hand tasks' weights per direction x, y, z of the hand task (eq. 6,
+# one diagonal entry of $W$ each), their errors $\varepsilon$ per direction, their distances to goal against the 3 cm margin, and the left arm's joints against their
 # limits (dotted). Left hand solid, right hand dashed.
 
 # %%
@@ -159,7 +168,8 @@ plt.show()
 #
 # `show_recordings` shows the two recordings side by side, static on the left and variable on the
 # right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
-# paths and variance tubes above, the time series below (pick one in the tabs). Drag a viewer's
+# paths and variance tubes (ellipsoids of one standard deviation of the trajectory's
+# variance per direction, along the path) above, the time series below (pick one in the tabs). Drag a viewer's
 # time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
 # machine: nothing comes from the network.
 #
@@ -208,8 +218,9 @@ def largest_yaw(run):
     return float(yaw[np.argmax(np.abs(yaw - yaw[0]))] - yaw[0])
 
 
-yaw = {spec.name: largest_yaw(run_scenario(replace(scenario, hands=(spec,)), "static"))
-       for spec in scenario.hands}
+alone = {spec.name: run_scenario(replace(scenario, hands=(spec,)), "static")
+         for spec in scenario.hands}
+yaw = {name: largest_yaw(run) for name, run in alone.items()}
 yaw["both hands"] = largest_yaw(runs["static"])
 for name, change in yaw.items():
     print(f"static, {name}: the torso yaw turns by up to {change:+.1f}°")
@@ -259,17 +270,21 @@ reasons.say("torso", f"The torso is not shared: with both hands its yaw turns by
 #
 # > The arm DoF attempt to compensate for this reduction in redundancy by moving to their limits, and forcing the robot into a constrained configuration. This is shown in the left arm DoF plots in Fig. 3(c).
 #
-# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` of `robot.position_lower` or `robot.position_upper`.
+# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (a tolerance, printed by the cell) of `robot.position_lower` or `robot.position_upper`. The sentence says the arm goes to its limits *to compensate* for the torso being shared: the cell also lists the joints at their limits when the left hand runs alone (the run of A2), and the verdict holds only if some joint is at its limit with both hands and not with the left hand alone.
 
 # %%
 for name, joint in static["joints"].items():
     print(f"static, {name}: {degrees(joint['final_limit_distance_deg'])}° from its nearer limit"
           f" at the end")
 pinned = joints_at_limit(static)
-print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned}")
-holds = bool(pinned)
+pinned_alone = joints_at_limit(alone["left_hand"].metrics)
+print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned} with both hands,"
+      f" {pinned_alone} with the left hand alone")
+holds = bool(set(pinned) - set(pinned_alone))
 verdicts.say("A3", holds,
-             instead='no left-arm joint ends at its limit.')
+             instead=("no left-arm joint ends at its limit with both hands, or the same joints end "
+                      "at their limits with the left hand alone: the limits are then the left "
+                      "hand's own reach, not a compensation for the shared torso."))
 
 # %% [markdown]
 # **A4**, §IV:
@@ -315,6 +330,21 @@ for spec in scenario.hands:
     holds &= bool(np.allclose(peaks, 1.0 / spec.beta, atol=1e-3) and w.min() < 1.0 / spec.beta)
 verdicts.say("A5", holds,
              instead='the weights do not peak at the waypoints.')
+lowest = {spec.name: float(run.hand_series(spec.name, "weights").min()) for spec in scenario.hands}
+largest = {task.name: task.trajectory.max_variance   # each path's largest variance, m²
+           for task in hand_tasks(scenario, robot, robot.standing_configuration(load_posture()),
+                                  "variable")}
+beta = scenario.hands[0].beta   # both hands have the same β (printed in section 1)
+expected = (1 - largest["right_hand"] / largest["left_hand"]) / beta   # eq. 6 at its lowest
+reasons.say("normaliser", f"The right hand's weight falls less low ({lowest['right_hand']:.3f} "
+            f"against {lowest['left_hand']:.3f}) because eq. 5 divides a trajectory's variance by "
+            "its maximum and vmwbc, as the authors' code did, takes one maximum for both hands "
+            "([one normaliser](../docs/conventions.md#one-normaliser)): the left hand's path "
+            f"sets it, largest variance {largest['left_hand']:.2e} m² against the right's "
+            f"{largest['right_hand']:.2e} m², so the right hand's scaled variance never exceeds "
+            f"their ratio and its weight never falls below (1 − ratio)/β = {expected:.3f}.",
+            holds=scenario.shared_normalizer and largest["left_hand"] > largest["right_hand"]
+            and abs(lowest["right_hand"] - expected) < 0.01)   # the run samples at 200 Hz
 
 # %% [markdown]
 # **B1**, §IV:
@@ -338,7 +368,7 @@ verdicts.say("B1", holds,
 #
 # > By looking at the left arm DoF plots in Fig. 3(c) we can see that the right hand task weight increases approximately 0.25s prior to the left hand weight.
 #
-# The instants each hand's weight *increases* back through half of $1/\beta$ (`weight_rises`: the weight of the DoF that falls lowest), read from the variable run's samples. (Its peaks at $1/\beta$ come at the waypoint times by construction, A5, so the gap between peaks is only the file's timing, printed too.) Take the right hand's last rise before it reaches its goal (or before the run ends): the left hand's weight should rise next only after it, and *approximately 0.25 s* later: we count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s.
+# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest), read from the variable run's samples. (Its peaks at $1/\beta$ come at the waypoint times by construction, A5, so the gap between peaks is only the file's timing, printed too.) Take the right hand's last rise before it reaches its goal (or before the run ends): a rise after the right hand has reached cannot be why it reached. The left hand's weight should rise next only after it, and *approximately 0.25 s* later: we count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s. The cell also prints the lead of every pair of rises, and how far apart the middle waypoints are, which the lead is not.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -358,6 +388,11 @@ if before:
           f" weight rises next {lead:.2f} s later" + ("" if after else " or later (the run ends)")
           + " (the paper: ≈ 0.25 s)")
     holds = 0.125 <= lead <= 0.5
+nexts = {r: min((a for a in rises["left_hand"] if a > r), default=None) for r in rises["right_hand"]}
+pairs = [f"{r:.2f} s → {a:.2f} s ({a - r:.2f} s)" for r, a in nexts.items() if a is not None]
+middles = {spec.name: float(spec.times[-2]) for spec in scenario.hands}
+print(f"every right-hand rise and the left hand's next: {'; '.join(pairs)}; the middle waypoints"
+      f" are {middles['left_hand'] - middles['right_hand']:.2f} s apart")
 verdicts.say("B2", holds,
              instead=("the right hand's weight does not rise about 0.25 s before the left's: the "
                       'printed lead says by how much it does.'))
@@ -371,11 +406,13 @@ verdicts.say("B2", holds,
 
 # %%
 n = min(len(runs["static"].samples), len(runs["variable"].samples))
+deviation = {}   # the largest difference between the runs, per left-arm joint, °
 for name in LEFT_ARM_JOINTS:
     k = FREE_FLYER_NQ + robot.joint_names.index(name)
     q_s = np.array([sample.q[k] for sample in runs["static"].samples[:n]])
     q_v = np.array([sample.q[k] for sample in runs["variable"].samples[:n]])
-    print(f"{name}: deviates up to {np.degrees(np.abs(q_v - q_s).max()):.1f}°;"
+    deviation[name] = float(np.degrees(np.abs(q_v - q_s).max()))
+    print(f"{name}: deviates up to {deviation[name]:.1f}°;"
           f" {degrees(static['joints'][name]['final_limit_distance_deg'])}° (static),"
           f" {degrees(variable['joints'][name]['final_limit_distance_deg'])}° (variable)"
           f" from its limit at the end")
@@ -433,13 +470,17 @@ display(Markdown(
     f"**During the run, some joints at their limits under static weights are away from them "
     f"under variable weights**: {freed}."))
 if not freed:
-    floor = (1 - scenario.max_scaled_variance) / scenario.hands[0].beta
-    reasons.say("arm", f"The left arm's joints serve the left hand only (and the posture task, of "
-                f"weight {PostureTask.weight:g} against the hand's smallest weight {floor:g}): "
-                "lowering the left hand's weight changes how the two hands share the *torso*, not "
-                f"what the left arm does. At the left hand's rises the variable run's torso yaw is "
-                f"turned up to {max(shifts):.1f}° further the right hand's way than the static "
-                "run's, with the same joints at their limits.", holds=max(shifts) > 0)
+    held = joints_at_limit(static)   # as in B3
+    moved = max((name for name in LEFT_ARM_JOINTS if name not in held), key=deviation.get)
+    reasons.say("arm", f"The variable weights do move the left arm, but not the joints held at "
+                f"their limits: {', '.join(held)} differ between the runs by at most "
+                f"{max(deviation[name] for name in held):.1f}° (B3), while {moved} deviates by up "
+                f"to {deviation[moved]:.1f}°. What they change most is the *torso*: at the left "
+                f"hand's rises the variable run's torso yaw is turned up to {max(shifts):.1f}° "
+                "further the right hand's way than the static run's, with the same joints at "
+                "their limits.",
+                holds=bool(held) and max(deviation[name] for name in held) < AT_LIMIT_DEG
+                < deviation[moved] and max(shifts) > 0)
 
 # %% [markdown]
 # **Over goals moved by up to 4 cm.** One design could be unlucky, and the static miss above is
@@ -479,8 +520,8 @@ for plane in ("xy", "xz"):
 # %% [markdown]
 # ## Summary
 #
-# The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
-# for these runs, then every sentence checked above.
+# The claims of the README's results table (one claim per line of §IV that `vmwbc reproduce`
+# checks, `vmwbc.runs.claims`) for these runs, then every sentence checked above.
 
 # %%
 for claim in check_claims([static, variable]):
