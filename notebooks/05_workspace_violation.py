@@ -19,16 +19,17 @@
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-B (the scenario), §IV-B (its results) and Fig. 4.*
 #
 # Two hand tasks, each going to its goal by its middle waypoint and holding it there to the end of
-# its trajectory (the file's comments, printed below, give the times), with goals **further apart
-# than the arms can span** while standing ([Conventions](../docs/conventions.md#designs), design (b)): both tasks
-# pull the torso between
-# them. A hand within 3.0 cm of its goal is **deactivated**, its weight set to 0 ("the object has
-# been picked", §III-B). With static weights the hands rest between their goals, neither within
-# 3 cm; with variable weights one hand wins, is deactivated, and the other then reaches (§IV-B).
+# its trajectory (the times are printed below), with goals placed **further apart than the arms
+# can span** while standing: the design of this scenario
+# ([Conventions](../docs/conventions.md#designs), design (b)), which the static run below puts to
+# the test. A hand within the goal margin of its goal is **deactivated**, its weight set to 0
+# ("the object has been picked", §III-B). §IV-B tells what happens: with static weights the hands
+# rest between their goals, neither within the margin; with variable weights one hand wins, is
+# deactivated, and the other then reaches.
 #
 # In this notebook you will:
 #
-# 1. load the scenario and read, from its file, why the incompatibility occurs;
+# 1. load the scenario and its waypoints;
 # 2. run it in full with static and with variable weights, each recorded for Rerun;
 # 3. draw the figure of Fig. 4(c): weights, errors, distances to goal (circles where a task is
 #    deactivated);
@@ -77,15 +78,20 @@ scenario = load_scenario("workspace_violation")
 print(scenario.describe())
 
 # %% [markdown]
-# The file's own comments say why the incompatibility occurs with these waypoints (they are
-# printed from the file, so they follow it when its waypoints change):
+# The file's comments are design notes (how these goals were chosen, from searches and runs not
+# shown here); this lesson does not rely on them, and reads what it says from the runs. What it
+# needs from the file is its data, printed above, and how far apart the goals lie sideways
+# (along y, positive to the robot's left):
 
 # %%
-print(scenario.comments())
+left_goal, right_goal = ({s.name: s for s in scenario.hands}[name].goal
+                         for name in ("left_hand", "right_hand"))
+print(f"the goals are {(left_goal[1] - right_goal[1]) * 100:.0f} cm apart along y"
+      f" (left hand y = {left_goal[1]:+.2f} m, right hand y = {right_goal[1]:+.2f} m)")
 
 # %% [markdown]
-# **Predict, then run.** The goals are farther apart than the arms can span, and a hand is
-# deactivated once within the goal margin. Before running the next cells, write your answer: with
+# **Predict, then run.** The goals are far apart sideways, both hands weigh alike at the start,
+# and a hand is deactivated once within the goal margin. Before running the next cells, write your answer: with
 # variable weights, which hand will reach its goal first?
 
 # %%
@@ -126,8 +132,8 @@ grade_prediction(
 # %% [markdown]
 # ## 3. The figure of Fig. 4(c)
 #
-# Both runs side by side (static left, variable right): the hand tasks' weights per DoF, their
-# errors, their distances to goal against the 3 cm margin — an orange circle marks the instant a
+# Both runs side by side (static left, variable right): the hand tasks' weights per direction
+# x, y, z of the hand task (eq. 6), their errors, their distances to goal against the 3 cm margin — an orange circle marks the instant a
 # task is deactivated, after which its weight is 0. Left hand solid, right hand dashed.
 
 # %%
@@ -136,11 +142,24 @@ fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
 plt.show()
 
 # %% [markdown]
+# After its deactivation a hand weighs 0: no task holds it at its goal any more, and the
+# distance plot shows it moving away. A goal counts as reached if the hand came within the margin
+# at some time during the run ([Conventions](../docs/conventions.md#reached)), as in §IV. How far
+# each hand ends from its goal:
+
+# %%
+for name, task in variable["tasks"].items():
+    if task["deactivated_at_s"] is not None:
+        print(f"variable, {name}: deactivated at {task['deactivated_at_s']:.2f} s, then"
+              f" {task['final_goal_distance_m'] * 100:.1f} cm from its goal at the end")
+
+# %% [markdown]
 # ## 4. Watch the runs
 #
 # `show_recordings` shows the two recordings side by side, static on the left and variable on the
 # right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
-# paths and variance tubes above, the time series below (pick one in the tabs). Drag a viewer's
+# paths and variance tubes (ellipsoids of one standard deviation of the trajectory's
+# variance per direction, along the path) above, the time series below (pick one in the tabs). Drag a viewer's
 # time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
 # machine: nothing comes from the network.
 #
@@ -330,8 +349,8 @@ verdicts.say("C7", holds,
 # %% [markdown]
 # ## Summary
 #
-# The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
-# for these runs, then every sentence checked above.
+# The claims of the README's results table (one claim per line of §IV that `vmwbc reproduce`
+# checks, `vmwbc.runs.claims`) for these runs, then every sentence checked above.
 
 # %%
 for claim in check_claims([static, variable]):

@@ -88,7 +88,8 @@ def conflict_reason(conflict: Conflict | None, shared_normalizer: bool) -> tuple
 
     The explanation: the winner is *not* the hand whose trajectory ends first (it is deactivated
     well before its trajectory ends); it is the hand with the larger y weight over the conflict,
-    because eq. 5's shared normaliser is set by the *other* hand's larger variance.
+    because eq. 5's normaliser, shared by both hands (vmwbc's convention, as the authors' code
+    did), is set by the *other* hand's larger variance.
     """
     if conflict is None:
         return "no hand is deactivated, so no hand wins the conflict.", False
@@ -101,13 +102,15 @@ def conflict_reason(conflict: Conflict | None, shared_normalizer: bool) -> tuple
         f"{hand(first)}'s ends at {c.ends[first]:g} s, the {hand(other)}'s at "
         f"{c.ends[other]:g} s, and the {hand(first)} is deactivated at {c.stop:.2f} s, "
         f"{c.ends[first] - c.stop:.2f} s before its own end. Between the goals' time "
-        f"({c.start:g} s) and that deactivation {rise}. Eq. 5 divides both hands' variances "
-        f"by one shared maximum, set by the {hand(other)}'s path (largest variance "
+        f"({c.start:g} s) and that deactivation {rise}. Eq. 5 divides a trajectory's variance "
+        f"by its maximum; vmwbc, as the authors' code did, takes one maximum for both hands "
+        f"([one normaliser](../docs/conventions.md#one-normaliser)), here set by the "
+        f"{hand(other)}'s path (largest variance "
         f"{c.largest_variance[other]:.2e} m² against {c.largest_variance[first]:.2e} m²), so the "
         f"{hand(other)}'s weight falls lower: over the conflict, {c.start:g} s to {c.stop:.2f} s, "
         f"the mean y weights are {hand(first)} {c.mean_y[first]:.3f} against {hand(other)} "
-        f"{c.mean_y[other]:.3f}. The {hand(first)} takes the torso along y, reaches its goal and "
-        f"is deactivated; the {hand(other)} then has the torso to itself.")
+        f"{c.mean_y[other]:.3f}. The {hand(first)} dominates along y, reaches its goal and is "
+        f"deactivated; the {hand(other)} is then the only hand task left.")
     holds = (shared_normalizer and c.stop < c.ends[first]
              and c.mean_y[first] > c.mean_y[other]
              and c.largest_variance[other] > c.largest_variance[first])
