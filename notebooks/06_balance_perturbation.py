@@ -19,12 +19,19 @@
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-C (the scenario), §IV-C (its results) and Fig. 5.*
 #
 # One right hand task sweeps wide to the right and back in front of the chest, with no middle
-# waypoint, beside **CoP (ZMP) balancing** at weight 1. The hand has $\beta = 10$: with static
-# weights $W = I/10$, balancing is ten times as important. Yet the sweep's apex is out of reach:
-# the hand's error grows as the reference leaves the arm's reach on its way there, and its PD term
-# asks for accelerations that tip the robot over (§IV-C; section 5 reads *when*, against the apex). With variable weights the apex is where the variance is highest, the weight drops to
-# $(1 - 0.99)/\beta$, the hand lags instead of dragging the body, and it reaches its goal once the
-# variance returns to zero.
+# waypoint, beside **CoP (ZMP) balancing** at weight 1: a task that keeps the centre of pressure
+# (CoP, the point of the soles through which the ground pushes back; the paper's ZMP) where it
+# is. The hand has $\beta = 10$ (β divides the weight,
+# [Conventions](../docs/conventions.md#beta-divides)): with static weights $W = I/10$, balancing
+# is ten times as important. The sweep's apex is placed out of the arm's reach (the scenario's
+# design): on its way there the reference leaves the arm's reach and the hand's error grows, and
+# with it the task's PD term, the reference acceleration the controller asks of the hand
+# (proportional to the error and to its rate). Whether balancing still wins under static weights
+# is the prediction below; §IV-C answers, and section 5 checks it. With variable weights the
+# apex is where the variance is highest, the weight drops to its floor $(1 - 0.99)/\beta$ (eq. 6
+# with the normalised variance clamped at 0.99,
+# [Conventions](../docs/conventions.md#one-normaliser)), and the hand should lag instead of
+# dragging the body, then reach its goal once the variance returns to zero.
 #
 # Balancing is a *task* here ([Conventions](../docs/conventions.md#balance)) (weight 1), not a constraint:
 # hard sole CoP limits would
@@ -33,7 +40,7 @@
 #
 # In this notebook you will:
 #
-# 1. load the scenario and read, from its file, why the sweep perturbs the balance;
+# 1. load the scenario and find, from its trajectory, when the sweep reaches its apex;
 # 2. run it in full with static and with variable weights, each recorded for Rerun;
 # 3. draw the figure of Fig. 5(c): weights, errors, distance to goal, CoP against the polygon of
 #    support;
@@ -48,6 +55,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
@@ -80,23 +88,20 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # §III-C: "the right hand follows a sweeping trajectory from the hand's starting waypoint to its
 # end waypoint - no intermediary waypoints are considered [...] The right hand task lasts 8.6 s and
 # is executed with β = 10.0." A single segment between two waypoints would be a straight line; the
-# sweep is bent by a control point (`via`), which the path does not pass, so the variance of the
-# GP (zero at the two waypoints) peaks mid-sweep.
+# sweep is bent by a control point (`via` in the file: a point that pulls the path towards it,
+# which the path does not pass), so the variance of the Gaussian process (GP) of eqs. 7–13
+# (notebook 01), zero at the two waypoints, peaks between them.
 
 # %%
 scenario = load_scenario("balance_perturbation")
 print(scenario.describe())
 
 # %% [markdown]
-# The file's own comments say why the incompatibility occurs with these waypoints (they are
-# printed from the file, so they follow it when its waypoints change):
-
-# %%
-print(scenario.comments())
-
-# %% [markdown]
-# The comments place the apex at the middle of the sweep. Where the reference is rightmost is
-# computed here from the trajectory, before any run, at the control instants of the runs:
+# The file's comments are design notes (how the sweep was tuned, with approximate figures from
+# runs made while tuning it; their apex "at t = 4.3 s" is the sweep's middle, not where the
+# reference is rightmost). This lesson does not rely on them. Where the reference is rightmost,
+# the **apex**, is computed here from the trajectory, before any run, at the control instants of
+# the runs:
 
 # %%
 (sweep,) = hand_tasks(scenario, robot, robot.standing_configuration(load_posture()), "variable")
@@ -141,27 +146,27 @@ largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "e
 assert np.allclose(runs["variable"].hand_series("right_hand", "reference")[:, 1],   # the run's
                    sweep.trajectory.sample(runs["variable"].times()).position[:, 1])  # reference
 t_static_end = float(static["sim_time_s"])   # where the run stopped: at its fall, if it fell
+demand = ("a small weight does not make a small demand: as the reference runs away from the "
+          "hand, the hand's error grows, its PD reference acceleration with it, and weight times "
+          "squared error is what the QP weighs against balancing (eq. 4). Under static weights "
+          f"the hand's error reached {largest_error * 100:.1f} cm and a foot tilted by up to "
+          f"{static['balance']['max_foot_tilt_deg']:.1f}° (a fall is a tilt over 5°) at "
+          f"{t_static_end:.2f} s, before the sweep's apex at {t_apex:.2f} s.")
+demand_holds = bool(static["balance"]["lost"] and largest_error > scenario.goal_margin
+                    and t_static_end < t_apex)
 grade_prediction(
     prediction,
     {"yes": "the robot keeps its balance under static weights",
      "no": "the robot loses its balance under static weights"},
     outcome="no" if static["balance"]["lost"] else "yes",
-    why=reasons.check(
-        "demand", "a small weight does not make a small demand: once the reference leaves the "
-        "arm's reach the hand's error grows, its PD reference acceleration with it, and weight "
-        "times squared error is what the QP weighs against balancing. Under static weights the "
-        f"hand's error reached {largest_error * 100:.1f} cm and a foot tilted by up to "
-        f"{static['balance']['max_foot_tilt_deg']:.1f}° (a fall is a tilt over 5°) at "
-        f"{t_static_end:.2f} s, before the sweep's apex at {t_apex:.2f} s.",
-        holds=static["balance"]["lost"] and largest_error > scenario.goal_margin
-        and t_static_end < t_apex))
+    why=reasons.check("demand", demand, demand_holds))
 
 # %% [markdown]
 # ## 3. The figure of Fig. 5(c)
 #
-# Both runs side by side (static left, variable right): the hand task's weights per DoF, its
-# errors, its distance to goal, and in the last row the commanded CoP (red, the CoP of the QP's
-# contact wrenches) and the measured CoP (blue) against the polygon of support (grey).
+# Both runs side by side (static left, variable right): the hand task's weights per direction
+# x, y, z of the hand task (eq. 6), its errors, its distance to goal, and in the last row the
+# commanded CoP (red, the CoP of the QP's contact wrenches) and the measured CoP (blue) against the polygon of support (grey).
 
 # %%
 fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
@@ -173,8 +178,9 @@ plt.show()
 #
 # `show_recordings` shows the two recordings side by side, static on the left and variable on the
 # right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
-# paths and variance tubes above, the time series below (pick one in the tabs). Drag a viewer's
-# time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
+# paths and variance tubes (ellipsoids of one standard deviation of the trajectory's variance
+# per direction, along the path) above, the time series below (pick one in the tabs). Drag a
+# viewer's time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
 # machine: nothing comes from the network.
 #
 # Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
@@ -204,6 +210,7 @@ print(f"static: {static['status']} after {static['sim_time_s']:.2f} s, largest f
 holds = static["balance"]["lost"] and not task["goal_reached"]
 verdicts.say("D1", holds,
              instead='the robot keeps its balance, or the hand reaches.')
+reasons.say("demand", demand[0].upper() + demand[1:], demand_holds)   # the prediction's answer
 
 # %% [markdown]
 # **D2**, §IV:
@@ -274,7 +281,7 @@ assert margins.min() < 0.002 < net.min()   # a sole's CoP reaches its edge, the 
 #
 # > Despite the ZMP balancing being 10x more important than the right hand task, it still fails because the accumulated error at the apex of the sweeping movement generates large enough accelerations in the y direction to perturb the ZMP balancing.
 #
-# The static hand weights are $1/\beta$ against the balancing's 1, and when the static run ends (its fall) the hand's error is above the goal margin with y its largest component.
+# The static hand weights are $1/\beta$ against the balancing's 1; when the static run ends (its fall) the hand's error is above the goal margin with y its largest component; and, as the sentence says, the error that tips the robot is the one *at the apex*: the run lasts until the apex (`t_apex`, computed in section 1).
 
 # %%
 (spec,) = scenario.hands
@@ -283,10 +290,13 @@ print(f"static hand weight 1/β = {1 / spec.beta:.1f}, CoP balancing weight"
 e = runs["static"].hand_series("right_hand", "error")[-1]
 print(f"static, at {runs['static'].times()[-1]:.2f} s: hand error (x, y, z) ="
       f" {np.round(e * 100, 1)} cm")
+print(f"static: the run ends at {t_static_end:.2f} s, the apex is at {t_apex:.2f} s")
 holds = bool(scenario.balance.cop_weight / (1 / spec.beta) == 10
-             and np.argmax(np.abs(e)) == 1 and np.linalg.norm(e) > scenario.goal_margin)
+             and np.argmax(np.abs(e)) == 1 and np.linalg.norm(e) > scenario.goal_margin
+             and t_static_end >= t_apex)
 verdicts.say("D3", holds,
-             instead='the error is small or not mainly along y when the robot falls.')
+             instead=("the error is small or not mainly along y when the robot falls, or the robot "
+                      "falls before the apex (the explanation below says which error tips it)."))
 reference = runs["static"].hand_series("right_hand", "reference")[:, 1]
 reasons.say("before the apex", f"On this robot the error that tips the static run is not the "
             f"one at the apex: the run stops at its fall, {t_static_end:.2f} s, "
@@ -402,6 +412,18 @@ verdicts.say("E1", holds,
              instead=('with the sole CoP held inside each sole by the QP, the static run keeps its '
                       'balance (and see whether its hand reaches): the failure of §IV-C needs balance '
                       'to be a task.'))
+same = {key: {w: m["tasks"]["right_hand"][key] for w, m in limits.items()}
+        for key in ("goal_reached", "reached_at_s")}
+if balanced(limits["static"]) and len(set(same["goal_reached"].values())) == 1:
+    display(Markdown(
+        "**What this variant shows.** With hard sole CoP limits the static run "
+        + ("reaches its goal too, at "
+           f"{same['reached_at_s']['static']:.2f} s against the variable run's "
+           f"{same['reached_at_s']['variable']:.2f} s" if same["goal_reached"]["static"]
+           else "misses its goal, as the variable run does")
+        + ": with this safeguard the two weightings end alike, so this variant cannot show what "
+        "the variable weights add. The scenario of §IV-C, where they differ, is the one with "
+        "balance a task (sections 2–5)."))
 
 # %% [markdown]
 # **E2**, §IV:
@@ -420,7 +442,8 @@ verdicts.say("E2", holds,
 # %% [markdown]
 # ## Summary
 #
-# The claims of the README's results table (`vmwbc.runs.claims`, the same test as `vmwbc reproduce`)
+# The claims of the README's results table (one claim per line of §IV that `vmwbc reproduce`
+# checks, `vmwbc.runs.claims`)
 # for these runs, and for the variant with hard CoP limits, then every sentence checked above.
 
 # %%
