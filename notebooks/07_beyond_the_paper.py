@@ -25,7 +25,7 @@
 # 3. **What would a strict hierarchy do instead?** The paper's footnote 1 mentions null-space projection and moves on.
 # 4. **Where does the method fail?** §V says: when all tasks need low variance at once. We build that case.
 #
-# Simulations are slow (a run of the balance perturbation takes about 10 s of wall time), so the runs are not made here. Each study is a file in `data/studies/` (a base scenario and axes whose product gives the variants, each run with static and with variable weights, the claims checked on each pair); one engine, `vmwbc study`, runs them and writes their results into `data/`; this notebook loads them, and `tests/test_beyond_data.py` re-runs a sample and checks that it matches. The cheap parts — variance profiles, weights, a small least-squares example — are computed here directly.
+# The studies hold hundreds of runs, each a full simulation (the first cell prints how long the stored runs of the balance perturbation took), so the runs are not made here. Each study is a file in `data/studies/` (a base scenario and axes whose product gives the variants, each run with static and with variable weights, the claims checked on each pair); one engine, `vmwbc study`, runs them and writes their results into `data/`; this notebook loads them, and `tests/test_beyond_data.py` re-runs a sample and checks that it matches. The cheap parts — variance profiles, weights, a small least-squares example — are computed here directly.
 #
 # | file | command | runs |
 # |---|---|---|
@@ -41,7 +41,7 @@ from itertools import pairwise
 
 import matplotlib.pyplot as plt
 import numpy as np
-from IPython.display import display
+from IPython.display import Markdown, display
 
 from vmwbc import WaypointTrajectory, load_posture, load_robot, load_scenario
 from vmwbc.package_data import data_file
@@ -80,6 +80,9 @@ ALPHAS = load_study("sensitivity_alpha_l").variants
 ALPHAS = [variant.values["alpha_l"] for variant in ALPHAS]
 print("β runs:", len(by_beta), " α_l runs:", len(by_alpha), " conflict runs:", len(conflict),
       " α_l values:", ALPHAS)
+wall = [run["wall_time_s"] for run in by_beta]
+print(f"wall time of a stored β run: {min(wall):.1f} to {max(wall):.1f} s on the machine that made"
+      " them (a run that falls stops early)")
 
 
 # %% [markdown]
@@ -139,7 +142,7 @@ plt.show()
 
 # %% [markdown]
 #
-# **Static weights fall for every β up to the paper's 10** and survive only at β = 30: with the hand's weight 1, 1/3 or 1/10 of balance's, the error accumulated once the reference leaves the arm's reach drives accelerations that roll a foot (the run stops at the fall, a sole tilted by more than 5°, before the net CoP has left the polygon of support: the margin printed is still positive; the cell below says when, against the sweep's apex), and the hand never comes closer than 16 cm to its goal. Only when the hand is 30× less important than balance does the static robot stay up — and then its hand still reaches the goal, because the goal itself is reachable: the sweep is only slower to follow.
+# **Static weights fall for every β up to the paper's 10** and survive only at β = 30: with the hand's weight 1, 1/3 or 1/10 of balance's, the error accumulated once the reference leaves the arm's reach drives accelerations that roll a foot (the run stops at the fall, a sole tilted by more than 5°, before the net CoP has left the polygon of support: the margin printed is still positive; the cell below says when, against the sweep's apex, and how close the hand came before the fall). Only when the hand is 30× less important than balance does the static robot stay up — and then its hand still reaches the goal, which is reachable: every variable run reaches it.
 #
 # **Variable weights reach the goal and keep the balance for every β from 1 to 30**, even at β = 1 where the hand weighs as much as balance. The mechanism does not depend on β: at the apex the y weight falls to $(1-0.99)/\beta$, a factor 100 below its static value whatever β is, and it recovers at the goal where the hand can be served. So the paper's choice β = 10 is not delicate for the variable weights; for the static ones it sits in the failing range, which is what the comparison of §IV-C needs. The margin of the CoP grows slowly with β: a weaker hand perturbs balance less.
 #
@@ -156,13 +159,18 @@ reasons.say("apex", "Not at the apex: the static runs fall at "
             + f", all before the sweep's apex (its rightmost point) at {apex:.2f} s; the error "
             "that tips them is the one accumulated on the way there.",
             holds=bool(falls) and max(falls.values()) < apex)
+start = float(np.linalg.norm(sweep_task.trajectory.path[0] - sweep_task.trajectory.path[-1]))
+closest = min(static_by_beta[beta]["tasks"]["right_hand"]["min_goal_distance_m"] for beta in falls)
+print(f"the hand starts {100 * start:.1f} cm from its goal; the static runs that fell came no"
+      f" closer than {100 * closest:.1f} cm"
+      + (": they fell before the hand had come any nearer" if closest > start - 0.001 else ""))
 
 # %% [markdown]
 # ## 2. Sensitivity to α_l: first the variance profile itself
 #
 # α_l sets the GP length scale of eq. 13, $l_k = N_\lambda/\alpha_l$, in units of the waypoint index (whose spacing is 1). It acts on the variance profile before any simulation, so we can look at it directly: it is cheap. Static weights do not depend on it at all.
 #
-# **The sweep of §III-C** has two waypoints ($N_\lambda = 2$, start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for the whole sweep.
+# **The sweep of §III-C** has two waypoints ($N_\lambda$, the number of waypoints, is 2: start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for the whole sweep.
 
 # %%
 t = np.linspace(0.0, balance_scenario.duration, 961)
@@ -187,7 +195,7 @@ assert low_times[0] < sweep / 4 < sweep / 2 < low_times[-1]   # small α_l, most
 
 
 # %% [markdown]
-# **Many waypoints collapse the variance** ([Conventions](../docs/conventions.md#few-waypoints)). With $N_\lambda$ waypoints, $l_k = N_\lambda/\alpha_l$ grows with $N_\lambda$ while the spacing between waypoints stays 1: past about ten waypoints at α_l = 10, the kernel is wider than the gaps, the GP interpolates between waypoints almost exactly, and the variance between them collapses to nothing. Eq. 5 then divides by a tiny maximum — the weights still reach the clamp *somewhere*, but the raw variance between waypoints, relative to the per-DoF path variance $\sigma_k^2$, is what says whether the trajectory carries any information. We measure it on a straight 0.3 m path cut into $N_\lambda$ equal segments.
+# **Many waypoints collapse the variance** ([Conventions](../docs/conventions.md#few-waypoints)). With $N_\lambda$ waypoints, $l_k = N_\lambda/\alpha_l$ grows with $N_\lambda$ while the spacing between waypoints stays 1: past about ten waypoints at α_l = 10, the kernel is wider than the gaps, the GP interpolates between waypoints almost exactly, and the variance between them collapses to nothing. Eq. 5 then divides by a tiny maximum — the weights still reach the clamp *somewhere*, but the raw variance between waypoints, relative to the per-DoF path variance $\sigma_k^2$ (eq. 12: the variance of the path's positions along DoF k), is what says whether the trajectory carries any information. We measure it on a straight 0.3 m path cut into $N_\lambda$ equal segments.
 
 # %%
 
@@ -218,7 +226,7 @@ plt.show()
 
 # %% [markdown]
 #
-# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints; but the variance then says only *where* the gaps are, not how much the path spreads, and with a **shared normaliser** (§III-A and B: one maximum over both hands) a hand with many waypoints beside one with few gets almost no freedom at all. **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
+# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints; but the variance then says only *where* the gaps are, not how much the path spreads, and with a normaliser shared by both hands (vmwbc's convention in §III-A and B, as the authors' code did: [one normaliser](../docs/conventions.md#one-normaliser)) a hand with many waypoints beside one with few would have its small variance divided by the other's far larger maximum, and get almost no freedom at all. **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
 #
 #
 # ### α_l in the balance perturbation
@@ -271,10 +279,17 @@ if robustness is not None:
         goal = " ".join(f"{100 * c:+.0f}" for c in run["goal_offset"])
         print(f"{run['scenario']:25s} {goal:12s}  {run['weights']:8s}  {reached:36s}  "
               f"{run['balance']['lost']}")
+    short = [f"{scenario}, \"{claim}\" ({held}/{total})"
+             for scenario, claims in claim_counts(robustness["variants"]).items()
+             for claim, (held, total) in claims.items() if held < total]
+    display(Markdown("**Goals moved by 2 cm.** " + (
+        "Every claim holds in every variant." if not short else
+        "Every claim holds in every variant, except: " + "; ".join(short) + ".")))
+    assert all("left-arm joints" in line for line in short)   # what the text below says
 
 # %% [markdown]
 #
-# While `data/robustness.json` has not been written, the cell above prints only how to write it. Once it is, it shows, scenario by scenario, in how many of the four goal variants each claim of §IV holds, then every run's outcome: a claim that holds in 4/4 variants does not depend on the exact goal; one that holds in fewer depends on the design of the scenario, and the scenario files say why their waypoints produce the incompatibility.
+# A claim that holds in 4/4 variants does not depend on the exact goal, within 2 cm; one that holds in fewer depends on the design of the scenario (the joint claim of the constrained configuration holds in none: lesson 04, section 6, reads why in its runs).
 #
 #
 # ### Claim maps: where the claims hold
@@ -285,6 +300,7 @@ if robustness is not None:
 from vmwbc.studies.summaries import goal_grid_axes
 from vmwbc.views.claim_maps import claim_map_figure
 
+failing = []   # (map, claim, (held, cells) within ±2 cm and ±4 cm, runs fallen per weighting)
 MAPS = ("map_constrained_configuration_xy", "map_constrained_configuration_xz",
         "map_workspace_violation_xy", "map_workspace_violation_xz", "map_balance_perturbation_xy")
 for name in MAPS:
@@ -297,12 +313,25 @@ for name in MAPS:
         print("   " + "   ".join(f"±{100 * zone:g} cm: {held:2d}/{total}" for zone, (held, total)
                                  in by_zone.items()) + f"   {claim}")
     results = claim_map["variants"]
+    fell = {weights: sum(run["balance"]["lost"] for cell in results for run in cell["runs"]
+                         if run["weights"] == weights) for weights in ("static", "variable")}
+    print(f"   cells where the run fell: static {fell['static']}/{len(results)},"
+          f" variable {fell['variable']}/{len(results)}")
+    failing += [(claim_map["title"], claim, by_zone[min(by_zone)], by_zone[max(by_zone)], fell)
+                for claim, by_zone in zone_shares(results).items()
+                if 0 < by_zone[max(by_zone)][0] < by_zone[max(by_zone)][1]]
     display(claim_map_figure(claim_map["title"], results, goal_grid_axes(results)))
+display(Markdown("**Over ±4 cm**, the claims that hold in some cells but not all (the joint claim "
+                 "of the constrained configuration, which holds in none, aside): " + "; ".join(
+    f"{title}: \"{claim}\" in {far[0]}/{far[1]}, {near[0]}/{near[1]} within ±2 cm (runs "
+    f"fallen: static {fell['static']}, variable {fell['variable']})"
+    for title, claim, near, far, fell in failing)
+    + ". Each map's colours show, cell by cell, which run made a claim fail, and how."))
 
 # %% [markdown]
 # ### Pushes
 #
-# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways for 0.1 s at t = 1.5 s during the balance perturbation, with forces from −120 N to +120 N, 10 N apart: the largest push survived with each weighting, with balance a task (as in the paper) and with hard sole CoP limits, is the largest force below which every push of that sign was survived.
+# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways for 0.1 s during the balance perturbation, with forces from −120 N to +120 N, 10 N apart, with balance a task (as in the paper) and with hard sole CoP limits. A push is **survived** when the run has not fallen by its end; these runs are cut short (the cell prints when the push comes and when the runs end, against the static run's own fall without any push, section 1), so they test the push alone, not the sweep's apex. The largest push survived is the largest force below which every push of that sign was survived.
 
 # %%
 pushes = load("pushes.json", "vmwbc pushes --json-dir data")
@@ -312,6 +341,29 @@ if pushes is not None:
         force = row["largest_push_survived_n"]
         print(f"{row['scenario']:33s} {row['weights']:8s}  {row['direction']:>4s}   "
               f"{'none' if force is None else f'{force:g}':>8s}")
+    (push_time,) = {cell["variant"]["push"]["t"] for cell in pushes["variants"]}
+    print(f"the push at t = {push_time:g} s; every run ends at t = {pushes['duration_s']:g} s; the"
+          f" static run without a push falls by itself at {static_by_beta[10.0]['sim_time_s']:.2f}"
+          " s (β = 10, section 1)")
+    survived = {(row["scenario"], row["weights"], row["direction"]): row["largest_push_survived_n"]
+               for row in largest_pushes(pushes["variants"])}
+    alike = all(force == survived[(scenario, "static", direction)]
+                for (scenario, _, direction), force in survived.items())
+    by_setting = {scenario: {force for (name, _, _), force in survived.items() if name == scenario}
+                  for scenario, _, _ in survived}
+    display(Markdown(
+        f"**What the pushes show.** The runs end at {pushes['duration_s']:g} s, before the static "
+        f"run's own fall ({static_by_beta[10.0]['sim_time_s']:.2f} s): that is why a static run "
+        "can survive a push here. "
+        + ("Static and variable weights survive the same largest push in each setting, in both "
+           "directions: this early in the sweep the push study does not separate them. "
+           if alike else "The two weightings survive different pushes (table above). ")
+        + "By setting: " + "; ".join(
+            f"{scenario} {', '.join(f'{force:g} N' for force in sorted(forces))}"
+            for scenario, forces in by_setting.items()) + "."))
+    # what the summary says of these runs
+    assert alike and min(by_setting["balance_perturbation_cop_limits"]) > max(
+        by_setting["balance_perturbation"])
 
 # %% [markdown]
 # ## 4. What a strict hierarchy would do instead
@@ -321,7 +373,7 @@ if pushes is not None:
 # A small example is enough to see the difference. Three unknowns $x$ (think joint accelerations), two tasks of two rows each, $A_1 x = b_1$ and $A_2 x = b_2$: four equations for three unknowns, so they conflict in one direction.
 #
 # - **Hierarchy, 1 over 2:** $x_1 = A_1^+ b_1$, then $x = x_1 + (A_2 N_1)^+ (b_2 - A_2 x_1)$ with $N_1 = I - A_1^+ A_1$ the null-space projector of task 1.
-# - **Weighting:** $\min_x\ w_1\lVert A_1x - b_1\rVert^2 + w_2\lVert A_2x - b_2\rVert^2 + \epsilon\lVert x\rVert^2$, as in eq. 4 (ε the regularisation $T_0$).
+# - **Weighting:** $\min_x\ w_1\lVert A_1x - b_1\rVert^2 + w_2\lVert A_2x - b_2\rVert^2 + \epsilon\lVert x\rVert^2$, as in eq. 4 (ε plays the role of $w_0$, the small weight of eq. 4's regularisation task $T_0$, which keeps the solution unique).
 
 # %%
 A1 = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0]])
@@ -382,7 +434,7 @@ plt.show()
 #
 # §V is candid: "High task variance allows one to handle conflicts between tasks but provides no guarantee that the tasks will be accomplished. If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work." Variable weights help only if the conflict happens while one of the tasks has variance to give.
 #
-# We build that case from the workspace violation (§III-B): two goals further apart than the arms can span standing. In §III-B itself the conflict falls while the hands hold their goals, between waypoints, with variance to give; the cell below reads from its stored run (the centre of its claim map: goals not moved) why the right hand wins there.
+# We build that case from the workspace violation (§III-B): two goals placed further apart than the arms can span standing (its design). In §III-B itself the conflict falls while the hands hold their goals, between waypoints, with variance to give; the cell below reads from its stored run (the centre of its claim map: goals not moved) why the right hand wins there.
 
 # %%
 stored = load("claim_maps/map_workspace_violation_xy.json", "vmwbc study "
@@ -394,17 +446,24 @@ reasons.say("wins", *conflict_reason(read_conflict(violation, robot, q0, design_
                                      violation.shared_normalizer))
 
 # %% [markdown]
-# The case §V describes is a conflict *at* the goals, where the variance is zero by construction (it vanishes at every waypoint): written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml` (fixed there, independent of the tuning of `workspace_violation.toml`). Here we time both trajectories **together** (6.2 s, middle waypoints at 3.1 s): the two hands' variance profiles, hence their weights, are the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory 0.6 s shorter than the left's.
+# The case §V describes is a conflict in which no task has variance to give that the other has not. We build it with two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml` (fixed there, independent of the tuning of `workspace_violation.toml`). Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
 
 # %%
-CONFLICTS = {0.0: load_scenario("conflict_together"), 0.6: load_scenario("conflict_staggered")}
+CONFLICTS = {}   # by how much earlier the right hand's trajectory ends, s
+for name in ("conflict_together", "conflict_staggered"):
+    scenario = load_scenario(name)
+    ends = {spec.name: float(spec.times[-1]) for spec in scenario.hands}
+    CONFLICTS[round(ends["left_hand"] - ends["right_hand"], 6)] = scenario
+    print(scenario.describe())
 t_c = np.linspace(0.0, 7.0, 701)
 for stagger, scenario in CONFLICTS.items():
     left, right = hand_tasks(scenario, robot, q0, "variable")
     w_l = np.array([left.weighting(s) for s in t_c])
     w_r = np.array([right.weighting(s) for s in t_c])
     gap = np.abs(w_l - w_r).max()
-    print(f"right hand {stagger:g} s ahead: max |W_left − W_right| = {gap:.1e}")
+    print(f"right hand {stagger:g} s ahead: max |W_left − W_right| = {gap:.1e}; lowest y weight:"
+          f" left {w_l[:, 1].min():.3f} at {t_c[np.argmin(w_l[:, 1])]:.2f} s, right"
+          f" {w_r[:, 1].min():.3f} at {t_c[np.argmin(w_r[:, 1])]:.2f} s")
     assert gap < 1e-3 if stagger == 0.0 else gap > 0.5   # as the text below says
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), sharey=True)
@@ -420,7 +479,7 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# The two weights differ by less than $10^{-3}$ when the trajectories are timed together (the robot is not exactly left–right symmetric, nor are its start positions), and by most of their range when staggered: the right hand's weight rises 0.6 s earlier. The stored runs of both timings, with both weightings (the study `data/studies/conflict.toml`):
+# The two weights differ by less than $10^{-3}$ when the trajectories are timed together (the robot is not exactly left–right symmetric, nor are its start positions), and by most of their range when staggered, the right hand's trajectory ending earlier (the times printed above). The stored runs of both timings, with both weightings (the study `data/studies/conflict.toml`):
 
 # %%
 print("timing     weights   left: reached  min dist (cm)   right: reached  min dist (cm)   fell")
@@ -446,14 +505,16 @@ for run in conflict:
     else:
         right, left = run["tasks"]["right_hand"], run["tasks"]["left_hand"]
         assert right["deactivated_at_s"] < left["reached_at_s"] and not run["balance"]["lost"]
+        print(f"staggered, {run['weights']}: right hand deactivated at"
+              f" {right['deactivated_at_s']:.2f} s, left hand reached at {left['reached_at_s']:.2f} s")
 assert (together["variable"]["balance"]["min_cop_margin_m"]
         > together["static"]["balance"]["min_cop_margin_m"])
 
 # %% [markdown]
 #
-# **Timed together, static and variable weights fail the same way**: neither hand gets within 3 cm of its goal, both stop about 3.5 cm short, the robot pulled between the two goals into the same local minimum as the static run of §IV-B. At the goals the variances are zero for both hands, so the variable weights are $1/\beta$ for both, exactly the static weights: there is no variance left to trade. The one difference between the two runs is along the way (the variable run perturbs balance less: a larger CoP margin), not at the end.
+# **Timed together, static and variable weights fail the same way**: neither hand gets within 3 cm of its goal, both stop about 3.5 cm short (the table), held between the two goals as the static run of §IV-B is. The variable weights do dip, between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights are equal at every instant (the gap printed under the plot): at no instant does one hand weigh more than the other, so nothing breaks the tie and the variable weights end in the same compromise as the static ones. The one difference between the two runs is along the way (the variable run perturbs balance less: a larger CoP margin), not at the end.
 #
-# **Staggered by 0.6 s, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows. What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
+# **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows. What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
 #
 #
 # ## Summary
@@ -461,9 +522,10 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 #
 # - **β** (eq. 6, it divides): in the balance perturbation, static weights fall for β = 1, 3 and the paper's 10, and survive only at β = 30; variable weights reach the goal and keep the balance from β = 1 to 30. At the apex of the sweep they lower the hand's weight 100× whatever β is.
 # - **α_l** (eq. 13): the balance perturbation succeeds with variable weights for α_l from 1 to 30. α_l matters when there are many waypoints: at α_l = 10 the variance between waypoints is 0.88 of $\sigma_k^2$ with 3 waypoints, 0.014 with 10, and essentially 0 from 15 — the method as published suits few waypoints.
-# - **Perturbed goals**: `data/robustness.json` counts in how many 2 cm goal variants each claim of §IV holds, and the claim maps show where each holds over ±4 cm.
+# - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none; the claim maps show where each holds over ±4 cm (section 3).
+# - **Pushes**: the push runs end before the static run's own fall; static and variable weights survive the same largest push, and hard sole CoP limits a larger one (section 3).
 # - **A strict hierarchy** is the limit of the weighting as the weight ratio goes to infinity; it needs the order fixed in advance and jumps when the order is switched, where (variable) weights move continuously between orders.
-# - **The failure §V admits is real**: two hands whose conflict falls at their goals, timed together, have the same weights at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
+# - **The failure §V admits is real**: two hands timed together have the same weights at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
 #
 
 # %%
