@@ -155,8 +155,8 @@ grade_prediction(
 #
 # `scenario_figure` draws both runs side by side (static left, variable right), one row per
 # quantity of Fig. 3(c): the hand tasks' weights per direction x, y, z of the hand task (eq. 6,
-# one diagonal entry of $W$ each), their errors $\varepsilon$ per direction, their distances to goal against the 3 cm margin, and the left arm's joints against their
-# limits (dotted). Left hand solid, right hand dashed.
+# one diagonal entry of $W$ each), their errors $\varepsilon$ per direction, their distances to
+# goal against the 3 cm margin, and the left arm's joints against their limits (dotted). Left hand solid, right hand dashed.
 
 # %%
 fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
@@ -168,9 +168,9 @@ plt.show()
 #
 # `show_recordings` shows the two recordings side by side, static on the left and variable on the
 # right, each in a live Rerun viewer embedded in the notebook: the robot in 3D with its goals,
-# paths and variance tubes (ellipsoids of one standard deviation of the trajectory's
-# variance per direction, along the path) above, the time series below (pick one in the tabs). Drag a viewer's
-# time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
+# paths and variance tubes (ellipsoids of one standard deviation of the trajectory's variance
+# per direction, along the path) above, the time series below (pick one in the tabs). Drag a
+# viewer's time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
 # machine: nothing comes from the network.
 #
 # Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
@@ -480,7 +480,7 @@ if not freed:
                 "further the right hand's way than the static run's, with the same joints at "
                 "their limits.",
                 holds=bool(held) and max(deviation[name] for name in held) < AT_LIMIT_DEG
-                < deviation[moved] and max(shifts) > 0)
+                < deviation[moved] < max(shifts))
 
 # %% [markdown]
 # **Over goals moved by up to 4 cm.** One design could be unlucky, and the static miss above is
