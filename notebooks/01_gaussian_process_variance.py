@@ -20,7 +20,7 @@
 #
 # In a weighted whole-body controller every task has a weight. The paper makes the weight of an end-effector task follow the **variance** of its trajectory: where the trajectory may vary, the task weighs little and gives way to the others; where it must be followed, it weighs fully.
 #
-# The idea of §II-D in two sentences: **the waypoints are certain** — the hand must pass through them — **and between them the trajectory may vary**. A Gaussian process with one kernel on each waypoint turns this into numbers: its posterior variance is exactly zero at the waypoints and grows between them.
+# The idea of §II-D in two sentences: **the waypoints are certain** — the hand must pass through them — **and between them the trajectory may vary**. A Gaussian process with one kernel on each waypoint turns this into numbers: its posterior variance, the variance left once the waypoints are known, is exactly zero at the waypoints and grows between them.
 #
 # In this notebook you will:
 #
@@ -34,6 +34,8 @@
 
 # %%
 # %matplotlib inline
+from itertools import pairwise
+
 import matplotlib.pyplot as plt
 import numpy as np
 from scipy.linalg import solve_triangular
@@ -63,7 +65,7 @@ np.set_printoptions(precision=6, suppress=True)
 #
 # $$\mathbf{r}(t) = \lambda_j + (\lambda_{j+1} - \lambda_j)\, s(\tau), \qquad s(\tau) = 10\tau^3 - 15\tau^4 + 6\tau^5, \qquad \tau = \frac{t - t_j}{T}.$$
 #
-# $s$ goes from 0 to 1 with zero velocity and acceleration at both ends, so the hand passes exactly through each waypoint, pauses there, and the motion is smooth (C²). In space each segment is a straight line: minimum jerk shapes only the timing along it.
+# $s$ goes from 0 to 1 with zero velocity and acceleration at both ends, so the hand passes exactly through each waypoint, pauses there, and the motion is smooth (C²). This is the library's default, `profile = "stop"`, used throughout this lesson; a trajectory with `profile = "through"` passes the middle waypoints without stopping instead ([Conventions](../docs/conventions.md#trajectories)). In space each segment is a straight line: minimum jerk shapes only the timing along it.
 #
 # We use the same four waypoints, 2 s apart, that `vmwbc reproduce` draws. The path is sampled every 10 ms, with every waypoint on a sample: `trajectory.path` is the $(N_r, 3)$ array of the $\mathbf{r}_i$ and `trajectory.waypoint_samples` the (0-based) sample index of each waypoint.
 
@@ -98,7 +100,7 @@ plt.show()
 # $$k_i(m) = \sigma_k^2 \exp\left(-\frac{(m - c_i)^2}{2 l_k^2}\right). \qquad (7)$$
 #
 # - $\sigma_k^2$ is the **maximum allowable covariance**: the kernel's height, and the variance far from every centre.
-# - $l_k$ is the **length parameter**: how far apart two inputs can be and still influence each other. Two inputs a distance $l_k$ apart have covariance $\sigma_k^2 e^{-1/2} \approx 0.61\,\sigma_k^2$; at $3 l_k$ it has dropped to about $1\%$.
+# - $l_k$ is the **length parameter**: how far apart two inputs can be and still influence each other. Two inputs a distance $l_k$ apart have covariance $\sigma_k^2 e^{-1/2} \approx 0.61\,\sigma_k^2$; at $3 l_k$ it has dropped to $e^{-9/2}\,\sigma_k^2$ (both printed under the plot).
 #
 # The input $m$ is not time and not position but a real **waypoint index**: the kernel centres sit on the waypoint indices, $c_j = j$ for $j = 1 \dots N_\lambda$, and $m$ runs over $[1, N_\lambda]$. The plot below shows the four kernels of the x DoF with the values of $\sigma_k^2$ and $l_k$ computed in the next section.
 
@@ -118,6 +120,7 @@ ax.set(xlabel="$m$ (waypoint index)", ylabel="kernel value [m²]",
 ax.set_ylim(top=1.45 * sigma2_x)
 ax.legend(fontsize=8, loc="upper center", ncols=3)
 plt.show()
+print(f"covariance / σ_k² at a distance l_k: {np.exp(-1 / 2):.2f}, at 3 l_k: {np.exp(-9 / 2):.1%}")
 
 # %% [markdown]
 # The kernels are narrow: $l_k = 0.4$ while neighbouring centres are 1 apart, so each kernel has almost vanished at its neighbours' centres ($e^{-1/(2 \cdot 0.4^2)} \approx 0.04$). Keep this in mind: it is why the variance will rise high between the waypoints, and why it collapses when there are many waypoints (section 7).
@@ -150,7 +153,7 @@ print(f"l_k = N_λ / α_l = {N_lambda} / {alpha_l:.0f} = {l_k:.2f}")
 # %% [markdown]
 # ## 4. The posterior variance (eqs. 8–11)
 #
-# Suppose we have observed the function at the kernel centres $c_1, \dots, c_{N_\lambda}$ — the waypoints, known exactly. What variance remains at a new input $m^*$? Gaussian-process regression answers
+# Suppose we have observed the function — here one DoF of the path, its value at each waypoint — at the kernel centres $c_1, \dots, c_{N_\lambda}$: the waypoints, known exactly. What variance remains at a new input $m^*$? Gaussian-process regression answers
 #
 # $$\mathrm{var}(m^*) = K_{**} - K_* K^{-1} K_*^T \qquad (8)$$
 #
@@ -213,7 +216,7 @@ ax.legend(fontsize=8, loc="upper right")
 plt.show()
 
 # %% [markdown]
-# All three DoF share the centres $c_j$ and the length $l_k$; they differ only by the factor $\sigma_k^2$. So var$(m^*)/\sigma_k^2$ is the same curve for x, y and z, and the library factorises one unit kernel matrix for all of them. The largest value, about $0.60\,\sigma_k^2$, is reached half-way between every pair of waypoints, almost equally in the three segments: with $l_k = 0.4$ the kernels barely overlap, so each segment only feels its two end waypoints.
+# All three DoF share the centres $c_j$ and the length $l_k$; they differ only by the factor $\sigma_k^2$. So var$(m^*)/\sigma_k^2$ is the same curve for x, y and z, and the library factorises one unit kernel matrix for all of them. The largest value is reached half-way between every pair of waypoints, almost equally in the three segments (the cell below prints each segment's): with $l_k = 0.4$ the kernels barely overlap, so each segment only feels its two end waypoints.
 
 # %%
 ratio = lib_variance / sigma2_k
@@ -221,6 +224,9 @@ np.testing.assert_allclose(ratio[:, 0], ratio[:, 1], atol=1e-12)
 np.testing.assert_allclose(ratio[:, 0], ratio[:, 2], atol=1e-12)
 np.testing.assert_allclose(lib_variance, trajectory.variance_profile)  # what the trajectory stores
 print("largest variance per DoF [m²]:", np.round(lib_variance.max(axis=0), 6))
+per_segment = np.array([ratio[a:b + 1, 0].max() for a, b in pairwise(ws)])
+print("largest var/σ_k² in each segment:", np.round(per_segment, 3))
+assert np.ptp(per_segment) < 0.05 * per_segment.max()   # "almost equally": within 5 %
 
 # %% [markdown]
 # ## 5. From variance to weights (eqs. 5–6)
@@ -290,7 +296,7 @@ for start, end in zip(trajectory.times[:-1], trajectory.times[1:], strict=True):
 #
 # Because all DoF share the same curve var$(m^*)/\sigma_k^2$, the question "how high does the variance rise between waypoints" depends only on $N_\lambda$ and $\alpha_l$. With $l_k = N_\lambda/\alpha_l$ measured in waypoint indices, whose spacing is 1, adding waypoints **widens** every kernel: with 3 waypoints $l_k = 0.3$, with 15 it is $1.5$, wider than the gap between two centres. Wide kernels overlap, neighbouring waypoints "explain" the space between them, and the variance collapses.
 #
-# We compute the largest var$(m^*)/\sigma_k^2$ for $N_\lambda = 3, 4, 10, 15$ with $\alpha_l = 10$, on a grid of 100 inputs per unit of $m$ (as the 10 ms sampling of 1 s segments would give), and check one value with the library on a trajectory through random waypoints.
+# We compute the largest var$(m^*)/\sigma_k^2$ for $N_\lambda = 3, 4, 10, 15$ with $\alpha_l = 10$, on a grid of 100 inputs per unit of $m$ (half as fine as the 10 ms sampling of Fig. 1's 2 s segments, which gives 200), and check one value with the library on a trajectory through random waypoints.
 
 # %%
 def unit_posterior_variance(n_waypoints, alpha_l=10.0, per_unit=100):
@@ -403,9 +409,12 @@ print("largest demonstration variance per segment (rows) and DoF (x, y, z) [m²]
       f" bumps' variance 0.05² = {0.05**2:.4f}:")
 print(np.round(peaks, 4))
 assert peaks.min() < 0.05**2 < peaks.max()               # scattered on both sides of it
+print("largest variance at the waypoints [m²]: GP", f"{V[ws].max():.1e},",
+      f"demonstrations {V_demo[ws].max():.1e}")
+assert V_demo[ws].max() < 0.01 * peaks.max()             # "nearly zero": below 1 % of a peak
 
 # %% [markdown]
-# Both are zero (or nearly) at the waypoints and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same $0.05^2$ m² for every DoF and segment; the peaks printed above estimate it from 8 demonstrations, and scatter on both sides of it — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
+# Both are zero or nearly at the waypoints (printed above) and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same $0.05^2$ m² for every DoF and segment; the peaks printed above estimate it from 8 demonstrations, and scatter on both sides of it — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
 
 # %% [markdown]
 # ## Explore: Fig. 1 under sliders
