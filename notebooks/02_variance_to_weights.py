@@ -28,7 +28,8 @@
 # 4. build the **static weights** of the paper's comparison, $W = I/\beta$;
 # 5. compute the weights of **two hands with offset timings**, as in the scenarios of §III, normalised together.
 #
-# Every claim is checked with an `assert` against `vmwbc`.
+# Every computed result is checked with an `assert` against `vmwbc`; what the authors' code did
+# is not checked here but cited from [Conventions](../docs/conventions.md#authors-numbers).
 
 # %%
 # %matplotlib inline
@@ -73,7 +74,7 @@ print("variance at the waypoints below 1e-12 max(V_Υ):", bool(np.all(V[ws] <= 1
 #
 # $$\bar V_\Upsilon = \frac{V_\Upsilon}{\max(V_\Upsilon)}. \qquad (5)$$
 #
-# $\max(V_\Upsilon)$ is **one scalar**: the largest variance over all DoF and all times of the task ([Conventions](../docs/conventions.md#one-normaliser); the authors' code did the same). The paper adds that eq. 5 "also ensures that the DoF variances are scaled relative to one another": the DoF that varies most reaches 1, the others stay below in proportion.
+# $\max(V_\Upsilon)$ is **one scalar**: the largest variance over all DoF and all times of the task (as the authors' code did, according to [Conventions](../docs/conventions.md#one-normaliser)). The paper adds that eq. 5 "also ensures that the DoF variances are scaled relative to one another": the DoF that varies most reaches 1, the others stay below in proportion.
 #
 # Dividing each DoF by *its own* maximum would lose exactly that: every DoF would reach 1 somewhere, and a DoF along which the hand hardly moves would become as free to deviate as the main direction of motion.
 
@@ -259,7 +260,7 @@ for name, sc in scenarios.items():
               f" waypoints (x, y, z) [m]: {np.round(tr.waypoints, 2).tolist()}")
 
 # %% [markdown]
-# In both two-hand scenarios the two `VarianceWeights` share one normaliser, the larger of the two hands' maxima. The hand with the larger maximum reaches the clamp somewhere; the other is scaled against it, and reaches the clamp only if its own maximum is within 1 % of the first's (as for two mirror-image movements):
+# In both two-hand scenarios the two `VarianceWeights` share one normaliser, the larger of the two hands' maxima. The hand with the larger maximum reaches the clamp somewhere; the other is scaled against it, and reaches the clamp 0.99 only if its own maximum is at least 0.99 times the first's, within 1 % of it (as for two mirror-image movements):
 
 # %%
 for name in ("constrained_configuration", "workspace_violation"):
@@ -296,7 +297,7 @@ plt.show()
 # What the plot shows, and the cell below checks:
 #
 # - both hands' weights are $1/\beta = 1$ at each of their own waypoints; in between, each DoF dips as far as its variance goes, so a DoF along which the hand hardly moves stays near 1 (the cell below prints each DoF's smallest weight);
-# - the right hand's trajectory ends first (§III-A: 6.1 s against 6.4 s), so at its goal its weight is back to 1 while the left hand is still in its last segment, with a weight below 1 (the cell below prints both hands' waypoint times);
+# - the right hand's trajectory ends first (§III-A: 6.1 s against 6.4 s), so at its goal its weight is back to 1 while the left hand is still in its last segment, with a weight below 1 (the cell below prints both hands' waypoint times, and the left hand's weight at the right's goal);
 # - after its last waypoint each trajectory is at rest, its variance zero again, and the weights stay at $1/\beta$ ([Conventions](../docs/conventions.md#reached): the static equilibrium comes back).
 
 # %%
@@ -315,6 +316,8 @@ lead = left.trajectory.end_time - t_right_goal
 middle = right.trajectory.times[1] - left.trajectory.times[1]
 for task in (left, right):
     print(f"{task.name}: smallest weight per DoF (x, y, z)", task.weights(t_plot).min(axis=0))
+print(f"left_hand's weight per DoF at the right hand's goal, {t_right_goal:g} s:",
+      np.round(left.weights(t_right_goal), 4))
 paper_lead = 0.25                        # §IV-A: "approximately 0.25 s prior"
 assert (left.trajectory.end_time, t_right_goal) == (6.4, 6.1)   # the durations of §III-A
 wv_left, wv_right = tasks["workspace_violation"]   # §III-B, the text under this cell
