@@ -22,7 +22,7 @@
 #
 # $$\underset{\mathbb{X}}{\operatorname{argmin}}\ \frac12 \sum_{i=1}^{n_T} w_i T_i + w_0 T_0 \quad\text{subject to}\quad G\mathbb{X} \preceq \mathbf{h},\quad A\mathbb{X} = \mathbf{b} \qquad (4)$$
 #
-# over the dynamic variable $\mathbb{X} = [\ddot{\mathbf{q}}^T, \mathbf{w}_e^T, \boldsymbol\tau^T]^T$: joint-space accelerations, external (contact) wrenches and joint torques. The paper leaves $G$, $\mathbf{h}$, $A$, $\mathbf{b}$ to "considerations such as contacts, joint limits, and actuator limits". This lesson builds every one of those constraints for the iCub standing on its two soles and checks each against the library; lesson 03b adds the cost (the tasks $T_i$, their weights and $T_0$) and solves the problem.
+# over the dynamic variable $\mathbb{X} = [\ddot{\mathbf{q}}^T, \mathbf{w}_e^T, \boldsymbol\tau^T]^T$: joint-space accelerations, external (contact) wrenches (a wrench is a force and a moment together) and joint torques. The paper leaves $G$, $\mathbf{h}$, $A$, $\mathbf{b}$ to "considerations such as contacts, joint limits, and actuator limits". This lesson builds every one of those constraints for the iCub standing on its two soles and checks each against the library; lesson 03b adds the cost (the tasks $T_i$, their weights and $T_0$) and solves the problem.
 #
 # In this lesson you will:
 #
@@ -74,7 +74,7 @@ def clean(x):
 # %% [markdown]
 # ## 1. The robot, the free-flyer and the variable 𝕏
 #
-# The paper's iCub has 32 actuated DoF (§III). `load_robot()` builds its Pinocchio model from the official URDF (`icub-models`). `robot.standing_configuration(load_posture())` places it with knees slightly bent, arms a little forward, both soles flat on the ground $z = 0$, the world's x axis pointing forward, y to the left.
+# The paper's iCub has 32 actuated DoF (§III). `load_robot()` builds its Pinocchio model from the official URDF (`icub-models`). `robot.standing_configuration(load_posture())` places it in the stored standing posture (the cell prints its angles: knees bent, arms forward), both soles flat on the ground $z = 0$, the world's x axis pointing forward, y to the left. The tasks and the contacts refer to a few **operational frames**, frames attached to the robot's bodies at the points that matter (the hands' palms, the soles, the waist, the chest); the cell lists them.
 #
 # ### Primer: the free-flyer
 #
@@ -87,13 +87,16 @@ def clean(x):
 
 # %%
 robot = load_robot()
-q0 = robot.standing_configuration(load_posture())
+posture = load_posture()
+q0 = robot.standing_configuration(posture)
 v0 = np.zeros(robot.nv)
 
 print(f"n_q = {robot.nq} = {FREE_FLYER_NQ} + {robot.na},"
       f" n_v = {robot.nv} = {FREE_FLYER_NV} + {robot.na}; mass {robot.total_mass:.2f} kg")
 print("base position:", clean(q0[:3]), " base quaternion (x, y, z, w):",
       clean(q0[3:FREE_FLYER_NQ]), f" its norm {np.linalg.norm(q0[3:FREE_FLYER_NQ]):.6f}")
+print("standing posture [°]:", ", ".join(f"{joint} {np.degrees(angle):.0f}"
+                                       for joint, angle in posture.items()))
 print("operational frames:", ", ".join(robot.frame_ids))
 for sole in ("left_sole", "right_sole"):
     print(f"{sole} at", clean(robot.frame_position(q0, sole)))
@@ -226,7 +229,7 @@ print("equality rows in all:", dynamics_rows.bound.size + contact_rows.bound.siz
 #
 # $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z,$$
 #
-# 5 rows per sole. This pyramid is **circumscribed** about the cone: its faces touch the cone along the x and y axes, so diagonally it lets through up to $\sqrt 2\,\mu f_z$, a little more than the cone (course exercise 04, `course/src/04_friction_cone.py`, draws both, and an inscribed pyramid beside them). We check the rows on three wrenches of the left sole, each carrying half the weight: straight down (inside), with a sideways push larger than $\mu f_z$ (outside), and with a diagonal push outside the cone but inside the pyramid.
+# 5 rows per sole. This pyramid is **circumscribed** about the cone: its faces touch the cone along the x and y axes, so diagonally, at its corners, it lets through up to $\sqrt 2\,\mu f_z$, 41 % more than the cone (course exercise 04, `course/src/04_friction_cone.py`, draws both, and an inscribed pyramid beside them). We check the rows on three wrenches of the left sole, each carrying half the weight: straight down (inside), with a sideways push larger than $\mu f_z$ (outside), and with a diagonal push outside the cone but inside the pyramid.
 
 # %%
 friction_rows = constraints.friction_cones(len(soles), settings.friction, settings.min_normal_force)
