@@ -75,9 +75,9 @@ def blocks_of(solution):
 # We take a two-hand reaching task in the spirit of the **constrained configuration** scenario (§III-A), written down here rather than read from `data/scenarios/` so that this lesson's numbers do not move when the scenario files are tuned. It is a `Scenario` like the ones the files hold, and its tasks are built exactly as `vmwbc.runs.runner` builds them:
 #
 # - `hand_tasks`: the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
-# - `balance_tasks`: the waist height task of §III-A (static weight 1), CoP balancing (weight 1) and a posture task (weight $10^{-4}$) that only decides what the others leave free.
+# - `balance_tasks`: the waist height task of §III-A (static weight 1), CoP balancing (weight 1) and a posture task (weight $10^{-4}$) that only decides what the others leave free: its target is the standing posture itself, each joint's angle in $q_0$, held by a PD with $K_p = 10$, $K_d = 2\sqrt{10}$.
 #
-# Of the `Scenario`'s fields, three do not matter at one state: `claims` names the scenario of §III whose claims a run would be judged by, `extra_time` how long a run goes on after the last goal, and `via=None` makes each segment a straight line (a `via` point would bend it). $K_d = 12.6 \approx 2\sqrt{K_p}$, with $K_p = 40$, damps the PD of eq. 3 (below) critically, without overshoot ([Conventions](../docs/conventions.md#authors-numbers)).
+# Of the `Scenario`'s fields, three do not matter at one state: `claims` names the scenario of §III whose claims a run would be judged by, `extra_time` how long a run goes on after the last goal, and `via=None` makes each segment a straight line (a `via` point, an extra point a segment must pass through, would bend it). $K_d = 12.6 \approx 2\sqrt{K_p}$, with $K_p = 40$, damps the PD of eq. 3 (section 2, next) critically, without overshoot ([Conventions](../docs/conventions.md#authors-numbers)).
 #
 # `WholeBodyQP(robot, tasks, settings)` builds eq. 4 for them, with the constraints of lesson 03a (here with the hard sole CoP limits, as `run_scenario` sets them for this scenario). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
 
@@ -270,6 +270,13 @@ smallest = np.linalg.eigvalsh(H_all).min()
 print(f"tasks only: rank {rank} of {layout.size};"
       f" with T0: smallest eigenvalue {smallest:.1e}")
 assert rank < layout.size and smallest > 0.0
+ranks = {task.name: np.linalg.matrix_rank(hessian([c]))
+         for task, c in zip(tasks, costs[:len(tasks)], strict=True)}
+print("X:", " + ".join(f"{layout.block_size(b)} {b}" for b in ("qdd", "wrench", "tau")),
+      f"= {layout.size}; rank of each task's term:",
+      ", ".join(f"{name} {r}" for name, r in ranks.items()),
+      f"(sum {sum(ranks.values())}: terms can share directions, so the sum may exceed the rank)")
+assert sum(ranks.values()) >= rank
 
 # %% [markdown]
 # ## 5. One solve
@@ -301,6 +308,21 @@ weight, lift = robot.total_mass * GRAVITY, robot.total_mass * com_acceleration[2
 print(f"sum {forces[:, 2].sum():.1f} N = weight {weight:.1f} N + m c̈_z {lift:.1f} N"
       f" (c̈_z = {com_acceleration[2]:.3f} m/s²)")
 np.testing.assert_allclose(forces[:, 2].sum(), weight + lift, atol=1e-3)
+J_com_z = pin.jacobianCenterOfMass(robot.model, robot.data, q0)[2]
+joint_names = list(robot.model.names[2:])                 # after "universe" and the free-flyer
+assert len(joint_names) == robot.na
+by_part = {part: sum(J_com_z[6 + j] * solution.qdd[6 + j] for j, name in enumerate(joint_names)
+                     if any(word in name for word in words))
+           for part, words in (("arms", ("shoulder", "elbow", "wrist")), ("torso", ("torso",)))}
+waist_task = next(task for task in tasks if task.name == "waist_height")
+waist_error = robot.frame_position(q0, "waist")[2] - waist_task.height
+print(f"share of c̈_z: arms {by_part['arms']:.3f}, torso {by_part['torso']:.3f} m/s²;"
+      f" waist height error at q0: {waist_error:.1e} m")
+reasons.say("lift", f"The CoM rises although the robot is at rest and the waist is exactly at "
+            f"its target height: the hand tasks accelerate the arms along their trajectories, "
+            f"and the arm joints alone give {by_part['arms']:.3f} of the {com_acceleration[2]:.3f}"
+            f" m/s², the torso {by_part['torso']:.3f}.",
+            holds=bool(abs(waist_error) < 1e-9 and by_part["arms"] > com_acceleration[2] / 2))
 
 
 # %% [markdown]
@@ -384,7 +406,7 @@ reasons.say(
                and heavier == "left_sole"))
 
 # %% [markdown]
-# **Why the uneven split, when the tasks are mirror images?** Every split gives a net CoP at y = 0 and, with both soles' CoPs at their toes, nearly the same x: the cost can hardly tell one split from another, so a tiny pull can move the solution far. The cell below looks for such a pull in the model itself: where each toe is at $q_0$, and what the QP does when the left sole's corners are moved back until the left toe lies as far behind the right toe as it now lies ahead. The cost does not depend on the sole corners (only the CoP rows do), so we can also measure how curved the cost is along the difference of the two solutions, per newton of load moved.
+# **Why the uneven split, when the tasks are mirror images?** Many splits of the load give a net CoP at y = 0, each with the soles' CoPs placed across them to match (cell above), and, with both soles' CoPs at their toes, nearly the same x: the cost can hardly tell one split from another, so a tiny pull can move the solution far. The cell below looks for such a pull in the model itself: where each toe is at $q_0$, and what the QP does when the left sole's corners are moved back until the left toe lies as far behind the right toe as it now lies ahead. The cost does not depend on the sole corners (only the CoP rows do), so we can also measure how curved the cost is along the difference of the two solutions, per newton of load moved.
 
 # %%
 def toe_x(state, robot, sole):
@@ -436,6 +458,30 @@ free_cop = cop_task.cop(sole_wrench_to_world(sway, soles) @ free_solution.wrench
 print("without the sole CoP rows, CoP (x, y):", clean(free_cop))
 print("beyond the toes:", bool(free_cop[0] > toe))
 assert free_cop[0] > toe
+cop_without = {}
+for name in ("posture", "left_hand", "right_hand"):
+    kept = [task for task in tasks if task.name != name]
+    fewer = WholeBodyQP(robot, kept, ControllerSettings(cop_limits=False)).solve(sway, t)
+    cop_without[name] = cop_task.cop(sole_wrench_to_world(sway, soles) @ fewer.wrench)[0]
+posture_task = next(task for task in tasks if task.name == "posture")
+asks = {"at rest": posture_task.term(state, t).target, "swaying": posture_task.term(sway, t).target}
+x_ask = cop_task.cop_reference(sway)[0]
+print(f"CoP x the task asks for {x_ask:.4f}; without the posture task {cop_without['posture']:.4f},"
+      f" without the left hand {cop_without['left_hand']:.4f},"
+      f" without the right hand {cop_without['right_hand']:.4f}")
+print("norm of the posture task's reference acceleration:",
+      ", ".join(f"{when} {np.linalg.norm(ask):.2f} rad/s²" for when, ask in asks.items()))
+reasons.say("overshoot", f"The free CoP lands past what its own task asks ({free_cop[0]:.4f} "
+            f"against {x_ask:.4f}): the CoP task is one term of a weighted sum, and the other "
+            "tasks reach the wrenches through the equations of motion. Removing any of the "
+            "tasks listed brings the CoP back towards the reference, and without the posture "
+            f"task it lands on it ({cop_without['posture']:.4f}): swaying, the posture task's "
+            "PD, which sees the joints' velocities, asks for accelerations, where at rest it asks "
+            "for none.",
+            holds=bool(all(x_ask <= x < free_cop[0] for x in cop_without.values())
+                       and abs(cop_without["posture"] - x_ask) < 1e-4
+                       and np.linalg.norm(asks["at rest"]) < 1e-9
+                       < np.linalg.norm(asks["swaying"])))
 
 
 # %% [markdown]
@@ -488,6 +534,15 @@ display(Markdown(
     + "; ".join(f"the error of `{name}` {trend(values)}"
                 f" ({values[0]:.4f} → {values[-1]:.4f})"
                 for name, values in column.items() if name != "left_hand") + "."))
+joint_acceleration = np.linalg.norm(qp.solve(state, t).qdd[robot.nv - robot.na:])
+reasons.say("posture error", "The posture task's error is the largest by far because its "
+            "reference acceleration is zero here (the joints at their angles in $q_0$, at rest): "
+            "its error is the norm of the joints' accelerations, "
+            f"{joint_acceleration:.2f} rad/s² at the scenario's β, which the other tasks ask "
+            "for; with the lowest weight, it takes what the others leave.",
+            holds=bool(np.isclose(table[1]["posture"], joint_acceleration)
+                       and table[1]["posture"] == max(table[1].values())
+                       and posture_task.weight < min(cop_task.weight, waist_task.weight)))
 
 # %% [markdown]
 # Only the first two of these are a general property of a weighted sum (the cell asserts them): raising one term's weight can only lower that term's error and raise the rest of the cost. How that rest is shared among the other tasks depends on the state, and the line above says, from the table, which of them pay and which do not. This is the lever the paper pulls: with variable weights, a hand whose trajectory has high variance at that moment (small $W$) gives way to the other tasks, and takes its accuracy back at its waypoints.
