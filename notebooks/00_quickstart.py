@@ -52,6 +52,7 @@ from vmwbc import (
     run_scenario,
     show_recordings,
 )
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG
 from vmwbc.views.verdicts import Reasons
 
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -60,7 +61,8 @@ print("scenarios:", ", ".join(known_scenarios()))
 
 # %% [markdown]
 # Besides the three of §III (`constrained_configuration`, `workspace_violation`,
-# `balance_perturbation`), the list has the balance perturbation with hard CoP limits and the two
+# `balance_perturbation`), the list has the balance perturbation with hard CoP limits (the CoP, centre of
+# pressure, is the point of the ground through which the contact forces act) and the two
 # `conflict_*` cases of lesson 07: a workspace conflict where the method fails (§V), and the same
 # conflict with the hands' timings staggered, which resolves it.
 
@@ -92,9 +94,10 @@ assert path.is_file() and recorder.finished
 #
 # Per hand task: whether it came within the goal margin (`goal_reached`, when: `reached_at_s`,
 # and `deactivated_at_s`), its closest and final distances to goal; the balance (`lost` if a foot
-# tilted more than 5° or the waist dropped more than 5 cm; whether the CoP — the centre of
-# pressure, the point of the ground through which the contact forces act — commanded by the QP
-# left the polygon of support, the region the soles cover; lesson 03a defines both); the left-arm joints' distances to their limits (Fig. 3(c)); the QP's
+# tilted more than 5° or the waist dropped more than 5 cm; whether the CoP commanded by the QP
+# left the polygon of support, the region the soles cover, and the smallest CoP margin, how
+# close that CoP came to the polygon's edge over the run; lesson 03a defines both); the left-arm
+# joints' distances to their limits (Fig. 3(c)), the smallest over the run and the last; the QP's
 # failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
 # timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
 # the QP bounds the joints' accelerations so that they stop at their limits within a short horizon,
@@ -119,14 +122,23 @@ print(f"QP: {metrics['qp']['failures']} failures in {metrics['qp']['steps']} ste
 print("keys of the JSON:", ", ".join(metrics))
 off = {name: task for name, task in metrics["tasks"].items() if task["deactivated_at_s"] is not None}
 reasons.say("drift", "A hand that reaches is then deactivated, its weight set to 0 (the object has "
-            "been picked, §III-B; lesson 05 shows why it matters): nothing holds it at its goal "
-            "any more, so its final distance ("
+            "been picked, §III-B; [lesson 05](05_workspace_violation.ipynb) shows why it "
+            "matters): nothing holds it at its goal any more, so its final distance ("
             + ", ".join(f"{name} {100 * task['final_goal_distance_m']:.1f} cm"
                         for name, task in off.items())
             + ") says where it drifted afterwards, not whether it reached.",
             holds=bool(off) and all(task["deactivated_at_s"] == task["reached_at_s"]
                                     and task["final_goal_distance_m"] > scenario.goal_margin
                                     for task in off.values()))
+closest = {joint: d["min_limit_distance_deg"] for joint, d in metrics["joints"].items()}
+at_limit = [joint for joint, d in closest.items() if d < 1.0]
+kept_off = [joint for joint, d in closest.items() if d >= 1.0]
+reasons.say("limits", f"{len(at_limit)} of the {len(closest)} left-arm joints ("
+            + ", ".join(f"`{joint}`" for joint in at_limit) + ") came to their limits, within "
+            "a hair of 0° as said above; "
+            + ", ".join(f"`{joint}` stayed at least {closest[joint]:.0f}° from its own"
+                        for joint in kept_off) + " all along.",
+            holds=bool(at_limit) and bool(kept_off))
 
 # %% [markdown]
 # ## 3. Its recording
@@ -154,8 +166,10 @@ print(help_text)
 # %% [markdown]
 # In Jupyter, `show_recordings({"variable": path})` embeds the viewer (titled "variable"), with
 # the recording sent through the notebook's connection; the viewer is installed with `rerun-notebook` and served from this
-# machine, so nothing comes from the network. The live viewer's layout is that of Fig. 3(c): the
-# robot in 3D with its goals, paths and variance tubes beside the time series of the weights,
+# machine, so nothing comes from the network. The live viewer (it runs only in a live session,
+# not in this saved notebook) has the layout of Fig. 3(c): the robot in 3D with its goals, paths
+# and variance tubes (around each desired path, ellipsoids of radii one standard deviation per
+# coordinate, lesson 01) beside the time series of the weights,
 # errors, distances to goal, left-arm joints and CoP; drag the time cursor to replay the run. A
 # saved notebook keeps no live viewer: what it keeps is the picture under it, drawn from the file,
 # which shows less: the hands seen from in front of the robot (y to the robot's left, z up), with
@@ -183,7 +197,7 @@ print(results_table([result.metrics], claims))
 
 # %% [markdown]
 # `vmwbc reproduce` does the whole job: the four scenarios (the three of §III and the balance
-# perturbation with hard CoP limits), each run static and variable, eight runs on two processes,
+# perturbation with hard CoP limits), each run static and variable (eight runs),
 # and writes into `results/` (git-ignored; `--out DIR` to change):
 #
 # - `SCENARIO_WEIGHTS.json` and `SCENARIO_WEIGHTS.rrd`: each run's metrics and recording;
@@ -205,9 +219,14 @@ runs = [static, result.metrics]
 table = results_table(runs, check_claims(runs))
 (OUT / "quickstart_results.md").write_text(table)
 print(table)
+tilts = {run["weights"]: run["balance"]["max_foot_tilt_deg"] for run in runs}
+print("largest foot tilt: " + ", ".join(f"{w} {tilt:.2f}°" for w, tilt in tilts.items())
+      + f"; a fall is declared beyond {MAX_FOOT_TILT_DEG:.0f}°")
+assert max(tilts.values()) < MAX_FOOT_TILT_DEG / 10
 
 # %% [markdown]
-# Each line of the first table is a claim of §IV, marked **no** where it does not hold on this
+# The variable run's feet tilt more than the static run's, but both stay below a tenth of the
+# tilt that counts as a fall. Each line of the first table is a claim of §IV, marked **no** where it does not hold on this
 # robot; notebook 05 goes through this scenario's claims sentence by sentence, 04 and 06 through
 # the others'.
 #
