@@ -65,7 +65,7 @@ KERNEL_WRONG = {
 
 
 def variance(path, samples, alpha_l=10.0, ddof=1, length_of=None, unit=False, first_centre=1.0,
-             m_of=None):
+             m_of=None, jitter=0.0):
     path = np.asarray(path, dtype=float)
     n_r, n = path.shape[0], len(samples)
     centers = np.arange(first_centre, first_centre + n)
@@ -73,9 +73,17 @@ def variance(path, samples, alpha_l=10.0, ddof=1, length_of=None, unit=False, fi
         m_of(n_r, n)
     length = n / alpha_l if length_of is None else length_of(n, alpha_l)
     gram, k_star = kernel(centers, centers, 1.0, length), kernel(m, centers, 1.0, length)
+    gram = gram + jitter * np.eye(n)
     explained = np.sum(k_star * np.linalg.solve(gram, k_star.T).T, axis=1)
     sigma2 = np.ones(path.shape[1]) if unit else np.var(path, axis=0, ddof=ddof)
     return np.maximum(1.0 - explained, 0.0)[:, None] * sigma2[None, :]
+
+
+def _centring_in_place(path, samples, alpha_l):
+    # the right variance, but the caller's path is centred in place first
+    path = np.asarray(path)
+    path -= path.mean(axis=0)
+    return variance(path, samples, alpha_l)
 
 
 def _variance_without_half(path, samples, alpha_l):
@@ -123,6 +131,12 @@ VARIANCE_WRONG = {
     "negative": (lambda p, s, a=10.0: -variance(p, s, a) - 1.0, "never negative"),
     "the standard deviation": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a)),
                                "standard deviation", "without a square root"),
+    "the path centred in place": (lambda p, s, a=10.0: _centring_in_place(p, s, a),
+                                  "changed the path", "path -= path.mean"),
+    "K** missing": (lambda p, s, a=10.0: variance(p, s, a) - np.var(p, axis=0, ddof=1),
+                    "never negative", "K** is missing"),
+    "a jitter 1e-3 on K": (lambda p, s, a=10.0: variance(p, s, a, jitter=1e-3),
+                           "small but not zero", "jitter"),
 }
 
 # --- Exercise 2: the weights -----------------------------------------------------------------
@@ -160,6 +174,11 @@ def _in_place(v, b, c=0.99):
     return (1 - v) / b
 
 
+def _unguarded(formula):
+    # a formula of the normalised variance v / max(v) with no test for max(V) = 0
+    return lambda v, b, c=0.99: formula(np.asarray(v, dtype=float) / np.max(v), b, c)
+
+
 def _per(v, axis):
     v = np.asarray(v, dtype=float)
     return np.maximum(v.max(axis=axis, keepdims=True), 1e-300)
@@ -169,6 +188,8 @@ WEIGHTS_RIGHT = {
     "the formula": weights,
     "lists": lambda v, b, c=0.99: weights(v, b, c).tolist(),
     "1/β − V̄/β": lambda v, b, c=0.99: 1.0 / b - _scaled(v, c) / b,
+    "max(V) + 1e-12, which also covers max(V) = 0": lambda v, b, c=0.99: (
+        1 - np.minimum(np.asarray(v) / (np.max(v) + 1e-12), c)) / b,
 }
 WEIGHTS_WRONG = {
     "β multiplies": (lambda v, b, c=0.99: (1 - _scaled(v, c)) * b, "β must divide"),
@@ -199,6 +220,18 @@ WEIGHTS_WRONG = {
                                 "assumes two dimensions"),
     "the maximum over the first two axes": (lambda v, b, c=0.99: _first_two_axes(v, b, c),
                                             "(2, N, 3)", "assumes two dimensions"),
+    "β multiplies, no max(V) = 0 guard": (
+        _unguarded(lambda s, b, c: (1 - np.minimum(s, c)) * b), "β must divide"),
+    "the clamp with np.maximum": (
+        _unguarded(lambda s, b, c: (1 - np.maximum(s, c)) / b), "np.maximum lifts"),
+    "normalised by the sum": (
+        lambda v, b, c=0.99: (1 - np.minimum(np.asarray(v) / max(np.sum(v), 1e-300), c)) / b,
+        "not by the sum"),
+    "no 1 −, no guard": (_unguarded(lambda s, b, c: np.minimum(s, c) / b),
+                         "must fall as the variance grows"),
+    "ε = 1e-6 added to max(V)": (
+        lambda v, b, c=0.99: (1 - np.minimum(np.asarray(v) / (np.max(v) + 1e-6), c)) / b,
+        "relative error", "close but not equal", "small ε"),
 }
 
 # --- Exercise 3: the task term ---------------------------------------------------------------
@@ -225,9 +258,18 @@ def _set(**values):
     return change
 
 
+def _zeroing_the_jacobian(task, state, t):
+    # right term, then the state's Jacobian overwritten
+    result = tuple(np.array(x, copy=True) for x in term(task, state, t))
+    state.frames[task.frame].jacobian_world[:] = 0.0
+    return result
+
+
 TERM_RIGHT = {
     "the formula": term,
     "lists": lambda task, state, t: tuple(np.asarray(x).tolist() for x in term(task, state, t)),
+    "float32": lambda task, state, t: tuple(np.asarray(x, dtype=np.float32)
+                                            for x in term(task, state, t)),
 }
 TERM_WRONG = {
     "no drift": (lambda k, s, t: term(k, s, t, change=_set(drift=lambda p: 0 * p["drift"])),
@@ -270,6 +312,15 @@ TERM_WRONG = {
     "the whole Jacobian": (lambda k, s, t: (s.frames[k.frame].jacobian_world,
                                             *term(k, s, t)[1:]), "wrong shape"),
     "two values": (lambda k, s, t: term(k, s, t)[:2], "expected three"),
+    "the drift's angular rows": (
+        lambda k, s, t: term(k, s, t, change=_set(drift=lambda p: s.frames[k.frame]
+                                                  .drift_world[3:])), "drift_world[:3]"),
+    "the velocity's angular rows": (
+        lambda k, s, t: term(k, s, t, change=_set(de=lambda p: k.reference(t).velocity
+                                                  - s.frames[k.frame].velocity_world[3:])),
+        "velocity_world[:3]"),
+    "the state's Jacobian zeroed": (_zeroing_the_jacobian, "changed frame.jacobian_world",
+                                    "of the state"),
 }
 
 # --- Exercise 4: the friction rows -----------------------------------------------------------
@@ -305,6 +356,11 @@ def friction_rows(mu, f_min):
     return rows.blocks["wrench"], rows.bound
 
 
+def _bound(f_min_of):
+    # the library's pyramid with the unilateral row's bound f_min replaced by f_min_of(f_min)
+    return lambda mu, f: friction_rows(mu, f_min_of(f))
+
+
 FRICTION_RIGHT = {
     "the library's pyramid": friction_rows,
     "reordered and scaled": lambda mu, f: (3.0 * friction_rows(mu, f)[0][::-1],
@@ -337,6 +393,14 @@ FRICTION_WRONG = {
                                      "outside the cone", "1.05 μ f_z"),
     "wider along x only": (lambda mu, f: _widen_x(friction_rows(mu, f), mu, 1.1),
                            "outside the cone", "towards 0.0°", "1.1 μ f_z"),
+    "f_min − 2 N": (_bound(lambda f: f - 2.0), "just below f_min = 5"),
+    "0.55 f_min": (_bound(lambda f: 0.55 * f), "just below f_min = 5"),
+    "f_min + 0.99 N": (_bound(lambda f: f + 0.99), "reject a wrench inside the cone",
+                       "0.002] N"),
+    "narrower than the inscribed pyramid (0.6 μ)": (lambda mu, f: friction_rows(0.6 * mu, f),
+                                                    "too narrow", "0.6 μ f_z", "0.7071 μ f_z"),
+    "integer G and h": (lambda mu, f: tuple(x.astype(int) for x in friction_rows(mu, f)),
+                        "integer array", "truncates"),
 }
 
 # --- Exercise 6a and 6b: β ---------------------------------------------------------------------
@@ -390,6 +454,8 @@ TRADE_WRONG = {
     "two numbers": (lambda beta, a, b, w: np.array([1.0, 2.0]), "expected one number"),
     "a sign flipped": (lambda beta, a, b, w: (a / beta - w * b) / (1 / beta + w),
                        "check the signs"),
+    "a tiny ridge": (lambda beta, a, b, w: (a / beta + w * b) / (1 / beta + w + 1e-6),
+                     "relative error"),
 }
 
 CATALOGUE = {
@@ -401,6 +467,12 @@ CATALOGUE = {
     grade_weight_bounds: (BOUNDS_RIGHT, BOUNDS_WRONG),
     grade_trade_off: (TRADE_RIGHT, TRADE_WRONG),
 }
+
+
+def test_a_named_trade_off_slip_is_not_also_read_as_a_share_of_the_conflict():
+    feedback = grade_trade_off(TRADE_WRONG["the share"][0])
+    assert "not the hand's share" in str(feedback)
+    assert "of the conflict, expected" not in str(feedback)
 
 
 def _cases(which: int):

@@ -28,8 +28,8 @@
 # Write these as rows $G w \le h$: every row reads *(something linear in $w$) ≤ (a number)*, so
 # $f_z \ge f_{min}$ becomes $-f_z \le -f_{min}$, and $|f_x| \le \mu f_z$ is two rows. The grader
 # judges your rows by what they do, on a set of test wrenches: accept those well inside the cone,
-# whatever their moment, and reject those that pull, press too lightly or slide. Row order and
-# scale are yours.
+# whatever their moment, and reject those that pull, press too lightly (even just below
+# $f_{min}$: the bound is $f_{min}$ itself) or slide. Row order and scale are yours.
 
 # %%
 # %matplotlib inline
@@ -102,8 +102,10 @@ if friction_feedback.passed:
 #
 # The library's pyramid touches the cone along the x and y axes, so it lets through a little more
 # than the cone, diagonally: up to $\sqrt 2\,\mu f_z$. A pyramid *inscribed* in the cone ($\mu$
-# replaced by $\mu/\sqrt 2$) is safe but lets through less. The grader accepts both. Seen from
-# above at $f_z = 1$:
+# replaced by $\mu/\sqrt 2$) is safe but lets through less. The grader accepts both, and any
+# pyramid between them; it refuses one that reaches beyond the cone along a face, or that stops
+# the tangential force short of $\mu f_z/\sqrt 2$ in some direction (narrower than the inscribed
+# one). Seen from above at $f_z = 1$:
 
 # %%
 mu = 0.5

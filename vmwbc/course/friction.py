@@ -4,10 +4,12 @@ The student writes ``friction_rows(mu, f_min)`` that returns :math:`(G, h)` for 
 local wrench :math:`w = [f_x, f_y, f_z, m_x, m_y, m_z]` (the convention of
 :func:`vmwbc.wbc.constraints.friction_cones`). The grader judges the rows by what they do, not by
 their order or scale: they must accept wrenches well inside the cone and reject wrenches that
-pull on the ground, press less than :math:`f_{min}`, or slide along any horizontal direction.
-A pyramid inscribed in the cone is accepted as well as the library's circumscribed one, whose
-faces touch the cone; a pyramid any face of which lies outside the cone is refused, since it
-lets a sole slide in the direction of that face (:func:`widest_face`).
+pull on the ground, press less than :math:`f_{min}` (just below it: the bound must be f_min
+itself), or slide along any horizontal direction. A pyramid inscribed in the cone is accepted as
+well as the library's circumscribed one, whose faces touch the cone; a pyramid any face of which
+lies outside the cone is refused, since it lets a sole slide in the direction of that face
+(:func:`widest_face`), and so is one narrower than the inscribed pyramid in some direction
+(:func:`narrowest_reach`), since it forbids forces the cone allows.
 """
 
 from __future__ import annotations
@@ -20,8 +22,12 @@ from vmwbc.course.feedback import Failed, Feedback, as_array, call, describe_typ
 
 EXERCISE = "Exercise 4"
 
-#: (μ, f_min) of the checks.
-CASES = ((0.5, 0.0), (1.0, 5.0), (0.3, 20.0))
+#: (μ, f_min) of the checks: several f_min, so that a bound that is not f_min itself shows.
+CASES = ((0.5, 0.0), (1.0, 5.0), (0.3, 20.0), (0.7, 2.5))
+#: How near f_min the normal force is tested, on either side: relative and absolute (N).
+NEAR_F_MIN = (1e-3, 2e-3)
+#: The inscribed pyramid's reach, over μ f_z, in the direction of a face: the narrowest allowed.
+INSCRIBED = 1.0 / np.sqrt(2.0)
 #: The moments the inside wrenches carry: the cone must not depend on them.
 MOMENTS = (np.zeros(3), np.array([4.0, -3.0, 1.5]), np.array([-20.0, 15.0, -8.0]))
 
@@ -30,10 +36,21 @@ def _show(w: np.ndarray) -> str:
     return f"f = {fmt(w[:3], 3)} N, m = {fmt(w[3:], 3)} N·m"
 
 
+def _just_above(f_min: float) -> float:
+    relative, absolute = NEAR_F_MIN
+    return f_min * (1.0 + relative) + absolute
+
+
+def _just_below(f_min: float) -> float:
+    relative, absolute = NEAR_F_MIN
+    return f_min * (1.0 - relative) - absolute
+
+
 def inside_wrenches(mu: float, f_min: float) -> list[np.ndarray]:
-    """Wrenches well inside the cone (``|f_xy|`` ≤ 0.6 μ f_z, f_z ≥ f_min + 1 N), any moment."""
+    """Wrenches well inside the cone (``|f_xy|`` ≤ 0.6 μ f_z), with f_z from just above f_min
+    (:data:`NEAR_F_MIN`) to 300 N, any moment."""
     wrenches = []
-    for fz in (f_min + 1.0, f_min + 50.0, 300.0):
+    for fz in (_just_above(f_min), f_min + 50.0, 300.0):
         for angle in np.arange(8) * np.pi / 4.0:
             for radius in (0.0, 0.6):
                 f = np.array([radius * mu * fz * np.cos(angle), radius * mu * fz * np.sin(angle),
@@ -47,10 +64,10 @@ def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
     """Wrenches outside the cone, each with what is wrong with it in words."""
     cases = [(np.array([0.0, 0.0, -10.0, 0.0, 0.0, 0.0]),
               "a sole that pulls on the ground (f_z = −10 N): contact is unilateral, f_z ≥ f_min")]
-    if f_min > 0:
-        cases.append((np.array([0.0, 0.0, 0.5 * f_min, 0.0, 0.0, 0.0]),
-                      f"f_z = {0.5 * f_min:g} N, below f_min = {f_min:g} N: the unilateral row "
-                      "is f_z ≥ f_min"))
+    below = _just_below(f_min)
+    cases.append((np.array([0.0, 0.0, below, 0.0, 0.0, 0.0]),
+                  f"f_z = {below:.6g} N, just below f_min = {f_min:g} N: the unilateral row "
+                  "is f_z ≥ f_min, with f_min itself as the bound"))
     fz = f_min + 100.0
     for sign, axis, label in ((1, 0, "+x"), (-1, 0, "−x"), (1, 1, "+y"), (-1, 1, "−y")):
         f = np.zeros(6)
@@ -98,6 +115,15 @@ def widest_face(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[flo
     return float(DIRECTIONS[k]), float(r[k])
 
 
+def narrowest_reach(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
+    """The direction (rad) and the reach, over μ f_z, where the rows stop the tangential force
+    nearest the normal axis: at least :data:`INSCRIBED` for a pyramid no narrower than the
+    inscribed one."""
+    r = reach(g, h, fz) / (mu * fz)
+    k = int(np.argmin(r))
+    return float(DIRECTIONS[k]), float(r[k])
+
+
 def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.ndarray) -> str:
     """What a rejected wrench inside the cone says of the rows, in words."""
     insides = inside_wrenches(mu, f_min)
@@ -124,50 +150,81 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
                                                      % (2.0 * np.pi)))]
         return (f" — your cone is too narrow: it stops the tangential force at "
                 f"{reached / w[2]:.3g} f_z in that direction, where μ = {mu:g} allows "
-                f"{mu:g} f_z (at least {mu / np.sqrt(2.0):.3g} f_z, the inscribed pyramid)")
+                f"{mu:g} f_z (the inscribed pyramid reaches {mu * INSCRIBED:.3g} f_z, the "
+                "narrowest accepted)")
     return ""
+
+
+def _integer_cast(rows: tuple[Any, Any]) -> str:
+    """Names G or h built as integers, where μ and f_min are truncated (0.5 becomes 0)."""
+    names = [name for name, value in zip(("G", "h"), rows, strict=True)
+             if np.issubdtype(np.asarray(value).dtype, np.integer)]
+    if not names:
+        return ""
+    return (f" — your {' and '.join(names)} {'is an' if len(names) == 1 else 'are'} integer "
+            "array: storing μ or f_min in it truncates them (0.5 becomes 0); build it with floats "
+            "(np.zeros((5, 6)), not np.zeros((5, 6), dtype=int))")
 
 
 def _check_rows(friction_rows: Any) -> str:
     for mu, f_min in CASES:
         what = f"friction_rows(mu={mu:g}, f_min={f_min:g})"
         result = call(friction_rows, what, mu, f_min)
-        if not isinstance(result, tuple | list) or len(result) != 2:
-            raise Failed(f"{what} returned {describe_type(result)}, expected two values: G, h "
-                         "(write `return G, h`)")
-        g_raw, h_raw = result
         try:
-            g_shape = np.shape(g_raw)
-        except ValueError:
-            g_shape = ()
-        rows = g_shape[0] if len(g_shape) == 2 else 0
-        if len(g_shape) != 2 or g_shape[1] != 6:
-            raise Failed(f"G from {what} has shape {g_shape}, expected (k, 6): one column per "
-                         "entry of the sole's wrench [f_x, f_y, f_z, m_x, m_y, m_z]")
-        g = as_array(g_raw, f"G from {what}", (rows, 6), "one row per inequality")
-        h = as_array(h_raw, f"h from {what}", (rows,),
-                     "a flat vector, one bound per row of G: a column (k, 1) compared with G @ w "
-                     "broadcasts to a (k, k) table — return h.ravel()")
-        for w in inside_wrenches(mu, f_min):
-            if not _accepts(g, h, w):
-                raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows reject a wrench "
-                             f"inside the cone: {_show(w)}{_inside_hint(g, h, mu, f_min, w)}")
-        for w, why in outside_wrenches(mu, f_min):
-            if _accepts(g, h, w):
-                raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows accept {why} "
-                             f"({_show(w)})")
-        for fz in (f_min + 1.0, 300.0):
-            direction, widest = widest_face(g, h, mu, fz)
-            if widest > 1.0 + FACE_TOLERANCE:
-                raise Failed(
-                    f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N a face of your "
-                    f"pyramid lies outside the cone: towards {np.degrees(direction):.1f}° in the "
-                    f"sole's x–y plane your rows let the tangential force reach {widest:.4g} μ f_z,"
-                    " so a sole slides there — each face must touch the cone (|f_x| ≤ μ f_z, as "
-                    "the library's) or cut into it")
+            _check_case(result, what, mu, f_min)
+        except Failed as failed:
+            if isinstance(result, tuple | list) and len(result) == 2:
+                raise Failed(f"{failed}{_integer_cast(result)}") from None
+            raise
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
-            "pulling, too light and sliding ones — no face of the pyramid outside the cone — for "
-            "3 values of μ and f_min")
+            "pulling, too light (even just below f_min) and sliding ones — no face of the pyramid "
+            f"outside the cone nor narrower than the inscribed one — for {len(CASES)} values of μ "
+            "and f_min")
+
+
+def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
+    """Raises :class:`Failed` if the rows ``result`` returned for (μ, f_min) are not a cone's."""
+    if not isinstance(result, tuple | list) or len(result) != 2:
+        raise Failed(f"{what} returned {describe_type(result)}, expected two values: G, h "
+                     "(write `return G, h`)")
+    g_raw, h_raw = result
+    try:
+        g_shape = np.shape(g_raw)
+    except ValueError:
+        g_shape = ()
+    rows = g_shape[0] if len(g_shape) == 2 else 0
+    if len(g_shape) != 2 or g_shape[1] != 6:
+        raise Failed(f"G from {what} has shape {g_shape}, expected (k, 6): one column per "
+                     "entry of the sole's wrench [f_x, f_y, f_z, m_x, m_y, m_z]")
+    g = as_array(g_raw, f"G from {what}", (rows, 6), "one row per inequality")
+    h = as_array(h_raw, f"h from {what}", (rows,),
+                 "a flat vector, one bound per row of G: a column (k, 1) compared with G @ w "
+                 "broadcasts to a (k, k) table — return h.ravel()")
+    for w in inside_wrenches(mu, f_min):
+        if not _accepts(g, h, w):
+            raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows reject a wrench "
+                         f"inside the cone: {_show(w)}{_inside_hint(g, h, mu, f_min, w)}")
+    for w, why in outside_wrenches(mu, f_min):
+        if _accepts(g, h, w):
+            raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows accept {why} "
+                         f"({_show(w)})")
+    for fz in (f_min + 1.0, 300.0):
+        direction, widest = widest_face(g, h, mu, fz)
+        if widest > 1.0 + FACE_TOLERANCE:
+            raise Failed(
+                f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N a face of your "
+                f"pyramid lies outside the cone: towards {np.degrees(direction):.1f}° in the "
+                f"sole's x–y plane your rows let the tangential force reach {widest:.4g} μ f_z,"
+                " so a sole slides there — each face must touch the cone (|f_x| ≤ μ f_z, as "
+                "the library's) or cut into it")
+        direction, narrowest = narrowest_reach(g, h, mu, fz)
+        if narrowest < INSCRIBED - FACE_TOLERANCE:
+            raise Failed(
+                f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:.6g} N your pyramid is too "
+                f"narrow: towards {np.degrees(direction):.1f}° in the sole's x–y plane your rows "
+                f"stop the tangential force at {narrowest:.4g} μ f_z, where the inscribed pyramid "
+                f"(μ/√2 in place of μ) reaches {INSCRIBED:.4g} μ f_z in every direction — the "
+                "narrowest pyramid accepted")
 
 
 def grade_friction_rows(answer: Any) -> Feedback:
