@@ -36,7 +36,9 @@
 #   scenario and the authors' code agree on dividing — see
 #   [the conventions](../../docs/conventions.md#beta-divides)).
 #
-# And one trap: a trajectory that never varies has $\max(V_\Upsilon) = 0$.
+# And one trap: a trajectory that never varies has $\max(V_\Upsilon) = 0$. Nothing is uncertain
+# then, so $\bar V = 0$: every weight is $1/\beta$, in the same shape as the variance (test for
+# it, do not divide by zero).
 
 # %%
 # %matplotlib inline

@@ -33,8 +33,8 @@
 # **once**. Everything is taken at the control instant $t$ itself: the reference
 # $r_{des}(t)$, its derivatives and the weights at $t$, no look-ahead. (The paper's eq. 2 writes
 # $J\dot q$ where it means $J\ddot q$: a motion task constrains the acceleration.) You write the
-# term; the grader compares it with the library's `HandPositionTask.term` on made-up states of two
-# tasks with different β and gains.
+# term; the grader compares it with the library's `HandPositionTask.term` on made-up states of
+# three tasks with different β and gains.
 
 # %%
 import numpy as np

@@ -73,7 +73,8 @@ grade_weight_bounds(answer)
 # Write `trade_off(beta, hand_target, balance_target, balance_weight=1.0)` that returns $x^*$.
 # Solve it as the QP does, as a least-squares problem: stack the two tasks' rows $A x = t$ with
 # $A = [1; 1]$, $t = [a; b]$, scale each row by the **square root** of its weight (so that the
-# squared residuals are weighted by $w$ once), and call `np.linalg.lstsq`.
+# squared residuals are weighted by $w$ once), and solve it, for example with `np.linalg.lstsq`
+# (a closed form is fine too).
 
 # %% tags=["solution"]
 def trade_off(beta, hand_target, balance_target, balance_weight=1.0):

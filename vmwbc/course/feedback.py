@@ -89,6 +89,20 @@ def fmt(value: Any, digits: int = 4) -> str:
     return " ".join(text.split())
 
 
+#: Below this relative error two numbers are shown with all their digits, so that they differ.
+CLOSE = 1e-2
+
+
+def versus(value: float, expected: float) -> str:
+    """"<value>, expected <expected>" rounded as :func:`fmt`, or, when the two are within
+    :data:`CLOSE` of each other, with ten digits and their relative error (else both would read
+    alike)."""
+    error = abs(value - expected) / max(abs(expected), 1e-300)
+    if error >= CLOSE:
+        return f"{fmt(value)}, expected {fmt(expected)}"
+    return f"{value:.10g}, expected {expected:.10g} (relative error {error:.2g})"
+
+
 def describe_type(value: Any) -> str:
     """'a str', 'a list', 'a function', 'None'… for a message."""
     if value is None:

@@ -157,22 +157,39 @@ VARIANCE_SLIPS = {
 }
 
 
+#: Below this share of σ_k², a variance left at a waypoint is a jitter's (K + εI), not a wrong
+#: map from samples to centres, which leaves a share of order 1 there.
+JITTER_SHARE = 1e-2
+
+
 def _check_variance(variance: Any) -> str:
     cases = _variance_cases()
     got = []
     for case in cases:
         what = f"variance(path, waypoint_samples, alpha_l={case.alpha_l:g}) on {case.name}"
-        got.append(as_array(call(variance, what, case.path.copy(), case.samples.copy(),
-                                 case.alpha_l),
-                            f"the result on {case.name}", case.path.shape,
+        path, samples = case.path.copy(), case.samples.copy()
+        raw = call(variance, what, path, samples, case.alpha_l)
+        for name, given, original in (("path", path, case.path),
+                                      ("waypoint_samples", samples, case.samples)):
+            if not np.array_equal(given, original):
+                raise Failed(f"on {case.name} your function changed the {name} it was given: it "
+                             "is the trajectory itself (trajectory.path), which the robot then "
+                             "follows — `path -= path.mean(axis=0)` on `path = np.asarray(path)` "
+                             "writes into the caller's array; compute a new one instead, "
+                             "`centred = path - path.mean(axis=0)`")
+        got.append(as_array(raw, f"the result on {case.name}", case.path.shape,
                             "the shape of path: (N_r, D)"))
     for case, value in zip(cases, got, strict=True):
-        tol = 1e-7 * np.var(case.path, axis=0, ddof=1).max()
+        prior = np.var(case.path, axis=0, ddof=1)
+        tol = 1e-7 * prior.max()
+        expected = waypoint_variance(case.path, case.samples, case.alpha_l)
         if value.min() < -tol:
             i, k = np.unravel_index(np.argmin(value), value.shape)
+            hint = (" — K** is missing: eq. 8 is K** − k*ᵀ K⁻¹ k*, with K** = k(m, m) = σ_k² "
+                    "(eq. 11), the prior variance the waypoints reduce"
+                    if np.allclose(value + prior, expected, rtol=1e-5, atol=tol) else "")
             raise Failed(f"on {case.name}, at sample {i} DoF {k} the variance is "
-                         f"{fmt(value[i, k])}: a variance is never negative")
-        expected = waypoint_variance(case.path, case.samples, case.alpha_l)
+                         f"{fmt(value[i, k])}: a variance is never negative{hint}")
         if (np.allclose(value**2, expected, rtol=1e-5, atol=tol)
                 and not np.allclose(value, expected, rtol=1e-5, atol=tol)):
             raise Failed(f"on {case.name} your result, squared, is the variance: it looks like "
@@ -181,6 +198,14 @@ def _check_variance(variance: Any) -> str:
         for j, sample in enumerate(case.samples, start=1):
             if np.abs(value[sample]).max() > tol:
                 k = int(np.argmax(np.abs(value[sample])))
+                share = abs(value[sample, k]) / prior[k]
+                if share < JITTER_SHARE:
+                    raise Failed(
+                        f"on {case.name}, at waypoint {j} (sample {sample}) the variance of DoF "
+                        f"{k} is {fmt(value[sample, k], 3)}, {share:.2g} of its prior σ_k², "
+                        f"where the exact variance is 0 (to {1e-7:g} σ_k²): small but not zero, "
+                        "as a jitter added to K leaves it (K + εI) — eq. 8 inverts K itself, "
+                        "whose centres are distinct, no jitter is needed")
                 raise Failed(
                     f"on {case.name}, at waypoint {j} (sample {sample}) the variance of DoF {k} "
                     f"is {fmt(value[sample, k], 3)}, expected 0 — the posterior variance must "

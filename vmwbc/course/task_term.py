@@ -114,6 +114,12 @@ def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsSt
             ff + kd * error + kp * error_rate - drift,
         "the sign of ε is flipped: ε = r_des − p (desired minus measured), like ε̇ = ṙ_des − J_p q̇":
             ff - kp * error + kd * error_rate - drift,
+        "the drift of a position task is the linear part, frame.drift_world[:3]; rows 3 to 5 "
+        "are the angular part":
+            ff + kp * error + kd * error_rate - frame.drift_world[3:],
+        "the hand's velocity is the linear part, frame.velocity_world[:3]; rows 3 to 5 are its "
+        "angular velocity":
+            ff + kp * error + kd * (desired.velocity - frame.velocity_world[3:]) - drift,
     }
     for hint, value in slips.items():
         if np.allclose(got, value, rtol=1e-6, atol=1e-9):
@@ -145,14 +151,44 @@ def _gain_diagnosis(feedback: np.ndarray, error: np.ndarray, error_rate: np.ndar
     return f" — {own} (yours acts with K_p = {kp_used:.4g}, K_d = {kd_used:.4g})"
 
 
+def _state_arrays(state: DynamicsState) -> dict[str, np.ndarray]:
+    """Copies of the state's arrays a term reads, by the name a student writes them with."""
+    frame = state.frames[FRAME]
+    arrays = {"state.q": state.q, "state.v": state.v,
+              "frame.placement.translation": frame.placement.translation,
+              "frame.placement.rotation": frame.placement.rotation}
+    for name in ("jacobian_world", "velocity_world", "drift_world", "jacobian_local",
+                 "drift_local"):
+        arrays[f"frame.{name}"] = getattr(frame, name)
+    return {name: np.array(value, copy=True) for name, value in arrays.items()}
+
+
+def _float_tolerance(raw: Any, rtol: float) -> float:
+    """``rtol``, or the precision of ``raw``'s float type if that is coarser (float32: 1e-6)."""
+    dtype = np.asarray(raw).dtype
+    if np.issubdtype(dtype, np.floating):
+        return max(rtol, 16.0 * float(np.finfo(dtype).eps))
+    return rtol
+
+
 def _check_term(term: Any) -> str:
     for parameters, seed, t in CASES:
         task = example_task(*parameters)
         state = example_state(seed)
         nv = state.v.size
         what = f"term(task, state, t={t:g})"
+        before = _state_arrays(state)
         a, b, w = _split(call(term, what, task, state, t), what)
+        changed = [name for name, value in _state_arrays(state).items()
+                   if not np.array_equal(value, before[name])]
+        if changed:
+            raise Failed(f"at t = {t:g} s your function changed {', '.join(changed)} of the state "
+                         "it was given: the QP's other terms read the same state, leave it as it "
+                         "is — copy an array before writing into it (`J = frame.jacobian_world"
+                         "[:3].copy()`)")
         reference = task.term(state, t)
+        w_rtol = _float_tolerance(w, 1e-9)
+        b_rtol = _float_tolerance(b, 1e-6)
         a = as_array(a, f"A at t = {t:g} s", (3, nv),
                      f"3 rows, x y z of the hand; one column per entry of q̈ (n_v = {nv})")
         b = as_array(b, f"b at t = {t:g} s", (3,), "one target per DoF x, y, z")
@@ -166,7 +202,7 @@ def _check_term(term: Any) -> str:
                     "frame.jacobian_world[:3]")
             raise Failed(f"at t = {t:g} s, A is not J_p{hint}")
         expected_w = reference.weights
-        if not np.allclose(w, expected_w, rtol=1e-9, atol=1e-12):
+        if not np.allclose(w, expected_w, rtol=w_rtol, atol=1e-12):
             hint = ""
             if np.allclose(w, expected_w**2):
                 hint = " — the weights enter once (W, not W²)"
@@ -179,11 +215,12 @@ def _check_term(term: Any) -> str:
                 hint = f" — take the weights at t itself, task.weights(t), not {off_by(offset)}"
             raise Failed(f"at t = {t:g} s the weights are {fmt(w)}, expected task.weights(t) = "
                          f"{fmt(expected_w)}{hint}")
-        if not np.allclose(b, reference.target, rtol=1e-6, atol=1e-9):
+        if not np.allclose(b, reference.target, rtol=b_rtol, atol=1e-9):
             raise Failed(f"at t = {t:g} s the target b is {fmt(b)}, expected "
                          f"{fmt(reference.target)}" + _target_diagnosis(b, task, state, t))
     return ("A = J_p, b = ξ* − J̇q̇ with ξ* = r̈_des + K_p ε + K_d ε̇, w = task.weights(t): "
-            f"the same term as HandPositionTask.term on {len(CASES)} states of 3 tasks")
+            f"the same term as HandPositionTask.term on {len(CASES)} states of "
+            f"{len({parameters for parameters, _, _ in CASES})} tasks")
 
 
 def grade_task_term(answer: Any) -> Feedback:

@@ -13,7 +13,17 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
+from vmwbc.course.feedback import (
+    CLOSE,
+    Failed,
+    Feedback,
+    as_array,
+    call,
+    fmt,
+    grade,
+    named_slip,
+    versus,
+)
 from vmwbc.course.gp import variance_cases
 from vmwbc.method.variance import waypoint_variance
 from vmwbc.method.weights import variance_to_weights
@@ -79,6 +89,12 @@ SLIPS = {
     "clamp V̄ before dividing by β: the smallest weight is (1 − clamp)/β, not 1 − clamp":
         lambda c: np.maximum((1.0 - _scaled(c.variance, c.variance.max(), None)) / c.beta,
                              1.0 - c.clamp),
+    "clamp V̄ from above, np.minimum(V̄, max_scaled_variance): np.maximum lifts every scaled "
+    "variance up to the clamp":
+        lambda c: (1.0 - np.maximum(_scaled(c.variance, c.variance.max(), None), c.clamp))
+        / c.beta,
+    "eq. 5 divides by the largest variance, max(V), not by the sum of the variances":
+        lambda c: (1.0 - _scaled(c.variance, c.variance.sum(), c.clamp)) / c.beta,
     "normalise the variance by its largest value first (eq. 5), then clamp":
         lambda c: (1.0 - np.minimum(c.variance, c.clamp)) / c.beta,
     "a variance that is zero everywhere leaves nothing uncertain: V̄ = 0, so every weight is "
@@ -113,38 +129,52 @@ SHAPE_HINT = (" — right on (samples, DoF) profiles, so some step assumes two d
 
 def shape_cases() -> list[WeightCase]:
     """Variances of other shapes than (samples, DoF), which the handout promises too: one
-    instant's (3,), and a stack of two profiles (2, N, 3)."""
+    instant's (3,), mid-segment (at a waypoint the variance is round-off, whose scaling means
+    nothing), and a stack of two profiles (2, N, 3)."""
     fig1_variance = weight_cases()[0].variance
     return [
         WeightCase("one instant's variance, shape (3,), β = 2, clamp 0.9",
-                   fig1_variance[len(fig1_variance) // 3], 2.0, 0.9),
+                   fig1_variance[len(fig1_variance) // 4], 2.0, 0.9),
         WeightCase("two profiles stacked, shape (2, N, 3), β = 1, clamp 0.99",
                    np.stack([fig1_variance, 0.5 * fig1_variance]), 1.0, 0.99),
     ]
 
 
-def _check_weights(weights: Any) -> str:
-    cases = weight_cases()
-    got = [_weights_of(weights, case) for case in cases]
+#: The ε hint: a whole profile within :data:`CLOSE` of eq. 6's reads as an ε added somewhere.
+EPSILON_HINT = (" — close but not equal everywhere (the grader allows 1e-6): did you add a small "
+                "ε, to max(V) say? For max(V) = 0 test it (`if`), do not add an ε")
+
+
+def _compare(got: list[np.ndarray], cases: list[WeightCase], hint: str = "") -> None:
+    """Raises :class:`Failed` at the first weight of ``got`` that differs from eq. 6's, naming
+    the slip that explains every case, else the ε of a near miss, else ``hint``."""
     for case, value in zip(cases, got, strict=True):
         expected = variance_to_weights(case.variance, case.beta, case.clamp)
         wrong = ~np.isclose(value, expected, rtol=1e-6, atol=1e-9)
         if wrong.any():
-            i, k = np.argwhere(wrong)[0]
-            raise Failed(f"on {case.name}, at sample {i} DoF {k} (variance "
-                         f"{fmt(case.variance[i, k])}) the weight is {fmt(value[i, k])}, "
-                         f"expected {fmt(expected[i, k])}" + named_slip(got, cases, SLIPS))
+            index = tuple(int(i) for i in np.argwhere(wrong)[0])
+            where = (f"at sample {index[0]} DoF {index[1]} (variance "
+                     f"{fmt(case.variance[index])})" if len(index) == 2 else f"at index {index}")
+            near = np.all(np.abs(value - expected) < CLOSE * np.abs(expected))
+            raise Failed(f"on {case.name}, {where} the weight is "
+                         f"{versus(float(value[index]), float(expected[index]))}"
+                         + (named_slip(got, cases, SLIPS) or (EPSILON_HINT if near else hint)))
+
+
+def _check_weights(weights: Any) -> str:
+    cases = weight_cases()
+    # the varying profiles first, so that a missing max(V) = 0 guard does not hide other slips
+    varying = [case for case in cases if case.variance.max() > 0]
+    constant = [case for case in cases if case.variance.max() == 0]
+    got = [_weights_of(weights, case) for case in varying]
+    _compare(got, varying)
+    _compare(got + [_weights_of(weights, case) for case in constant], varying + constant)
     for case in shape_cases():   # the formula is right: does it hold for any shape?
         try:
             value = _weights_of(weights, case)
         except Failed as failure:
             raise Failed(f"{failure}{SHAPE_HINT}") from None
-        expected = variance_to_weights(case.variance, case.beta, case.clamp)
-        wrong = ~np.isclose(value, expected, rtol=1e-6, atol=1e-9)
-        if wrong.any():
-            index = tuple(int(i) for i in np.argwhere(wrong)[0])
-            raise Failed(f"on {case.name}, at index {index} the weight is {fmt(value[index])}, "
-                         f"expected {fmt(expected[index])}{SHAPE_HINT}")
+        _compare([value], [case], SHAPE_HINT)
     return ("W = (1 − min(V / max V, clamp)) / β on 5 variance profiles, 4 values of β and 3 "
             "clamps: 1/β at the waypoints, falling with the variance, never below (1 − clamp)/β; "
             "and on variances of shape (3,) and (2, N, 3)")
