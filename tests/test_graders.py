@@ -229,6 +229,9 @@ WEIGHTS_WRONG = {
         "not by the sum"),
     "no 1 −, no guard": (_unguarded(lambda s, b, c: np.minimum(s, c) / b),
                          "must fall as the variance grows"),
+    "zeros without variance": (
+        lambda v, b, c=0.99: weights(v, b, c) if np.max(v) > 0 else np.zeros(np.shape(v)),
+        "zero everywhere", "every weight is then 1/β"),
     "ε = 1e-6 added to max(V)": (
         lambda v, b, c=0.99: (1 - np.minimum(np.asarray(v) / (np.max(v) + 1e-6), c)) / b,
         "relative error", "close but not equal", "small ε"),

@@ -168,7 +168,9 @@ def _check_weights(weights: Any) -> str:
     constant = [case for case in cases if case.variance.max() == 0]
     got = [_weights_of(weights, case) for case in varying]
     _compare(got, varying)
-    _compare(got + [_weights_of(weights, case) for case in constant], varying + constant)
+    _compare(got + [_weights_of(weights, case) for case in constant], varying + constant,
+             " — a variance that is zero everywhere leaves nothing uncertain: every weight is "
+             "then 1/β, in the same shape as the variance")
     for case in shape_cases():   # the formula is right: does it hold for any shape?
         try:
             value = _weights_of(weights, case)
