@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from vmwbc.course.feedback import (
+    CLOSE,
     Failed,
     Feedback,
     call,
@@ -146,10 +147,13 @@ def _check_trade_off(trade_off: Any) -> str:
     for (beta, a, b, w_b), x in zip(TRADE_CASES, got, strict=True):
         expected = reference_trade_off(beta, a, b, w_b)
         if not np.isclose(x, expected, rtol=1e-6, atol=1e-9):
-            # the named slip says what went wrong; else the share of the conflict may tell
+            # the named slip says what went wrong; else the share of the conflict may tell,
+            # unless x* is a near miss, whose share reads as the expected one
             slip = named_slip(got, TRADE_CASES, TRADE_SLIPS)
-            share = "" if slip else (f" (the hand would get {fmt((x - b) / (a - b), 3)} of the "
-                                     f"conflict, expected {fmt(1.0 / (1.0 + beta * w_b), 3)})")
+            near = abs(x - expected) < CLOSE * abs(expected)
+            share = "" if slip or near else (
+                f" (the hand would get {fmt((x - b) / (a - b), 3)} of the conflict, expected "
+                f"{fmt(1.0 / (1.0 + beta * w_b), 3)})")
             raise Failed(f"trade_off(beta={beta:g}, hand_target={a:g}, balance_target={b:g}, "
                          f"balance_weight={w_b:g}) is {versus(x, expected)}{share}{slip}")
     return ("x* = (a/β + w_b b)/(1/β + w_b): the hand's share of the conflict, 1/(1 + β w_b), "

@@ -161,9 +161,10 @@ def _integer_cast(rows: tuple[Any, Any]) -> str:
              if np.issubdtype(np.asarray(value).dtype, np.integer)]
     if not names:
         return ""
-    return (f" — your {' and '.join(names)} {'is an' if len(names) == 1 else 'are'} integer "
-            "array: storing μ or f_min in it truncates them (0.5 becomes 0); build it with floats "
-            "(np.zeros((5, 6)), not np.zeros((5, 6), dtype=int))")
+    kind = "is an integer array" if len(names) == 1 else "are integer arrays"
+    return (f" — your {' and '.join(names)} {kind}: storing μ or f_min in it truncates them "
+            "(0.5 becomes 0); build it with floats (np.zeros((5, 6)), not "
+            "np.zeros((5, 6), dtype=int))")
 
 
 def _check_rows(friction_rows: Any) -> str:
