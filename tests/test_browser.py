@@ -46,11 +46,11 @@ ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "results" / "browser"
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 VIEWPORT = {"width": 1600, "height": 900}
-LOAD_LIMIT_S = 900.0
+LOAD_LIMIT_S = 1200.0
 """How long a viewer may take to hold its recording and draw it, from when its page opens. On 2
-cores at load average 8 to 11, with pytest at ``nice -n 10``, the served viewer held its
-recording after 190 s and was drawn after 540 s (a screenshot of its busy page takes up to a
-minute); this leaves room beyond that."""
+cores at load average 11 to 13 (two busy loops beside the tests and other work), the served
+viewer held its recording after 268 s and was drawn after 756 s: one screenshot of its busy page
+took 490 s. The limit leaves half as much again."""
 
 UNAVAILABLE = os.environ.get("VMWBC_BROWSER_UNAVAILABLE")
 """Why ``bootstrap.py test`` could not install Chromium, if it could not (then the tests skip)."""
