@@ -338,6 +338,8 @@ def watch(page: Page, expected: TimeRanges, target: Page | Locator, judge: Judge
             drawn.
     """
     start = time.monotonic() if start is None else start
+    if isinstance(target, Locator):  # a viewer out of sight may never start: show it first
+        target.scroll_into_view_if_needed(timeout=LOAD_LIMIT_S * 1000)
     loaded_s, ok, detail, progress = None, False, "no screenshot yet", "no viewer started"
     shots = 0
     while True:
