@@ -88,3 +88,64 @@ def test_the_two_paths_give_the_same_torques(case):
         assert expected.success and step.solution.success
         difference = np.linalg.norm(step.solution.tau - expected.tau)
         assert difference <= 1e-6 * np.linalg.norm(expected.tau)
+
+
+# ---- where only T₀ fixes the solution -----------------------------------------------------------
+
+#: Two states of the workspace violation, a joint of the arm at its limit, where the two paths'
+#: τ part by 2–4 % of ‖τ‖ (the largest found on every 5th step of the run).
+INTERNAL_FORCE_TIMES = (2.27, 2.52)
+
+
+def cost(problem: dense_qp.DenseQP, y: np.ndarray) -> float:
+    """½ yᵀHy + fᵀy: eq. 4's cost in the fast path's unknowns."""
+    return float(0.5 * y @ problem.hessian @ y + problem.gradient @ y)
+
+
+@pytest.fixture(scope="module")
+def internal_force_states():
+    class Both(Compare):
+        def step(self, sample, step):
+            if any(abs(step.t - t) < 1e-9 for t in self.times):
+                costs, rows = self.controller.terms(step.state, step.t)
+                n_tasks = len(self.controller.tasks)  # then T₀'s terms, one per block
+                layout = self.controller.layout
+                (dynamics,) = [row for row in rows if row.name == "dynamics"]
+                self.checked.append((step.solution, self.reference.solve(step.state, step.t),
+                                     dense_qp.assemble(layout, costs, rows)[0],
+                                     dense_qp.assemble(layout, costs[:n_tasks], rows)[0],
+                                     dynamics.blocks["wrench"][:layout.nv - layout.na]))
+
+    both = Both(INTERNAL_FORCE_TIMES)
+    run_scenario(load_scenario("workspace_violation"), "variable", observers=[both],
+                 duration=max(INTERNAL_FORCE_TIMES) + 0.05)
+    assert len(both.checked) == len(INTERNAL_FORCE_TIMES)
+    return both.checked
+
+
+def test_where_only_the_regularisation_prices_a_direction_the_paths_part_along_it(
+        internal_force_states):
+    """With both feet down, the feet can squeeze against each other: a change of the contact
+    wrenches that moves nothing, yet changes the legs' τ. The tasks barely see it, only T₀ prices
+    it (contact wrenches at 1e-9, τ at 1e-8), so the solvers may stop apart along it: the τ
+    differ by percents while the costs differ by 1e-8 (docs/conventions.md#internal-force)."""
+    for fast, reference, problem, tasks_only, on_base in internal_force_states:
+        assert fast.success and reference.success
+        tau_part = np.linalg.norm(fast.tau - reference.tau) / np.linalg.norm(reference.tau)
+        assert tau_part > 1e-2  # the state shows what it is chosen for
+        # the wrenches differ by an internal force: the floating base's rows of the equations
+        # of motion (Jcᵀ w on the base) do not see it (measured: under 1e-4 of its size)
+        dw = reference.wrench - fast.wrench
+        assert (np.linalg.norm(on_base @ dw)
+                <= 1e-3 * np.linalg.norm(on_base, 2) * np.linalg.norm(dw))
+        y_fast = np.concatenate([fast.qdd, fast.wrench])
+        dy = np.concatenate([reference.qdd, reference.wrench]) - y_fast
+        by_tasks = dy @ tasks_only.hessian @ dy
+        by_everything = dy @ problem.hessian @ dy
+        # the tasks charge the difference less than a hundredth of what T₀ does (measured: a
+        # thousandth): it lies where only the regularisation prices the solution
+        assert by_tasks <= 1e-2 * (by_everything - by_tasks)
+        # the fast path's point is the optimum: the reference costs more by exactly the
+        # quadratic ½ ΔyᵀHΔy, with no first-order term (to 1 %, for the solvers' own tolerance)
+        excess = cost(problem, y_fast + dy) - cost(problem, y_fast)
+        assert excess == pytest.approx(0.5 * by_everything, rel=1e-2)
