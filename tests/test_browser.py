@@ -610,6 +610,17 @@ STARTED = {"jupyter-lab": "jupyter-lab", "kernel": "ipykernel", "rerun": "rerun 
 """What the interrupted test starts, by a piece of each one's command line."""
 
 
+def running_commands(processes: list[psutil.Process]) -> list[str]:
+    """The command lines of those of ``processes`` still running: a zombie (ended, not yet
+    reaped by its parent) or a process gone meanwhile has none to read and runs nothing."""
+    commands = []
+    for process in processes:
+        with contextlib.suppress(psutil.NoSuchProcess, psutil.ZombieProcess):
+            if process.status() != psutil.STATUS_ZOMBIE:
+                commands.append(" ".join(process.cmdline()))
+    return commands
+
+
 @pytest.mark.parametrize("workers", [["-p", "no:xdist"], ["-n", "1"]],
                          ids=["one process", "xdist workers"])
 def test_a_sigterm_to_pytest_leaves_nothing_running(tmp_path: Path, workers: list[str]) -> None:
@@ -632,14 +643,13 @@ def test_a_sigterm_to_pytest_leaves_nothing_running(tmp_path: Path, workers: lis
             assert time.monotonic() < deadline, f"not ready after {LOAD_LIMIT_S:g} s"
             time.sleep(0.5)
         descendants = psutil.Process(run.pid).children(recursive=True)
-        commands = [" ".join(process.cmdline()) for process in descendants]
+        commands = running_commands(descendants)
         missing = [kind for kind, piece in STARTED.items()
                    if not any(piece in command for command in commands)]
         assert not missing, f"the test did not start {missing}: {commands}"
         run.send_signal(signal.SIGTERM)
         output, _ = run.communicate(timeout=120)
-        left = [" ".join(process.cmdline()) for process in descendants
-                if process.is_running() and process.status() != psutil.STATUS_ZOMBIE]
+        left = running_commands(descendants)
         assert not left, f"left running after a SIGTERM to pytest: {left}"
         assert run.returncode == pytest.ExitCode.INTERRUPTED, output
     finally:  # whatever the outcome, nothing of this test's is left either
