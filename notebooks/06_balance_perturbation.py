@@ -19,35 +19,36 @@
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-C (the scenario), §IV-C (its results) and Fig. 5.*
 #
 # One right hand task sweeps wide to the right and back in front of the chest, with no middle
-# waypoint, beside **CoP (ZMP) balancing** at weight 1: a task that keeps the centre of pressure
-# (CoP, the point of the soles through which the ground pushes back; the paper's ZMP) where it
-# is. The hand has $\beta = 10$ (β divides the weight,
-# [Conventions](../docs/conventions.md#beta-divides)): with static weights $W = I/10$, balancing
-# is ten times as important. The sweep's apex is placed out of the arm's reach (the scenario's
-# design): on its way there the reference leaves the arm's reach and the hand's error grows, and
-# with it the task's PD term, the reference acceleration the controller asks of the hand
-# (proportional to the error and to its rate). Whether balancing still wins under static weights
-# is the prediction below; §IV-C answers, and section 5 checks it. With variable weights the
-# apex is where the variance is highest, the weight drops to its floor $(1 - 0.99)/\beta$ (eq. 6
-# with the normalised variance clamped at 0.99,
-# [Conventions](../docs/conventions.md#one-normaliser)), and the hand should lag instead of
-# dragging the body, then reach its goal once the variance returns to zero.
+# waypoint. Its **apex** is the sweep's rightmost point, computed in section 1 from the
+# trajectory.
 #
-# Balancing is a *task* here ([Conventions](../docs/conventions.md#balance)) (weight 1), not a constraint:
-# hard sole CoP limits would
-# let no soft task tip the robot in the model. Both are reported here: the scenario as designed,
-# then `balance_perturbation_cop_limits` with the hard limits.
+# Beside the hand, a **CoP balancing** task of weight 1 keeps the centre of pressure where it is.
+# The **centre of pressure (CoP)** is the point of the ground through which the ground's push on
+# the soles acts. The paper calls it the **ZMP** (zero moment point, the ground point about which
+# the contact forces have no horizontal moment; on flat ground the two are the same point). The
+# **polygon of support** is the convex hull of the soles' corners on the ground: the region the
+# CoP of both feet together can lie in.
+#
+# The hand has $\beta = 10$. β divides the weight
+# ([Conventions](../docs/conventions.md#beta-divides)): with static weights $W = I/10$, so
+# balancing is ten times as important as the hand. Whether balancing keeps the robot up under
+# static weights is the prediction below; §IV-C answers, and section 5 checks it.
+#
+# Balancing is a *task* here (weight 1), not a constraint: the package's choice for this
+# scenario ([Conventions](../docs/conventions.md#balance)). Section 6 runs a variant the package
+# adds, not in the paper, with hard limits on each sole's CoP.
 #
 # In this notebook you will:
 #
 # 1. load the scenario and find, from its trajectory, when the sweep reaches its apex;
-# 2. run it in full with static and with variable weights, each recorded for Rerun;
+# 2. run it in full with static and with variable weights, each recorded for Rerun (a viewer of
+#    recorded robot data: a 3D scene and time series, section 4);
 # 3. draw the figure of Fig. 5(c): weights, errors, distance to goal, CoP against the polygon of
 #    support;
 # 4. watch both runs in the embedded Rerun viewer;
 # 5. go through §IV-C sentence by sentence, each checked against the data, its verdict written
 #    under the cell from the numbers it printed;
-# 6. run the same sweep with hard CoP limits and compare.
+# 6. run the same sweep with hard sole CoP limits and compare.
 
 # %%
 # %matplotlib inline
@@ -55,7 +56,6 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
@@ -71,7 +71,9 @@ from vmwbc.course import grade_prediction
 from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached
+from vmwbc.runs.monitor import foot_tilt_deg
 from vmwbc.runs.runner import hand_tasks
+from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.recording import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts
 
@@ -88,25 +90,34 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # §III-C: "the right hand follows a sweeping trajectory from the hand's starting waypoint to its
 # end waypoint - no intermediary waypoints are considered [...] The right hand task lasts 8.6 s and
 # is executed with β = 10.0." A single segment between two waypoints would be a straight line; the
-# sweep is bent by a control point (`via` in the file: a point that pulls the path towards it,
+# sweep is bent by a control point (`via`, printed below: a point that pulls the path towards it,
 # which the path does not pass), so the variance of the Gaussian process (GP) of eqs. 7–13
 # (notebook 01), zero at the two waypoints, peaks between them.
+#
+# The **goal margin** (printed below) is how close a hand must come to its goal: a goal is
+# **reached** when the hand comes within it at some instant of the run
+# ([Conventions](../docs/conventions.md#reached)).
 
 # %%
 scenario = load_scenario("balance_perturbation")
 print(scenario.describe())
+(spec,) = scenario.hands
+print(f"the sweep's control point (via): {spec.via[0]} m")
+(sweep,) = hand_tasks(scenario, robot, robot.standing_configuration(load_posture()), "variable")
+print(f"the hand starts at {sweep.trajectory.path[0]} m; the run goes on"
+      f" {scenario.duration - sweep.trajectory.end_time:.1f} s after the trajectory's end, the"
+      " reference then held at the goal")
+print(f"physics step {TIME_STEP * 1000:g} ms ({1 / TIME_STEP:g} Hz), the QP at"
+      f" {scenario.control_rate:g} Hz")
 
 # %% [markdown]
-# The file's comments are design notes (how the sweep was tuned, with approximate figures from
-# runs made while tuning it; their apex "at t = 4.3 s" is the sweep's middle, not where the
-# reference is rightmost). This lesson does not rely on them. Where the reference is rightmost,
-# the **apex**, is computed here from the trajectory, before any run, at the control instants of
-# the runs:
+# The **apex**, where the reference is rightmost (smallest y), is computed here from the
+# trajectory, before any run, at the control instants of the runs:
 
 # %%
-(sweep,) = hand_tasks(scenario, robot, robot.standing_configuration(load_posture()), "variable")
 instants = np.arange(round(scenario.duration * scenario.control_rate)) / scenario.control_rate
-reference_y = sweep.trajectory.sample(instants).position[:, 1]
+reference = sweep.trajectory.sample(instants).position
+reference_y = reference[:, 1]
 t_apex = float(instants[np.argmin(reference_y)])
 print(f"the apex, the reference's rightmost point: t = {t_apex:.2f} s,"
       f" {100 * (reference_y[0] - reference_y.min()):.0f} cm right of the start; the middle of"
@@ -123,11 +134,12 @@ prediction = None   # "yes" or "no"
 # %% [markdown]
 # ## 2. The static and the variable run
 #
-# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet,
-# 1 kHz physics), its whole-body QP (eq. 4) solved at the scenario's control rate. The two runs
-# differ only in the hand tasks' weights: **static** is eq. 6 with the variance forced to zero,
-# $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
-# early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
+# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet, at
+# the physics rate printed in section 1), its whole-body QP (eq. 4) solved at the scenario's
+# control rate. The two runs differ only in the hand tasks' weights: **static** is eq. 6 with the
+# variance forced to zero, $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance
+# (eqs. 5–13). A run stops early if the robot falls (a foot tilted more than 5° or the waist
+# dropped more than 5 cm).
 #
 # `recorded_runs(scenario, OUT)` makes both runs, each recorded by a `Recorder` into a Rerun file
 # (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored): for each weighting it calls
@@ -146,21 +158,16 @@ largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "e
 assert np.allclose(runs["variable"].hand_series("right_hand", "reference")[:, 1],   # the run's
                    sweep.trajectory.sample(runs["variable"].times()).position[:, 1])  # reference
 t_static_end = float(static["sim_time_s"])   # where the run stopped: at its fall, if it fell
-demand = ("a small weight does not make a small demand: as the reference runs away from the "
-          "hand, the hand's error grows, its PD reference acceleration with it, and weight times "
-          "squared error is what the QP weighs against balancing (eq. 4). Under static weights "
-          f"the hand's error reached {largest_error * 100:.1f} cm and a foot tilted by up to "
-          f"{static['balance']['max_foot_tilt_deg']:.1f}° (a fall is a tilt over 5°) at "
-          f"{t_static_end:.2f} s, before the sweep's apex at {t_apex:.2f} s.")
-demand_holds = bool(static["balance"]["lost"] and largest_error > scenario.goal_margin
-                    and t_static_end < t_apex)
+fall = (f"under static weights a foot tilted by {static['balance']['max_foot_tilt_deg']:.1f}° "
+        f"(a fall is a tilt over 5°) at {t_static_end:.2f} s, before the sweep's apex at "
+        f"{t_apex:.2f} s, its largest hand error {largest_error * 100:.1f} cm. Section 5 looks at "
+        "what the hand asked for, and which foot rolled.")
 grade_prediction(
     prediction,
     {"yes": "the robot keeps its balance under static weights",
      "no": "the robot loses its balance under static weights"},
     outcome="no" if static["balance"]["lost"] else "yes",
-    why=reasons.check("demand", demand, demand_holds))
-
+    why=reasons.check("fall", fall, bool(static["balance"]["lost"] and t_static_end < t_apex)))
 # %% [markdown]
 # ## 3. The figure of Fig. 5(c)
 #
@@ -210,7 +217,6 @@ print(f"static: {static['status']} after {static['sim_time_s']:.2f} s, largest f
 holds = static["balance"]["lost"] and not task["goal_reached"]
 verdicts.say("D1", holds,
              instead='the robot keeps its balance, or the hand reaches.')
-reasons.say("demand", demand[0].upper() + demand[1:], demand_holds)   # the prediction's answer
 
 # %% [markdown]
 # **D2**, §IV:
@@ -225,35 +231,46 @@ print(f"static: commanded CoP at least {balance['min_cop_margin_m'] * 100:.1f} c
       f" polygon of support; left it: {balance['cop_outside_support']}")
 holds = balance["cop_outside_support"]
 verdicts.say("D2", holds,
-             instead=('the net CoP stays inside the polygon, while a foot rolls (D1). The cell after '
-                      'this one shows where the balance is lost instead: at one sole.'))
+             instead=('the net CoP stays inside the polygon, while a foot tilts past 5° (D1). The '
+                      'cells after this one look at each sole on its own.'))
 
 
 # %% [markdown]
-# **Where the balance is lost.** The net CoP averages the two feet. Balancing is a task on that
-# net CoP, with no per-sole limit, so the QP may ask one sole for a CoP on or beyond its own edge
-# — which the ground cannot supply: that foot rolls. The observer below (a `RunObserver`, as the
-# `Recorder` is) computes each sole's commanded CoP with `recording.sole_contact_arrows` and its
-# distance to that sole's edges; the static run is run once more to collect them.
+# **Where the balance is lost.** The net CoP averages the two feet. In the QP each sole's contact
+# is one wrench, a force and a moment at the sole's origin, and the sole's CoP is
+# $(-m_y/f_z,\ m_x/f_z)$ in the sole's frame. Without hard sole CoP limits nothing in the QP bounds
+# that moment by the force, so the QP may command, for one sole, a CoP on or beyond that sole's
+# edge, which the ground cannot supply.
+#
+# The observer below (a `RunObserver`, as the `Recorder` is) follows the static run once more. At
+# each step it keeps each sole's commanded CoP (from `recording.sole_contact_arrows`) and its
+# distance to that sole's edges, each sole's tilt, and what the hand task asks for: its reference
+# acceleration $\xi^*$ of eq. 3.
 
 # %%
-class SoleCoPs:
-    """A run observer: each sole's commanded CoP and its signed distance to the sole's edges."""
+class StaticRunDetails:
+    """A run observer: per step, each sole's CoP margin and tilt, and the hand's ξ* (eq. 3)."""
 
     def __init__(self):
-        self.margins = []
+        self.margins, self.tilts, self.xi_star, self.desired = [], [], [], []
 
     def start(self, setup):
         self.corners = setup.robot.sole_corners
+        (self.hand,) = setup.hand_tasks
 
     def step(self, sample, step):
         origins, _ = sole_contact_arrows(step)   # each sole's CoP, from the QP's wrenches
-        row = []
+        margins, tilts = [], []
         for k, sole in enumerate(SOLES):
             placement = step.state.frames[sole].placement
             corners = (placement.rotation @ self.corners[sole].T).T + placement.translation
-            row.append(polygon_margin(corners[:, :2], origins[k, :2]))
-        self.margins.append(row)
+            margins.append(polygon_margin(corners[:, :2], origins[k, :2]))
+            tilts.append(foot_tilt_deg(placement.rotation))
+        self.margins.append(margins)
+        self.tilts.append(tilts)
+        term = self.hand.term(step.state, step.t)   # its target is ξ* minus the drift J̇q̇
+        self.xi_star.append(term.target + step.state.frames[self.hand.frame].drift_world[:3])
+        self.desired.append(self.hand.reference(step.t).acceleration)
 
     def event(self, event):
         pass
@@ -263,46 +280,79 @@ class SoleCoPs:
 
 
 # %%
-soles = SoleCoPs()
-again = run_scenario(scenario, "static", observers=[soles])
-margins = np.array(soles.margins)
+details = StaticRunDetails()
+again = run_scenario(scenario, "static", observers=[details])
 assert again.metrics["status"] == static["status"]   # the same run again
+margins, tilts = np.array(details.margins), np.array(details.tilts)
 for k, sole in enumerate(SOLES):
     closest = margins[:, k].min()
     where = (f"{closest * 1000:.1f} mm inside its edges" if closest >= 0
              else f"{-closest * 1000:.1f} mm OUTSIDE the sole")
-    print(f"static, {sole}: its commanded CoP comes at worst {where}")
+    print(f"static, {sole}: its commanded CoP comes at worst {where}; largest tilt"
+          f" {tilts[:, k].max():.1f}°")
 net = np.array([sample.cop_margin_m for sample in again.samples])
 print(f"static, both feet: the net CoP at least {net.min() * 100:.1f} cm inside the polygon")
-assert margins.min() < 0.002 < net.min()   # a sole's CoP reaches its edge, the net CoP does not
+rolled, outside = int(np.argmax(tilts.max(axis=0))), int(np.argmin(margins.min(axis=0)))
+reasons.say("which foot", f"The foot that tilts past 5° is the one of {SOLES[rolled]} "
+            f"({tilts[:, rolled].max():.1f}°, the other {tilts[:, 1 - rolled].max():.1f}°), and "
+            f"{SOLES[rolled]} is the sole whose commanded CoP left its edges, by "
+            f"{-margins[:, outside].min() * 1000:.1f} mm, while the net CoP stayed "
+            f"{net.min() * 100:.1f} cm inside the polygon.",
+            holds=bool(rolled == outside and margins[:, outside].min() < 0 < net.min()
+                       and tilts[:, rolled].max() > 5 > tilts[:, 1 - rolled].max()))
+
+# %% [markdown]
+# **What the hand asks for.** Eq. 2's cost for the hand is its weight times the squared error
+# between the hand's acceleration and the reference acceleration
+# $\xi^* = \ddot r_{des} + K_p\,\varepsilon + K_d\,\dot\varepsilon$ (eq. 3), where $\varepsilon$ is
+# the position error: as the hand falls behind its reference, $\xi^*$ grows with $\varepsilon$, and
+# eq. 4 weighs $0.1\times$ that cost against balancing's. The observer's $\xi^*$, at the run's first
+# and last step:
+
+# %%
+xi_star, desired = np.array(details.xi_star), np.array(details.desired)
+for label, k in (("first", 0), ("last", -1)):
+    print(f"static, {label} step: ξ* (x, y, z) = {xi_star[k]} m/s², |ξ*| ="
+          f" {np.linalg.norm(xi_star[k]):.2f} m/s²; the reference's own acceleration"
+          f" {np.linalg.norm(desired[k]):.2f} m/s²")
+reasons.say("demand", "A small weight does not make a small demand: under static weights the "
+            f"hand's reference acceleration grew from {np.linalg.norm(xi_star[0]):.2f} to "
+            f"{np.linalg.norm(xi_star[-1]):.2f} m/s² by the fall, almost all of it the PD term "
+            f"(the reference's own acceleration is {np.linalg.norm(desired[-1]):.2f} m/s²), "
+            f"as its error grew to {largest_error * 100:.1f} cm. This lesson does not separate "
+            "how much of the tilt that demand causes.",
+            holds=bool(np.linalg.norm(xi_star[-1]) > 5 * max(np.linalg.norm(xi_star[0]),
+                                                             np.linalg.norm(desired[-1]))))
 
 # %% [markdown]
 # **D3**, §IV:
 #
 # > Despite the ZMP balancing being 10x more important than the right hand task, it still fails because the accumulated error at the apex of the sweeping movement generates large enough accelerations in the y direction to perturb the ZMP balancing.
 #
-# The static hand weights are $1/\beta$ against the balancing's 1; when the static run ends (its fall) the hand's error is above the goal margin with y its largest component; and, as the sentence says, the error that tips the robot is the one *at the apex*: the run lasts until the apex (`t_apex`, computed in section 1).
+# Its parts, each checked: the static hand weights are $1/\beta$ against the balancing's 1; when the static run ends (its fall) the hand's error is above the goal margin with y its largest component, and so is the y component of $\xi^*$; and the error that tips the robot is the one *at the apex*: the run lasts until the apex (`t_apex`, computed in section 1).
 
 # %%
-(spec,) = scenario.hands
+e = runs["static"].hand_series("right_hand", "error")[-1]
 print(f"static hand weight 1/β = {1 / spec.beta:.1f}, CoP balancing weight"
       f" {scenario.balance.cop_weight:.1f}")
-e = runs["static"].hand_series("right_hand", "error")[-1]
-print(f"static, at {runs['static'].times()[-1]:.2f} s: hand error (x, y, z) ="
-      f" {np.round(e * 100, 1)} cm")
-print(f"static: the run ends at {t_static_end:.2f} s, the apex is at {t_apex:.2f} s")
-holds = bool(scenario.balance.cop_weight / (1 / spec.beta) == 10
-             and np.argmax(np.abs(e)) == 1 and np.linalg.norm(e) > scenario.goal_margin
-             and t_static_end >= t_apex)
-verdicts.say("D3", holds,
-             instead=("the error is small or not mainly along y when the robot falls, or the robot "
-                      "falls before the apex (the explanation below says which error tips it)."))
-reference = runs["static"].hand_series("right_hand", "reference")[:, 1]
+print(f"static, at its last step recorded, {runs['static'].times()[-1]:.2f} s: hand error"
+      f" (x, y, z) = {np.round(e * 100, 1)} cm, ξ* = {xi_star[-1]} m/s²")
+print(f"static: the run stops (its fall) at {t_static_end:.2f} s, the apex is at {t_apex:.2f} s")
+parts = {"balancing weighs 10 times the hand": scenario.balance.cop_weight * spec.beta == 10,
+         "the error is above the goal margin": np.linalg.norm(e) > scenario.goal_margin,
+         "the error is mainly along y": np.argmax(np.abs(e)) == 1,
+         "ξ* is mainly along y": np.argmax(np.abs(xi_star[-1])) == 1,
+         "the run lasts until the apex": t_static_end >= t_apex}
+print("\n".join(f"   {part}: {bool(ok)}" for part, ok in parts.items()))
+verdicts.say("D3", all(parts.values()),
+             instead=("of the sentence's parts, this one fails: "
+                      + "; ".join(part for part, ok in parts.items() if not ok)
+                      + " (the explanation below says which error tips it)."))
 reasons.say("before the apex", f"On this robot the error that tips the static run is not the "
             f"one at the apex: the run stops at its fall, {t_static_end:.2f} s, "
-            f"{t_apex - t_static_end:.2f} s before the apex ({t_apex:.2f} s), its reference then "
-            f"{100 * (reference[0] - reference[-1]):.0f} cm right of the start; the error "
-            f"accumulated on the way there, {np.linalg.norm(e) * 100:.1f} cm at the fall, is enough.",
+            f"{t_apex - t_static_end:.2f} s before the apex ({t_apex:.2f} s); the error "
+            f"accumulated on the way there, {np.linalg.norm(e) * 100:.1f} cm at its last step, is "
+            "enough.",
             holds=static["balance"]["lost"] and t_static_end < t_apex
             and np.linalg.norm(e) > scenario.goal_margin)
 
@@ -314,12 +364,21 @@ reasons.say("before the apex", f"On this robot the error that tips the static ru
 #
 # > In the variable weight case, we can see in Fig. 5(b) that the robot successfully attains the goal position of the hand task while remaining balanced.
 #
-# The hand comes within the goal margin, no fall, the commanded CoP never leaves the polygon of support.
+# The hand comes within the goal margin, no fall, the commanded CoP never leaves the polygon of support: `reached(metrics, "right_hand")` and `balanced(metrics)` of `vmwbc.runs.claims`, the two tests the package's claims use. The cell also prints when the reference itself comes within the goal margin, and the y weight when the hand reaches.
 
 # %%
 task = variable["tasks"]["right_hand"]
 print(f"variable: {variable['status']}, hand closest {task['min_goal_distance_m'] * 100:.2f} cm"
       + (f", reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else ", missed"))
+near = np.linalg.norm(reference - sweep.trajectory.goal, axis=1) <= scenario.goal_margin
+t_reference_in = float(instants[np.argmax(near & (instants > t_apex))])
+print(f"the reference comes within {scenario.goal_margin * 100:g} cm of the goal at"
+      f" {t_reference_in:.2f} s; its variance is zero again at the trajectory's end,"
+      f" {sweep.trajectory.end_time:g} s")
+if task["goal_reached"]:
+    w_reached = runs["variable"].hand_series("right_hand", "weights")[
+        runs["variable"].index_at(task["reached_at_s"]), 1]
+    print(f"the y weight when the hand reaches: {w_reached:.3f} (1/β = {1 / spec.beta:.1f})")
 holds = reached(variable, "right_hand") and balanced(variable)
 verdicts.say("D4", holds,
              instead='the hand misses or the balance is lost.')
@@ -329,12 +388,15 @@ verdicts.say("D4", holds,
 #
 # > The task error plot shows that, the right hand task incurs a large amount of error as in the static case [...]
 #
-# The largest hand error $\|\varepsilon\|$ of the variable run is at least as large as the static run's (which ends at its fall).
+# The largest hand error $\|\varepsilon\|$ of the variable run is at least as large as the static run's. The static run stops at its fall, so the cell also prints the variable run's largest error over the same time, up to that fall: the comparison over the whole run says only that the variable hand goes on falling behind after the static robot has fallen.
 
 # %%
 largest = {w: float(np.linalg.norm(r.hand_series("right_hand", "error"), axis=1).max())
            for w, r in runs.items()}
 print("largest hand error: " + ", ".join(f"{w} {e * 100:.1f} cm" for w, e in largest.items()))
+until_fall = runs["variable"].times() <= t_static_end
+print(f"variable, up to {t_static_end:.2f} s (the static fall):"
+      f" {100 * np.linalg.norm(runs['variable'].hand_series('right_hand', 'error')[until_fall], axis=1).max():.1f} cm")
 holds = largest["variable"] >= largest["static"]
 verdicts.say("D5", holds,
              instead="the variable run's error stays smaller than the static run's.")
@@ -344,22 +406,31 @@ verdicts.say("D5", holds,
 #
 # > [...] but because this occurs during a period of high variance, this error only partially perturbs the ZMP balancing.
 #
-# The sweep's apex (the rightmost point of its reference) is where its variance is highest: there the y weight should be at its floor, $(1 - 0.99)/\beta$ (eq. 6 with the 0.99 clamp), and it is still low when the error is largest.
+# The period of high variance is where the y weight sits at its floor, $(1 - 0.99)/\beta$ (eq. 6 with the scaled variance clamped at 0.99, the package's choice: [Conventions](../docs/conventions.md#one-normaliser)). The sentence holds here if the largest error falls in that period. The cell prints the period, and the weights and the variance per direction at the apex.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
-(spec,) = scenario.hands
 floor = (1.0 - scenario.max_scaled_variance) / spec.beta
 apex = run.index_at(t_apex)
 worst = int(np.argmax(np.linalg.norm(run.hand_series("right_hand", "error"), axis=1)))
 w = run.hand_series("right_hand", "weights")
-print(f"apex at {t[apex]:.2f} s: weights (x, y, z) {w[apex]}, floor (1 − 0.99)/β = {floor:.3f}")
+low = t[np.isclose(w[:, 1], floor, rtol=0.05)]
+print(f"the y weight at its floor (1 − 0.99)/β = {floor:.3f}: from {low.min():.2f} s to"
+      f" {low.max():.2f} s")
+print(f"apex at {t[apex]:.2f} s: weights (x, y, z) {w[apex]}, variance"
+      f" {sweep.trajectory.variance(t_apex)} m²")
+print(f"the path's extent along (x, y, z): {np.ptp(sweep.trajectory.path, axis=0)} m")
 print(f"largest error at {t[worst]:.2f} s, y weight then {w[worst, 1]:.4f}"
       f" (static: 1/β = {1 / spec.beta:.1f})")
-holds = bool(np.isclose(w[apex, 1], floor, rtol=0.05) and w[worst, 1] < 0.1 / spec.beta)
+holds = bool(low.min() <= t[worst] <= low.max())
 verdicts.say("D6", holds,
-             instead=('the y weight is not at its floor at the apex, or not low when the error is '
-                      'largest.'))
+             instead='the largest error falls outside the period where the y weight is at its floor.')
+
+# %% [markdown]
+# Only the y weight drops. Eq. 5 divides the variance of all three directions by one scalar, the
+# largest over all of them ([Conventions](../docs/conventions.md#one-normaliser)), and the GP
+# variance of a direction scales with how far the path spreads along it (eq. 12): the printed
+# extents and variances show the sweep spreads mostly along y.
 
 # %% [markdown]
 # **D7**, §IV:
@@ -373,9 +444,9 @@ moved = {}
 for w, r in runs.items():
     cop = np.array([sample.commanded_cop for sample in r.samples])
     moved[w] = float(np.nanmax(np.linalg.norm(cop - cop[0], axis=1)))
-print("largest CoP displacement: " + ", ".join(f"{w} {m * 100:.2f} cm" for w, m in moved.items()))
-print(f"variable: commanded CoP at least {variable['balance']['min_cop_margin_m'] * 100:.1f} cm"
-      f" inside the polygon of support")
+print("largest CoP displacement: " + ", ".join(f"{w} {m * 100:.2f} cm" for w, m in moved.items())
+      + f"\nvariable: commanded CoP at least {variable['balance']['min_cop_margin_m'] * 100:.1f}"
+      " cm inside the polygon of support")
 holds = bool(0.001 < moved["variable"] < moved["static"]
              and not variable["balance"]["cop_outside_support"])
 verdicts.say("D7", holds,
@@ -383,22 +454,23 @@ verdicts.say("D7", holds,
                       'polygon.'))
 
 # %% [markdown]
-# ## 6. With hard sole CoP limits
+# ## 6. With hard sole CoP limits (the package's variant)
 #
 # `balance_perturbation_cop_limits` is the same sweep with each sole's CoP held inside the sole by
-# the QP (a hard constraint, `cop_limits = true`). It is judged by the same claims. Both runs again,
-# in full (not recorded):
+# the QP (a hard constraint, `cop_limits = true`). The paper has no such variant: the package adds
+# it ([Conventions](../docs/conventions.md#balance)) to see what §IV-C's sentences become when
+# balance is not only a task. Both runs again, in full (not recorded):
 
 # %%
 variant = load_scenario("balance_perturbation_cop_limits")
 limits = {w: run_scenario(variant, w).metrics for w in ("static", "variable")}
 
 # %% [markdown]
-# **E1**, §IV:
+# **E1**, D1's sentence of §IV-C asked of the package's variant:
 #
-# > [with hard sole CoP limits] Using static weights for the right hand task results in a loss of balance and ultimately a failure for both tasks [...]
+# > Using static weights for the right hand task results in a loss of balance and ultimately a failure for both tasks [...]
 #
-# The claim of the results table for §IV-C's static run: balance lost or the CoP out of the polygon, and the hand misses.
+# The paper says this of its own scenario, checked as D1. Here it is a question about the variant: is the balance lost (or the CoP out of the polygon) and the hand's goal missed, with hard sole CoP limits? A "does not hold" here says nothing against the paper.
 
 # %%
 for w, m in limits.items():
@@ -410,25 +482,24 @@ for w, m in limits.items():
 holds = not balanced(limits["static"]) and not reached(limits["static"], "right_hand")
 verdicts.say("E1", holds,
              instead=('with the sole CoP held inside each sole by the QP, the static run keeps its '
-                      'balance (and see whether its hand reaches): the failure of §IV-C needs balance '
-                      'to be a task.'))
-same = {key: {w: m["tasks"]["right_hand"][key] for w, m in limits.items()}
-        for key in ("goal_reached", "reached_at_s")}
-if balanced(limits["static"]) and len(set(same["goal_reached"].values())) == 1:
-    display(Markdown(
-        "**What this variant shows.** With hard sole CoP limits the static run "
-        + ("reaches its goal too, at "
-           f"{same['reached_at_s']['static']:.2f} s against the variable run's "
-           f"{same['reached_at_s']['variable']:.2f} s" if same["goal_reached"]["static"]
-           else "misses its goal, as the variable run does")
-        + ": with this safeguard the two weightings end alike, so this variant cannot show what "
-        "the variable weights add. The scenario of §IV-C, where they differ, is the one with "
-        "balance a task (sections 2–5)."))
+                      'balance or its hand reaches (the lines above say which).'))
+reach_times = {"variable, balance a task": variable["tasks"]["right_hand"]["reached_at_s"]} | {
+    f"{w}, hard limits": m["tasks"]["right_hand"]["reached_at_s"] for w, m in limits.items()}
+reasons.say("alike", "With hard sole CoP limits the static run reaches its goal too. The three "
+            "runs that reach do so at " + ", ".join(f"{t_in:.2f} s ({run})"
+                                                   for run, t_in in reach_times.items())
+            + f", while the reference itself comes within the goal margin at "
+            f"{t_reference_in:.2f} s (D4): the instant is set by the trajectory's timing, not by "
+            "the weights. With this safeguard the two weightings end alike, so this variant "
+            "cannot show what the variable weights add.",
+            holds=balanced(limits["static"]) and all(
+                t_in is not None and abs(t_in - t_reference_in) < 0.1
+                for t_in in reach_times.values()))
 
 # %% [markdown]
-# **E2**, §IV:
+# **E2**, D4's sentence of §IV-C asked of the package's variant:
 #
-# > [with hard sole CoP limits] In the variable weight case [...] the robot successfully attains the goal position of the hand task while remaining balanced.
+# > In the variable weight case [...] the robot successfully attains the goal position of the hand task while remaining balanced.
 #
 # As D4, with the hard limits.
 
@@ -442,9 +513,8 @@ verdicts.say("E2", holds,
 # %% [markdown]
 # ## Summary
 #
-# The claims of the README's results table (one claim per line of §IV that `vmwbc reproduce`
-# checks, `vmwbc.runs.claims`)
-# for these runs, and for the variant with hard CoP limits, then every sentence checked above.
+# The claims that `vmwbc reproduce` checks for §IV-C (`vmwbc.runs.claims`, one per weighting),
+# for these runs and for the variant with hard CoP limits; then every sentence checked above.
 
 # %%
 for claim in check_claims([static, variable, *limits.values()]):
