@@ -16,16 +16,20 @@
 # %% [markdown]
 # # 07 — Beyond the paper: sensitivity, robustness, hierarchies, and where the method fails
 #
-# *Lober, Padois, Sigaud (2015), §II-A (footnote 1: strict hierarchies), §II-C (β, eq. 6; α_l, eq. 13), §IV and §V ("If an incompatibility occurs when all tasks require low variance … our method will not work").*
+# *Lober, Padois, Sigaud (2015), §II-A (footnote 1: strict hierarchies), §II-C (β, eq. 6), §II-D (α_l, eq. 13), §IV and §V ("If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work").*
 #
 # The paper shows three scenarios, each with one setting of its parameters. This notebook asks what the paper does not:
 #
 # 1. **How sensitive is the balance perturbation (§III-C) to β and to α_l?** The paper uses β = 10 and α_l = 10 and shows one run of each weighting.
-# 2. **Do the claims survive goals moved?** Three hand-picked scenarios could be lucky: by 2 cm in four directions, then on claim maps, 9 × 9 grids of goals over ±4 cm.
-# 3. **What would a strict hierarchy do instead?** The paper's footnote 1 mentions null-space projection and moves on.
+# 2. **Do the claims survive goals moved?** Three hand-picked scenarios could be lucky. We move the goals by 2 cm in four directions, then over claim maps: 9 × 9 grids of goals over ±4 cm.
+# 3. **How does a strict hierarchy differ from a weighting?** Footnote 1 of §II-A mentions it and moves on. This lesson compares the two on a small least-squares example; it runs no scenario under a strict hierarchy.
 # 4. **Where does the method fail?** §V says: when all tasks need low variance at once. We build that case.
 #
-# The studies hold hundreds of runs, each a full simulation (the first cell prints how long the stored runs of the balance perturbation took), so the runs are not made here. Each study is a file in `data/studies/` (a base scenario and axes whose product gives the variants, each run with static and with variable weights, the claims checked on each pair); one engine, `vmwbc study`, runs them and writes their results into `data/`; this notebook loads them, and `tests/test_beyond_data.py` re-runs a sample and checks that it matches. The cheap parts — variance profiles, weights, a small least-squares example — are computed here directly.
+# The studies hold hundreds of runs, each a full simulation, so the runs are not made here: this notebook loads their stored results (the first cell prints how long a stored run of the balance perturbation took).
+#
+# Each study is a file in `data/studies/`: a base scenario, and axes whose product gives the variants. Each variant is run with static and with variable weights, and the claims of §IV are checked on each pair. One engine, `vmwbc study`, runs the studies and writes their results into `data/`; `tests/test_beyond_data.py` re-runs a sample and checks that it matches.
+#
+# The cheap parts — variance profiles, weights, a small least-squares example — are computed here directly.
 #
 # | file | command | runs |
 # |---|---|---|
@@ -48,7 +52,7 @@ from vmwbc.package_data import data_file
 from vmwbc.runs.runner import hand_tasks
 from vmwbc.studies.study import load_study
 from vmwbc.studies.summaries import claim_counts, largest_pushes, zone_shares
-from vmwbc.views.conflict import conflict_reason, read_conflict
+from vmwbc.views.conflict import read_conflict
 from vmwbc.views.verdicts import Reasons
 
 np.set_printoptions(precision=4, suppress=True)
@@ -88,20 +92,24 @@ print(f"wall time of a stored β run: {min(wall):.1f} to {max(wall):.1f} s on th
 # %% [markdown]
 # ## 1. Sensitivity to β
 #
-# Eq. 6 sets the weights $W = \mathrm{diag}(1 - \bar\sigma^2)/\beta$: **β divides** ([Conventions](../docs/conventions.md#beta-divides); the sentence after eq. 6 in the paper says the opposite, the balance scenario's "ZMP balancing 10× more important than the hand" with β = 10 agrees with the formula). In the balance perturbation the CoP task has weight 1, so β is the ratio *balance : hand*. Static weights are the same formula with the variance forced to zero: $W = I/\beta$ at every instant.
+# Eq. 6 sets the weights $W = \mathrm{diag}(1 - \bar\sigma^2)/\beta$, where $\bar\sigma^2$ is the **scaled variance**: the trajectory's variance divided by its largest value (eq. 5), between 0 and 1. **β divides** ([Conventions](../docs/conventions.md#beta-divides)). The paper's sentence after eq. 6 says the opposite, that β < 1 makes a task less important; its balance scenario, "ZMP balancing being 10x more important than the right hand task" with β = 10, agrees with the formula.
 #
-# We ran the scenario (`data/scenarios/balance_perturbation.toml`: a right-hand sweep whose apex is out of reach) with β ∈ {1, 3, 10, 30}, static and variable, α_l = 10. For each run: was the goal reached (within 3 cm at some instant), how close the hand came, did the robot fall, and the smallest margin of the CoP to the edge of the polygon of support (negative: the CoP left it).
+# In the balance perturbation the **CoP** task has weight 1. The CoP, centre of pressure, is the ground point through which the ground's push on the soles acts; the paper calls it the **ZMP** (zero moment point). So β is the ratio *balance : hand*. Static weights are the same formula with the variance forced to zero: $W = I/\beta$ at every instant.
+#
+# We ran the scenario (`data/scenarios/balance_perturbation.toml`, lesson 06: a wide sweep of the right hand to the right and back) with β ∈ {1, 3, 10, 30}, static and variable, α_l = 10. For each run the table gives: was the goal reached (the hand within the 3 cm goal margin at some instant), how close the hand came, did the robot fall (a foot tilted more than 5° or the waist dropped more than 5 cm; the run then stops), the largest foot tilt, and the smallest margin of the CoP to the edge of the **polygon of support** (the convex hull of the soles' corners; negative: the CoP left it).
 
 # %%
 def table(runs, columns):
     # one line per run: the case columns, then the hand's and the balance's figures
-    print("".join(f"{c:>9s}" for c in columns) + "  reached  min dist (cm)  fell  min CoP margin (cm)")
+    print("".join(f"{c:>9s}" for c in columns)
+          + "  reached  min dist (cm)  fell  tilt (°)  min CoP margin (cm)")
     for run in runs:
         (hand,) = run["tasks"].values()
         print("".join(f"{run[c]:>9g}" if isinstance(run[c], float) else f"{run[c]:>9s}"
                       for c in columns)
               + f"  {hand['goal_reached']!s:7s}  {cm(hand['min_goal_distance_m']):>13s}"
-              + f"  {run['balance']['lost']!s:5s} {cm(run['balance']['min_cop_margin_m']):>20s}")
+              + f"  {run['balance']['lost']!s:5s} {run['balance']['max_foot_tilt_deg']:8.1f}"
+              + f" {cm(run['balance']['min_cop_margin_m']):>20s}")
 
 table(by_beta, ("weights", "beta"))
 
@@ -110,7 +118,8 @@ static_by_beta = {run["beta"]: run for run in by_beta if run["weights"] == "stat
 fell = [beta for beta, run in static_by_beta.items() if run["balance"]["lost"]]
 assert fell == [1.0, 3.0, 10.0] and static_by_beta[30.0]["tasks"]["right_hand"]["goal_reached"]
 assert all(static_by_beta[beta]["tasks"]["right_hand"]["min_goal_distance_m"] > 0.16
-           and static_by_beta[beta]["balance"]["min_cop_margin_m"] > 0 for beta in fell)
+           and static_by_beta[beta]["balance"]["min_cop_margin_m"] > 0
+           and static_by_beta[beta]["balance"]["max_foot_tilt_deg"] > 5 for beta in fell)
 variable_by_beta = [run for run in by_beta if run["weights"] == "variable"]
 assert all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
            for run in variable_by_beta)
@@ -142,9 +151,11 @@ plt.show()
 
 # %% [markdown]
 #
-# **Static weights fall for every β up to the paper's 10** and survive only at β = 30: with the hand's weight 1, 1/3 or 1/10 of balance's, the error accumulated once the reference leaves the arm's reach drives accelerations that roll a foot (the run stops at the fall, a sole tilted by more than 5°, before the net CoP has left the polygon of support: the margin printed is still positive; the cell below says when, against the sweep's apex, and how close the hand came before the fall). Only when the hand is 30× less important than balance does the static robot stay up — and then its hand still reaches the goal, which is reachable: every variable run reaches it.
+# **Static weights fall at each β tried up to the paper's 10** (1, 3 and 10) and survive at β = 30. Each of those runs stops at its fall, a foot tilted past 5° (the table's tilt column), while the net CoP is still inside the polygon of support: the margin printed is positive. §IV-C says the CoP moves outside the polygon; on this robot it has not when the robot falls (lesson 06, D2, looks at each sole on its own). The cell below says when they fall, against the sweep's apex, and how close the hand came before.
 #
-# **Variable weights reach the goal and keep the balance for every β from 1 to 30**, even at β = 1 where the hand weighs as much as balance. The mechanism does not depend on β: at the apex the y weight falls to $(1-0.99)/\beta$, a factor 100 below its static value whatever β is, and it recovers at the goal where the hand can be served. So the paper's choice β = 10 is not delicate for the variable weights; for the static ones it sits in the failing range, which is what the comparison of §IV-C needs. The margin of the CoP grows slowly with β: a weaker hand perturbs balance less.
+# At β = 30, the hand 30× less important than balance, the static robot stays up, and its hand still reaches the goal: the goal is reachable, as every variable run shows by reaching it.
+#
+# **Variable weights reach the goal and keep the balance at every β tried, from 1 to 30**, even at β = 1 where the hand weighs as much as balance. Where the sweep's variance is high, the y weight falls to $(1-0.99)/\beta$, a factor 100 below its static value 1/β whatever β is. The 0.99 is the paper's bound on the scaled variance (§II-C: "0.99 is used in this study"), **the clamp**. So the paper's choice β = 10 is not delicate for the variable weights; for the static ones it sits in the failing range, which is what the comparison of §IV-C needs. The CoP margin of the variable runs grows with β (the table): the smaller the hand's weight, the less the balance is moved.
 #
 
 # %%
@@ -154,10 +165,11 @@ balance_scenario = load_scenario("balance_perturbation")
 (sweep_task,) = hand_tasks(balance_scenario, robot, q0, "variable")
 apex = float(sweep_task.trajectory.sample_times[np.argmin(sweep_task.trajectory.path[:, 1])])
 falls = {beta: run["sim_time_s"] for beta, run in static_by_beta.items() if run["balance"]["lost"]}
-reasons.say("apex", "Not at the apex: the static runs fall at "
+reasons.say("apex", "§IV-C puts the cause at the apex; on this robot the static runs fall "
+            "before it, at "
             + ", ".join(f"{t_fall:.2f} s (β = {beta:g})" for beta, t_fall in falls.items())
-            + f", all before the sweep's apex (its rightmost point) at {apex:.2f} s; the error "
-            "that tips them is the one accumulated on the way there.",
+            + f", all before the sweep's apex (its rightmost point) at {apex:.2f} s. Lesson 06 "
+            "prints what the hand asks for at the fall (β = 10).",
             holds=bool(falls) and max(falls.values()) < apex)
 start = float(np.linalg.norm(sweep_task.trajectory.path[0] - sweep_task.trajectory.path[-1]))
 closest = min(static_by_beta[beta]["tasks"]["right_hand"]["min_goal_distance_m"] for beta in falls)
@@ -168,7 +180,7 @@ print(f"the hand starts {100 * start:.1f} cm from its goal; the static runs that
 # %% [markdown]
 # ## 2. Sensitivity to α_l: first the variance profile itself
 #
-# α_l sets the GP length scale of eq. 13, $l_k = N_\lambda/\alpha_l$, in units of the waypoint index (whose spacing is 1). It acts on the variance profile before any simulation, so we can look at it directly: it is cheap. Static weights do not depend on it at all.
+# α_l sets the GP length scale of eq. 13 (§II-D), $l_k = N_\lambda/\alpha_l$, in units of the waypoint index (whose spacing is 1). It acts on the variance profile before any simulation, so we can look at it directly: it is cheap. Static weights do not depend on it at all.
 #
 # **The sweep of §III-C** has two waypoints ($N_\lambda$, the number of waypoints, is 2: start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for the whole sweep.
 
@@ -226,16 +238,26 @@ plt.show()
 
 # %% [markdown]
 #
-# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints; but the variance then says only *where* the gaps are, not how much the path spreads, and with a normaliser shared by both hands (vmwbc's convention in §III-A and B, as the authors' code did: [one normaliser](../docs/conventions.md#one-normaliser)) a hand with many waypoints beside one with few would have its small variance divided by the other's far larger maximum, and get almost no freedom at all. **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
+# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later.
+#
+# Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints. The variance then says only *where* the gaps are, not how much the path spreads.
+#
+# In the two-hand scenarios (§III-A and B) the package divides both hands' variances by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own: the package's choice ([one normaliser](../docs/conventions.md#one-normaliser)). What that does to a hand with many waypoints beside one with few is not run here. Would its small variance, divided by the other's far larger maximum, leave it any freedom?
+#
+# **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
 #
 #
 # ### α_l in the balance perturbation
 #
-# The runs (variable weights, β = 10) with α_l ∈ {1, 3, 10, 30}; the static run does not depend on α_l (the study runs it in every variant all the same, so that the claims are checked on each pair).
+# The runs with α_l ∈ {1, 3, 10, 30}, both weightings, at the β printed below. Static weights do not depend on α_l: the study runs the static run in every variant all the same, so that the claims are checked on each pair, and its rows are alike.
 
 # %%
+print(f"β = {balance_scenario.hands[0].beta:g} (the scenario's)")
+table(by_alpha, ("weights", "alpha_l"))
 by_alpha_variable = [run for run in by_alpha if run["weights"] == "variable"]
-table(by_alpha_variable, ("weights", "alpha_l"))
+static_rows = {(run["tasks"]["right_hand"]["min_goal_distance_m"], run["sim_time_s"],
+                run["balance"]["min_cop_margin_m"]) for run in by_alpha if run["weights"] == "static"}
+assert len(static_rows) == 1   # the static run is the same in every variant
 assert all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
            for run in by_alpha_variable)
 margins = [run["balance"]["min_cop_margin_m"] for run in by_alpha_variable]
@@ -251,8 +273,8 @@ reasons.say(
     "drops to the clamp at every α_l (the first plot of this section). What α_l changes is how "
     f"long the weight stays low, {low_times[0]:.1f} s at α_l = {ALPHAS[0]:g} against "
     f"{low_times[-1]:.1f} s at α_l = {ALPHAS[-1]:g}, and that matters little: the balance "
-    "perturbation is not sensitive to α_l. A scenario with many waypoints, or a shared "
-    "normaliser, would be (previous cell).",
+    "perturbation is not sensitive to α_l. Whether a scenario with many waypoints, or a shared "
+    "normaliser, would be is not run here (previous cell).",
     holds=not balance_scenario.shared_normalizer and largest_variances[0] < largest_variances[-1]
     and all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
             for run in by_alpha_variable))
@@ -289,7 +311,7 @@ if robustness is not None:
 
 # %% [markdown]
 #
-# A claim that holds in 4/4 variants does not depend on the exact goal, within 2 cm; one that holds in fewer depends on the design of the scenario (the joint claim of the constrained configuration holds in none: lesson 04, section 6, reads why in its runs).
+# A claim that holds in 4/4 variants survived these four moves of 2 cm. That is weaker than holding for every goal within 2 cm: the claim maps below test 25 goals within ±2 cm. The joint claim of the constrained configuration holds in none of the four; the maps print whether it holds at their centre, the goals not moved (lesson 04, section 6, reads its runs).
 #
 #
 # ### Claim maps: where the claims hold
@@ -300,7 +322,8 @@ if robustness is not None:
 from vmwbc.studies.summaries import goal_grid_axes
 from vmwbc.views.claim_maps import claim_map_figure
 
-failing = []   # (map, claim, (held, cells) within ±2 cm and ±4 cm, runs fallen per weighting)
+falls, at_centre = [], []   # maps where one weighting falls more; claims failing at the centre
+near_misses = []   # (map, claim, held, cells) of claims failing in some cell within ±2 cm
 MAPS = ("map_constrained_configuration_xy", "map_constrained_configuration_xz",
         "map_workspace_violation_xy", "map_workspace_violation_xz", "map_balance_perturbation_xy")
 for name in MAPS:
@@ -317,21 +340,41 @@ for name in MAPS:
                          if run["weights"] == weights) for weights in ("static", "variable")}
     print(f"   cells where the run fell: static {fell['static']}/{len(results)},"
           f" variable {fell['variable']}/{len(results)}")
-    failing += [(claim_map["title"], claim, by_zone[min(by_zone)], by_zone[max(by_zone)], fell)
-                for claim, by_zone in zone_shares(results).items()
-                if 0 < by_zone[max(by_zone)][0] < by_zone[max(by_zone)][1]]
+    (centre,) = [cell for cell in results if not any(cell["variant"]["goal_offset"])]
+    print("   at the centre (goals not moved): " + "; ".join(
+        f"{claim['claim'].split(':')[0]} {'holds' if claim['holds'] else 'does NOT hold'}"
+        for claim in centre["claims"]))
+    falls += [(claim_map["title"], fell)] if fell["variable"] != fell["static"] else []
+    at_centre += [(claim_map["title"], claim["claim"]) for claim in centre["claims"]
+                  if not claim["holds"]]
+    near_misses += [(claim_map["title"], claim, *by_zone[min(by_zone)])
+                    for claim, by_zone in zone_shares(results).items()
+                    if 0 < by_zone[min(by_zone)][0] < by_zone[min(by_zone)][1]]
     display(claim_map_figure(claim_map["title"], results, goal_grid_axes(results)))
-display(Markdown("**Over ±4 cm**, the claims that hold in some cells but not all (the joint claim "
-                 "of the constrained configuration, which holds in none, aside): " + "; ".join(
-    f"{title}: \"{claim}\" in {far[0]}/{far[1]}, {near[0]}/{near[1]} within ±2 cm (runs "
-    f"fallen: static {fell['static']}, variable {fell['variable']})"
-    for title, claim, near, far, fell in failing)
-    + ". Each map's colours show, cell by cell, which run made a claim fail, and how."))
+display(Markdown(
+    "**Within ±2 cm**, claims that fail in some of the 25 cells: " + "; ".join(
+        f"{title}: \"{claim}\" {held}/{cells}" for title, claim, held, cells in near_misses)
+    + ".\n\n**At the centre**, the goals not moved, these claims do not hold: " + "; ".join(
+        f"{title}: \"{claim}\"" for title, claim in at_centre)
+    + ". A claim that fails at the centre is not reproduced at the scenario's own goals."
+    + "\n\n**Falls**, where one weighting falls in more cells than the other: " + "; ".join(
+        f"{title}: static {fell['static']}, variable {fell['variable']}" for title, fell in falls)
+    + "."))
+# what the summary and the text above say of the maps
+every_move = {(scenario, claim) for scenario, claims in claim_counts(robustness["variants"]).items()
+              for claim, (held, total) in claims.items() if held == total}
+assert any(title.startswith(scenario) and claim == held_claim for title, claim, _, _ in near_misses
+           for scenario, held_claim in every_move)   # 4/4 in the 2 cm study, not in every cell
+assert {claim for _, claim in at_centre} == {
+    claim for claim, (held, total) in claim_counts(robustness["variants"])[
+        "constrained_configuration"].items() if held == 0}
 
 # %% [markdown]
 # ### Pushes
 #
-# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways for 0.1 s during the balance perturbation, with forces from −120 N to +120 N, 10 N apart, with balance a task (as in the paper) and with hard sole CoP limits. A push is **survived** when the run has not fallen by its end; these runs are cut short (the cell prints when the push comes and when the runs end, against the static run's own fall without any push, section 1), so they test the push alone, not the sweep's apex. The largest push survived is the largest force below which every push of that sign was survived.
+# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways during the balance perturbation (the forces, the push's length and the scenarios' β are printed below). It does so in two settings: balance a task (as in the paper), and with **hard sole CoP limits**, the package's variant in which a constraint of the QP holds each sole's CoP inside that sole (lesson 06, section 6).
+#
+# A push is **survived** when the run has not fallen by its end. These runs are cut short: the cell prints when the push comes and when the runs end, against the static run's own fall without any push (section 1). The largest push survived is the largest force below which every push of that sign was survived.
 
 # %%
 pushes = load("pushes.json", "vmwbc pushes --json-dir data")
@@ -342,6 +385,12 @@ if pushes is not None:
         print(f"{row['scenario']:33s} {row['weights']:8s}  {row['direction']:>4s}   "
               f"{'none' if force is None else f'{force:g}':>8s}")
     (push_time,) = {cell["variant"]["push"]["t"] for cell in pushes["variants"]}
+    (push_length,) = {cell["variant"]["push"]["duration"] for cell in pushes["variants"]}
+    forces = sorted({cell["variant"]["push"]["force"] for cell in pushes["variants"]})
+    print(f"forces from {forces[0]:g} N to {forces[-1]:g} N, {np.diff(forces).min():g} N apart,"
+          f" each for {push_length:g} s; β = " + ", ".join(
+              f"{load_scenario(name).hands[0].beta:g} ({name})"
+              for name in sorted({cell["variant"]["scenario"] for cell in pushes["variants"]})))
     print(f"the push at t = {push_time:g} s; every run ends at t = {pushes['duration_s']:g} s; the"
           f" static run without a push falls by itself at {static_by_beta[10.0]['sim_time_s']:.2f}"
           " s (β = 10, section 1)")
@@ -366,11 +415,13 @@ if pushes is not None:
         by_setting["balance_perturbation"])
 
 # %% [markdown]
-# ## 4. What a strict hierarchy would do instead
+# ## 4. A strict hierarchy against a weighting, on a toy example
 #
-# Eq. 4 *weights* tasks: every task pulls, in proportion to its weight, and the solution is a compromise. Footnote 1 of §II-A mentions the alternative: a **strict hierarchy**, where task 2 is solved only in the null space of task 1, so that task 1 is met as well as it can be whatever task 2 asks. The variable weights of the paper are a *soft, time-varying* priority; a hierarchy is a *hard, fixed* one.
+# Eq. 4 *weights* tasks: every task pulls, in proportion to its weight, and the solution is a compromise. Footnote 1 of §II-A mentions the alternative: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks." In such a **strict hierarchy** task 2 is solved only in the null space of task 1, so that task 1 is met as well as it can be whatever task 2 asks. The variable weights of the paper are a *soft, time-varying* priority; a hierarchy is a *hard, fixed* one.
 #
-# A small example is enough to see the difference. Three unknowns $x$ (think joint accelerations), two tasks of two rows each, $A_1 x = b_1$ and $A_2 x = b_2$: four equations for three unknowns, so they conflict in one direction.
+# This section is a small least-squares example, not a run of the robot. The package has a strict-priority controller ([Conventions](../docs/conventions.md#strict-priorities)), but this lesson runs no scenario with it.
+#
+# The example: Three unknowns $x$ (think joint accelerations), two tasks of two rows each, $A_1 x = b_1$ and $A_2 x = b_2$: four equations for three unknowns, so they conflict in one direction.
 #
 # - **Hierarchy, 1 over 2:** $x_1 = A_1^+ b_1$, then $x = x_1 + (A_2 N_1)^+ (b_2 - A_2 x_1)$ with $N_1 = I - A_1^+ A_1$ the null-space projector of task 1.
 # - **Weighting:** $\min_x\ w_1\lVert A_1x - b_1\rVert^2 + w_2\lVert A_2x - b_2\rVert^2 + \epsilon\lVert x\rVert^2$, as in eq. 4 (ε plays the role of $w_0$, the small weight of eq. 4's regularisation task $T_0$, which keeps the solution unique).
@@ -424,17 +475,22 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# As $w_1/w_2 \to \infty$ the weighted solution tends to the hierarchy "1 over 2", as $w_1/w_2 \to 0$ to "2 over 1", and in between it is a compromise that neither hierarchy can express. What this means for the paper's scenarios:
+# As $w_1/w_2 \to \infty$ the weighted solution tends to the hierarchy "1 over 2", as $w_1/w_2 \to 0$ to "2 over 1" (both asserted above), and in between it is a compromise that neither hierarchy gives.
 #
-# - A **hierarchy needs the order decided in advance.** In the workspace violation (§III-B) "right hand over left hand" would let the right hand reach its goal, then (after deactivation) the left: the behaviour the variable weights found by themselves, but only because we chose the order. In the constrained configuration (§III-A) the paper's point is that the order should *change* during the motion (the paper: the right hand's weight rises 0.25 s before the left's; lesson 04 measures it); a fixed hierarchy cannot do that, and switching the order of a hierarchy mid-motion jumps from one end of the plot above to the other — a discontinuity in the solution, hence in the torques, unless it is smoothed (which is a weighting again).
-# - **Balance above the hand** (§III-C) would never let the sweep tip the robot, with any β: the hand would only move in what balance leaves free. That is safe, but it is not what the paper studies: a weighting lets a low-variance (important) moment of the hand borrow some balance margin, a hierarchy never does.
-# - A hierarchy costs one QP per level (or a lexicographic solver), where eq. 4 is one QP per step.
+# What would this mean for the paper's scenarios? None of the following is tested here: they are questions for runs this lesson does not make.
+#
+# - A hierarchy needs its order decided in advance. In the workspace violation (§III-B), would "right hand over left hand" let the right hand reach its goal, then, once it is deactivated, the left?
+# - In the constrained configuration (§III-A) the paper reports that "the right hand task weight increases approximately 0.25s prior to the left hand weight" (lesson 04 measures it); a fixed order cannot change during the motion. In the toy example, switching the order jumps from one end of the plot to the other. Would switching a hierarchy's order mid-motion make the robot's torques jump too?
+# - With balance above the hand (§III-C), could the sweep still tip the robot, at some β? A weighting lets the hand take some of balance's margin; a hierarchy gives the hand only what balance leaves free.
+# - A hierarchy solves one QP per level (a cascade: each level minimises its own tasks' cost without raising the costs of the levels above), where eq. 4 is one QP per step.
 #
 # ## 5. Where the method fails: all tasks need low variance at once
 #
 # §V is candid: "High task variance allows one to handle conflicts between tasks but provides no guarantee that the tasks will be accomplished. If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work." Variable weights help only if the conflict happens while one of the tasks has variance to give.
 #
-# We build that case from the workspace violation (§III-B): two goals placed further apart than the arms can span standing (its design). In §III-B itself the conflict falls while the hands hold their goals, between waypoints, with variance to give; the cell below reads from its stored run (the centre of its claim map: goals not moved) why the right hand wins there.
+# We build that case from the workspace violation (§III-B): two goals placed further apart than the arms can span standing (the scenario's design, [Conventions](../docs/conventions.md#designs)). In it a hand within the goal margin of its goal is **deactivated**: its weight is 0 from then on (in the paper, the object is picked).
+#
+# In §III-B each hand goes to its goal by its middle waypoint and holds it until its last waypoint, at the same point (printed below). The conflict falls in that hold, between two waypoints, where the variance is not zero. The cell below reads from the stored run of §III-B (the centre of its claim map: goals not moved) why the right hand wins there.
 
 # %%
 stored = load("claim_maps/map_workspace_violation_xy.json", "vmwbc study "
@@ -442,8 +498,23 @@ stored = load("claim_maps/map_workspace_violation_xy.json", "vmwbc study "
 (design,) = [cell for cell in stored["variants"] if not any(cell["variant"]["goal_offset"])]
 (design_run,) = [run for run in design["runs"] if run["weights"] == "variable"]
 violation = load_scenario("workspace_violation")
-reasons.say("wins", *conflict_reason(read_conflict(violation, robot, q0, design_run["tasks"]),
-                                     violation.shared_normalizer))
+for spec in violation.hands:
+    print(f"{spec.name}: waypoints at {spec.times} s, the last two {spec.waypoints.tolist()} m")
+c = read_conflict(violation, robot, q0, design_run["tasks"])
+win, lose = c.first.replace("_", " "), c.other.replace("_", " ")
+reasons.say("wins", f"The {win} wins, and not because its trajectory ends first: it ends at "
+            f"{c.ends[c.first]:g} s, the {lose}'s at {c.ends[c.other]:g} s, and the {win} is "
+            f"deactivated at {c.stop:.2f} s, before either. From {c.start:g} s, when both references "
+            f"reach their goals, to that deactivation, the mean y weights are {win} {c.mean_y[c.first]:.3f} "
+            f"against {lose} {c.mean_y[c.other]:.3f}. The package divides both hands' variances "
+            "by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own "
+            "(the package's choice: [one normaliser](../docs/conventions.md#one-normaliser)). "
+            f"That maximum is the {lose}'s ({c.largest_variance[c.other]:.2e} m² against "
+            f"{c.largest_variance[c.first]:.2e} m²), so the {lose}'s scaled variance is the "
+            "higher and its weight the lower.",
+            holds=violation.shared_normalizer and c.stop < min(c.ends.values())
+            and c.mean_y[c.first] > c.mean_y[c.other]
+            and c.largest_variance[c.other] > c.largest_variance[c.first])
 
 # %% [markdown]
 # The case §V describes is a conflict in which no task has variance to give that the other has not. We build it with two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml` (fixed there, independent of the tuning of `workspace_violation.toml`). Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
@@ -461,10 +532,15 @@ for stagger, scenario in CONFLICTS.items():
     w_l = np.array([left.weighting(s) for s in t_c])
     w_r = np.array([right.weighting(s) for s in t_c])
     gap = np.abs(w_l - w_r).max()
-    print(f"right hand {stagger:g} s ahead: max |W_left − W_right| = {gap:.1e}; lowest y weight:"
+    if stagger == 0.0:
+        print(f"start positions: left {left.trajectory.path[0]}, right {right.trajectory.path[0]}"
+              " m")
+    print(f"right hand {stagger:g} s ahead: max |W_left − W_right| = {gap:.1e}, of weights from"
+          f" {min(w_l.min(), w_r.min()):.2f} to {max(w_l.max(), w_r.max()):.2f}; lowest y weight:"
           f" left {w_l[:, 1].min():.3f} at {t_c[np.argmin(w_l[:, 1])]:.2f} s, right"
           f" {w_r[:, 1].min():.3f} at {t_c[np.argmin(w_r[:, 1])]:.2f} s")
-    assert gap < 1e-3 if stagger == 0.0 else gap > 0.5   # as the text below says
+    spread = max(w_l.max(), w_r.max()) - min(w_l.min(), w_r.min())
+    assert gap < 1e-3 if stagger == 0.0 else 0.4 < gap / spread < 0.6   # the text below
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), sharey=True)
 for ax, (stagger, scenario) in zip(axes, CONFLICTS.items(), strict=True):
@@ -479,7 +555,7 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# The two weights differ by less than $10^{-3}$ when the trajectories are timed together (the robot is not exactly left–right symmetric, nor are its start positions), and by most of their range when staggered, the right hand's trajectory ending earlier (the times printed above). The stored runs of both timings, with both weightings (the study `data/studies/conflict.toml`):
+# The two weights differ by less than $10^{-3}$ when the trajectories are timed together, not exactly zero: the hands' start positions (printed) are not exact mirror images, so neither are their paths. Staggered, the right hand's trajectory ending earlier (the times printed above), they differ by about half their range. The stored runs of both timings, with both weightings (the study `data/studies/conflict.toml`):
 
 # %%
 print("timing     weights   left: reached  min dist (cm)   right: reached  min dist (cm)   fell")
@@ -512,20 +588,20 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 
 # %% [markdown]
 #
-# **Timed together, static and variable weights fail the same way**: neither hand gets within 3 cm of its goal, both stop about 3.5 cm short (the table), held between the two goals as the static run of §IV-B is. The variable weights do dip, between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights are equal at every instant (the gap printed under the plot): at no instant does one hand weigh more than the other, so nothing breaks the tie and the variable weights end in the same compromise as the static ones. The one difference between the two runs is along the way (the variable run perturbs balance less: a larger CoP margin), not at the end.
+# **Timed together, static and variable weights fail the same way**: neither hand gets within the 3 cm goal margin, both stop about 3.5 cm short (the table), held between the two goals. The variable weights do dip between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights stay within the gap printed under the plot of each other, below $10^{-3}$: nothing breaks the tie, and the variable weights end in the same compromise as the static ones. Of what the lines above compare, the two runs differ in the CoP margin along the way (larger for the variable run), not in the final distances.
 #
-# **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows. What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
+# **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows (the times printed). What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
 #
 #
 # ## Summary
 #
 #
-# - **β** (eq. 6, it divides): in the balance perturbation, static weights fall for β = 1, 3 and the paper's 10, and survive only at β = 30; variable weights reach the goal and keep the balance from β = 1 to 30. At the apex of the sweep they lower the hand's weight 100× whatever β is.
+# - **β** (eq. 6, it divides): in the balance perturbation, static weights fall for β = 1, 3 and the paper's 10, and survive only at β = 30; variable weights reach the goal and keep the balance from β = 1 to 30. Where the sweep's variance is high they lower the hand's y weight 100× (the clamp), whatever β is.
 # - **α_l** (eq. 13): the balance perturbation succeeds with variable weights for α_l from 1 to 30. α_l matters when there are many waypoints: at α_l = 10 the variance between waypoints is 0.88 of $\sigma_k^2$ with 3 waypoints, 0.014 with 10, and essentially 0 from 15 — the method as published suits few waypoints.
-# - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none; the claim maps show where each holds over ±4 cm (section 3).
+# - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none, nor at the claim maps' centre. Over the maps, some claims that held in all four variants fail at some goals within ±2 cm (section 3).
 # - **Pushes**: the push runs end before the static run's own fall; static and variable weights survive the same largest push, and hard sole CoP limits a larger one (section 3).
-# - **A strict hierarchy** is the limit of the weighting as the weight ratio goes to infinity; it needs the order fixed in advance and jumps when the order is switched, where (variable) weights move continuously between orders.
-# - **The failure §V admits is real**: two hands timed together have the same weights at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
+# - **A strict hierarchy**, on a toy least-squares example, is the limit of the weighting as the weight ratio goes to infinity; its order is fixed in advance and its solution jumps when the order is switched, where weights move continuously between orders. What a hierarchy does on the robot is not run here.
+# - **The failure §V admits is real**: two hands timed together have weights within $10^{-3}$ of each other at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
 #
 
 # %%
