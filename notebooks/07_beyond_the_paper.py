@@ -182,7 +182,7 @@ print(f"the hand starts {100 * start:.1f} cm from its goal; the static runs that
 #
 # α_l sets the GP length scale of eq. 13 (§II-D), $l_k = N_\lambda/\alpha_l$, in units of the waypoint index (whose spacing is 1). It acts on the variance profile before any simulation, so we can look at it directly: it is cheap. Static weights do not depend on it at all.
 #
-# **The sweep of §III-C** has two waypoints ($N_\lambda$, the number of waypoints, is 2: start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for the whole sweep.
+# **The sweep of §III-C** has two waypoints ($N_\lambda$, the number of waypoints, is 2: start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for most of the sweep (the times printed below).
 
 # %%
 t = np.linspace(0.0, balance_scenario.duration, 961)
@@ -588,7 +588,7 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 
 # %% [markdown]
 #
-# **Timed together, static and variable weights fail the same way**: neither hand gets within the 3 cm goal margin, both stop about 3.5 cm short (the table), held between the two goals. The variable weights do dip between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights stay within the gap printed under the plot of each other, below $10^{-3}$: nothing breaks the tie, and the variable weights end in the same compromise as the static ones. Of what the lines above compare, the two runs differ in the CoP margin along the way (larger for the variable run), not in the final distances.
+# **Timed together, static and variable weights fail the same way**: neither hand gets within the 3 cm goal margin, both stop about 3.5 cm short (the table). The variable weights do dip between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights stay within the gap printed under the plot of each other, below $10^{-3}$: nothing breaks the tie, and the variable weights end in the same compromise as the static ones. Of what the lines above compare, the two runs differ in the CoP margin along the way (larger for the variable run), not in the final distances.
 #
 # **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows (the times printed). What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
 #
