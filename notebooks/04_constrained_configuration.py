@@ -18,19 +18,32 @@
 #
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-A (the scenario), §IV-A (its results) and Fig. 3.*
 #
-# Two hand tasks, each following a trajectory through a middle waypoint to a goal (6.4 s and
-# 6.1 s, as in §III-A), stand beside the waist-height task of §III-A (static weight 1), the
-# balancing task that keeps the CoP (centre of pressure: the point of the soles through which
-# the ground pushes back) inside the feet, a posture task, and a task that keeps the torso
-# upright. The two goals each need the torso turned its own way, and it can turn only one way at
-# a time: a **constrained configuration** ([Conventions](../docs/conventions.md#designs), design
-# (a)). §IV-A tells what happens: with static weights $W = I/\beta$ (β *divides* the weight, so a
-# larger β makes a task less important: [Conventions](../docs/conventions.md#beta-divides)) the
-# arms run to their limits and a hand misses (which one is your prediction below); with variable
-# weights (eq. 6) the right hand's weight rises first, the robot gives its DoF to it, the left
-# arm's joints are pulled away from their limits, and both hands reach. This notebook checks each
-# of those sentences on the simulated iCub; section 6 looks at the left arm's joints during the
-# runs.
+# §III-A combines "three principle tasks": a standing task that keeps the waist at a constant
+# height (static weight 1), and two hand tasks, each following a trajectory through a middle
+# waypoint to a goal (6.4 s and 6.1 s). A **DoF** (degree of freedom) is one joint's angle, or one
+# direction x, y or z of a hand task. The two goals each need the torso turned its own way, and it
+# can turn only one way at a time: a **constrained configuration**
+# ([Conventions](../docs/conventions.md#designs), design (a)).
+#
+# On this simulator vmwbc adds three tasks that §III-A does not list: this is the package's
+# choice, not the paper's ([Conventions](../docs/conventions.md#balance)). They are a balancing
+# task that keeps the CoP (centre of pressure: the point of the soles through which the ground
+# pushes back) inside the feet, a task that keeps the chest and the waist upright, and a
+# **posture task**: a pull of every joint towards the standing posture, with so small a weight
+# that it only decides what the other tasks leave free. Their weights are printed in section 1.
+#
+# A hand **reaches** its goal when it comes within the **goal margin** of it (3.0 cm, §III) at some
+# time during the run ([Conventions](../docs/conventions.md#reached)). The hand tasks' weights are
+# eq. 6, $W = \mathrm{diag}((1 - \bar\sigma^2)/\beta)$; *static* weights force the variance to
+# zero, $W = I/\beta$. In eq. 6 β *divides* the weight. The paper's next sentence reads
+# "$\beta < 1$ means the variable weight task is less important than the other tasks", which the
+# formula contradicts; vmwbc implements the formula
+# ([Conventions](../docs/conventions.md#beta-divides)). Here both hands have β = 1 (section 1), so
+# the two readings agree.
+#
+# §IV-A tells what happens under each weighting; you will first predict the static run's outcome,
+# then check §IV-A sentence by sentence on the simulated iCub. **Rerun** is a viewer of recorded
+# runs (a 3D scene and time series); each run here is saved as a Rerun file.
 #
 # In this notebook you will:
 #
@@ -40,8 +53,8 @@
 # 4. watch both runs in the embedded Rerun viewer;
 # 5. go through §IV-A sentence by sentence, each checked against the data, its verdict written
 #    under the cell from the numbers it printed;
-# 6. see why the left-arm joints stay at their limits under both weightings, in these runs and
-#    over the goals moved by up to 4 cm.
+# 6. follow the left-arm joints at their limits during the runs, and over goals moved by up to
+#    4 cm.
 
 # %%
 # %matplotlib inline
@@ -67,11 +80,14 @@ from vmwbc import (
 from vmwbc.course import grade_prediction
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_move_away, reached
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
 from vmwbc.runs.runner import hand_tasks
+from vmwbc.sim.world import TIME_STEP
 from vmwbc.studies.summaries import goal_grid_axes, zone_shares
 from vmwbc.views.claim_maps import claim_map_figure
 from vmwbc.views.joint_limits import limit_distances, limit_figure, limit_table, weight_rises
 from vmwbc.views.verdicts import Reasons, Verdicts, degrees
+from vmwbc.wbc.tasks.posture import PostureTask
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -92,6 +108,11 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # %%
 scenario = load_scenario("constrained_configuration")
 print(scenario.describe())
+margin = scenario.goal_margin
+print(f"goal margin {margin * 100:.1f} cm; static weights: waist height"
+      f" {scenario.balance.waist_height_weight:g}, CoP balancing {scenario.balance.cop_weight:g},"
+      f" chest and waist upright {scenario.balance.torso_weight:g},"
+      f" posture {PostureTask.weight:g}")
 
 # %% [markdown]
 # The file's comments are design notes (how these waypoints were chosen, and the designs tried
@@ -116,12 +137,23 @@ prediction = None   # "left", "right", "both" or "neither"
 # %% [markdown]
 # ## 2. The static and the variable run
 #
-# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet,
-# 1 kHz physics), its whole-body QP (eq. 4) solved at the scenario's control rate. The two runs
+# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet).
+# At each control step the whole-body QP of eq. 4 finds the joint accelerations and torques that
+# minimise the sum of every task's error, each weighted by its $W$ (lesson [03b](03b_tasks_weights_and_the_qp.ipynb)). The two runs
 # differ only in the hand tasks' weights: **static** is eq. 6 with the variance forced to zero,
-# $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
-# early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
+# $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance. That variance is computed
+# from the waypoints by a Gaussian process (eqs. 7–13, lesson [01](01_gaussian_process_variance.ipynb)) and scaled by eq. 5,
+# $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson [02](02_variance_to_weights.ipynb)).
 #
+# A run stops early if the robot falls. The simulator's rates and the fall thresholds:
+
+# %%
+print(f"physics {1 / TIME_STEP:.0f} Hz, QP {scenario.control_rate:.0f} Hz; a fall: a foot"
+      f" tilted more than {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than"
+      f" {MAX_WAIST_DROP_M * 100:g} cm")
+
+# %% [markdown]
+
 # `recorded_runs(scenario, OUT)` makes both runs, each recorded by a `Recorder` into a Rerun file
 # (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored): for each weighting it calls
 # `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`, as notebook 00
@@ -134,7 +166,6 @@ for run in runs.values():
 static, variable = runs["static"].metrics, runs["variable"].metrics
 
 # %%
-margin = scenario.goal_margin
 missed = {name.split("_")[0]: task["min_goal_distance_m"] - margin
           for name, task in static["tasks"].items() if not task["goal_reached"]}
 closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.1f} cm"
@@ -156,7 +187,10 @@ grade_prediction(
 # `scenario_figure` draws both runs side by side (static left, variable right), one row per
 # quantity of Fig. 3(c): the hand tasks' weights per direction x, y, z of the hand task (eq. 6,
 # one diagonal entry of $W$ each), their errors $\varepsilon$ per direction, their distances to
-# goal against the 3 cm margin, and the left arm's joints against their limits (dotted). Left hand solid, right hand dashed.
+# goal against the goal margin, and the left arm's joints against their limits (dotted). Left
+# hand solid, right hand dashed. A hand's **error** $\varepsilon$ is its reference (the point of
+# its trajectory for that instant) minus its position: it is not the distance to the goal, which
+# the row below shows.
 
 # %%
 fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
@@ -174,7 +208,8 @@ plt.show()
 # machine: nothing comes from the network.
 #
 # Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
-# notebook is saved, where a live viewer does not.
+# notebook is saved, where a live viewer does not. The picture shows the goals, the paths and the
+# weights; the variance tubes are drawn only in the live viewer.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
@@ -194,14 +229,15 @@ show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in 
 
 # %%
 for name, task in static["tasks"].items():
-    print(f"static, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm,"
-          f" {'reached' if task['goal_reached'] else 'missed'}")
+    miss = task["min_goal_distance_m"] - margin
+    print(f"static, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, "
+          + (f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else
+             f"missed by {miss * 1000:.0f} mm ({miss / margin:.0%} of the margin)"))
 print(f"static run: {static['status']}")
 holds = (static["tasks"]["left_hand"]["goal_reached"]
          and not static["tasks"]["right_hand"]["goal_reached"])
 verdicts.say("A1", holds,
-             instead=('which hand reaches and which misses (the results table only claims that at least '
-                      'one misses, checked in the summary), and whether the run completed.'))
+             instead="which hand reaches and which misses, and whether the run completed.")
 
 # %% [markdown]
 # **Each hand alone.** To see what each hand task asks of the torso by itself, each is run alone
@@ -209,12 +245,12 @@ verdicts.say("A1", holds,
 # from the samples; then where the torso's three joints go with both hands, in both runs.
 
 # %%
-k = FREE_FLYER_NQ + robot.joint_names.index("torso_yaw")
+yaw_index = FREE_FLYER_NQ + robot.joint_names.index("torso_yaw")
 
 
 def largest_yaw(run):
     """The torso yaw farthest from its start during a run, as a change from the start, °."""
-    yaw = np.degrees([sample.q[k] for sample in run.samples])
+    yaw = np.degrees([sample.q[yaw_index] for sample in run.samples])
     return float(yaw[np.argmax(np.abs(yaw - yaw[0]))] - yaw[0])
 
 
@@ -237,7 +273,9 @@ for name in ("torso_pitch", "torso_roll", "torso_yaw"):
 #
 # > This occurs because individually, the hand tasks require the torso to rotate left and right; therefore, when they are combined this DoF is constrained between the two.
 #
-# Alone, the two hands turn the torso yaw in opposite directions; together, the yaw stays strictly between the two. *Where* between is not the paper's sentence but what decides the outcome: the cell prints the share of the way from the right hand's yaw alone to the left's, and which hand the torso serves.
+# Alone, the two hands turn the torso yaw in opposite directions; together, the yaw stays strictly between the two.
+#
+# *Where* between is not the paper's sentence, but it decides the outcome. The cell prints the share of the way from the right hand's yaw alone to the left's, and how far the yaw with both hands stops short of the nearer of the two.
 
 # %%
 opposite = np.sign(yaw["left_hand"]) == -np.sign(yaw["right_hand"]) != 0
@@ -247,7 +285,9 @@ between = low < yaw["both hands"] < high
 share = (yaw["both hands"] - yaw["right_hand"]) / (yaw["left_hand"] - yaw["right_hand"])
 print(f"opposite directions alone: {bool(opposite)}, strictly between the two together:"
       f" {bool(between)}; together the yaw goes {share:.0%} of the way from the right hand's"
-      " yaw alone to the left hand's")
+      " yaw alone to the left hand's,"
+      f" {min(abs(yaw['both hands'] - low), abs(high - yaw['both hands'])):.1f}° short of the"
+      " nearer one")
 if not opposite:
     print("so: the hands alone do not turn the torso opposite ways")
 if not between:
@@ -258,11 +298,13 @@ verdicts.say("A2", holds,
              instead=("the lines starting with 'so:' say which part of the sentence fails, and the "
                       'torso joints printed above say where the torso ends, against its limits.'))
 served, other = ("left_hand", "right_hand") if share > 0.5 else ("right_hand", "left_hand")
-reasons.say("torso", f"The torso is not shared: with both hands its yaw turns by "
-            f"{yaw['both hands']:+.1f}°, {share:.0%} of the way from the right hand's yaw alone "
-            f"({yaw['right_hand']:+.1f}°) to the left hand's ({yaw['left_hand']:+.1f}°). It serves "
+reasons.say("torso", f"By the end of the run the torso serves one hand: with both hands its yaw "
+            f"turns by {yaw['both hands']:+.1f}°, {share:.0%} of the way from the right hand's "
+            f"yaw alone ({yaw['right_hand']:+.1f}°) to the left hand's "
+            f"({yaw['left_hand']:+.1f}°). \"Between the two\" holds, but barely. The torso serves "
             f"the {served.replace('_', ' ')}, which reaches under static weights, while the "
-            f"{other.replace('_', ' ')} misses (A1).",
+            f"{other.replace('_', ' ')} misses (A1). A3 shows when the torso is shared: earlier, "
+            "during the run.",
             holds=reached(static, served) and not reached(static, other))
 
 # %% [markdown]
@@ -270,7 +312,11 @@ reasons.say("torso", f"The torso is not shared: with both hands its yaw turns by
 #
 # > The arm DoF attempt to compensate for this reduction in redundancy by moving to their limits, and forcing the robot into a constrained configuration. This is shown in the left arm DoF plots in Fig. 3(c).
 #
-# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (a tolerance, printed by the cell) of `robot.position_lower` or `robot.position_upper`. The sentence says the arm goes to its limits *to compensate* for the torso being shared: the cell also lists the joints at their limits when the left hand runs alone (the run of A2), and the verdict holds only if some joint is at its limit with both hands and not with the left hand alone.
+# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (a tolerance, printed by the cell) of `robot.position_lower` or `robot.position_upper`.
+#
+# The sentence says the arm goes to its limits *to compensate* for the torso being shared. So the cell also lists the joints at their limits when the left hand runs alone (the run of A2). The verdict holds only if some joint is at its limit with both hands and not with the left hand alone.
+#
+# What the arm compensates for is then read at the instant each such joint first comes to its limit with both hands: the torso yaw there, with both hands and with the left hand alone.
 
 # %%
 for name, joint in static["joints"].items():
@@ -280,18 +326,37 @@ pinned = joints_at_limit(static)
 pinned_alone = joints_at_limit(alone["left_hand"].metrics)
 print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned} with both hands,"
       f" {pinned_alone} with the left hand alone")
-holds = bool(set(pinned) - set(pinned_alone))
+compensating = [name for name in pinned if name not in pinned_alone]
+both_limits = limit_distances(runs["static"].samples, robot, compensating)
+lag = {}   # per joint: how much less the torso yaw is turned the left hand's way with both hands
+for j, name in enumerate(compensating):
+    t_limit = float(both_limits.t[np.argmax(both_limits.nearer()[:, j] <= AT_LIMIT_DEG)])
+    yaw_then = {who: float(np.degrees(run.samples[run.index_at(t_limit)].q[yaw_index]))
+                for who, run in (("both hands", runs["static"]), ("left hand alone",
+                                                                   alone["left_hand"]))}
+    lag[name] = np.sign(yaw["left_hand"]) * (yaw_then["left hand alone"] - yaw_then["both hands"])
+    print(f"{name} first within {AT_LIMIT_DEG:g}° of its limit at {t_limit:.2f} s (both hands);"
+          f" torso yaw then {yaw_then['both hands']:+.1f}° with both hands,"
+          f" {yaw_then['left hand alone']:+.1f}° with the left hand alone")
+holds = bool(compensating)
 verdicts.say("A3", holds,
              instead=("no left-arm joint ends at its limit with both hands, or the same joints end "
                       "at their limits with the left hand alone: the limits are then the left "
                       "hand's own reach, not a compensation for the shared torso."))
+if compensating:
+    reasons.say("compensate", "The arm compensates for the torso while it is still shared: when "
+                f"{' and '.join(compensating)} come to their limits with both hands, the torso yaw "
+                "is turned less the left hand's way than with the left hand alone (by "
+                f"{' and '.join(f'{lag[name]:.1f}°' for name in compensating)}): the right hand "
+                "holds it back. Alone, the left hand ends with none of these joints at a limit.",
+                holds=min(lag.values()) > 0)
 
 # %% [markdown]
 # **A4**, §IV:
 #
 # > Consequently, the right hand task is no longer feasible and incurs high task errors at both the middle and goal waypoints due to its combination with the left hand task.
 #
-# The right hand's error $\|\varepsilon\|$ at its middle waypoint's time, and its distance to goal at the end of the static run, are both judged high if above the goal margin.
+# The right hand's error $\|\varepsilon\|$ at its middle waypoint's time, and its closest approach to its goal in the static run (the measure of A1 and B1), are both judged high if above the goal margin.
 
 # %%
 run, spec = runs["static"], {s.name: s for s in scenario.hands}["right_hand"]
@@ -300,13 +365,17 @@ if t_middle <= run.times()[-1]:
     middle = float(np.linalg.norm(run.hand_series("right_hand", "error")[run.index_at(t_middle)]))
 else:
     middle = float("nan")
-goal = static["tasks"]["right_hand"]["final_goal_distance_m"]
+goal = static["tasks"]["right_hand"]["min_goal_distance_m"]
 print(f"static, right hand: error {middle * 100:.1f} cm at its middle waypoint"
-      f" (t = {t_middle:g} s), {goal * 100:.1f} cm from its goal at the end"
-      f" (t = {run.times()[-1]:.2f} s)")
-holds = bool(middle > scenario.goal_margin and goal > scenario.goal_margin)
+      f" (t = {t_middle:g} s); closest to its goal {goal * 100:.1f} cm,"
+      f" {static['tasks']['right_hand']['final_goal_distance_m'] * 100:.1f} cm at the end"
+      f" (t = {run.times()[-1]:.2f} s); the goal margin {margin * 100:.1f} cm")
+high = {"at its middle waypoint": middle > margin, "at its goal": goal > margin}
+holds = all(high.values())
 verdicts.say("A4", holds,
-             instead='the right hand is close to its middle waypoint, or to its goal, or both.')
+             instead=("the right hand's error is within the goal margin "
+                      + " and ".join(where for where, is_high in high.items() if not is_high)
+                      + "."))
 
 # %% [markdown]
 # ### Variable weights
@@ -330,19 +399,41 @@ for spec in scenario.hands:
     holds &= bool(np.allclose(peaks, 1.0 / spec.beta, atol=1e-3) and w.min() < 1.0 / spec.beta)
 verdicts.say("A5", holds,
              instead='the weights do not peak at the waypoints.')
+
+# %% [markdown]
+# **Why the lowest weights are what they are.** Eq. 6 alone would let a weight fall to 0, where the
+# QP no longer executes the task. The paper bounds the scaled variance: "the maximum
+# $\bar{V}_\Upsilon$ can be bounded at a value just less than 1.0 (e.g., 0.99 is used in this
+# study)". A weight then never falls below $(1 - 0.99)/\beta$. The cell prints that bound, and
+# each path's largest variance.
+#
+# The right hand's weight stays far above that bound, for a reason of the package's own. Eq. 5 as
+# written divides *a* trajectory's variance by *its own* maximum, $V_\Upsilon/\max(V_\Upsilon)$;
+# vmwbc divides both hands' variances by one maximum, the larger of the two (the package's
+# choice, not the paper's: [one normaliser](../docs/conventions.md#one-normaliser)).
+
+# %%
+clamp = scenario.max_scaled_variance
+print(f"the bound on the scaled variance: {clamp:g}; the lowest weight it allows"
+      f" (1 − {clamp:g})/β = {(1 - clamp) / scenario.hands[0].beta:.3f}")
 lowest = {spec.name: float(run.hand_series(spec.name, "weights").min()) for spec in scenario.hands}
 largest = {task.name: task.trajectory.max_variance   # each path's largest variance, m²
            for task in hand_tasks(scenario, robot, robot.standing_configuration(load_posture()),
                                   "variable")}
 beta = scenario.hands[0].beta   # both hands have the same β (printed in section 1)
 expected = (1 - largest["right_hand"] / largest["left_hand"]) / beta   # eq. 6 at its lowest
-reasons.say("normaliser", f"The right hand's weight falls less low ({lowest['right_hand']:.3f} "
-            f"against {lowest['left_hand']:.3f}) because eq. 5 divides a trajectory's variance by "
-            "its maximum and vmwbc, as the authors' code did, takes one maximum for both hands "
-            "([one normaliser](../docs/conventions.md#one-normaliser)): the left hand's path "
-            f"sets it, largest variance {largest['left_hand']:.2e} m² against the right's "
-            f"{largest['right_hand']:.2e} m², so the right hand's scaled variance never exceeds "
-            f"their ratio and its weight never falls below (1 − ratio)/β = {expected:.3f}.",
+for name, value in largest.items():
+    print(f"{name}: largest variance {value:.2e} m², lowest weight {lowest[name]:.3f}")
+reasons.say("clamp", f"The left hand's weight falls to {lowest['left_hand']:.3f}, the bound: its "
+            "path holds the larger of the two maxima, so its scaled variance reaches 1 and is "
+            f"clamped at {clamp:g}.",
+            holds=largest["left_hand"] > largest["right_hand"]
+            and abs(lowest["left_hand"] - (1 - clamp) / beta) < 1e-3)
+reasons.say("normaliser", f"The right hand's weight falls less low ({lowest['right_hand']:.3f}) "
+            "because of the shared maximum. The left hand's path sets it "
+            f"({largest['left_hand']:.2e} m² against the right's {largest['right_hand']:.2e} m²). "
+            "So the right hand's scaled variance never exceeds the ratio of the two, and its "
+            f"weight never falls below (1 − ratio)/β = {expected:.3f}.",
             holds=scenario.shared_normalizer and largest["left_hand"] > largest["right_hand"]
             and abs(lowest["right_hand"] - expected) < 0.01)   # the run samples at 200 Hz
 
@@ -351,24 +442,47 @@ reasons.say("normaliser", f"The right hand's weight falls less low ({lowest['rig
 #
 # > In Fig. 3(b) the robot has successfully accomplished its tasks through the use of variable weights.
 #
-# Both hands come within the goal margin and the robot keeps its balance (`claims.reached`, `claims.balanced`).
+# The **results table** is the README's table of §IV's claims, one line per claim, that `vmwbc reproduce` checks. B1 is read as that table reads it: each hand reaches (comes within the goal margin at some time during the run) and the robot keeps its balance (`claims.reached`, `claims.balanced`).
+#
+# A reach can be brief, so the cell also prints when each hand is within the margin, where it ends, and whether both hands are ever within it at the same instant.
 
 # %%
+run, t = runs["variable"], runs["variable"].times()
+inside = {}   # per hand: at which samples it is within the goal margin
 for name, task in variable["tasks"].items():
-    print(f"variable, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm,"
-          f" {'reached' if task['goal_reached'] else 'missed'}")
+    inside[name] = run.hand_series(name, "distance_to_goal") <= margin
+    when = (f"within the margin from {t[inside[name]][0]:.2f} s to {t[inside[name]][-1]:.2f} s"
+            if inside[name].any() else "never within the margin")
+    print(f"variable, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when},"
+          f" {task['final_goal_distance_m'] * 100:.1f} cm at the end")
+together = bool((inside["left_hand"] & inside["right_hand"]).any())
+print(f"both hands within the margin at the same instant: {together}")
 print(f"variable run: {variable['status']}, balance kept: {balanced(variable)}")
 holds = (reached(variable, "left_hand") and reached(variable, "right_hand")
          and balanced(variable))
 verdicts.say("B1", holds,
              instead="at least one hand misses, or balance is lost (see the run's status).")
+ends_out = [name.replace("_", " ") for name, task in variable["tasks"].items()
+            if task["final_goal_distance_m"] > margin]
+display(Markdown(
+    "Read more strictly, with both hands at their goals at once, the sentence "
+    + ("holds too." if together else "does not hold: the two hands are never within the margin "
+       "at the same instant.")
+    + (f" At the end, the {' and the '.join(ends_out)} is outside the margin again." if ends_out
+       else "")))
 
 # %% [markdown]
 # **B2**, §IV:
 #
 # > By looking at the left arm DoF plots in Fig. 3(c) we can see that the right hand task weight increases approximately 0.25s prior to the left hand weight.
 #
-# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest), read from the variable run's samples. (Its peaks at $1/\beta$ come at the waypoint times by construction, A5, so the gap between peaks is only the file's timing, printed too.) Take the right hand's last rise before it reaches its goal (or before the run ends): a rise after the right hand has reached cannot be why it reached. The left hand's weight should rise next only after it, and *approximately 0.25 s* later: we count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s. The cell also prints the lead of every pair of rises, and how far apart the middle waypoints are, which the lead is not.
+# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest), read from the variable run's samples.
+#
+# The rise that counts is the right hand's last one before it reaches its goal (or before the run ends): a rise after the right hand has reached cannot be why it reached. The left hand's weight should rise next only after it, and *approximately 0.25 s* later.
+#
+# We count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s: the paper reads its lead off a plot and gives one digit, so no tighter band is founded.
+#
+# The weights peak at $1/\beta$ at the waypoint times by construction (A5), so the gap between the middle waypoints is only the file's timing. The cell prints it beside the lead, and every pair of rises too (the later pairs are not judged: they come after the right hand has reached).
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -396,13 +510,63 @@ print(f"every right-hand rise and the left hand's next: {'; '.join(pairs)}; the 
 verdicts.say("B2", holds,
              instead=("the right hand's weight does not rise about 0.25 s before the left's: the "
                       'printed lead says by how much it does.'))
+if before and after:
+    early = {name: middles[name] - rise for name, rise in (("right_hand", before[-1]),
+                                                           ("left_hand", after[0]))}
+    reasons.say("lead", f"The lead is longer than the {middles['left_hand'] - middles['right_hand']:.2f} s "
+                f"between the middle waypoints by {early['right_hand'] - early['left_hand']:.2f} s: "
+                f"the right hand's weight rises through half of 1/β {early['right_hand']:.2f} s "
+                f"before its middle waypoint, the left's {early['left_hand']:.2f} s before its own. "
+                f"The right hand's dip is shallower (lowest {lowest['right_hand']:.3f} against "
+                f"{lowest['left_hand']:.3f}, A5), so it climbs back through half of 1/β sooner.",
+                holds=early["right_hand"] > early["left_hand"]
+                and lowest["right_hand"] > lowest["left_hand"])
+
+# %% [markdown]
+# **After the right hand reaches.** The figure shows two things §IV-A does not mention: the left
+# hand falls far behind its reference while the right hand is at its goal, and the right hand
+# drifts back out of the goal margin. The cell reads both from the variable run.
+
+# %%
+error = np.linalg.norm(run.hand_series("left_hand", "error"), axis=1)
+peak = int(np.argmax(error))
+w_peak = {spec.name: run.hand_series(spec.name, "weights")[peak] for spec in scenario.hands}
+right_in = t[inside["right_hand"]]
+print(f"variable, left hand: largest error {error[peak] * 100:.1f} cm at {t[peak]:.2f} s; weights"
+      f" (x, y, z) then: left {np.round(w_peak['left_hand'], 3)},"
+      f" right {np.round(w_peak['right_hand'], 3)}")
+print(f"variable, right hand: within the margin from {right_in[0]:.2f} s to {right_in[-1]:.2f} s;"
+      f" the left hand's weight rises back at {np.round(rises['left_hand'], 2)} s")
+ends = [float(spec.times[-1]) for spec in scenario.hands]
+final_weights = [run.hand_series(spec.name, "weights")[t >= max(ends)] for spec in scenario.hands]
+print(f"from {max(ends):g} s (the later trajectory's end) the weights are all 1/β:"
+      f" {all(np.allclose(w, 1 / beta) for w in final_weights)}; the right hand ends"
+      f" {variable['tasks']['right_hand']['final_goal_distance_m'] * 100:.1f} cm from its goal,"
+      f" {static['tasks']['right_hand']['final_goal_distance_m'] * 100:.1f} cm in the static run")
+reasons.say("lag", f"The left hand lags its reference by up to {error[peak] * 100:.1f} cm at "
+            f"{t[peak]:.2f} s because its y weight is then only {w_peak['left_hand'][1]:.3f}, "
+            f"against the right hand's {w_peak['right_hand'][1]:.3f}: the QP trades the left "
+            "hand's y error for the right hand's, which is within the margin at that instant.",
+            holds=bool(w_peak["left_hand"][1] < w_peak["right_hand"][1] / 2
+                       and right_in[0] <= t[peak] <= right_in[-1]))
+rise_back = [r for r in rises["left_hand"] if right_in[0] < r < right_in[-1]]
+if rise_back:
+    reasons.say("drift", f"The right hand leaves the margin at {right_in[-1]:.2f} s, after the "
+                f"left hand's weight has risen back ({rise_back[0]:.2f} s): the two hands pull "
+                "against each other again. Once both trajectories have ended every weight is "
+                "1/β, as under static weights, and the static compromise returns.",
+                holds=all(np.allclose(w, 1 / beta) for w in final_weights))
 
 # %% [markdown]
 # **B3**, §IV:
 #
 # > [...] forcing the robot to dedicate more DoF to its execution and causing the left arm elbow pitch, shoulder pitch and shoulder roll to deviate. These deviations pull the left arm DoF away from their limit values, freeing these articulations for the left hand movement when its weight increases.
 #
-# How far the left-arm joints of the variable run deviate from the static run's (over the time both runs last), and `claims.joints_move_away`: some joints end at their limits under static weights, none of those under variable weights.
+# The sentence makes two claims, checked apart.
+#
+# **B3** (the three joints deviate): how far each left-arm joint of the variable run deviates from the static run's, over the time both runs last. A named joint *deviates* if it differs by more than `AT_LIMIT_DEG`: a difference below the tolerance at which a joint counts as at its limit cannot pull it away from that limit. §IV-A's elbow pitch is `l_elbow` (the iCub's elbow has one joint), its shoulder pitch and roll `l_shoulder_pitch` and `l_shoulder_roll`.
+#
+# **B4** (away from their limits): `claims.joints_move_away`, some joints end at their limits under static weights, none of those under variable weights.
 
 # %%
 n = min(len(runs["static"].samples), len(runs["variable"].samples))
@@ -416,17 +580,21 @@ for name in LEFT_ARM_JOINTS:
           f" {degrees(static['joints'][name]['final_limit_distance_deg'])}° (static),"
           f" {degrees(variable['joints'][name]['final_limit_distance_deg'])}° (variable)"
           f" from its limit at the end")
-print(f"at a limit at the end: static {joints_at_limit(static)},"
-      f" variable {joints_at_limit(variable)}")
-holds = joints_move_away(static, variable)
-verdicts.say("B3", holds,
-             instead=('the joints pinned under static weights are pinned under variable weights too, or '
-                      'none were pinned.'))
+named = ("l_elbow", "l_shoulder_pitch", "l_shoulder_roll")
+still = [name for name in named if deviation[name] <= AT_LIMIT_DEG]
+verdicts.say("B3", not still,
+             instead=f"{', '.join(still)} deviates by no more than {AT_LIMIT_DEG:g}°.")
+held = joints_at_limit(static)
+print(f"at a limit at the end: static {held}, variable {joints_at_limit(variable)}")
+kept = [name for name in held if name in joints_at_limit(variable)]
+verdicts.say("B4", joints_move_away(static, variable),
+             instead=("no joint ends at its limit under static weights." if not held else
+                      f"{', '.join(kept)} end at their limits under variable weights too."))
 
 # %% [markdown]
-# ## 6. Why the left-arm joints stay at their limits
+# ## 6. The left-arm joints during the runs
 #
-# B3 reads the joints at the end of the runs, as the results table does. The paper's sentence is
+# B4 reads the joints at the end of the runs, as the results table does. The paper's sentence is
 # about the run itself: the deviations free the left arm "for the left hand movement when its
 # weight increases". `vmwbc.views.joint_limits` reads that too: for each left-arm joint and each of
 # its limits, the share of each run spent within `AT_LIMIT_DEG` of it (and when), and its distance
@@ -448,7 +616,6 @@ plt.show()
 # meanwhile. Its conclusion is written from these numbers.
 
 # %%
-yaw_index = FREE_FLYER_NQ + robot.joint_names.index("torso_yaw")
 freed, rows, shifts = [], [], []
 for t_rise in left_rises:
     at = {weights: run.at([t_rise]) for weights, run in distances.items()}
@@ -469,29 +636,36 @@ display(Markdown(
     "variable weights** at the instants the left hand's weight rises back." if not freed else
     f"**During the run, some joints at their limits under static weights are away from them "
     f"under variable weights**: {freed}."))
-if not freed:
-    held = joints_at_limit(static)   # as in B3
+if not freed and held:
     moved = max((name for name in LEFT_ARM_JOINTS if name not in held), key=deviation.get)
-    reasons.say("arm", f"The variable weights do move the left arm, but not the joints held at "
-                f"their limits: {', '.join(held)} differ between the runs by at most "
-                f"{max(deviation[name] for name in held):.1f}° (B3), while {moved} deviates by up "
-                f"to {deviation[moved]:.1f}°. What they change most is the *torso*: at the left "
-                f"hand's rises the variable run's torso yaw is turned up to {max(shifts):.1f}° "
-                "further the right hand's way than the static run's, with the same joints at "
-                "their limits.",
-                holds=bool(held) and max(deviation[name] for name in held) < AT_LIMIT_DEG
-                < deviation[moved] < max(shifts))
+    assert max(deviation[name] for name in held) < AT_LIMIT_DEG < deviation[moved] < max(shifts)
+    display(Markdown(
+        f"What the variable weights change: not the joints held at their limits "
+        f"({', '.join(held)} differ between the runs by at most "
+        f"{max(deviation[name] for name in held):.1f}°, B3), but {moved} (up to "
+        f"{deviation[moved]:.1f}°) and most of all the *torso*. At the left hand's rises the "
+        f"variable run's torso yaw is turned up to {max(shifts):.1f}° further the right hand's way "
+        "than the static run's, with the same joints at their limits. What holds those joints "
+        "there under both weightings is not shown here: the lesson measures where the joints are, "
+        "not the torques that keep them there."))
 
 # %% [markdown]
 # **Over goals moved by up to 4 cm.** One design could be unlucky, and the static miss above is
 # narrow. The [claim maps](../docs/studies.md#claim-maps)
 # (`data/claim_maps/map_constrained_configuration_*.json`, made by `vmwbc study`) run this scenario
-# with both goals moved on a 9 × 9 grid, 1 cm apart, in x–y and in x–z: in how many cells each
-# claim of §IV-A holds, near the design (±2 cm) and over the whole map (±4 cm); where the design
-# itself sits (the centre cell, goals not moved) among the 8 cells 1 cm around it; and the map of
-# the joint claim.
+# with both goals moved on a 9 × 9 grid, 1 cm apart, in x–y and in x–z. They check the three
+# claims of the results table, not the sentences A1–B4 above:
+#
+# - "static: at least one hand misses its goal", weaker than A1 (which names the hand);
+# - "variable: both hands reach their goals, balance kept", B1;
+# - "the left-arm joints at their limits under static weights move away under variable", B4.
+#
+# The cell prints in how many cells each claim holds, near the design (±2 cm) and over the whole
+# map (±4 cm); in how many cells each run falls; where the design itself sits (the centre cell,
+# goals not moved) among the 8 cells 1 cm around it; and, for x–y, the map of the three claims.
 
 # %%
+shares, falls = {}, {}   # per plane: the claims' shares by zone, the falls by weighting
 for plane in ("xy", "xz"):
     name = f"map_constrained_configuration_{plane}"
     claim_map = json.loads(files("vmwbc.data").joinpath(f"claim_maps/{name}.json").read_text())
@@ -513,9 +687,32 @@ for plane in ("xy", "xz"):
           f" (margin {margin * 100:.1f} cm); in the {len(around)} cells 1 cm around it, closest"
           f" {min(closest_around) * 100:.1f} to {max(closest_around) * 100:.1f} cm, the static"
           f" claim holds in {sum(holds for holds, _ in around.values())}/{len(around)}")
+    fell = {weights: sum(run["status"] == "fell" for cell in claim_map["variants"]
+                         for run in cell["runs"] if run["weights"] == weights)
+            for weights in ("static", "variable")}
+    print(f"   the robot falls in {fell['static']}/{len(claim_map['variants'])} cells under static"
+          f" weights, {fell['variable']}/{len(claim_map['variants'])} under variable")
+    shares[plane] = zone_shares(claim_map["variants"])
+    falls[plane] = fell
     if plane == "xy":
         results = claim_map["variants"]
         display(claim_map_figure(claim_map["title"], results, goal_grid_axes(results)))
+
+# %% [markdown]
+# What the two maps say, written from the counts printed above:
+
+# %%
+static_claim, variable_claim, joint_claim = shares["xy"]   # the results table's order
+for plane, by_claim in shares.items():
+    whole = {claim: by_zone[max(by_zone)] for claim, by_zone in by_claim.items()}
+    (held_s, total), (held_v, _) = whole[static_claim], whole[variable_claim]
+    compared = "fewer" if held_v < held_s else "more" if held_v > held_s else "as many"
+    display(Markdown(
+        f"- **{plane[0]}–{plane[1]}**: over the whole map the variable claim holds in "
+        f"{held_v}/{total} cells, {compared} than the static claim ({held_s}/{total}). The "
+        f"variable run falls in {falls[plane]['variable']} cells and the static run in "
+        f"{falls[plane]['static']}: a fall fails the variable claim. The claim about the "
+        f"left-arm joints holds in {whole[joint_claim][0]}/{total} cells."))
 
 # %% [markdown]
 # ## Summary
