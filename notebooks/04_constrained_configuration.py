@@ -156,13 +156,15 @@ print(f"physics {1 / TIME_STEP:.0f} Hz, QP {scenario.control_rate:.0f} Hz; a fal
 
 # `recorded_runs(scenario, OUT)` makes both runs, each recorded by a `Recorder` into a Rerun file
 # (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored): for each weighting it calls
-# `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`, as notebook 00
-# does step by step. Both runs take a while: the whole scenario is simulated, step by step.
+# `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`: a `Recorder` is an
+# observer that writes every control step into the file, as notebook 00 does step by step. The
+# whole scenario is simulated, step by step, so both runs take a while. The cell prints only
+# whether each run completed; what the hands did comes after your prediction.
 
 # %%
 runs = recorded_runs(scenario, OUT)
 for run in runs.values():
-    print(run.describe())
+    print(run.describe().splitlines()[0])
 static, variable = runs["static"].metrics, runs["variable"].metrics
 
 # %%
@@ -180,6 +182,10 @@ grade_prediction(
     why=(f"closest approaches under static weights: {closest}, against the {margin * 100:.1f} cm "
          f"margin.{by} Section 5 (A2) shows which hand the torso serves, and section 6 how the "
          "outcome changes when the goals are moved by 1 cm."))
+
+# %%
+for run in runs.values():
+    print(run.describe())
 
 # %% [markdown]
 # ## 3. The figure of Fig. 3(c)

@@ -18,14 +18,24 @@
 #
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-B (the scenario), §IV-B (its results) and Fig. 4.*
 #
-# Two hand tasks, each going to its goal by its middle waypoint and holding it there to the end of
-# its trajectory (the times are printed below), with goals placed **further apart than the arms
-# can span** while standing: the design of this scenario
-# ([Conventions](../docs/conventions.md#designs), design (b)), which the static run below puts to
-# the test. A hand within the goal margin of its goal is **deactivated**, its weight set to 0
-# ("the object has been picked", §III-B). §IV-B tells what happens: with static weights the hands
-# rest between their goals, neither within the margin; with variable weights one hand wins, is
-# deactivated, and the other then reaches.
+# §III-B "combines the same three primary tasks as in Sec. III-A": a standing task that keeps the
+# waist at a constant height, and two hand tasks. Each hand follows a trajectory through three
+# waypoints: its start, a middle waypoint, and its goal (section 1 prints them). Here the middle
+# waypoint *is* the goal, so each hand goes to its goal by the middle waypoint's time and is asked
+# to hold it there to the end of its trajectory. As in lesson 04, vmwbc adds a CoP balancing task
+# (CoP, centre of pressure: the point of the soles through which the ground pushes back) and a
+# posture task (a weak pull of every joint towards the standing posture): the package's choice,
+# not the paper's ([Conventions](../docs/conventions.md#balance)).
+#
+# The goals are placed **further apart than the arms can span** while standing. The Conventions
+# list the three scenarios' designs, (a) to (c), and this is design (b)
+# ([Conventions](../docs/conventions.md#designs)); the static run below puts it to the test.
+#
+# A hand within the **goal margin** of its goal (3.0 cm, §III) is **deactivated**: its weight is
+# set to 0 ("the object has been picked", §III-B). §IV-B tells what happens under static and under
+# variable weights; you will first predict the variable run's outcome, then check §IV-B sentence
+# by sentence. **Rerun** is a viewer of recorded runs (a 3D scene and time series); each run here
+# is saved as a Rerun file.
 #
 # In this notebook you will:
 #
@@ -43,6 +53,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
@@ -55,6 +66,9 @@ from vmwbc import (
 )
 from vmwbc.course import grade_prediction
 from vmwbc.runs.claims import balanced, one_then_the_other, reached
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
+from vmwbc.runs.runner import hand_tasks
+from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.conflict import conflict_reason, read_conflict
 from vmwbc.views.verdicts import Reasons, Verdicts
 
@@ -72,16 +86,29 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # β = 1.0", through waypoints at the beginning, middle and end; `deactivate_at_goal = true` turns
 # on the deactivation. The waypoints are ours (`data/scenarios/workspace_violation.toml`), the
 # first being the hand's position at the start.
+#
+# β scales a hand task's weight: eq. 6 *divides* by it, so a larger β makes the task less
+# important ([Conventions](../docs/conventions.md#beta-divides)). A run lasts a little longer than
+# the longer trajectory, so that what happens after both have ended is seen too.
 
 # %%
 scenario = load_scenario("workspace_violation")
 print(scenario.describe())
+margin = scenario.goal_margin
+print(f"goal margin {margin * 100:.1f} cm; the run goes on {scenario.extra_time:g} s after the"
+      " longer trajectory ends")
+q0 = robot.standing_configuration(load_posture())   # the standing robot, where every run starts
+for spec in scenario.hands:
+    start = robot.frame_position(q0, spec.name)
+    print(f"{spec.name}: start {np.round(start, 3)} m at {spec.times[0]:g} s, then "
+          + ", ".join(f"{np.round(w, 3)} m at {tw:g} s" for tw, w in
+                      zip(spec.times[1:], spec.waypoints, strict=True)))
 
 # %% [markdown]
 # The file's comments are design notes (how these goals were chosen, from searches and runs not
-# shown here); this lesson does not rely on them, and reads what it says from the runs. What it
-# needs from the file is its data, printed above, and how far apart the goals lie sideways
-# (along y, positive to the robot's left):
+# shown here); this lesson does not rely on them. What it uses of the file it prints from the
+# loaded scenario: the waypoints above, how far apart the goals lie sideways (along y, positive to
+# the robot's left) below, and in section 5 how far each hand's path sweeps along y.
 
 # %%
 left_goal, right_goal = ({s.name: s for s in scenario.hands}[name].goal
@@ -91,8 +118,8 @@ print(f"the goals are {(left_goal[1] - right_goal[1]) * 100:.0f} cm apart along 
 
 # %% [markdown]
 # **Predict, then run.** The goals are far apart sideways, both hands weigh alike at the start,
-# and a hand is deactivated once within the goal margin. Before running the next cells, write your answer: with
-# variable weights, which hand will reach its goal first?
+# and a hand is deactivated once within the goal margin. Before running the next cells, write
+# your answer: with variable weights, which hand will reach its goal first?
 
 # %%
 prediction = None   # "left", "right" or "neither"
@@ -100,41 +127,70 @@ prediction = None   # "left", "right" or "neither"
 # %% [markdown]
 # ## 2. The static and the variable run
 #
-# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet,
-# 1 kHz physics), its whole-body QP (eq. 4) solved at the scenario's control rate. The two runs
-# differ only in the hand tasks' weights: **static** is eq. 6 with the variance forced to zero,
-# $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance (eqs. 5–13). A run stops
-# early if the robot falls (a foot tilted more than 5° or the waist dropped more than 5 cm).
+# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet).
+# At each control step the whole-body QP of eq. 4 finds the joint accelerations and torques that
+# minimise the sum of every task's error, each weighted by its $W$ (lesson
+# [03b](03b_tasks_weights_and_the_qp.ipynb)).
 #
-# `recorded_runs(scenario, OUT)` makes both runs, each recorded by a `Recorder` into a Rerun file
-# (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored): for each weighting it calls
-# `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`, as notebook 00
-# does step by step. Both runs take a while: the whole scenario is simulated, step by step.
+# The two runs differ only in the hand tasks' weights. **Static** is eq. 6 with the variance
+# forced to zero, $W = I/\beta$. **Variable** is eq. 6 with the trajectory's variance: a Gaussian
+# process over the waypoints gives, at each instant, a variance per direction x, y, z, zero at
+# the waypoints and largest between them (eqs. 7–13, lesson
+# [01](01_gaussian_process_variance.ipynb)). Eq. 5 scales it into [0, 1] by a maximum,
+# $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson [02](02_variance_to_weights.ipynb)).
+# Where it is large, the weight is small.
+#
+# A run stops early if the robot falls. The simulator's rates and the fall thresholds:
+
+# %%
+print(f"physics {1 / TIME_STEP:.0f} Hz, QP {scenario.control_rate:.0f} Hz; a fall: a foot"
+      f" tilted more than {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than"
+      f" {MAX_WAIST_DROP_M * 100:g} cm")
+
+# %% [markdown]
+# `recorded_runs(scenario, OUT)` makes both runs, and records each into a Rerun file
+# (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored).
+#
+# For each weighting it calls `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`:
+# a `Recorder` is an observer that writes every control step into the file, as notebook 00 does
+# step by step. The whole scenario is simulated, step by step, so both runs take a while. The
+# cell prints only whether each run completed; what the hands did comes after your prediction.
 
 # %%
 runs = recorded_runs(scenario, OUT)
 for run in runs.values():
-    print(run.describe())
+    print(run.describe().splitlines()[0])
 static, variable = runs["static"].metrics, runs["variable"].metrics
 
 # %%
 reached_at = {name.split("_")[0]: task["reached_at_s"] for name, task in variable["tasks"].items()
               if task["goal_reached"]}
-conflict = read_conflict(scenario, robot, robot.standing_configuration(load_posture()),
-                         variable["tasks"])
+off_at = ", ".join(f"the {name.replace('_', ' ')} at {task['deactivated_at_s']:.2f} s"
+                   for name, task in variable["tasks"].items() if task["goal_reached"])
 grade_prediction(
     prediction,
     {"left": "the left hand reaches first", "right": "the right hand reaches first",
      "neither": "neither hand reaches"},
     outcome=min(reached_at, key=reached_at.get) if reached_at else "neither",
-    why=reasons.check("wins", *conflict_reason(conflict, scenario.shared_normalizer)))
+    why=(f"under variable weights the hands are deactivated at their goals: {off_at}. "
+         if reached_at else "no hand comes within the goal margin under variable weights. ")
+        + "Section 5 (C6 and the cells after it) shows why.")
+
+# %%
+for run in runs.values():
+    print(run.describe())
 
 # %% [markdown]
 # ## 3. The figure of Fig. 4(c)
 #
 # Both runs side by side (static left, variable right): the hand tasks' weights per direction
-# x, y, z of the hand task (eq. 6), their errors, their distances to goal against the 3 cm margin — an orange circle marks the instant a
-# task is deactivated, after which its weight is 0. Left hand solid, right hand dashed.
+# x, y, z of the hand task (eq. 6), their errors, their distances to goal against the goal margin.
+# An orange circle marks the instant a task is deactivated, after which its weight is 0. Left hand
+# solid, right hand dashed.
+#
+# A hand's **error** $\varepsilon$ is its reference (the point of its trajectory for that instant)
+# minus its position. From the middle waypoint's time on, the reference is the goal, so the error
+# is then the vector from the hand to its goal.
 
 # %%
 fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
@@ -142,16 +198,53 @@ fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
 plt.show()
 
 # %% [markdown]
-# After its deactivation a hand weighs 0: no task holds it at its goal any more, and the
-# distance plot shows it moving away. A goal counts as reached if the hand came within the margin
-# at some time during the run ([Conventions](../docs/conventions.md#reached)), as in §IV. How far
-# each hand ends from its goal:
+# **Weights that fall while the hand holds still.** Under variable weights the y weights fall
+# between 3 s and 6 s, while each hand is asked to hold its goal. The cell reads, from the hand
+# tasks the run used (eqs. 5–13 are fixed before the run), how far each reference moves in that
+# hold and how low its y weight falls.
 
 # %%
+hands = {task.name: task for task in hand_tasks(scenario, robot, q0, "variable")}
+held_still, lowest_y = {}, {}
+for spec in scenario.hands:
+    task = hands[spec.name]
+    hold = np.arange(spec.times[-2], spec.times[-1], 1 / scenario.control_rate)
+    held_still[spec.name] = float(np.ptp(task.trajectory.sample(hold).position, axis=0).max())
+    w_y = np.array([task.weighting(t_hold)[1] for t_hold in hold])
+    lowest_y[spec.name] = (float(w_y.min()), float(hold[np.argmin(w_y)]))
+    print(f"{spec.name}: from {spec.times[-2]:g} s to {spec.times[-1]:g} s the reference moves"
+          f" {held_still[spec.name] * 1000:.1f} mm; its y weight falls to"
+          f" {lowest_y[spec.name][0]:.3f} at {lowest_y[spec.name][1]:.2f} s")
+reasons.say("hold", "The weights fall although the reference stands still because the variance "
+            "of eqs. 8–13 is a function of the waypoints' *indices*, not of their positions. "
+            "Between the middle waypoint and the goal (the same point) it rises and falls as "
+            "between any two waypoints, scaled by the spread of the whole path (eq. 12: "
+            "[Conventions](../docs/conventions.md#gp-variance)).",
+            holds=max(held_still.values()) < 1e-6
+            and max(w for w, _ in lowest_y.values()) < 0.5 / scenario.hands[0].beta)
+
+# %% [markdown]
+# **After a deactivation.** A goal counts as reached if the hand came within the goal margin at
+# some time during the run. That reading is the package's
+# ([Conventions](../docs/conventions.md#reached)): §III gives the 3.0 cm margin, and §III-B
+# deactivates a hand at the instant it is within it. A deactivated hand weighs 0, so no task holds
+# it at its goal any more. How far each hand ends from its goal, and from where it started:
+
+# %%
+back = {}   # per deactivated hand: (from where it started, from its goal) at the end, m
 for name, task in variable["tasks"].items():
     if task["deactivated_at_s"] is not None:
+        position = runs["variable"].hand_series(name, "position")
+        back[name] = (float(np.linalg.norm(position[-1] - position[0])),
+                      task["final_goal_distance_m"])
         print(f"variable, {name}: deactivated at {task['deactivated_at_s']:.2f} s, then"
-              f" {task['final_goal_distance_m'] * 100:.1f} cm from its goal at the end")
+              f" {back[name][1] * 100:.1f} cm from its goal at the end,"
+              f" {back[name][0] * 100:.1f} cm from where it started")
+reasons.say("back", "With a hand's weight 0, the tasks that still act are the waist height, the "
+            "CoP balancing and the posture task. The posture task pulls every joint towards the "
+            "standing posture the run started from, and each deactivated hand ends nearer to "
+            "where it started than to its goal.",
+            holds=bool(back) and all(start < goal for start, goal in back.values()))
 
 # %% [markdown]
 # ## 4. Watch the runs
@@ -195,7 +288,9 @@ verdicts.say("C1", holds,
 #
 # > As a result, they rest in a local minimum between their two objectives.
 #
-# At the end of the static run the hands are at rest (they move less than 5 mm over the last 0.5 s), outside the goal margin, and each is held back towards the other: its error along y points away from the other hand, outwards to its own goal.
+# A **local minimum** here is a posture the QP does not leave: every small move would raise the weighted sum of the task errors that it minimises. The cell cannot test that directly; it tests the signs of one. At the end of the static run the hands are at rest (they move less than 5 mm over the last 0.5 s, a threshold far below the 3.0 cm margin), outside the goal margin, and each is held back towards the other.
+#
+# Held back means: its error along y points **outwards**, away from the midline (y = 0) towards its own goal, the side the other hand is not on. Its task pulls it outwards, and something (the other hand, through the torso) holds it in.
 
 # %%
 run = runs["static"]
@@ -223,7 +318,7 @@ verdicts.say("C2", holds,
 #
 # > When variable weights are applied to the simultaneous execution of the two hand tasks, the robot achieves its right hand goal first, thereby deactivating the right hand task [...]
 #
-# The metrics' `deactivated_at_s` (a hand within 3 cm of its goal is deactivated, its weight set to 0, §III-B); the samples' `hands[...].active` must agree with them.
+# When each hand is deactivated: the run's metrics note the instant a hand comes within the goal margin (`deactivated_at_s`). The cell also checks that the recorded samples agree, with the hand task inactive from the next control step on.
 
 # %%
 run = runs["variable"]
@@ -246,12 +341,13 @@ verdicts.say("C3", holds,
 #
 # > [...] and then proceeds to finish the left hand task; this is shown in Fig. 4(b).
 #
-# `claims.one_then_the_other`: both hands reach, the first deactivated before the second reaches, balance kept — the right hand first.
+# `claims.one_then_the_other`: both hands reach, the first deactivated before the second reaches. The cell also checks the right hand is the first, and prints whether balance is kept (`claims.balanced`: no fall, and the CoP the QP commands never leaves the polygon of support, the hull of the soles' corners).
 
 # %%
 for name, task in variable["tasks"].items():
     when = f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else "missed"
     print(f"variable, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, {when}")
+print(f"variable run: {variable['status']}, balance kept: {balanced(variable)}")
 right_first = (variable["tasks"]["right_hand"]["deactivated_at_s"] or np.inf) < (
     variable["tasks"]["left_hand"]["reached_at_s"] or np.inf)
 holds = one_then_the_other(variable) and balanced(variable) and right_first
@@ -267,6 +363,8 @@ verdicts.say("C4", holds,
 # > In both the right and left hand movements, the y directional component develops large errors near the goal locations. The errors are roughly equivalent (see Fig. 4(c) static task error plot) [...]
 #
 # At the end of the static run, for each hand, y is the largest component of the error and exceeds the goal margin; the two hands' y errors are within 25 % of each other.
+#
+# The paper reads the errors from the *static* run, and so does this verdict; but the next sentence (C6) is about the *variable* run. So the cell also prints the variable run's y errors over the **conflict**: from the goals' time (the middle waypoints' time, when both hands are asked to be at their goals) to the first deactivation.
 
 # %%
 e_end = {spec.name: runs["static"].hand_series(spec.name, "error")[-1] for spec in scenario.hands}
@@ -279,6 +377,21 @@ print(f"ratio of the smaller to the larger y error: {e_y.min() / e_y.max():.2f}"
 verdicts.say("C5", holds,
              instead=('the y errors are not the largest components, are small, or differ by more than '
                       '25 %.'))
+conflict = read_conflict(scenario, robot, q0, variable["tasks"])
+if conflict is not None:
+    run, t = runs["variable"], runs["variable"].times()
+    in_conflict = (t > conflict.start) & (t <= conflict.stop)
+    mean_e_y = {spec.name: float(run.hand_series(spec.name, "error")[in_conflict, 1].mean())
+                for spec in scenario.hands}
+    ratio = min(map(abs, mean_e_y.values())) / max(map(abs, mean_e_y.values()))
+    print(f"variable, over the conflict ({conflict.start:g} s, {conflict.stop:.2f} s]: mean y"
+          " error " + ", ".join(f"{name} {e * 100:+.1f} cm" for name, e in mean_e_y.items())
+          + f", ratio {ratio:.2f}")
+    display(Markdown(
+        "In the variable run the y errors over the conflict are "
+        + ("within 25 % of each other too." if ratio >= 0.75 else
+           "*not* within 25 % of each other: the paper's premise comes from the static run, "
+           "and C6's reading of the weights does not rest on equal errors in the variable run.")))
 
 # %% [markdown]
 # **C6**, §IV:
@@ -286,6 +399,8 @@ verdicts.say("C5", holds,
 # > [...] and therefore whichever task has the largest $w_{y_i}$ dominates in the WB controller output - the right hand task in this case (see Fig. 4(c) hand task weight plots).
 #
 # Under variable weights, the mean $w_y$ of each hand over the second before the first deactivation (or before the last trajectory's end, if none): the right hand's should be the larger, and the right hand the first deactivated.
+#
+# The window is the last second, because "dominates" is about the moments that decide which hand gets there. The next cell asks another question, why the right hand's weight is the larger, and reads the whole conflict: two windows, so two pairs of means.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -306,11 +421,27 @@ verdicts.say("C6", holds,
                       'first deactivated).'))
 
 # %% [markdown]
-# Why the right hand's $w_y$ is the larger: the weights over the whole conflict, from the goals'
-# time to the first deactivation, computed from the hand tasks (eqs. 5–13, known before the run)
-# and checked against the run's own samples, beside the trajectories' end times.
+# **Why the right hand's $w_y$ is the larger.** The cell reads the weights over the whole
+# conflict, computed from the hand tasks (eqs. 5–13, known before the run) and checked against the
+# run's own samples. It prints them beside the trajectories' end times, and beside what sets each
+# path's variance: eq. 12 scales it by $\sigma_k^2$, the sample variance of the path's positions
+# along $k$ ([Conventions](../docs/conventions.md#gp-variance)), so a path that sweeps farther in
+# y has the larger y variance.
+#
+# One more ingredient is the package's, not the paper's. Eq. 5 as written divides *a*
+# trajectory's variance by *its own* maximum, $V_\Upsilon/\max(V_\Upsilon)$; vmwbc divides both
+# hands' variances by one maximum, the larger of the two (`shared_normalizer = true` in the file:
+# [one normaliser](../docs/conventions.md#one-normaliser)).
 
 # %%
+run, t = runs["variable"], runs["variable"].times()
+sweep = {}   # how far each path goes along y, m
+for spec in scenario.hands:
+    path = hands[spec.name].trajectory.path
+    sweep[spec.name] = float(abs(path[-1, 1] - path[0, 1]))
+    print(f"{spec.name}: its path sweeps {sweep[spec.name]:.2f} m in y"
+          f" (from y = {path[0, 1]:+.3f} m to {path[-1, 1]:+.3f} m); σ_y² of eq. 12"
+          f" {np.var(path[:, 1], ddof=1):.2e} m²")
 if conflict is not None:
     in_conflict = (t > conflict.start) & (t <= conflict.stop)
     for name, mean in conflict.mean_y.items():
@@ -320,7 +451,24 @@ if conflict is not None:
               f" {conflict.largest_variance[name]:.2e} m²; trajectory ends at"
               f" {conflict.ends[name]:g} s")
         assert abs(sampled - mean) < 1e-3   # the run weighed its hands as computed
-reasons.say("wins", *conflict_reason(conflict, scenario.shared_normalizer))
+_, bears_out = conflict_reason(conflict, scenario.shared_normalizer)
+if conflict is not None:
+    first, other = conflict.first.replace("_", " "), conflict.other.replace("_", " ")
+    reasons.say("wins", f"The {first} wins, and not because its trajectory ends first: it is "
+                f"deactivated at {conflict.stop:.2f} s, "
+                f"{conflict.ends[conflict.first] - conflict.stop:.2f} s before its own end.",
+                holds=bears_out)
+    reasons.say("sweep", f"The {other}'s path sweeps farther in y "
+                f"({sweep[conflict.other]:.2f} m against {sweep[conflict.first]:.2f} m), so its "
+                f"largest variance is the larger ({conflict.largest_variance[conflict.other]:.2e} "
+                f"m² against {conflict.largest_variance[conflict.first]:.2e} m²).",
+                holds=bears_out and sweep[conflict.other] > sweep[conflict.first])
+    reasons.say("shared", f"With one maximum for both hands, the {other}'s larger variance sets "
+                f"it, and the {other}'s weight falls lower: over the conflict the mean y weights "
+                f"are {first} {conflict.mean_y[conflict.first]:.3f} against {other} "
+                f"{conflict.mean_y[conflict.other]:.3f}. The {first} dominates along y, reaches "
+                f"its goal and is deactivated; the {other} is then the only hand task left.",
+                holds=bears_out)
 
 # %% [markdown]
 # **C7**, §IV:
@@ -328,6 +476,8 @@ reasons.say("wins", *conflict_reason(conflict, scenario.shared_normalizer))
 # > Once the right hand task is deactivated, all conflicts are removed and the left hand task is able to recuperate its accumulated error and be deactivated as well.
 #
 # At the right hand's deactivation, the left hand is still outside the goal margin (it has accumulated error), and it is deactivated later.
+#
+# The cell also follows the left hand in between: how far it gets from its goal, how low its y weight falls, and when that weight is back above half of $1/\beta$.
 
 # %%
 run = runs["variable"]
@@ -345,6 +495,27 @@ else:
 verdicts.say("C7", holds,
              instead=('the right hand is never deactivated, or the left hand does not recover its error '
                       'afterwards.'))
+if holds:
+    t = run.times()
+    between = (t >= t_right) & (t < t_left)
+    distance = run.hand_series("left_hand", "distance_to_goal")
+    w_y = run.hand_series("left_hand", "weights")[:, 1]
+    far, low = np.argmax(np.where(between, distance, -1)), np.argmin(np.where(between, w_y, 2))
+    half = 0.5 / {s.name: s for s in scenario.hands}["left_hand"].beta
+    back_up = t[between & (t > t[low]) & (w_y >= half)]
+    print(f"variable, left hand between {t_right:.2f} s and {t_left:.2f} s: farthest from its"
+          f" goal {distance[far] * 100:.1f} cm at {t[far]:.2f} s; y weight lowest"
+          f" {w_y[low]:.3f} at {t[low]:.2f} s"
+          + (f", back above half of 1/β at {back_up[0]:.2f} s" if len(back_up) else
+             ", not back above half of 1/β before the deactivation"))
+    reasons.say("delay", f"The left hand does not recover at once because its own y weight is "
+                f"still low: it falls to {w_y[low]:.3f} at {t[low]:.2f} s, and meanwhile the "
+                f"hand drifts to {distance[far] * 100:.1f} cm from its goal. It closes in as the "
+                "weight climbs back, "
+                + (f"which is above half of 1/β from {back_up[0]:.2f} s, "
+                   if len(back_up) else "")
+                + f"and is deactivated at {t_left:.2f} s.",
+                holds=bool(w_y[low] < half and distance[far] > left_then))
 
 # %% [markdown]
 # ## Summary
