@@ -656,8 +656,8 @@ if not freed and held:
         "not the torques that keep them there."))
 
 # %% [markdown]
-# **Over goals moved by up to 4 cm.** One design could be unlucky, and the static miss above is
-# narrow. The [claim maps](../docs/studies.md#claim-maps)
+# **Over goals moved by up to 4 cm.** One design could be unlucky: A1 printed by how much the
+# right hand misses under static weights, as a share of the margin. The [claim maps](../docs/studies.md#claim-maps)
 # (`data/claim_maps/map_constrained_configuration_*.json`, made by `vmwbc study`) run this scenario
 # with both goals moved on a 9 × 9 grid, 1 cm apart, in x–y and in x–z. They check the three
 # claims of the results table, not the sentences A1–B4 above:

@@ -198,10 +198,9 @@ fig = scenario_figure(scenario.title, {w: r.samples for w, r in runs.items()},
 plt.show()
 
 # %% [markdown]
-# **Weights that fall while the hand holds still.** Under variable weights the y weights fall
-# between 3 s and 6 s, while each hand is asked to hold its goal. The cell reads, from the hand
-# tasks the run used (eqs. 5–13 are fixed before the run), how far each reference moves in that
-# hold and how low its y weight falls.
+# **Weights while the hand holds still.** From its middle waypoint's time to its end, each hand is
+# asked to hold its goal. The cell reads, from the hand tasks the run used (eqs. 5–13 are fixed
+# before the run), how far each reference moves in that hold and how low its y weight falls.
 
 # %%
 hands = {task.name: task for task in hand_tasks(scenario, robot, q0, "variable")}
@@ -257,7 +256,8 @@ reasons.say("back", "With a hand's weight 0, the tasks that still act are the wa
 # machine: nothing comes from the network.
 #
 # Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
-# notebook is saved, where a live viewer does not.
+# notebook is saved, where a live viewer does not. The picture shows the goals, the paths and the
+# weights; the variance tubes are drawn only in the live viewer.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
@@ -290,7 +290,7 @@ verdicts.say("C1", holds,
 #
 # A **local minimum** here is a posture the QP does not leave: every small move would raise the weighted sum of the task errors that it minimises. The cell cannot test that directly; it tests the signs of one. At the end of the static run the hands are at rest (they move less than 5 mm over the last 0.5 s, a threshold far below the 3.0 cm margin), outside the goal margin, and each is held back towards the other.
 #
-# Held back means: its error along y points **outwards**, away from the midline (y = 0) towards its own goal, the side the other hand is not on. Its task pulls it outwards, and something (the other hand, through the torso) holds it in.
+# Held back means: its error along y points **outwards**, away from the midline (y = 0) towards its own goal, the side the other hand is not on: its task pulls it outwards, and it stays where it is.
 
 # %%
 run = runs["static"]
