@@ -25,7 +25,7 @@
 # to hold it there to the end of its trajectory. As in lesson 04, vmwbc adds a CoP balancing task
 # (CoP, centre of pressure: the point of the soles through which the ground pushes back) and a
 # posture task (a weak pull of every joint towards the standing posture): the package's choice,
-# not the paper's ([Conventions](../docs/conventions.md#balance)).
+# not the paper's ([Conventions](../docs/conventions.md#balance)). Section 1 prints their weights.
 #
 # The goals are placed **further apart than the arms can span** while standing. The Conventions
 # list the three scenarios' designs, (a) to (c), and this is design (b)
@@ -71,6 +71,7 @@ from vmwbc.runs.runner import hand_tasks
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.conflict import conflict_reason, read_conflict
 from vmwbc.views.verdicts import Reasons, Verdicts
+from vmwbc.wbc.tasks.posture import PostureTask
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -97,6 +98,9 @@ print(scenario.describe())
 margin = scenario.goal_margin
 print(f"goal margin {margin * 100:.1f} cm; the run goes on {scenario.extra_time:g} s after the"
       " longer trajectory ends")
+print(f"static weights: waist height {scenario.balance.waist_height_weight:g}, CoP balancing"
+      f" {scenario.balance.cop_weight:g}, posture {PostureTask.weight:g}; chest and waist upright"
+      f" {scenario.balance.torso_weight:g} (0: no such task)")
 q0 = robot.standing_configuration(load_posture())   # the standing robot, where every run starts
 for spec in scenario.hands:
     start = robot.frame_position(q0, spec.name)
@@ -243,7 +247,8 @@ reasons.say("back", "With a hand's weight 0, the tasks that still act are the wa
             "CoP balancing and the posture task. The posture task pulls every joint towards the "
             "standing posture the run started from, and each deactivated hand ends nearer to "
             "where it started than to its goal.",
-            holds=bool(back) and all(start < goal for start, goal in back.values()))
+            holds=bool(back) and scenario.balance.torso_weight == 0
+            and all(start < goal for start, goal in back.values()))
 
 # %% [markdown]
 # ## 4. Watch the runs
