@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -56,18 +57,33 @@ def test_a_viewer_imported_before_vmwbc_is_refused_with_the_remedy(recorded: tup
     assert "Restart the kernel and import vmwbc first" in done.stderr
 
 
-def test_notebook_viewer_queues_the_recording_then_the_layout(recorded: tuple,
-                                                              tmp_path: Path) -> None:
+def views(reader, blueprint) -> int:
+    """How many views a blueprint store of a recording file lays out."""
+    return len(re.findall(r"^/view/[0-9a-f-]+ rows", reader.store(store=blueprint).summary(),
+                          flags=re.MULTILINE))
+
+
+def test_notebook_viewer_sends_one_stream_whose_only_blueprint_is_the_layout(
+        recorded: tuple, tmp_path: Path) -> None:
+    import rerun.chunk
     from rerun_notebook import Viewer
 
     viewer = notebook.notebook_viewer(recorded[0], width=800, height=450)
     assert isinstance(viewer, Viewer)
-    assert [len(buffers[0]) for _, buffers in viewer._event_queue] == [
-        recorded[0].stat().st_size]
+    (_, (sent,)), = viewer._event_queue
+    assert bytes(sent) == recorded[0].read_bytes()  # its own layout: the file as it is
     narrow = notebook.notebook_viewer(recorded[0], layout=notebook.narrow_blueprint())
-    (_, first), (_, second) = narrow._event_queue
-    assert bytes(first[0]) == recorded[0].read_bytes()
-    assert bytes(second[0])[:4] == b"RRF2"  # a blueprint file of its own
+    (_, (sent,)), = narrow._event_queue  # one message: the viewer reads it in order
+    (tmp_path / "sent.rrd").write_bytes(bytes(sent))
+    original, received = (rerun.chunk.RrdReader(path)
+                          for path in (recorded[0], tmp_path / "sent.rrd"))
+    assert received.recordings() == original.recordings()  # the same recording, same ids
+    assert (received.store(store=received.recordings()[0]).summary()
+            == original.store(store=original.recordings()[0]).summary())
+    (layout,) = received.blueprints()  # the recording's own left out
+    assert layout.recording_id != original.blueprints()[0].recording_id
+    assert views(received, layout) == 7  # the narrow layout's, not the recording's 12
+    assert views(original, original.blueprints()[0]) == 12
     with pytest.raises(VmwbcInputError, match=r"expected a saved \.rrd file"):
         notebook.notebook_viewer(tmp_path / "missing.rrd")
 

@@ -23,13 +23,14 @@ from __future__ import annotations
 
 import contextlib
 import io
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
 import ipywidgets
 import matplotlib.pyplot as plt
+import rerun as rr
 import rerun.blueprint as rrb
+import rerun.chunk
 from IPython.display import Image, Markdown, display
 
 from vmwbc import NOTEBOOK_ASSET_VARIABLE
@@ -65,29 +66,38 @@ def notebook_viewer(path: Path, width: int | str = "auto", height: int | str = 6
         path: a ``.rrd`` file (by :func:`~vmwbc.views.recording.file_recording`).
         width: pixels, or ``"auto"`` for the cell's width.
         height: pixels, or ``"auto"`` for 16:9 of the width.
-        layout: a blueprint to show the recording with instead of its own (sent after it, so
-            it becomes the active one in this viewer only).
+        layout: a blueprint to show the recording with instead of its own, in this viewer
+            only.
     """
     path = Path(path)
     if not path.is_file():
         raise VmwbcInputError(f"notebook_viewer: got {str(path)!r}, expected a saved .rrd file")
     viewer = _viewer_class()(width=width, height=height)
-    viewer.send_rrd(path.read_bytes())  # queued until the widget is ready
-    if layout is not None:
-        viewer.send_rrd(_blueprint_bytes(layout))
+    # queued until the widget is ready
+    viewer.send_rrd(path.read_bytes() if layout is None else _with_layout(path, layout))
     return viewer
 
 
-def _blueprint_bytes(layout: rrb.Blueprint, application_id: str = "vmwbc") -> bytes:
-    """``layout`` as a blueprint file's bytes (``.rbl``): made active and default when received.
+def _with_layout(path: Path, layout: rrb.Blueprint) -> bytes:
+    """The recording saved at ``path`` without its own blueprint, then ``layout``: one stream.
 
-    ``Blueprint.save`` writes the blueprint alone, with that activation; a recording stream's
-    ``send_blueprint`` would also bring an empty recording that the viewer would switch to.
+    The viewer decodes each message it is sent in a task of its own, the tasks taking turns:
+    sent as two messages, the recording's own blueprint could be read after ``layout`` and
+    replace it. In one stream, with the recording's own left out, ``layout`` is the only one.
     """
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "layout.rbl"
-        layout.save(application_id, path)
-        return path.read_bytes()
+    reader = rerun.chunk.RrdReader(path)
+    entries = reader.recordings()
+    if len(entries) != 1:
+        raise VmwbcInputError(f"notebook_viewer: {str(path)!r} holds {len(entries)} "
+                              "recordings, expected one")
+    (entry,) = entries
+    stream = rr.RecordingStream(entry.application_id, recording_id=entry.recording_id,
+                                send_properties=False)  # its own properties are in its chunks
+    memory = stream.memory_recording()
+    stream.send_chunks(reader.store(store=entry))
+    stream.send_blueprint(layout)
+    stream.flush()
+    return memory.drain_as_bytes()
 
 
 def narrow_blueprint() -> rrb.Blueprint:
