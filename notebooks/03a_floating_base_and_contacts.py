@@ -399,4 +399,4 @@ display(Markdown(f"""
 """))
 
 # %% [markdown]
-# **Next:** `03b_tasks_weights_and_the_qp` — the cost of eq. 4 (the task terms of eqs. 2–3, the weights $W_i$ entering once, the regularisation $T_0$), one solve, and one task traded against another.
+# **Next:** `03b_tasks_weights_and_the_qp` — the cost of eq. 4 (the task terms of eqs. 2–3, the weights $W_i$ entering once, the regularisation $T_0$); then `03c_solving_the_qp` — one solve, and one task traded against another.
