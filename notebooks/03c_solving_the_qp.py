@@ -71,7 +71,14 @@ def blocks_of(solution):
 # %% [markdown]
 # ## 1. Lesson 03b's QP, rebuilt
 #
-# The same two-hand reach as lesson 03b §1 (each hand through one waypoint at 3 s to a goal far forward at 6 s, variable weights with β = 1; the waist height, CoP and posture tasks; the hard sole CoP limits), built with the same package functions, at the same state: standing still at $q_0$, at $t$ = 1.5 s. The cell prints the tasks and the weights of the three $T_0$ terms (lesson 03b §4).
+# The same two-hand reach as lesson 03b §1, built with the same package functions, at the same state: standing still at $q_0$, at $t$ = 1.5 s. Its tasks:
+#
+# - the two hand tasks, each through one waypoint at 3 s to a goal far forward at 6 s, with variable weights (eq. 6, β = 1);
+# - the waist height task (§III-A), which holds the waist at its standing height;
+# - the CoP task, which keeps the centre of pressure (CoP: the point of the ground through which the contact forces act, lesson 03a) at a reference that follows the capture point (lesson 03b §3), a task the package adds to the paper's list ([Conventions](../docs/conventions.md#balance));
+# - the posture task, which holds each joint at its angle in $q_0$ and, with the lowest weight, only decides what the others leave free (its gains from the authors' later controller code, [Conventions](../docs/conventions.md#authors-numbers)).
+#
+# The QP has the hard sole CoP limits (each sole's CoP kept inside that sole), the package's choice for this scenario, as `run_scenario` sets them ([Conventions](../docs/conventions.md#balance)). The cell prints each task's weight (the hands' vary along their trajectories) and the weights of the three $T_0$ terms (lesson 03b §4).
 
 # %%
 scenario = Scenario(
@@ -99,7 +106,8 @@ S = joint_selection(robot.nv, robot.na)
 costs, rows = qp.terms(state, t)
 t0_weights = {c.block: c.weights.max() for c in costs[len(tasks):]}      # the T0 terms, last
 assert [task.name for task in tasks] == ["left_hand", "right_hand", "waist_height", "cop", "posture"]
-print("tasks:", ", ".join(task.name for task in tasks), f"; X has {layout.size} entries")
+print("tasks (weight):", ", ".join(f"{task.name} ({getattr(task, 'weight', 'variable')})"
+                                   for task in tasks), f"; X has {layout.size} entries")
 print("T0's weights:", ", ".join(f"{block} {w:.0e}" for block, w in t0_weights.items()))
 
 # %% [markdown]
