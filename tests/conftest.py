@@ -29,6 +29,8 @@ import pytest
 from hypothesis import settings
 from owned_processes import interrupt_on_sigterm
 
+import vmwbc  # noqa: F401  first: it pins NumPy's and OpenBLAS's kernels (test_numerics.py)
+
 settings.register_profile("reproducible", derandomize=True, database=None, print_blob=True)
 settings.register_profile("explore", max_examples=1000)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "reproducible"))

@@ -26,6 +26,10 @@ import os
 NOTEBOOK_ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
 os.environ.setdefault(NOTEBOOK_ASSET_VARIABLE, "serve-local")
 
+from vmwbc.numerics import pin_numerics  # noqa: E402
+
+pin_numerics()  # before anything imports NumPy
+
 from vmwbc import method, model, runs, sim, studies, views, wbc  # noqa: E402
 from vmwbc.errors import VmwbcInputError as VmwbcInputError  # noqa: E402
 from vmwbc.exports import lazy_exports  # noqa: E402
