@@ -18,25 +18,24 @@
 #
 # *Lober, Padois, Sigaud (2015), "Variance Modulated Task Prioritization in Whole-Body Control", §III-C (the scenario), §IV-C (its results) and Fig. 5.*
 #
-# One right hand task sweeps wide to the right and back in front of the chest, with no middle
-# waypoint. Its **apex** is the sweep's rightmost point, computed in section 1 from the
+# One right hand task sweeps wide out to the robot's right, then in to a goal in front of the
+# chest, with no middle waypoint. Its **apex** is the sweep's rightmost point, computed in section 1 from the
 # trajectory.
 #
-# Beside the hand, a **CoP balancing** task of weight 1 keeps the centre of pressure where it is.
-# The **centre of pressure (CoP)** is the point of the ground through which the ground's push on
-# the soles acts. The paper calls it the **ZMP** (zero moment point, the ground point about which
-# the contact forces have no horizontal moment; on flat ground the two are the same point). The
-# **polygon of support** is the convex hull of the soles' corners on the ground: the region the
-# CoP of both feet together can lie in.
+# Beside the hand, a balancing task of weight 1. The paper calls it "Zero Moment Point (ZMP)
+# balancing" and states its objective: "to maintain the Center of Pressure, or CoP, (x, y)
+# coordinates at $(0, 0)$, its initial position." The **centre of pressure (CoP)** is the point of
+# the ground through which the ground's push on the soles acts; the **ZMP** is the ground point
+# about which the contact forces have no horizontal moment. On flat ground they are the same
+# point. Section 1 shows how the package builds this task.
 #
-# The hand has $\beta = 10$. β divides the weight
-# ([Conventions](../docs/conventions.md#beta-divides)): with static weights $W = I/10$, so
-# balancing is ten times as important as the hand. Whether balancing keeps the robot up under
-# static weights is the prediction below; §IV-C answers, and section 5 checks it.
+# The **polygon of support** is the convex hull of the soles' corners on the ground: the region
+# the CoP of both feet together can lie in.
 #
-# Balancing is a *task* here (weight 1), not a constraint: the package's choice for this
-# scenario ([Conventions](../docs/conventions.md#balance)). Section 6 runs a variant the package
-# adds, not in the paper, with hard limits on each sole's CoP.
+# The hand has $\beta = 10$, and β divides the hand's weight
+# ([Conventions](../docs/conventions.md#beta-divides)): with static weights the hand weighs
+# $1/\beta = 0.1$ in each direction against balancing's 1. Whether balancing keeps the robot up
+# under static weights is the prediction below; §IV-C answers, and section 5 checks it.
 #
 # In this notebook you will:
 #
@@ -72,7 +71,7 @@ from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached
 from vmwbc.runs.monitor import foot_tilt_deg
-from vmwbc.runs.runner import hand_tasks
+from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.recording import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts
@@ -91,8 +90,13 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # end waypoint - no intermediary waypoints are considered [...] The right hand task lasts 8.6 s and
 # is executed with β = 10.0." A single segment between two waypoints would be a straight line; the
 # sweep is bent by a control point (`via`, printed below: a point that pulls the path towards it,
-# which the path does not pass), so the variance of the Gaussian process (GP) of eqs. 7–13
-# (notebook 01), zero at the two waypoints, peaks between them.
+# which the path does not pass). The trajectory's variance is that of a **Gaussian process**
+# (GP, eqs. 7–13, notebook 01): a probabilistic interpolation through the waypoints, exact at
+# them and uncertain between them. So the variance is zero at the two waypoints and peaks
+# between them.
+#
+# The hand follows its reference by eq. 3's PD law, with the gains $K_p$, $K_d$ printed below
+# (the paper gives none: [Conventions](../docs/conventions.md#authors-numbers)).
 #
 # The **goal margin** (printed below) is how close a hand must come to its goal: a goal is
 # **reached** when the hand comes within it at some instant of the run
@@ -107,8 +111,30 @@ print(f"the sweep's control point (via): {spec.via[0]} m")
 print(f"the hand starts at {sweep.trajectory.path[0]} m; the run goes on"
       f" {scenario.duration - sweep.trajectory.end_time:.1f} s after the trajectory's end, the"
       " reference then held at the goal")
+print(f"the hand's gains (eq. 3): Kp = {spec.kp:g} 1/s², Kd = {spec.kd:g} 1/s")
 print(f"physics step {TIME_STEP * 1000:g} ms ({1 / TIME_STEP:g} Hz), the QP at"
       f" {scenario.control_rate:g} Hz")
+
+# %% [markdown]
+# **The balancing task.** Balancing is a *task* here (weight 1), not a constraint: the package's
+# choice for this scenario ([Conventions](../docs/conventions.md#balance)). Two more choices of
+# the package, not in the paper:
+#
+# - its error is expressed as the acceleration of the centre of mass (CoM) that a CoP offset
+#   $\delta p$ causes in the linear inverted pendulum, $\omega^2\,\delta p$ with
+#   $\omega^2 = g/z_{CoM}$: in m/s², the hand task's units, so the weights 1 and 0.1 compare like
+#   for like;
+# - its reference is not held at the initial CoP: it moves with the **capture point**
+#   $c + \dot c/\omega$ ($c$ the CoM), the point where a CoP would bring the CoM to rest
+#   (Conventions says why). At rest the reference is the initial CoP.
+#
+# The values, from the task the runs build:
+
+# %%
+cop_task = balance_tasks(robot, robot.standing_configuration(load_posture())).cop
+print(f"CoP balancing: initial CoP (x, y) = {np.round(cop_task.reference, 3) + 0.0} m, ω² = g/z_CoM ="
+      f" {cop_task.omega ** 2:.1f} 1/s², so a CoP offset of 1 cm weighs as a"
+      f" {cop_task.omega ** 2 * 0.01:.2f} m/s² error")
 
 # %% [markdown]
 # The **apex**, where the reference is rightmost (smallest y), is computed here from the
@@ -134,17 +160,18 @@ prediction = None   # "yes" or "no"
 # %% [markdown]
 # ## 2. The static and the variable run
 #
-# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet, at
-# the physics rate printed in section 1), its whole-body QP (eq. 4) solved at the scenario's
-# control rate. The two runs differ only in the hand tasks' weights: **static** is eq. 6 with the
-# variance forced to zero, $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance
+# `run_scenario(scenario, weights)` runs the scenario in full on a simulated iCub, in PyBullet at
+# the physics rate printed in section 1 (the paper used the XDE simulator:
+# [Conventions](../docs/conventions.md#simulation)). Its whole-body QP (eq. 4) is solved at the
+# scenario's control rate.
+#
+# The two runs differ only in the hand task's weights: **static** is eq. 6 with the variance
+# forced to zero, $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance
 # (eqs. 5–13). A run stops early if the robot falls (a foot tilted more than 5° or the waist
 # dropped more than 5 cm).
 #
-# `recorded_runs(scenario, OUT)` makes both runs, each recorded by a `Recorder` into a Rerun file
-# (`results/NAME_WEIGHTS.rrd` beside the notebook, git-ignored): for each weighting it calls
-# `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])`, as notebook 00
-# does step by step. Both runs take a while: the whole scenario is simulated, step by step.
+# `recorded_runs(scenario, OUT)` makes both runs and records each for section 4. Both take a
+# while: the whole scenario is simulated, step by step.
 
 # %%
 runs = recorded_runs(scenario, OUT)
@@ -158,16 +185,21 @@ largest_error = float(np.linalg.norm(runs["static"].hand_series("right_hand", "e
 assert np.allclose(runs["variable"].hand_series("right_hand", "reference")[:, 1],   # the run's
                    sweep.trajectory.sample(runs["variable"].times()).position[:, 1])  # reference
 t_static_end = float(static["sim_time_s"])   # where the run stopped: at its fall, if it fell
-fall = (f"under static weights a foot tilted by {static['balance']['max_foot_tilt_deg']:.1f}° "
-        f"(a fall is a tilt over 5°) at {t_static_end:.2f} s, before the sweep's apex at "
-        f"{t_apex:.2f} s, its largest hand error {largest_error * 100:.1f} cm. Section 5 looks at "
-        "what the hand asked for, and which foot rolled.")
+if static["balance"]["lost"]:   # what the answer below says, shown once you predict
+    assert t_static_end < t_apex
+    fall = (f"under static weights a foot tilted by {static['balance']['max_foot_tilt_deg']:.1f}°"
+            f" (a fall is a tilt over 5°) at {t_static_end:.2f} s, before the sweep's apex at"
+            f" {t_apex:.2f} s, its largest hand error {largest_error * 100:.1f} cm. Section 5 looks"
+            " at which foot rolled, and what the hand asked for.")
+else:
+    fall = (f"under static weights the largest foot tilt is"
+            f" {static['balance']['max_foot_tilt_deg']:.1f}°, below the 5° of a fall.")
 grade_prediction(
     prediction,
     {"yes": "the robot keeps its balance under static weights",
      "no": "the robot loses its balance under static weights"},
     outcome="no" if static["balance"]["lost"] else "yes",
-    why=reasons.check("fall", fall, bool(static["balance"]["lost"] and t_static_end < t_apex)))
+    why=fall)
 # %% [markdown]
 # ## 3. The figure of Fig. 5(c)
 #
@@ -190,6 +222,11 @@ plt.show()
 # viewer's time cursor to replay its run. The viewer is installed with `rerun-notebook` and served from this
 # machine: nothing comes from the network.
 #
+# Each run was recorded by a `Recorder` into a Rerun file (`results/NAME_WEIGHTS.rrd` beside the
+# notebook, git-ignored): `recorded_runs` calls
+# `run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])` for each
+# weighting, as notebook 00 does step by step.
+#
 # Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
 # notebook is saved, where a live viewer does not.
 
@@ -207,13 +244,17 @@ show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in 
 #
 # > Using static weights for the right hand task results in a loss of balance and ultimately a failure for both tasks; this can be seen in Fig. 5(a).
 #
-# Under static weights the run ends in a fall (a foot tilted more than 5° or the waist dropped more than 5 cm) and the hand misses its goal.
+# Under static weights the run ends in a fall (a foot tilted more than 5° or the waist dropped more than 5 cm) and the hand misses its goal. The cell also prints how far from its goal the hand starts: if the hand never came nearer, "the hand misses" says only that the run stopped first.
 
 # %%
 task = static["tasks"]["right_hand"]
+start_distance = float(np.linalg.norm(sweep.trajectory.path[0] - sweep.trajectory.goal))
 print(f"static: {static['status']} after {static['sim_time_s']:.2f} s, largest foot tilt"
       f" {static['balance']['max_foot_tilt_deg']:.1f}°, hand closest"
-      f" {task['min_goal_distance_m'] * 100:.1f} cm to its goal")
+      f" {task['min_goal_distance_m'] * 100:.1f} cm to its goal; it started"
+      f" {start_distance * 100:.1f} cm from it")
+if task["min_goal_distance_m"] > start_distance - 0.001:
+    print("static: the hand never came nearer its goal than its start before the run stopped")
 holds = static["balance"]["lost"] and not task["goal_reached"]
 verdicts.say("D1", holds,
              instead='the robot keeps its balance, or the hand reaches.')
@@ -223,7 +264,7 @@ verdicts.say("D1", holds,
 #
 # > We can confirm this loss of balance by observing that the CoP moves outside of the Polygon of Support, or PoS, in Fig. 5(c).
 #
-# The CoP judged against the polygon of support is the one the QP commands, the CoP of its contact wrenches (`vmwbc.runs.monitor`: the measured CoP, a mean of contact points, can never leave their hull). The metrics' `min_cop_margin_m` is its smallest signed distance to the polygon's edges, negative outside.
+# The CoP judged against the polygon of support is the **net CoP**, that of both feet's contact wrenches together, as the QP commands it: the CoP of its contact wrenches (`vmwbc.runs.monitor`: the measured CoP, a mean of contact points, can never leave their hull). The metrics' `min_cop_margin_m` is its smallest signed distance to the polygon's edges, negative outside.
 
 # %%
 balance = static["balance"]
@@ -236,23 +277,24 @@ verdicts.say("D2", holds,
 
 
 # %% [markdown]
-# **Where the balance is lost.** The net CoP averages the two feet. In the QP each sole's contact
-# is one wrench, a force and a moment at the sole's origin, and the sole's CoP is
-# $(-m_y/f_z,\ m_x/f_z)$ in the sole's frame. Without hard sole CoP limits nothing in the QP bounds
-# that moment by the force, so the QP may command, for one sole, a CoP on or beyond that sole's
-# edge, which the ground cannot supply.
+# **Where the balance is lost.** The net CoP averages the two feet; each sole has a CoP of its
+# own, that of its own contact wrench. Without hard sole CoP limits nothing in the QP keeps a
+# sole's CoP inside that sole, so the QP may command, for one sole, a CoP on or beyond its edge,
+# which the ground cannot supply.
 #
-# The observer below (a `RunObserver`, as the `Recorder` is) follows the static run once more. At
-# each step it keeps each sole's commanded CoP (from `recording.sole_contact_arrows`) and its
-# distance to that sole's edges, each sole's tilt, and what the hand task asks for: its reference
-# acceleration $\xi^*$ of eq. 3.
+# The observer below follows the static run once more. At each step it keeps each sole's
+# commanded CoP (in the sole's own frame, and its distance to the sole's edges) and each sole's
+# tilt. It also keeps what the hand task asks for, its reference acceleration of eq. 3,
+# $\xi^* = \ddot r_{des} + K_p\,\varepsilon + K_d\,\dot\varepsilon$, with $\varepsilon$ the
+# hand's position error and $\ddot r_{des}$ the reference's own acceleration.
 
 # %%
 class StaticRunDetails:
-    """A run observer: per step, each sole's CoP margin and tilt, and the hand's ξ* (eq. 3)."""
+    """A run observer (a `RunObserver`, as the `Recorder` is): per step, each sole's CoP, its
+    margin and tilt, and the hand's ξ* (eq. 3)."""
 
     def __init__(self):
-        self.margins, self.tilts, self.xi_star, self.desired = [], [], [], []
+        self.margins, self.tilts, self.local_cop, self.xi_star, self.desired = [], [], [], [], []
 
     def start(self, setup):
         self.corners = setup.robot.sole_corners
@@ -260,14 +302,16 @@ class StaticRunDetails:
 
     def step(self, sample, step):
         origins, _ = sole_contact_arrows(step)   # each sole's CoP, from the QP's wrenches
-        margins, tilts = [], []
+        margins, tilts, local = [], [], []
         for k, sole in enumerate(SOLES):
             placement = step.state.frames[sole].placement
             corners = (placement.rotation @ self.corners[sole].T).T + placement.translation
             margins.append(polygon_margin(corners[:, :2], origins[k, :2]))
             tilts.append(foot_tilt_deg(placement.rotation))
+            local.append(placement.rotation.T @ (origins[k] - placement.translation))
         self.margins.append(margins)
         self.tilts.append(tilts)
+        self.local_cop.append(local)
         term = self.hand.term(step.state, step.t)   # its target is ξ* minus the drift J̇q̇
         self.xi_star.append(term.target + step.state.frames[self.hand.frame].drift_world[:3])
         self.desired.append(self.hand.reference(step.t).acceleration)
@@ -293,21 +337,37 @@ for k, sole in enumerate(SOLES):
 net = np.array([sample.cop_margin_m for sample in again.samples])
 print(f"static, both feet: the net CoP at least {net.min() * 100:.1f} cm inside the polygon")
 rolled, outside = int(np.argmax(tilts.max(axis=0))), int(np.argmin(margins.min(axis=0)))
+worst_step = int(np.argmin(margins[:, outside]))   # where that sole's CoP is furthest out
+cop_in_sole = np.array(details.local_cop)[worst_step, outside, :2]
+sole_xy = details.corners[SOLES[outside]][:, :2]   # the sole's corners, in its frame
+sole_min, sole_max = sole_xy.min(axis=0), sole_xy.max(axis=0)
+beyond = cop_in_sole - np.clip(cop_in_sole, sole_min, sole_max)   # how far past each edge
+axis = int(np.argmax(np.abs(beyond)))
+inner = "right" if SOLES[outside] == "left_sole" else "left"   # the side facing the other foot
+edge = {(0, 1): "front (toe)", (0, -1): "back (heel)", (1, 1): "left", (1, -1): "right"}[
+    (axis, int(np.sign(beyond[axis])))]
+edge += " (inner: towards the other foot)" if edge == inner else ""
+
+print(f"static, {SOLES[outside]} at {again.samples[worst_step].t:.2f} s: its commanded CoP at"
+      f" (x, y) = {np.round(cop_in_sole * 1000, 1)} mm in its own frame"
+      " (aligned with the world's when standing: x forward, y to the robot's left),"
+      f" the sole spanning x {np.round([sole_min[0] * 1000, sole_max[0] * 1000], 1)} mm,"
+      f" y {np.round([sole_min[1] * 1000, sole_max[1] * 1000], 1)} mm: past its {edge} edge")
 reasons.say("which foot", f"The foot that tilts past 5° is the one of {SOLES[rolled]} "
             f"({tilts[:, rolled].max():.1f}°, the other {tilts[:, 1 - rolled].max():.1f}°), and "
-            f"{SOLES[rolled]} is the sole whose commanded CoP left its edges, by "
-            f"{-margins[:, outside].min() * 1000:.1f} mm, while the net CoP stayed "
-            f"{net.min() * 100:.1f} cm inside the polygon.",
+            f"{SOLES[rolled]} is the sole whose commanded CoP left its edges, past its {edge} "
+            f"edge by {-margins[:, outside].min() * 1000:.1f} mm, while the net CoP stayed "
+            f"{net.min() * 100:.1f} cm inside the polygon. Why the QP asks this of the "
+            f"{SOLES[rolled]}, and not of the other sole, is not shown here.",
             holds=bool(rolled == outside and margins[:, outside].min() < 0 < net.min()
                        and tilts[:, rolled].max() > 5 > tilts[:, 1 - rolled].max()))
 
 # %% [markdown]
-# **What the hand asks for.** Eq. 2's cost for the hand is its weight times the squared error
-# between the hand's acceleration and the reference acceleration
-# $\xi^* = \ddot r_{des} + K_p\,\varepsilon + K_d\,\dot\varepsilon$ (eq. 3), where $\varepsilon$ is
-# the position error: as the hand falls behind its reference, $\xi^*$ grows with $\varepsilon$, and
-# eq. 4 weighs $0.1\times$ that cost against balancing's. The observer's $\xi^*$, at the run's first
-# and last step:
+# **What the hand asks for.** Eq. 2's error for the hand task is the squared difference between
+# the hand's acceleration and its reference acceleration $\xi^*$ of eq. 3. As the hand falls
+# behind its reference, $\xi^*$ grows with $\varepsilon$. Eq. 4 multiplies that error by the
+# hand's weight, 0.1 under static weights, and balancing's by 1. The observer's $\xi^*$, at the
+# run's first and last step:
 
 # %%
 xi_star, desired = np.array(details.xi_star), np.array(details.desired)
@@ -329,7 +389,7 @@ reasons.say("demand", "A small weight does not make a small demand: under static
 #
 # > Despite the ZMP balancing being 10x more important than the right hand task, it still fails because the accumulated error at the apex of the sweeping movement generates large enough accelerations in the y direction to perturb the ZMP balancing.
 #
-# Its parts, each checked: the static hand weights are $1/\beta$ against the balancing's 1; when the static run ends (its fall) the hand's error is above the goal margin with y its largest component, and so is the y component of $\xi^*$; and the error that tips the robot is the one *at the apex*: the run lasts until the apex (`t_apex`, computed in section 1).
+# Its parts, each checked: the static hand weights are $1/\beta$ against the balancing's 1; when the static run ends (its fall) the hand's error is above the goal margin with y its largest component, and so is the y component of $\xi^*$; and the error it blames is the one *at the apex*, so the run must last until the apex (`t_apex`, computed in section 1). The sentence's "because" is not tested: the cell checks its parts, not that one causes the other.
 
 # %%
 e = runs["static"].hand_series("right_hand", "error")[-1]
@@ -347,14 +407,12 @@ print("\n".join(f"   {part}: {bool(ok)}" for part, ok in parts.items()))
 verdicts.say("D3", all(parts.values()),
              instead=("of the sentence's parts, this one fails: "
                       + "; ".join(part for part, ok in parts.items() if not ok)
-                      + " (the explanation below says which error tips it)."))
-reasons.say("before the apex", f"On this robot the error that tips the static run is not the "
-            f"one at the apex: the run stops at its fall, {t_static_end:.2f} s, "
-            f"{t_apex - t_static_end:.2f} s before the apex ({t_apex:.2f} s); the error "
-            f"accumulated on the way there, {np.linalg.norm(e) * 100:.1f} cm at its last step, is "
-            "enough.",
-            holds=static["balance"]["lost"] and t_static_end < t_apex
-            and np.linalg.norm(e) > scenario.goal_margin)
+                      + " (the explanation below says when the run stops)."))
+reasons.say("before the apex", f"The error at the apex that §IV-C blames never occurs in this "
+            f"run: the robot falls at {t_static_end:.2f} s, {t_apex - t_static_end:.2f} s before "
+            f"the apex ({t_apex:.2f} s), with a hand error of {np.linalg.norm(e) * 100:.1f} cm at "
+            "its last step. Which part of the run tips the robot is not shown here.",
+            holds=static["balance"]["lost"] and t_static_end < t_apex)
 
 # %% [markdown]
 # ### Variable weights
@@ -373,8 +431,8 @@ print(f"variable: {variable['status']}, hand closest {task['min_goal_distance_m'
 near = np.linalg.norm(reference - sweep.trajectory.goal, axis=1) <= scenario.goal_margin
 t_reference_in = float(instants[np.argmax(near & (instants > t_apex))])
 print(f"the reference comes within {scenario.goal_margin * 100:g} cm of the goal at"
-      f" {t_reference_in:.2f} s; its variance is zero again at the trajectory's end,"
-      f" {sweep.trajectory.end_time:g} s")
+      f" {t_reference_in:.2f} s; its variance at the trajectory's end,"
+      f" {sweep.trajectory.end_time:g} s: {sweep.trajectory.variance(sweep.trajectory.end_time)} m²")
 if task["goal_reached"]:
     w_reached = runs["variable"].hand_series("right_hand", "weights")[
         runs["variable"].index_at(task["reached_at_s"]), 1]
@@ -388,25 +446,29 @@ verdicts.say("D4", holds,
 #
 # > The task error plot shows that, the right hand task incurs a large amount of error as in the static case [...]
 #
-# The largest hand error $\|\varepsilon\|$ of the variable run is at least as large as the static run's. The static run stops at its fall, so the cell also prints the variable run's largest error over the same time, up to that fall: the comparison over the whole run says only that the variable hand goes on falling behind after the static robot has fallen.
+# The largest hand error $\|\varepsilon\|$ of the variable run is at least as large as the static run's. The static run stops at its fall, so the comparison is made twice: over the whole runs, and over the same time, up to the static fall.
 
 # %%
 largest = {w: float(np.linalg.norm(r.hand_series("right_hand", "error"), axis=1).max())
            for w, r in runs.items()}
 print("largest hand error: " + ", ".join(f"{w} {e * 100:.1f} cm" for w, e in largest.items()))
 until_fall = runs["variable"].times() <= t_static_end
-print(f"variable, up to {t_static_end:.2f} s (the static fall):"
-      f" {100 * np.linalg.norm(runs['variable'].hand_series('right_hand', 'error')[until_fall], axis=1).max():.1f} cm")
-holds = largest["variable"] >= largest["static"]
+variable_errors = np.linalg.norm(runs["variable"].hand_series("right_hand", "error"), axis=1)
+largest_until_fall = float(variable_errors[until_fall].max())
+print(f"variable, up to {t_static_end:.2f} s (the static fall): {100 * largest_until_fall:.1f} cm")
+holds = largest["variable"] >= largest["static"] and largest_until_fall >= largest["static"]
 verdicts.say("D5", holds,
-             instead="the variable run's error stays smaller than the static run's.")
+             instead="the variable run's error stays smaller than the static run's, over the "
+                     "whole runs or up to the static fall.")
 
 # %% [markdown]
 # **D6**, §IV:
 #
 # > [...] but because this occurs during a period of high variance, this error only partially perturbs the ZMP balancing.
 #
-# The period of high variance is where the y weight sits at its floor, $(1 - 0.99)/\beta$ (eq. 6 with the scaled variance clamped at 0.99, the package's choice: [Conventions](../docs/conventions.md#one-normaliser)). The sentence holds here if the largest error falls in that period. The cell prints the period, and the weights and the variance per direction at the apex.
+# The **scaled variance** is the trajectory's variance divided by its largest value (eq. 5), between 0 and 1; the paper bounds it at 0.99 (§II-C: "0.99 is used in this study"). The period of high variance is then where the y weight sits at its floor, $(1 - 0.99)/\beta$ (eq. 6).
+#
+# The cell checks two parts of the sentence: the largest error falls in that period, and the balancing is only partly perturbed (no fall, the commanded CoP inside the polygon of support; D7 compares how far it moves). The sentence's "because" is not tested. The cell prints the period, and the weights and the variance per direction at the apex.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -422,36 +484,45 @@ print(f"apex at {t[apex]:.2f} s: weights (x, y, z) {w[apex]}, variance"
 print(f"the path's extent along (x, y, z): {np.ptp(sweep.trajectory.path, axis=0)} m")
 print(f"largest error at {t[worst]:.2f} s, y weight then {w[worst, 1]:.4f}"
       f" (static: 1/β = {1 / spec.beta:.1f})")
-holds = bool(low.min() <= t[worst] <= low.max())
+print(f"variable: balanced (no fall, commanded CoP inside the polygon) {balanced(variable)}")
+holds = bool(low.min() <= t[worst] <= low.max()) and balanced(variable)
 verdicts.say("D6", holds,
-             instead='the largest error falls outside the period where the y weight is at its floor.')
+             instead=('the largest error falls outside the period where the y weight is at its '
+                      'floor, or the balance is lost.'))
 
 # %% [markdown]
-# Only the y weight drops. Eq. 5 divides the variance of all three directions by one scalar, the
-# largest over all of them ([Conventions](../docs/conventions.md#one-normaliser)), and the GP
-# variance of a direction scales with how far the path spreads along it (eq. 12): the printed
-# extents and variances show the sweep spreads mostly along y.
+# At the apex the y weight is at its floor while the x and z weights stay near 1/β (printed: z
+# dips a little). Eq. 5 divides the variance of all three directions by one scalar, the largest
+# over all of them: "Equation (5) also ensures that the DoF variances are scaled relative to one
+# another" ([Conventions](../docs/conventions.md#one-normaliser)). The GP variance of a
+# direction scales with how far the path spreads along it (eq. 12), and the printed extents and
+# variances show the sweep spreads mostly along y.
 
 # %% [markdown]
 # **D7**, §IV:
 #
 # > The CoP is deviated somewhat from its goal location in order to compensate for some of the right hand error but it remains safely within the PoS as shown in Fig. 5(c).
 #
-# The commanded CoP moves from its initial position (by more than 1 mm), less than under static weights, and stays inside the polygon of support.
+# The commanded CoP moves from its initial position (by more than 1 mm), less than under static weights, and stays inside the polygon of support. The static run stops at its fall, so the displacements are compared over the same time, up to that fall, as well as over the whole runs.
 
 # %%
-moved = {}
+moved, moved_until_fall = {}, {}
 for w, r in runs.items():
     cop = np.array([sample.commanded_cop for sample in r.samples])
-    moved[w] = float(np.nanmax(np.linalg.norm(cop - cop[0], axis=1)))
-print("largest CoP displacement: " + ", ".join(f"{w} {m * 100:.2f} cm" for w, m in moved.items())
-      + f"\nvariable: commanded CoP at least {variable['balance']['min_cop_margin_m'] * 100:.1f}"
+    displacement = np.linalg.norm(cop - cop[0], axis=1)
+    moved[w] = float(np.nanmax(displacement))
+    moved_until_fall[w] = float(np.nanmax(displacement[r.times() <= t_static_end]))
+print("largest CoP displacement: " + ", ".join(f"{w} {m * 100:.2f} cm" for w, m in moved.items()))
+print(f"up to {t_static_end:.2f} s (the static fall): "
+      + ", ".join(f"{w} {m * 100:.2f} cm" for w, m in moved_until_fall.items()))
+print(f"variable: commanded CoP at least {variable['balance']['min_cop_margin_m'] * 100:.1f}"
       " cm inside the polygon of support")
 holds = bool(0.001 < moved["variable"] < moved["static"]
+             and moved_until_fall["variable"] < moved_until_fall["static"]
              and not variable["balance"]["cop_outside_support"])
 verdicts.say("D7", holds,
-             instead=('the CoP does not move, moves more than under static weights, or leaves the '
-                      'polygon.'))
+             instead=('the CoP does not move, moves more than under static weights (over the '
+                      'whole runs or up to the static fall), or leaves the polygon.'))
 
 # %% [markdown]
 # ## 6. With hard sole CoP limits (the package's variant)
