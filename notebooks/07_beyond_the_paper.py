@@ -94,9 +94,9 @@ print(f"wall time of a stored β run: {min(wall):.1f} to {max(wall):.1f} s on th
 #
 # Eq. 6 sets the weights $W = \mathrm{diag}(1 - \bar\sigma^2)/\beta$, where $\bar\sigma^2$ is the **scaled variance**: the trajectory's variance divided by its largest value (eq. 5), between 0 and 1. **β divides** ([Conventions](../docs/conventions.md#beta-divides)). The paper's sentence after eq. 6 says the opposite, that β < 1 makes a task less important; its balance scenario, "ZMP balancing being 10x more important than the right hand task" with β = 10, agrees with the formula.
 #
-# In the balance perturbation the **CoP** task has weight 1. The CoP, centre of pressure, is the ground point through which the ground's push on the soles acts; the paper calls it the **ZMP** (zero moment point). So β is the ratio *balance : hand*. Static weights are the same formula with the variance forced to zero: $W = I/\beta$ at every instant.
+# In the balance perturbation the balancing task has weight 1. The paper calls it "Zero Moment Point (ZMP) balancing"; its objective is "to maintain the Center of Pressure, or CoP, (x, y) coordinates at $(0, 0)$, its initial position". The **CoP** (centre of pressure) is the ground point through which the ground's push on the soles acts (lesson 06 builds the task). So β is the ratio *balance : hand*. Static weights are the same formula with the variance forced to zero: $W = I/\beta$ at every instant.
 #
-# We ran the scenario (`data/scenarios/balance_perturbation.toml`, lesson 06: a wide sweep of the right hand to the right and back) with β ∈ {1, 3, 10, 30}, static and variable, α_l = 10. For each run the table gives: was the goal reached (the hand within the 3 cm goal margin at some instant), how close the hand came, did the robot fall (a foot tilted more than 5° or the waist dropped more than 5 cm; the run then stops), the largest foot tilt, and the smallest margin of the CoP to the edge of the **polygon of support** (the convex hull of the soles' corners; negative: the CoP left it).
+# We ran the scenario (`data/scenarios/balance_perturbation.toml`, lesson 06: a wide sweep of the right hand out to its right, then in to a goal in front of the chest) with β ∈ {1, 3, 10, 30}, static and variable, α_l = 10. For each run the table gives: was the goal reached (the hand within the 3 cm goal margin at some instant), how close the hand came, did the robot fall (a foot tilted more than 5° or the waist dropped more than 5 cm; the run then stops), the largest foot tilt, and the smallest margin of the CoP to the edge of the **polygon of support** (the convex hull of the soles' corners; negative: the CoP left it).
 
 # %%
 def table(runs, columns):
@@ -151,7 +151,9 @@ plt.show()
 
 # %% [markdown]
 #
-# **Static weights fall at each β tried up to the paper's 10** (1, 3 and 10) and survive at β = 30. Each of those runs stops at its fall, a foot tilted past 5° (the table's tilt column), while the net CoP is still inside the polygon of support: the margin printed is positive. §IV-C says the CoP moves outside the polygon; on this robot it has not when the robot falls (lesson 06, D2, looks at each sole on its own). The cell below says when they fall, against the sweep's apex, and how close the hand came before.
+# **Static weights fall at each β tried up to the paper's 10** (1, 3 and 10) and survive at β = 30. Each of those runs stops at its fall, a foot tilted past 5° (the table's tilt column), while the net CoP is still inside the polygon of support: the margin printed is positive. §IV-C says the CoP moves outside the polygon; on this robot it has not when the robot falls (lesson 06 looks at each sole on its own, after D2). The cell below says when they fall, against the sweep's **apex** (its rightmost point), and how close the hand came before.
+#
+# Read the right panel with care: a static run that fell stopped at its fall, about 3 s in (the cell below prints when), so its smallest CoP margin is taken over a shorter run than that of a variable run, which goes on to the end.
 #
 # At β = 30, the hand 30× less important than balance, the static robot stays up, and its hand still reaches the goal: the goal is reachable, as every variable run shows by reaching it.
 #
@@ -180,9 +182,9 @@ print(f"the hand starts {100 * start:.1f} cm from its goal; the static runs that
 # %% [markdown]
 # ## 2. Sensitivity to α_l: first the variance profile itself
 #
-# α_l sets the GP length scale of eq. 13 (§II-D), $l_k = N_\lambda/\alpha_l$, in units of the waypoint index (whose spacing is 1). It acts on the variance profile before any simulation, so we can look at it directly: it is cheap. Static weights do not depend on it at all.
+# The trajectory's variance is that of a **Gaussian process** (GP, eqs. 7–13, lesson 01): a probabilistic interpolation through the waypoints, exact at them and uncertain between them. With $N_\lambda$ the number of waypoints, α_l sets the GP's length scale (eq. 13, §II-D), $l_k = N_\lambda/\alpha_l$, in units of the waypoint index (whose spacing is 1). It acts on the variance profile before any simulation, so we can look at it directly: it is cheap. Static weights do not depend on it at all.
 #
-# **The sweep of §III-C** has two waypoints ($N_\lambda$, the number of waypoints, is 2: start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for most of the sweep (the times printed below).
+# **The sweep of §III-C** has two waypoints ($N_\lambda = 2$: start and goal). Eq. 5 divides the variance by its own maximum, so whatever α_l, the scaled variance peaks at 1 and the weight drops to the clamp, $(1 - 0.99)/\beta$; α_l decides *how long* the weight stays low. Small α_l (long length scale) gives a smooth bump, low only around the middle; large α_l (short length scale) makes the variance rise to its plateau right after the start and fall only right before the goal: the hand is almost free for most of the sweep (the times printed below).
 
 # %%
 t = np.linspace(0.0, balance_scenario.duration, 961)
@@ -207,7 +209,9 @@ assert low_times[0] < sweep / 4 < sweep / 2 < low_times[-1]   # small α_l, most
 
 
 # %% [markdown]
-# **Many waypoints collapse the variance** ([Conventions](../docs/conventions.md#few-waypoints)). With $N_\lambda$ waypoints, $l_k = N_\lambda/\alpha_l$ grows with $N_\lambda$ while the spacing between waypoints stays 1: past about ten waypoints at α_l = 10, the kernel is wider than the gaps, the GP interpolates between waypoints almost exactly, and the variance between them collapses to nothing. Eq. 5 then divides by a tiny maximum — the weights still reach the clamp *somewhere*, but the raw variance between waypoints, relative to the per-DoF path variance $\sigma_k^2$ (eq. 12: the variance of the path's positions along DoF k), is what says whether the trajectory carries any information. We measure it on a straight 0.3 m path cut into $N_\lambda$ equal segments.
+# **Many waypoints, and the raw variance** ([Conventions](../docs/conventions.md#few-waypoints)). $l_k = N_\lambda/\alpha_l$ grows with $N_\lambda$ while the spacing between waypoints stays 1. Once the length scale is wider than the gaps, the GP interpolates between waypoints almost exactly, and the variance between them is small.
+#
+# We measure the largest variance between waypoints relative to $\sigma_k^2$ (eq. 12: the variance of the path's positions along DoF k), on a straight 0.3 m path cut into $N_\lambda$ equal segments.
 
 # %%
 
@@ -238,13 +242,11 @@ plt.show()
 
 # %% [markdown]
 #
-# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.88 of $\sigma_k^2$ between waypoints, 4 leave 0.60, 10 only 0.014, and 15 or more essentially nothing. Smaller α_l (longer length scales) collapses sooner, larger α_l later.
+# The table reproduces the [Conventions](../docs/conventions.md#few-waypoints): at the paper's α_l = 10, 3 waypoints leave 0.876 of $\sigma_k^2$ between waypoints, 4 leave 0.598, 10 only 0.014, and 15 or more 0.000 to the digits printed. Smaller α_l (longer length scales) collapses sooner, larger α_l later.
 #
-# Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints. The variance then says only *where* the gaps are, not how much the path spreads.
+# This is the raw variance only. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints, however small that maximum. What a collapsed variance does to a run is not run here.
 #
-# In the two-hand scenarios (§III-A and B) the package divides both hands' variances by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own: the package's choice ([one normaliser](../docs/conventions.md#one-normaliser)). What that does to a hand with many waypoints beside one with few is not run here. Would its small variance, divided by the other's far larger maximum, leave it any freedom?
-#
-# **The method as published suits few waypoints**, or an α_l chosen with the number of waypoints ($\alpha_l \propto N_\lambda$ keeps $l_k$ constant in index units).
+# In the two-hand scenarios (§III-A and B) the package divides both hands' variances by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own: the package's choice ([one normaliser](../docs/conventions.md#one-normaliser)). What that does to a hand with many waypoints beside one with few is not run here either.
 #
 #
 # ### α_l in the balance perturbation
@@ -267,14 +269,13 @@ reasons.say(
     f"within {100 * (max(margins) - min(margins)):.1f} cm of each other. Yet small α_l does "
     f"collapse the sweep's raw variance: its largest value is {largest_variances[0]:.2e} m² at "
     f"α_l = {ALPHAS[0]:g} against {largest_variances[ALPHAS.index(10.0)]:.2e} m² at α_l = 10 "
-    f"({grid[ALPHAS[0]][0]:.3f} of $\\sigma_k^2$ for two waypoints in the table above). It does "
-    "not matter here because the sweep is one hand, its variance divided by its own maximum "
-    "(eq. 5, no shared normaliser): the scaled variance still peaks at 1 and the y weight still "
-    "drops to the clamp at every α_l (the first plot of this section). What α_l changes is how "
-    f"long the weight stays low, {low_times[0]:.1f} s at α_l = {ALPHAS[0]:g} against "
-    f"{low_times[-1]:.1f} s at α_l = {ALPHAS[-1]:g}, and that matters little: the balance "
-    "perturbation is not sensitive to α_l. Whether a scenario with many waypoints, or a shared "
-    "normaliser, would be is not run here (previous cell).",
+    f"({grid[ALPHAS[0]][0]:.3f} of $\\sigma_k^2$ for two waypoints in the table above). The "
+    "sweep is one hand, its variance divided by its own maximum (eq. 5, no shared normaliser), "
+    "so its scaled variance still peaks at 1 and its y weight still drops to the clamp at every "
+    "α_l (the first plot of this section). What α_l changes is how long the weight stays low, "
+    f"{low_times[0]:.1f} s at α_l = {ALPHAS[0]:g} against {low_times[-1]:.1f} s at "
+    f"α_l = {ALPHAS[-1]:g}, and over that range the runs' outcome does not change. Whether a "
+    "scenario with many waypoints, or a shared normaliser, would change is not run here.",
     holds=not balance_scenario.shared_normalizer and largest_variances[0] < largest_variances[-1]
     and all(run["tasks"]["right_hand"]["goal_reached"] and not run["balance"]["lost"]
             for run in by_alpha_variable))
@@ -285,6 +286,8 @@ reasons.say(
 # ## 3. Success over perturbed goals
 #
 # `vmwbc robustness` (the study `data/studies/robustness.toml`) moves every goal of the three scenarios by 2 cm along ±x and ±y (4 variants each), runs each variant with both weightings and checks every claim of §IV on it (`vmwbc.runs.claims`). If the claims held only for the exact waypoints we chose, they would say little about the method.
+#
+# One word in the claims: in the workspace violation (§III-B) a hand within the goal margin of its goal is **deactivated**, its weight 0 from then on (in the paper, "the object has been picked").
 
 # %%
 robustness = load("robustness.json", "vmwbc robustness --json-dir data")
@@ -316,13 +319,14 @@ if robustness is not None:
 #
 # ### Claim maps: where the claims hold
 #
-# Four directions are still few. The claim maps (`data/studies/map_*.toml`) move the goals on a 9 × 9 grid, 1 cm apart, over ±4 cm in x–y (and in x–z for the two-hand scenarios), 162 runs per map. Each cell is green where a claim holds; elsewhere its colour says which weighting's run made the claim fail, and how. The same maps are in [Studies](../docs/studies.md#claim-maps), with the share of cells where each claim holds within ±2 cm and within ±4 cm.
+# Four directions are still few. The claim maps (`data/studies/map_*.toml`) move the goals on a 9 × 9 grid, 1 cm apart, over ±4 cm in x–y (and in x–z for the two-hand scenarios), 162 runs per map. Each cell is green where a claim holds; elsewhere its colour says which weighting's run made the claim fail, and how. Apart from green, colours are given per figure, from the outcomes that figure holds: read each figure's own legend, since one colour may mean two outcomes in two figures. The same maps are in [Studies](../docs/studies.md#claim-maps), with the share of cells where each claim holds within ±2 cm and within ±4 cm.
 
 # %%
 from vmwbc.studies.summaries import goal_grid_axes
 from vmwbc.views.claim_maps import claim_map_figure
 
 falls, at_centre = [], []   # maps where one weighting falls more; claims failing at the centre
+variable_shares = {}   # per map: (cells where the variable claim holds, cells), over ±4 cm
 near_misses = []   # (map, claim, held, cells) of claims failing in some cell within ±2 cm
 MAPS = ("map_constrained_configuration_xy", "map_constrained_configuration_xz",
         "map_workspace_violation_xy", "map_workspace_violation_xz", "map_balance_perturbation_xy")
@@ -345,6 +349,9 @@ for name in MAPS:
         f"{claim['claim'].split(':')[0]} {'holds' if claim['holds'] else 'does NOT hold'}"
         for claim in centre["claims"]))
     falls += [(claim_map["title"], fell)] if fell["variable"] != fell["static"] else []
+    (variable_shares[claim_map["title"]],) = [
+        by_zone[max(by_zone)] for claim, by_zone in zone_shares(results).items()
+        if claim.startswith("variable:")]
     at_centre += [(claim_map["title"], claim["claim"]) for claim in centre["claims"]
                   if not claim["holds"]]
     near_misses += [(claim_map["title"], claim, *by_zone[min(by_zone)])
@@ -359,12 +366,21 @@ display(Markdown(
     + ". A claim that fails at the centre is not reproduced at the scenario's own goals."
     + "\n\n**Falls**, where one weighting falls in more cells than the other: " + "; ".join(
         f"{title}: static {fell['static']}, variable {fell['variable']}" for title, fell in falls)
-    + "."))
+    + ".\n\n**Against the method**, over ±4 cm: the variable run falls in more cells than the "
+    "static one in " + "; ".join(
+        f"{title} ({fell['variable']} against {fell['static']})" for title, fell in falls
+        if fell["variable"] > fell["static"])
+    + ". The variable claim holds in fewer than three cells in four in " + "; ".join(
+        f"{title} ({held}/{cells})" for title, (held, cells) in variable_shares.items()
+        if held < 0.75 * cells)
+    + ". These maps do not show why."))
 # what the summary and the text above say of the maps
 every_move = {(scenario, claim) for scenario, claims in claim_counts(robustness["variants"]).items()
               for claim, (held, total) in claims.items() if held == total}
 assert any(title.startswith(scenario) and claim == held_claim for title, claim, _, _ in near_misses
            for scenario, held_claim in every_move)   # 4/4 in the 2 cm study, not in every cell
+assert [title for title, fell in falls if fell["variable"] > fell["static"]] == [
+    "workspace_violation, goals moved over ±4 cm in x–y"]   # the summary
 assert {claim for _, claim in at_centre} == {
     claim for claim, (held, total) in claim_counts(robustness["variants"])[
         "constrained_configuration"].items() if held == 0}
@@ -372,7 +388,7 @@ assert {claim for _, claim in at_centre} == {
 # %% [markdown]
 # ### Pushes
 #
-# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways during the balance perturbation (the forces, the push's length and the scenarios' β are printed below). It does so in two settings: balance a task (as in the paper), and with **hard sole CoP limits**, the package's variant in which a constraint of the QP holds each sole's CoP inside that sole (lesson 06, section 6).
+# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways during the balance perturbation (the forces, the push's length and the scenarios' β are printed below). The paper has no pushes. The study runs them in two settings: balance as a task, as in the paper's scenario, and with **hard sole CoP limits**, the package's variant in which a constraint of the QP holds each sole's CoP inside that sole (lesson 06, section 6).
 #
 # A push is **survived** when the run has not fallen by its end. These runs are cut short: the cell prints when the push comes and when the runs end, against the static run's own fall without any push (section 1). The largest push survived is the largest force below which every push of that sign was survived.
 
@@ -465,10 +481,11 @@ np.testing.assert_allclose(weighted(1e-4, 1.0), two_over_one, atol=1e-4)
 fig, ax = plt.subplots(figsize=(7, 3.4))
 ax.plot(ratios, errs[:, 0], label="task 1 error (weighted)")
 ax.plot(ratios, errs[:, 1], label="task 2 error (weighted)")
-for x, style, label in ((one_over_two, ":", "1 over 2"), (two_over_one, "--", "2 over 1")):
-    e1, e2 = errors(x)
-    ax.axhline(e1, color="C0", ls=style, lw=1)
-    ax.axhline(e2, color="C1", ls=style, lw=1, label=f"hierarchy {label} (both tasks)")
+for x, at, marker, label in ((one_over_two, ratios[-1], "s", "1 over 2, at the right end"),
+                             (two_over_one, ratios[0], "D", "2 over 1, at the left end")):
+    e1, e2 = errors(x)   # each hierarchy's two errors, drawn where the weighting tends to it
+    ax.plot([at, at], [e1, e2], ls="none", marker=marker, mfc="none", mec="k", ms=9,
+            label=f"hierarchy {label} (tasks 1 and 2)")
 ax.set(xscale="log", xlabel="$w_1 / w_2$", ylabel="task error",
        title="Weighting moves continuously between the two hierarchies")
 ax.legend(fontsize=8)
@@ -480,17 +497,20 @@ plt.show()
 # What would this mean for the paper's scenarios? None of the following is tested here: they are questions for runs this lesson does not make.
 #
 # - A hierarchy needs its order decided in advance. In the workspace violation (§III-B), would "right hand over left hand" let the right hand reach its goal, then, once it is deactivated, the left?
-# - In the constrained configuration (§III-A) the paper reports that "the right hand task weight increases approximately 0.25s prior to the left hand weight" (lesson 04 measures it); a fixed order cannot change during the motion. In the toy example, switching the order jumps from one end of the plot to the other. Would switching a hierarchy's order mid-motion make the robot's torques jump too?
-# - With balance above the hand (§III-C), could the sweep still tip the robot, at some β? A weighting lets the hand take some of balance's margin; a hierarchy gives the hand only what balance leaves free.
-# - A hierarchy solves one QP per level (a cascade: each level minimises its own tasks' cost without raising the costs of the levels above), where eq. 4 is one QP per step.
+# - In the constrained configuration (§III-A) the paper reports that "the right hand task weight increases approximately 0.25s prior to the left hand weight" (lesson 04 measures it); a fixed order cannot change during the motion. What would switching a hierarchy's order mid-motion do to the robot's torques?
+# - With balance above the hand (§III-C), could the sweep still tip the robot, at some β?
+#
+# The toy above projects each task into the null space of the one above. The package's strict-priority controller instead solves one QP per level, a cascade in which each level minimises its own tasks' cost while keeping the levels above at their optimum ([Conventions](../docs/conventions.md#strict-priorities)); eq. 4 is one QP per step.
 #
 # ## 5. Where the method fails: all tasks need low variance at once
 #
 # §V is candid: "High task variance allows one to handle conflicts between tasks but provides no guarantee that the tasks will be accomplished. If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work." Variable weights help only if the conflict happens while one of the tasks has variance to give.
 #
-# We build that case from the workspace violation (§III-B): two goals placed further apart than the arms can span standing (the scenario's design, [Conventions](../docs/conventions.md#designs)). In it a hand within the goal margin of its goal is **deactivated**: its weight is 0 from then on (in the paper, the object is picked).
+# First, the conflict the paper does show: the workspace violation (§III-B), two goals placed further apart than the arms can span standing (the scenario's design, [Conventions](../docs/conventions.md#designs)), each hand **deactivated** at its goal (section 3).
 #
-# In §III-B each hand goes to its goal by its middle waypoint and holds it until its last waypoint, at the same point (printed below). The conflict falls in that hold, between two waypoints, where the variance is not zero. The cell below reads from the stored run of §III-B (the centre of its claim map: goals not moved) why the right hand wins there.
+# The paper says only "The trajectories pass through waypoints at the beginning, middle and end of the movements." In the package's scenario file each hand reaches its goal at its middle waypoint and holds it until its last waypoint, at the same point (printed below). The conflict falls in that hold, between two waypoints, where the variance is not zero.
+#
+# The package divides both hands' variances by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own: the package's choice ([one normaliser](../docs/conventions.md#one-normaliser)). The cell below reads from the stored run of §III-B (the centre of its claim map: goals not moved) which hand wins there, and why.
 
 # %%
 stored = load("claim_maps/map_workspace_violation_xy.json", "vmwbc study "
@@ -506,18 +526,15 @@ reasons.say("wins", f"The {win} wins, and not because its trajectory ends first:
             f"{c.ends[c.first]:g} s, the {lose}'s at {c.ends[c.other]:g} s, and the {win} is "
             f"deactivated at {c.stop:.2f} s, before either. From {c.start:g} s, when both references "
             f"reach their goals, to that deactivation, the mean y weights are {win} {c.mean_y[c.first]:.3f} "
-            f"against {lose} {c.mean_y[c.other]:.3f}. The package divides both hands' variances "
-            "by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own "
-            "(the package's choice: [one normaliser](../docs/conventions.md#one-normaliser)). "
-            f"That maximum is the {lose}'s ({c.largest_variance[c.other]:.2e} m² against "
-            f"{c.largest_variance[c.first]:.2e} m²), so the {lose}'s scaled variance is the "
-            "higher and its weight the lower.",
+            f"against {lose} {c.mean_y[c.other]:.3f}. The shared maximum is the {lose}'s "
+            f"({c.largest_variance[c.other]:.2e} m² against {c.largest_variance[c.first]:.2e} m²), "
+            f"so the {lose}'s scaled variance is the higher and its weight the lower.",
             holds=violation.shared_normalizer and c.stop < min(c.ends.values())
             and c.mean_y[c.first] > c.mean_y[c.other]
             and c.largest_variance[c.other] > c.largest_variance[c.first])
 
 # %% [markdown]
-# The case §V describes is a conflict in which no task has variance to give that the other has not. We build it with two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml` (fixed there, independent of the tuning of `workspace_violation.toml`). Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
+# The case §V describes is a conflict in which no task has variance to give that the other has not. We build it with two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml`. These have goals and timings of their own (printed below), not the workspace violation's (printed above), fixed in those files independently of the tuning of `workspace_violation.toml`. Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
 
 # %%
 CONFLICTS = {}   # by how much earlier the right hand's trajectory ends, s
@@ -569,7 +586,11 @@ for run in conflict:
 together = {run["weights"]: run for run in conflict if run["scenario"] == "conflict_together"}
 gap = max(abs(together["static"]["tasks"][h]["final_goal_distance_m"]
               - together["variable"]["tasks"][h]["final_goal_distance_m"]) for h in together["static"]["tasks"])
-print(f"\ntimed together: final distances, static vs variable, differ by {100 * gap:.1f} cm at most")
+print("\ntimed together, final distance to goal: " + "; ".join(
+    f"{weights} " + ", ".join(f"{hand.split('_')[0]} {100 * task['final_goal_distance_m']:.1f} cm"
+                              for hand, task in run["tasks"].items())
+    for weights, run in together.items()))
+print(f"timed together: final distances, static vs variable, differ by {100 * gap:.1f} cm at most")
 print("timed together, smallest CoP margin: " + ", ".join(
     f"{weights} {100 * run['balance']['min_cop_margin_m']:.2f} cm" for weights, run in together.items()))
 # what the text below says of these runs
@@ -588,7 +609,7 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 
 # %% [markdown]
 #
-# **Timed together, static and variable weights fail the same way**: neither hand gets within the 3 cm goal margin, both stop about 3.5 cm short (the table). The variable weights do dip between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights stay within the gap printed under the plot of each other, below $10^{-3}$: nothing breaks the tie, and the variable weights end in the same compromise as the static ones. Of what the lines above compare, the two runs differ in the CoP margin along the way (larger for the variable run), not in the final distances.
+# **Timed together, static and variable weights fail the same way**: neither hand gets within the 3 cm goal margin, and each ends between 3 and 4 cm from its goal (the final distances printed). The variable weights do dip between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights stay within $10^{-3}$ of each other (max |W_left − W_right|, printed above the plot): nothing breaks the tie, and the variable weights end in the same compromise as the static ones. Of what the lines above compare, the two runs differ in the CoP margin along the way (larger for the variable run), not in the final distances.
 #
 # **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows (the times printed). What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
 #
@@ -597,8 +618,8 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 #
 #
 # - **β** (eq. 6, it divides): in the balance perturbation, static weights fall for β = 1, 3 and the paper's 10, and survive only at β = 30; variable weights reach the goal and keep the balance from β = 1 to 30. Where the sweep's variance is high they lower the hand's y weight 100× (the clamp), whatever β is.
-# - **α_l** (eq. 13): the balance perturbation succeeds with variable weights for α_l from 1 to 30. α_l matters when there are many waypoints: at α_l = 10 the variance between waypoints is 0.88 of $\sigma_k^2$ with 3 waypoints, 0.014 with 10, and essentially 0 from 15 — the method as published suits few waypoints.
-# - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none, nor at the claim maps' centre. Over the maps, some claims that held in all four variants fail at some goals within ±2 cm (section 3).
+# - **α_l** (eq. 13): the balance perturbation succeeds with variable weights for α_l from 1 to 30. With many waypoints the raw variance between waypoints collapses: at α_l = 10 it is 0.876 of $\sigma_k^2$ with 3 waypoints, 0.014 with 10, and 0.000 from 15. What that does to a run is not run here.
+# - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none, nor at the claim maps' centre. Over the maps, some claims that held in all four variants fail at some goals within ±2 cm. Over ±4 cm the maps are not all in the method's favour: in the workspace violation's x–y map the variable run falls in more cells than the static one (section 3).
 # - **Pushes**: the push runs end before the static run's own fall; static and variable weights survive the same largest push, and hard sole CoP limits a larger one (section 3).
 # - **A strict hierarchy**, on a toy least-squares example, is the limit of the weighting as the weight ratio goes to infinity; its order is fixed in advance and its solution jumps when the order is switched, where weights move continuously between orders. What a hierarchy does on the robot is not run here.
 # - **The failure §V admits is real**: two hands timed together have weights within $10^{-3}$ of each other at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
