@@ -20,30 +20,34 @@
 #
 # §III-A combines "three principle tasks": a standing task that keeps the waist at a constant
 # height (static weight 1), and two hand tasks, each following a trajectory through a middle
-# waypoint to a goal (6.4 s and 6.1 s). A **DoF** (degree of freedom) is one joint's angle, or one
-# direction x, y or z of a hand task. The two goals each need the torso turned its own way, and it
-# can turn only one way at a time: a **constrained configuration**
-# ([Conventions](../docs/conventions.md#designs), design (a)).
+# waypoint to a goal (6.4 s and 6.1 s). The two goals each need the torso turned its own way, and it
+# can turn only one way at a time: a **constrained configuration**. It is the paper's first
+# scenario; the paper does not publish its waypoints, so the scenario's file holds waypoints of
+# our own, designed for this conflict ([Conventions](../docs/conventions.md#designs), design (a)).
 #
-# On this simulator vmwbc adds three tasks that §III-A does not list: this is the package's
-# choice, not the paper's ([Conventions](../docs/conventions.md#balance)). They are a balancing
-# task that keeps the CoP (centre of pressure: the point of the soles through which the ground
-# pushes back) inside the feet, a task that keeps the chest and the waist upright, and a
-# **posture task**: a pull of every joint towards the standing posture, with so small a weight
-# that it only decides what the other tasks leave free. Their weights are printed in section 1.
+# On this simulator vmwbc adds two tasks that §III-A does not list, the package's choice
+# ([Conventions](../docs/conventions.md#balance)): a balancing task that keeps the CoP (centre of
+# pressure: the point of the soles through which the ground pushes back) inside the feet, and a
+# task that keeps the chest and the waist upright. Eq. 4 also has "a regularization task, $T_0$"
+# with "$w_0 \ll w_i$"; the paper does not say what it is, and vmwbc's is a **posture task**, a
+# pull of every joint towards the standing posture. Section 1 prints every task's weight.
 #
+# A **DoF** (degree of freedom) is one joint's angle, or one direction x, y or z of a hand task.
 # A hand **reaches** its goal when it comes within the **goal margin** of it (3.0 cm, §III) at some
-# time during the run ([Conventions](../docs/conventions.md#reached)). The hand tasks' weights are
-# eq. 6, $W = \mathrm{diag}((1 - \bar\sigma^2)/\beta)$; *static* weights force the variance to
-# zero, $W = I/\beta$. In eq. 6 β *divides* the weight. The paper's next sentence reads
+# time during the run ([Conventions](../docs/conventions.md#reached)).
+#
+# The hand tasks' weights are eq. 6, one per direction: $(1 - \bar V_\Upsilon)/\beta$, where
+# $\Upsilon$ is the hand's trajectory, $\bar V_\Upsilon$ its variance scaled into [0, 1] by eq. 5,
+# and β the paper's "maximum weight factor". *Static* weights force the variance to zero,
+# $W = I/\beta$. In eq. 6 β *divides* the weight. The paper's next sentence reads
 # "$\beta < 1$ means the variable weight task is less important than the other tasks", which the
 # formula contradicts; vmwbc implements the formula
 # ([Conventions](../docs/conventions.md#beta-divides)). Here both hands have β = 1 (section 1), so
 # the two readings agree.
 #
-# §IV-A tells what happens under each weighting; you will first predict the static run's outcome,
-# then check §IV-A sentence by sentence on the simulated iCub. **Rerun** is a viewer of recorded
-# runs (a 3D scene and time series); each run here is saved as a Rerun file.
+# You will first predict the static run's outcome, then check §IV-A sentence by sentence on the
+# simulated iCub. **Rerun** is a viewer of recorded runs (a 3D scene and time series); each run
+# here is saved as a Rerun file.
 #
 # In this notebook you will:
 #
@@ -101,9 +105,9 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 #
 # §III-A: "the left and right hand tasks last 6.4 s and 6.1 s respectively, and are executed with
 # β = 1.0", through waypoints "at the beginning, middle and end of the movements". The paper does
-# not publish the waypoints; `data/scenarios/constrained_configuration.toml` holds ours. The first
-# waypoint is the hand's position when the run starts, so the file lists the middle waypoint and
-# the goal.
+# not publish the waypoints; `data/scenarios/constrained_configuration.toml` holds ours: the middle
+# waypoint and the goal of each hand. The first waypoint is added by `hand_tasks`: the hand's
+# position in the standing posture, where the run starts. The cell prints all three.
 
 # %%
 scenario = load_scenario("constrained_configuration")
@@ -113,6 +117,12 @@ print(f"goal margin {margin * 100:.1f} cm; static weights: waist height"
       f" {scenario.balance.waist_height_weight:g}, CoP balancing {scenario.balance.cop_weight:g},"
       f" chest and waist upright {scenario.balance.torso_weight:g},"
       f" posture {PostureTask.weight:g}")
+standing = robot.standing_configuration(load_posture())
+tasks = {task.name: task for task in hand_tasks(scenario, robot, standing, "variable")}
+for name, task in tasks.items():
+    print(f"{name}: waypoints (x, y, z, m) {np.round(task.trajectory.waypoints, 3).tolist()},"
+          f" the first the hand's position in the standing posture "
+          f"{np.round(robot.frame_position(standing, name), 3).tolist()}")
 
 # %% [markdown]
 # The file's comments are design notes (how these waypoints were chosen, and the designs tried
@@ -127,9 +137,12 @@ for spec in scenario.hands:
           f" midline, at height z = {spec.goal[2]:.2f} m")
 
 # %% [markdown]
-# **Predict, then run.** Both hands weigh $1/\beta$ all along under static weights, and each
-# goal lies across the body from its hand. Before running the next cells, write your answer: under
-# static weights, which hands will miss their goals (stay farther than the goal margin)?
+# **Predict, then run.** Under static weights both hands weigh $1/\beta$ all along, and each goal
+# lies across the body from its hand, so neither hand has the torso to itself. What differs is
+# printed above: how far across the midline each goal lies, its height, and when each trajectory
+# ends (the right hand's 0.3 s earlier). Which of these do you expect to matter, and for which
+# hand? Before running the next cells, write your answer: under static weights, which hands will
+# miss their goals (stay farther than the goal margin)?
 
 # %%
 prediction = None   # "left", "right", "both" or "neither"
@@ -138,19 +151,26 @@ prediction = None   # "left", "right", "both" or "neither"
 # ## 2. The static and the variable run
 #
 # `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet).
-# At each control step the whole-body QP of eq. 4 finds the joint accelerations and torques that
-# minimise the sum of every task's error, each weighted by its $W$ (lesson [03b](03b_tasks_weights_and_the_qp.ipynb)). The two runs
+# At each control step the whole-body QP (quadratic program) of eq. 4 finds the joint
+# accelerations, torques and contact forces that minimise the sum of every task's error, each
+# weighted by its $W$ (lesson [03b](03b_tasks_weights_and_the_qp.ipynb)), subject to constraints:
+# the equations of motion, and inequalities that "can account for considerations such as
+# contacts, joint limits, and actuator limits" (§II-A). Section 6 follows joints held at such a
+# limit. The two runs
 # differ only in the hand tasks' weights: **static** is eq. 6 with the variance forced to zero,
 # $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance. That variance is computed
 # from the waypoints by a Gaussian process (eqs. 7–13, lesson [01](01_gaussian_process_variance.ipynb)) and scaled by eq. 5,
 # $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson [02](02_variance_to_weights.ipynb)).
+# vmwbc takes one maximum for both hands, the package's choice
+# ([one normaliser](../docs/conventions.md#one-normaliser)); section 5 shows what it changes.
 #
-# A run stops early if the robot falls. The simulator's rates and the fall thresholds:
+# A run stops early if the robot falls. The simulator's rates, the fall thresholds, and
+# `AT_LIMIT_DEG`, the distance within which a joint counts as at its limit (sections 5 and 6):
 
 # %%
 print(f"physics {1 / TIME_STEP:.0f} Hz, QP {scenario.control_rate:.0f} Hz; a fall: a foot"
       f" tilted more than {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than"
-      f" {MAX_WAIST_DROP_M * 100:g} cm")
+      f" {MAX_WAIST_DROP_M * 100:g} cm; a joint is at its limit within {AT_LIMIT_DEG:g}°")
 
 # %% [markdown]
 
@@ -170,10 +190,10 @@ static, variable = runs["static"].metrics, runs["variable"].metrics
 # %%
 missed = {name.split("_")[0]: task["min_goal_distance_m"] - margin
           for name, task in static["tasks"].items() if not task["goal_reached"]}
-closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.1f} cm"
+closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.2f} cm"
                     for name, task in static["tasks"].items())
-by = "".join(f" The {name} hand misses by {miss * 1000:.0f} mm, {miss / margin:.0%} of the margin."
-             for name, miss in missed.items())
+by = "".join(f" The {name} hand misses by {miss * 1000:.1f} mm, {miss / margin:.0%} of the margin:"
+             " the outcome turns on a few millimetres." for name, miss in missed.items())
 grade_prediction(
     prediction,
     {"left": "the left hand misses", "right": "the right hand misses",
@@ -236,9 +256,9 @@ show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in 
 # %%
 for name, task in static["tasks"].items():
     miss = task["min_goal_distance_m"] - margin
-    print(f"static, {name}: closest {task['min_goal_distance_m'] * 100:.1f} cm, "
+    print(f"static, {name}: closest {task['min_goal_distance_m'] * 100:.2f} cm, "
           + (f"reached at {task['reached_at_s']:.2f} s" if task["goal_reached"] else
-             f"missed by {miss * 1000:.0f} mm ({miss / margin:.0%} of the margin)"))
+             f"missed by {miss * 1000:.1f} mm ({miss / margin:.0%} of the margin)"))
 print(f"static run: {static['status']}")
 holds = (static["tasks"]["left_hand"]["goal_reached"]
          and not static["tasks"]["right_hand"]["goal_reached"])
@@ -262,10 +282,13 @@ def largest_yaw(run):
 
 alone = {spec.name: run_scenario(replace(scenario, hands=(spec,)), "static")
          for spec in scenario.hands}
-yaw = {name: largest_yaw(run) for name, run in alone.items()}
-yaw["both hands"] = largest_yaw(runs["static"])
+# rounded to the 0.1° printed, so that every difference below is the one a reader computes
+yaw = {name: round(largest_yaw(run), 1) for name, run in alone.items()}
+yaw["both hands"] = round(largest_yaw(runs["static"]), 1)
 for name, change in yaw.items():
     print(f"static, {name}: the torso yaw turns by up to {change:+.1f}°")
+print("(the sign is the joint's: the left hand alone turns the yaw"
+      f" {'positive' if yaw['left_hand'] > 0 else 'negative'}, which below is 'the left hand's way')")
 for name in ("torso_pitch", "torso_roll", "torso_yaw"):
     i = robot.joint_names.index(name)
     low, high = np.degrees([robot.position_lower[i], robot.position_upper[i]])
@@ -281,7 +304,7 @@ for name in ("torso_pitch", "torso_roll", "torso_yaw"):
 #
 # Alone, the two hands turn the torso yaw in opposite directions; together, the yaw stays strictly between the two.
 #
-# *Where* between is not the paper's sentence, but it decides the outcome. The cell prints the share of the way from the right hand's yaw alone to the left's, and how far the yaw with both hands stops short of the nearer of the two.
+# *Where* between is not in the paper's sentence. The cell also prints it: the share of the way from the right hand's yaw alone to the left's, and how far the yaw with both hands stops short of the nearer of the two.
 
 # %%
 opposite = np.sign(yaw["left_hand"]) == -np.sign(yaw["right_hand"]) != 0
@@ -304,13 +327,14 @@ verdicts.say("A2", holds,
              instead=("the lines starting with 'so:' say which part of the sentence fails, and the "
                       'torso joints printed above say where the torso ends, against its limits.'))
 served, other = ("left_hand", "right_hand") if share > 0.5 else ("right_hand", "left_hand")
-reasons.say("torso", f"By the end of the run the torso serves one hand: with both hands its yaw "
-            f"turns by {yaw['both hands']:+.1f}°, {share:.0%} of the way from the right hand's "
+reasons.say("torso", f"\"Between the two\" holds, but barely: with both hands the yaw turns by "
+            f"{yaw['both hands']:+.1f}°, {share:.0%} of the way from the right hand's "
             f"yaw alone ({yaw['right_hand']:+.1f}°) to the left hand's "
-            f"({yaw['left_hand']:+.1f}°). \"Between the two\" holds, but barely. The torso serves "
-            f"the {served.replace('_', ' ')}, which reaches under static weights, while the "
-            f"{other.replace('_', ' ')} misses (A1). A3 shows when the torso is shared: earlier, "
-            "during the run.",
+            f"({yaw['left_hand']:+.1f}°). The torso ends where the "
+            f"{served.replace('_', ' ')} alone would turn it, and that is the hand that reaches "
+            f"under static weights, while the {other.replace('_', ' ')} misses (A1). That the yaw "
+            "decides which hand reaches is not shown here, only that the two go together. A3 "
+            "reads the torso earlier, during the run.",
             holds=reached(static, served) and not reached(static, other))
 
 # %% [markdown]
@@ -318,26 +342,30 @@ reasons.say("torso", f"By the end of the run the torso serves one hand: with bot
 #
 # > The arm DoF attempt to compensate for this reduction in redundancy by moving to their limits, and forcing the robot into a constrained configuration. This is shown in the left arm DoF plots in Fig. 3(c).
 #
-# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (a tolerance, printed by the cell) of `robot.position_lower` or `robot.position_upper`.
+# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (printed in section 2) of `robot.position_lower` or `robot.position_upper`.
 #
-# The sentence says the arm goes to its limits *to compensate* for the torso being shared. So the cell also lists the joints at their limits when the left hand runs alone (the run of A2). The verdict holds only if some joint is at its limit with both hands and not with the left hand alone.
+# The sentence says the arm goes to its limits *to compensate* for the torso being shared. So the cell also reads the run with the left hand alone (the run of A2): how close each of those joints comes to its limit at any time of that run. The verdict holds only if some joint ends at its limit with both hands and never comes within `AT_LIMIT_DEG` of it with the left hand alone.
 #
-# What the arm compensates for is then read at the instant each such joint first comes to its limit with both hands: the torso yaw there, with both hands and with the left hand alone.
+# The torso is then read at the instant each such joint first comes to its limit with both hands: its yaw there, with both hands and with the left hand alone.
 
 # %%
 for name, joint in static["joints"].items():
     print(f"static, {name}: {degrees(joint['final_limit_distance_deg'])}° from its nearer limit"
           f" at the end")
 pinned = joints_at_limit(static)
-pinned_alone = joints_at_limit(alone["left_hand"].metrics)
 print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned} with both hands,"
-      f" {pinned_alone} with the left hand alone")
-compensating = [name for name in pinned if name not in pinned_alone]
+      f" {joints_at_limit(alone['left_hand'].metrics)} with the left hand alone")
+alone_limits = limit_distances(alone["left_hand"].samples, robot, pinned)
+closest_alone = dict(zip(pinned, alone_limits.nearer().min(axis=0), strict=True))
+for name, closest_deg in closest_alone.items():
+    print(f"{name}, left hand alone: at any time of the run no closer than"
+          f" {degrees(closest_deg, 1)}° to a limit")
+compensating = [name for name in pinned if closest_alone[name] > AT_LIMIT_DEG]
 both_limits = limit_distances(runs["static"].samples, robot, compensating)
 lag = {}   # per joint: how much less the torso yaw is turned the left hand's way with both hands
 for j, name in enumerate(compensating):
     t_limit = float(both_limits.t[np.argmax(both_limits.nearer()[:, j] <= AT_LIMIT_DEG)])
-    yaw_then = {who: float(np.degrees(run.samples[run.index_at(t_limit)].q[yaw_index]))
+    yaw_then = {who: round(float(np.degrees(run.samples[run.index_at(t_limit)].q[yaw_index])), 1)
                 for who, run in (("both hands", runs["static"]), ("left hand alone",
                                                                    alone["left_hand"]))}
     lag[name] = np.sign(yaw["left_hand"]) * (yaw_then["left hand alone"] - yaw_then["both hands"])
@@ -346,15 +374,18 @@ for j, name in enumerate(compensating):
           f" {yaw_then['left hand alone']:+.1f}° with the left hand alone")
 holds = bool(compensating)
 verdicts.say("A3", holds,
-             instead=("no left-arm joint ends at its limit with both hands, or the same joints end "
-                      "at their limits with the left hand alone: the limits are then the left "
-                      "hand's own reach, not a compensation for the shared torso."))
+             instead=("no left-arm joint ends at its limit with both hands, or each that does "
+                      "comes to its limit with the left hand alone too: the limits are then the "
+                      "left hand's own reach, not a compensation for the shared torso."))
 if compensating:
-    reasons.say("compensate", "The arm compensates for the torso while it is still shared: when "
-                f"{' and '.join(compensating)} come to their limits with both hands, the torso yaw "
-                "is turned less the left hand's way than with the left hand alone (by "
-                f"{' and '.join(f'{lag[name]:.1f}°' for name in compensating)}): the right hand "
-                "holds it back. Alone, the left hand ends with none of these joints at a limit.",
+    way = "positive" if yaw["left_hand"] > 0 else "negative"
+    comes = "comes to its limit" if len(compensating) == 1 else "come to their limits"
+    reasons.say("compensate", f"When {' and '.join(compensating)} {comes} with both "
+                f"hands, the torso yaw is less {way} (less turned the left hand's way) than with "
+                "the left hand alone, by "
+                f"{' and '.join(f'{lag[name]:.1f}°' for name in compensating)}. The two runs "
+                "differ only by the right hand's task, so it is that task that holds the torso "
+                "back.",
                 holds=min(lag.values()) > 0)
 
 # %% [markdown]
@@ -362,21 +393,18 @@ if compensating:
 #
 # > Consequently, the right hand task is no longer feasible and incurs high task errors at both the middle and goal waypoints due to its combination with the left hand task.
 #
-# The right hand's error $\|\varepsilon\|$ at its middle waypoint's time, and its closest approach to its goal in the static run (the measure of A1 and B1), are both judged high if above the goal margin.
+# The paper reads this off "the task error plot": the right hand's error $\|\varepsilon\|$ in the static run, at its middle waypoint's time and at its goal's (the end of its trajectory, from when the reference is the goal). The paper gives no number for "high"; the lesson's reading is *outside the goal margin*, the distance at which a hand would count as reached. A hand just outside it is not far off, so the cell prints the errors beside the margin.
 
 # %%
 run, spec = runs["static"], {s.name: s for s in scenario.hands}["right_hand"]
-t_middle = spec.times[-2]
-if t_middle <= run.times()[-1]:
-    middle = float(np.linalg.norm(run.hand_series("right_hand", "error")[run.index_at(t_middle)]))
-else:
-    middle = float("nan")
-goal = static["tasks"]["right_hand"]["min_goal_distance_m"]
-print(f"static, right hand: error {middle * 100:.1f} cm at its middle waypoint"
-      f" (t = {t_middle:g} s); closest to its goal {goal * 100:.1f} cm,"
-      f" {static['tasks']['right_hand']['final_goal_distance_m'] * 100:.1f} cm at the end"
-      f" (t = {run.times()[-1]:.2f} s); the goal margin {margin * 100:.1f} cm")
-high = {"at its middle waypoint": middle > margin, "at its goal": goal > margin}
+error_at = {}   # ‖ε‖ at the middle waypoint's and the goal's time, m
+for where, t_waypoint in (("at its middle waypoint", spec.times[-2]), ("at its goal", spec.times[-1])):
+    error_at[where] = (float(np.linalg.norm(run.hand_series("right_hand", "error")
+                                            [run.index_at(t_waypoint)]))
+                       if t_waypoint <= run.times()[-1] else float("nan"))
+    print(f"static, right hand: error {error_at[where] * 100:.1f} cm {where} (t = {t_waypoint:g} s)")
+print(f"the goal margin {margin * 100:.1f} cm")
+high = {where: error > margin for where, error in error_at.items()}
 holds = all(high.values())
 verdicts.say("A4", holds,
              instead=("the right hand's error is within the goal margin "
@@ -423,13 +451,14 @@ clamp = scenario.max_scaled_variance
 print(f"the bound on the scaled variance: {clamp:g}; the lowest weight it allows"
       f" (1 − {clamp:g})/β = {(1 - clamp) / scenario.hands[0].beta:.3f}")
 lowest = {spec.name: float(run.hand_series(spec.name, "weights").min()) for spec in scenario.hands}
-largest = {task.name: task.trajectory.max_variance   # each path's largest variance, m²
-           for task in hand_tasks(scenario, robot, robot.standing_configuration(load_posture()),
-                                  "variable")}
+# each path's largest variance, m², from the trajectories of section 1
+largest = {name: task.trajectory.max_variance for name, task in tasks.items()}
 beta = scenario.hands[0].beta   # both hands have the same β (printed in section 1)
-expected = (1 - largest["right_hand"] / largest["left_hand"]) / beta   # eq. 6 at its lowest
+ratio = round(largest["right_hand"] / largest["left_hand"], 3)   # as printed
+expected = (1 - ratio) / beta   # eq. 6 at its lowest
 for name, value in largest.items():
-    print(f"{name}: largest variance {value:.2e} m², lowest weight {lowest[name]:.3f}")
+    print(f"{name}: largest variance {value:.3e} m², lowest weight {lowest[name]:.3f}")
+print(f"ratio of the two maxima {ratio:.3f}; (1 − ratio)/β = {expected:.3f}")
 reasons.say("clamp", f"The left hand's weight falls to {lowest['left_hand']:.3f}, the bound: its "
             "path holds the larger of the two maxima, so its scaled variance reaches 1 and is "
             f"clamped at {clamp:g}.",
@@ -437,9 +466,9 @@ reasons.say("clamp", f"The left hand's weight falls to {lowest['left_hand']:.3f}
             and abs(lowest["left_hand"] - (1 - clamp) / beta) < 1e-3)
 reasons.say("normaliser", f"The right hand's weight falls less low ({lowest['right_hand']:.3f}) "
             "because of the shared maximum. The left hand's path sets it "
-            f"({largest['left_hand']:.2e} m² against the right's {largest['right_hand']:.2e} m²). "
-            "So the right hand's scaled variance never exceeds the ratio of the two, and its "
-            f"weight never falls below (1 − ratio)/β = {expected:.3f}.",
+            f"({largest['left_hand']:.3e} m² against the right's {largest['right_hand']:.3e} m²). "
+            f"So the right hand's scaled variance never exceeds the ratio of the two, {ratio:.3f}, "
+            f"and its weight never falls below (1 − ratio)/β = {expected:.3f}.",
             holds=scenario.shared_normalizer and largest["left_hand"] > largest["right_hand"]
             and abs(lowest["right_hand"] - expected) < 0.01)   # the run samples at 200 Hz
 
@@ -448,9 +477,11 @@ reasons.say("normaliser", f"The right hand's weight falls less low ({lowest['rig
 #
 # > In Fig. 3(b) the robot has successfully accomplished its tasks through the use of variable weights.
 #
+# Fig. 3(b) is the paper's picture of the robot in the variable run; Fig. 3(a) is the static run's.
+#
 # The **results table** is the README's table of §IV's claims, one line per claim, that `vmwbc reproduce` checks. B1 is read as that table reads it: each hand reaches (comes within the goal margin at some time during the run) and the robot keeps its balance (`claims.reached`, `claims.balanced`).
 #
-# A reach can be brief, so the cell also prints when each hand is within the margin, where it ends, and whether both hands are ever within it at the same instant.
+# A reach can be brief, so the cell also prints when each hand is within the margin and where it ends. A stricter reading, "B1, both at once", asks for both hands within the margin at the same instant; it gets its own verdict, so that the summary keeps it.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -470,25 +501,19 @@ verdicts.say("B1", holds,
              instead="at least one hand misses, or balance is lost (see the run's status).")
 ends_out = [name.replace("_", " ") for name, task in variable["tasks"].items()
             if task["final_goal_distance_m"] > margin]
-display(Markdown(
-    "Read more strictly, with both hands at their goals at once, the sentence "
-    + ("holds too." if together else "does not hold: the two hands are never within the margin "
-       "at the same instant.")
-    + (f" At the end, the {' and the '.join(ends_out)} is outside the margin again." if ends_out
-       else "")))
+verdicts.say("B1, both at once", together,
+             instead="the two hands are never within the margin at the same instant."
+             + (f" At the end, the {' and the '.join(ends_out)} is outside the margin again."
+                if ends_out else ""))
 
 # %% [markdown]
 # **B2**, §IV:
 #
 # > By looking at the left arm DoF plots in Fig. 3(c) we can see that the right hand task weight increases approximately 0.25s prior to the left hand weight.
 #
-# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest), read from the variable run's samples.
+# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest). B2 is a claim about timing only. The pair judged is the rises on the way to the middle waypoints: the right hand's last rise before its middle waypoint, and the left hand's next. The lead counts if it is within a factor of two of the paper's, 0.125 s to 0.5 s: the paper reads it off a plot and gives one digit.
 #
-# The rise that counts is the right hand's last one before it reaches its goal (or before the run ends): a rise after the right hand has reached cannot be why it reached. The left hand's weight should rise next only after it, and *approximately 0.25 s* later.
-#
-# We count a lead within a factor of two of the paper's, from 0.125 s to 0.5 s: the paper reads its lead off a plot and gives one digit, so no tighter band is founded.
-#
-# The weights peak at $1/\beta$ at the waypoint times by construction (A5), so the gap between the middle waypoints is only the file's timing. The cell prints it beside the lead, and every pair of rises too (the later pairs are not judged: they come after the right hand has reached).
+# The cell also prints the gap between the middle waypoints (the weights peak there by construction, A5), every later pair (not judged), and how long after the judged rise the right hand reaches. Whether that rise helps the reach is not shown here.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -497,20 +522,22 @@ for spec in scenario.hands:
     print(f"variable, {spec.name}: weight rises back through half of 1/β at"
           f" {np.round(rises[spec.name], 2)} s; middle waypoint (a peak at 1/β) at"
           f" {spec.times[-2]:g} s")
-right = variable["tasks"]["right_hand"]
-t_ref = right["reached_at_s"] if right["goal_reached"] else float(t[-1])
-before = [r for r in rises["right_hand"] if r <= t_ref]
+middles = {spec.name: float(spec.times[-2]) for spec in scenario.hands}
+before = [r for r in rises["right_hand"] if r <= middles["right_hand"]]
 holds = bool(before)
 if before:
     after = [r for r in rises["left_hand"] if r > before[-1]]
     lead = (after[0] if after else float(t[-1])) - before[-1]
-    print(f"right hand: last rise before {t_ref:.2f} s at {before[-1]:.2f} s; the left hand's"
-          f" weight rises next {lead:.2f} s later" + ("" if after else " or later (the run ends)")
-          + " (the paper: ≈ 0.25 s)")
+    print(f"right hand: last rise before its middle waypoint at {before[-1]:.2f} s; the left"
+          f" hand's weight rises next {lead:.2f} s later"
+          + ("" if after else " or later (the run ends)") + " (the paper: ≈ 0.25 s)")
     holds = 0.125 <= lead <= 0.5
+    right = variable["tasks"]["right_hand"]
+    if right["goal_reached"]:
+        print(f"the right hand reaches at {right['reached_at_s']:.2f} s,"
+              f" {right['reached_at_s'] - before[-1]:.2f} s after that rise")
 nexts = {r: min((a for a in rises["left_hand"] if a > r), default=None) for r in rises["right_hand"]}
 pairs = [f"{r:.2f} s → {a:.2f} s ({a - r:.2f} s)" for r, a in nexts.items() if a is not None]
-middles = {spec.name: float(spec.times[-2]) for spec in scenario.hands}
 print(f"every right-hand rise and the left hand's next: {'; '.join(pairs)}; the middle waypoints"
       f" are {middles['left_hand'] - middles['right_hand']:.2f} s apart")
 verdicts.say("B2", holds,
@@ -546,22 +573,21 @@ print(f"variable, right hand: within the margin from {right_in[0]:.2f} s to {rig
 ends = [float(spec.times[-1]) for spec in scenario.hands]
 final_weights = [run.hand_series(spec.name, "weights")[t >= max(ends)] for spec in scenario.hands]
 print(f"from {max(ends):g} s (the later trajectory's end) the weights are all 1/β:"
-      f" {all(np.allclose(w, 1 / beta) for w in final_weights)}; the right hand ends"
-      f" {variable['tasks']['right_hand']['final_goal_distance_m'] * 100:.1f} cm from its goal,"
-      f" {static['tasks']['right_hand']['final_goal_distance_m'] * 100:.1f} cm in the static run")
+      f" {all(np.allclose(w, 1 / beta) for w in final_weights)}")
 reasons.say("lag", f"The left hand lags its reference by up to {error[peak] * 100:.1f} cm at "
             f"{t[peak]:.2f} s because its y weight is then only {w_peak['left_hand'][1]:.3f}, "
             f"against the right hand's {w_peak['right_hand'][1]:.3f}: the QP trades the left "
             "hand's y error for the right hand's, which is within the margin at that instant.",
             holds=bool(w_peak["left_hand"][1] < w_peak["right_hand"][1] / 2
                        and right_in[0] <= t[peak] <= right_in[-1]))
-rise_back = [r for r in rises["left_hand"] if right_in[0] < r < right_in[-1]]
-if rise_back:
-    reasons.say("drift", f"The right hand leaves the margin at {right_in[-1]:.2f} s, after the "
-                f"left hand's weight has risen back ({rise_back[0]:.2f} s): the two hands pull "
-                "against each other again. Once both trajectories have ended every weight is "
-                "1/β, as under static weights, and the static compromise returns.",
-                holds=all(np.allclose(w, 1 / beta) for w in final_weights))
+ends_at = {w: runs[w].metrics["tasks"]["right_hand"]["final_goal_distance_m"] for w in runs}
+reasons.say("drift", f"From {max(ends):g} s the hand tasks weigh what they weigh under static "
+            "weights (1/β), and the right hand ends about where the static run leaves it: "
+            f"{ends_at['variable'] * 100:.1f} cm from its goal, against "
+            f"{ends_at['static'] * 100:.1f} cm. Why it leaves the margin at {right_in[-1]:.2f} s, "
+            "before that, is not shown here.",
+            holds=all(np.allclose(w, 1 / beta) for w in final_weights)
+            and abs(ends_at["variable"] - ends_at["static"]) < 0.005)   # "about": within 5 mm
 
 # %% [markdown]
 # **B3**, §IV:
@@ -602,10 +628,11 @@ verdicts.say("B4", joints_move_away(static, variable),
 #
 # B4 reads the joints at the end of the runs, as the results table does. The paper's sentence is
 # about the run itself: the deviations free the left arm "for the left hand movement when its
-# weight increases". `vmwbc.views.joint_limits` reads that too: for each left-arm joint and each of
-# its limits, the share of each run spent within `AT_LIMIT_DEG` of it (and when), and its distance
-# to that limit at the instants the left hand's weight rises back through half of $1/\beta$
-# (`weight_rises`, from the variable run).
+# weight increases". `vmwbc.views.joint_limits` reads that too. The table lists each left-arm
+# joint and limit that some run comes within `AT_LIMIT_DEG` of (the others are left out): the
+# share of each run spent there (and when), and the distance to that limit at the instants the
+# left hand's weight rises back through half of $1/\beta$ (`weight_rises`, from the variable run).
+# The figure below it shows all four left-arm joints.
 
 # %%
 distances = {weights: limit_distances(run.samples, robot) for weights, run in runs.items()}
@@ -629,9 +656,10 @@ for t_rise in left_rises:
               if at["static"][limit][0, k] <= AT_LIMIT_DEG]
     freed += [(t_rise, LEFT_ARM_JOINTS[k]) for k, limit in pinned
               if at["variable"][limit][0, k] > AT_LIMIT_DEG]
-    yaw_at = {weights: np.degrees(run.samples[run.index_at(t_rise)].q[yaw_index])
-              for weights, run in runs.items()}
-    # how much further the variable run's torso is turned the right hand's way (A2's sign)
+    yaw_at = {weights: round(float(np.degrees(run.samples[run.index_at(t_rise)].q[yaw_index])), 1)
+              for weights, run in runs.items()}   # rounded as printed
+    # how much further the variable run's torso is turned the right hand's way (the sign of the
+    # right hand's yaw alone, printed in section 5)
     shifts.append(np.sign(yaw["right_hand"]) * (yaw_at["variable"] - yaw_at["static"]))
     rows.append(f"at {t_rise:.2f} s: at a limit under static weights "
                 f"{[f'{LEFT_ARM_JOINTS[k]} ({limit})' for k, limit in pinned]}; torso yaw "
@@ -672,6 +700,14 @@ if not freed and held:
 
 # %%
 shares, falls = {}, {}   # per plane: the claims' shares by zone, the falls by weighting
+fallen_static, contrast = {}, {}   # per plane: see the cell after this one
+
+
+def static_fell(cell):
+    """Whether the static run of a claim map's cell falls."""
+    return any(run["weights"] == "static" and run["status"] == "fell" for run in cell["runs"])
+
+
 for plane in ("xy", "xz"):
     name = f"map_constrained_configuration_{plane}"
     claim_map = json.loads(files("vmwbc.data").joinpath(f"claim_maps/{name}.json").read_text())
@@ -687,6 +723,7 @@ for plane in ("xy", "xz"):
             around[tuple(offset)] = (cell["claims"][0]["holds"],
                                      run["tasks"]["right_hand"]["min_goal_distance_m"])
     assert claim_map["variants"][0]["claims"][0]["claim"].startswith("static")
+    assert claim_map["variants"][0]["claims"][1]["claim"].startswith("variable")
     centre = around.pop((0.0, 0.0, 0.0))
     closest_around = [distance for _, distance in around.values()]
     print(f"   the design: static right hand closest {centre[1] * 100:.1f} cm"
@@ -700,6 +737,14 @@ for plane in ("xy", "xz"):
           f" weights, {fell['variable']}/{len(claim_map['variants'])} under variable")
     shares[plane] = zone_shares(claim_map["variants"])
     falls[plane] = fell
+    # the static claim holding in a cell where the static run falls
+    fallen_static[plane] = sum(cell["claims"][0]["holds"] and static_fell(cell)
+                               for cell in claim_map["variants"])
+    # §IV-A's contrast: the static run stands and misses a goal, the variable run reaches both
+    contrast[plane] = sum(cell["claims"][0]["holds"] and cell["claims"][1]["holds"]
+                          and not static_fell(cell) for cell in claim_map["variants"])
+    print(f"   the static claim holds in {fallen_static[plane]} cells where the static run falls;"
+          f" static standing and missing, variable reaching both: {contrast[plane]} cells")
     if plane == "xy":
         results = claim_map["variants"]
         display(claim_map_figure(claim_map["title"], results, goal_grid_axes(results)))
@@ -715,10 +760,13 @@ for plane, by_claim in shares.items():
     compared = "fewer" if held_v < held_s else "more" if held_v > held_s else "as many"
     display(Markdown(
         f"- **{plane[0]}–{plane[1]}**: over the whole map the variable claim holds in "
-        f"{held_v}/{total} cells, {compared} than the static claim ({held_s}/{total}). The "
-        f"variable run falls in {falls[plane]['variable']} cells and the static run in "
-        f"{falls[plane]['static']}: a fall fails the variable claim. The claim about the "
-        f"left-arm joints holds in {whole[joint_claim][0]}/{total} cells."))
+        f"{held_v}/{total} cells, {compared} than the static claim ({held_s}/{total}). The two "
+        "count a fall differently: a fall fails the variable claim, while the static claim holds "
+        "wherever a hand has not reached, fallen or not; "
+        f"{fallen_static[plane]} of its {held_s} cells are falls of the static run. §IV-A's "
+        "contrast (static weights: the robot stands and a hand misses; variable weights: both "
+        f"hands reach, balance kept) holds in {contrast[plane]}/{total} cells. The claim about "
+        f"the left-arm joints holds in {whole[joint_claim][0]}/{total} cells."))
 
 # %% [markdown]
 # ## Summary
