@@ -22,20 +22,25 @@
 # waist at a constant height, and two hand tasks. Each hand follows a trajectory through three
 # waypoints: its start, a middle waypoint, and its goal (section 1 prints them). Here the middle
 # waypoint *is* the goal, so each hand goes to its goal by the middle waypoint's time and is asked
-# to hold it there to the end of its trajectory. As in lesson 04, vmwbc adds a CoP balancing task
-# (CoP, centre of pressure: the point of the soles through which the ground pushes back) and a
-# posture task (a weak pull of every joint towards the standing posture): the package's choice,
-# not the paper's ([Conventions](../docs/conventions.md#balance)). Section 1 prints their weights.
+# to hold it there to the end of its trajectory.
 #
-# The goals are placed **further apart than the arms can span** while standing. The Conventions
-# list the three scenarios' designs, (a) to (c), and this is design (b)
-# ([Conventions](../docs/conventions.md#designs)); the static run below puts it to the test.
+# As in lesson 04, vmwbc adds a CoP balancing task (CoP, centre of pressure: the point of the
+# soles through which the ground pushes back), the package's choice
+# ([Conventions](../docs/conventions.md#balance)), and gives eq. 4's "regularization task, $T_0$"
+# a form: a posture task, a weak pull of every joint towards the standing posture. Section 1
+# prints every task's weight.
+#
+# The paper places the goals "further apart than the maximum workspace of the robot (in this
+# standing configuration)". The paper does not publish its waypoints; the scenario's file holds
+# ours, 103 cm apart sideways (section 1) ([Conventions](../docs/conventions.md#designs): the
+# three scenarios' designs are (a) to (c), this is (b)). This lesson does not measure how far the
+# arms can span; the static run below shows whether the hands get there.
 #
 # A hand within the **goal margin** of its goal (3.0 cm, §III) is **deactivated**: its weight is
-# set to 0 ("the object has been picked", §III-B). §IV-B tells what happens under static and under
-# variable weights; you will first predict the variable run's outcome, then check §IV-B sentence
-# by sentence. **Rerun** is a viewer of recorded runs (a 3D scene and time series); each run here
-# is saved as a Rerun file.
+# set to 0 ("the object has been picked", §III-B). You will first predict the variable run's
+# outcome, then check §IV-B's results sentence by sentence (its sentence on the figure's circular
+# markers is about the figure: section 3). **Rerun** is a viewer of recorded runs (a 3D scene and
+# time series); each run here is saved as a Rerun file.
 #
 # In this notebook you will:
 #
@@ -49,6 +54,7 @@
 
 # %%
 # %matplotlib inline
+from dataclasses import replace
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -61,6 +67,7 @@ from vmwbc import (
     load_robot,
     load_scenario,
     recorded_runs,
+    run_scenario,
     scenario_figure,
     show_recordings,
 )
@@ -88,9 +95,14 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # on the deactivation. The waypoints are ours (`data/scenarios/workspace_violation.toml`), the
 # first being the hand's position at the start.
 #
-# β scales a hand task's weight: eq. 6 *divides* by it, so a larger β makes the task less
-# important ([Conventions](../docs/conventions.md#beta-divides)). A run lasts a little longer than
-# the longer trajectory, so that what happens after both have ended is seen too.
+# β, the paper's "maximum weight factor", scales a hand task's weight: eq. 6 *divides* by it, so a
+# larger β makes the task less important. The paper's next sentence reads "$\beta < 1$ means the
+# variable weight task is less important than the other tasks", which the formula contradicts;
+# vmwbc implements the formula ([Conventions](../docs/conventions.md#beta-divides)). Here both
+# hands have β = 1, so the two readings agree.
+#
+# A run lasts a little longer than the longer trajectory, so that what happens after both have
+# ended is seen too.
 
 # %%
 scenario = load_scenario("workspace_violation")
@@ -111,19 +123,28 @@ for spec in scenario.hands:
 # %% [markdown]
 # The file's comments are design notes (how these goals were chosen, from searches and runs not
 # shown here); this lesson does not rely on them. What it uses of the file it prints from the
-# loaded scenario: the waypoints above, how far apart the goals lie sideways (along y, positive to
-# the robot's left) below, and in section 5 how far each hand's path sweeps along y.
+# loaded scenario: the waypoints above, and below how far apart the goals lie sideways (along y,
+# positive to the robot's left) and how far each hand goes sideways from its start. The goals are
+# not placed symmetrically about the midline; this lesson does not say why the file places them
+# so, and section 5 shows what the difference changes.
 
 # %%
 left_goal, right_goal = ({s.name: s for s in scenario.hands}[name].goal
                          for name in ("left_hand", "right_hand"))
 print(f"the goals are {(left_goal[1] - right_goal[1]) * 100:.0f} cm apart along y"
       f" (left hand y = {left_goal[1]:+.2f} m, right hand y = {right_goal[1]:+.2f} m)")
+for spec in scenario.hands:
+    start_y = robot.frame_position(q0, spec.name)[1]
+    print(f"{spec.name}: from y = {start_y:+.3f} m to {spec.goal[1]:+.3f} m, a sideways move of"
+          f" {abs(spec.goal[1] - start_y):.2f} m")
 
 # %% [markdown]
-# **Predict, then run.** The goals are far apart sideways, both hands weigh alike at the start,
-# and a hand is deactivated once within the goal margin. Before running the next cells, write
-# your answer: with variable weights, which hand will reach its goal first?
+# **Predict, then run.** Both hands have β = 1 and the same waypoint times up to the goal (3 s);
+# they differ in how far each goes sideways (printed above) and in when each trajectory ends
+# (6.3 s and 6.2 s). Under variable weights a hand's weight is low where its trajectory's variance
+# is high (eq. 6, lessons 01 and 02), and a hand is deactivated once within the goal margin.
+# Before running the next cells, write your answer: with variable weights, which hand will reach
+# its goal first?
 
 # %%
 prediction = None   # "left", "right" or "neither"
@@ -131,18 +152,25 @@ prediction = None   # "left", "right" or "neither"
 # %% [markdown]
 # ## 2. The static and the variable run
 #
-# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub (PyBullet).
-# At each control step the whole-body QP of eq. 4 finds the joint accelerations and torques that
-# minimise the sum of every task's error, each weighted by its $W$ (lesson
-# [03b](03b_tasks_weights_and_the_qp.ipynb)).
+# `run_scenario(scenario, weights)` runs the scenario in full on the simulated iCub, in PyBullet
+# (the paper used the XDE simulator: [Conventions](../docs/conventions.md#simulation)). At each
+# control step the whole-body QP (quadratic program) of eq. 4 finds the joint accelerations,
+# torques and contact forces that minimise the sum of every task's error, each weighted by its
+# $W$ (lesson [03b](03b_tasks_weights_and_the_qp.ipynb)).
 #
 # The two runs differ only in the hand tasks' weights. **Static** is eq. 6 with the variance
-# forced to zero, $W = I/\beta$. **Variable** is eq. 6 with the trajectory's variance: a Gaussian
-# process over the waypoints gives, at each instant, a variance per direction x, y, z, zero at
-# the waypoints and largest between them (eqs. 7–13, lesson
-# [01](01_gaussian_process_variance.ipynb)). Eq. 5 scales it into [0, 1] by a maximum,
-# $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson [02](02_variance_to_weights.ipynb)).
-# Where it is large, the weight is small.
+# forced to zero, $W = I/\beta$. **Variable** is eq. 6 with the variance of the hand's trajectory,
+# which the paper calls $\Upsilon$.
+#
+# That variance, $V_\Upsilon$, comes from a Gaussian process over the waypoints: at each instant a
+# variance per direction x, y, z, zero at the waypoints and largest between them (eqs. 7–13,
+# lesson [01](01_gaussian_process_variance.ipynb)).
+#
+# Eq. 5 scales it by a maximum, $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson
+# [02](02_variance_to_weights.ipynb)), and the paper bounds the result: "the maximum
+# $\bar{V}_\Upsilon$ can be bounded at a value just less than 1.0 (e.g., 0.99 is used in this
+# study)". So a weight lies between $(1 - 0.99)/\beta$ and $1/\beta$, and is small where the variance
+# is large. Which maximum divides is the package's choice, shown in section 5.
 #
 # A run stops early if the robot falls. The simulator's rates and the fall thresholds:
 
@@ -178,7 +206,7 @@ grade_prediction(
     outcome=min(reached_at, key=reached_at.get) if reached_at else "neither",
     why=(f"under variable weights the hands are deactivated at their goals: {off_at}. "
          if reached_at else "no hand comes within the goal margin under variable weights. ")
-        + "Section 5 (C6 and the cells after it) shows why.")
+        + "Section 5 reads why from the hands' weights.")
 
 # %%
 for run in runs.values():
@@ -189,8 +217,10 @@ for run in runs.values():
 #
 # Both runs side by side (static left, variable right): the hand tasks' weights per direction
 # x, y, z of the hand task (eq. 6), their errors, their distances to goal against the goal margin.
-# An orange circle marks the instant a task is deactivated, after which its weight is 0. Left hand
-# solid, right hand dashed.
+# Left hand solid, right hand dashed. §IV-B: "The instants that the hand tasks are deactivated
+# can be seen in the task error and distance to goal plots, and are indicated by circular
+# markers." Here an orange circle marks that instant on the distance-to-goal row only; after it
+# the task's weight is 0.
 #
 # A hand's **error** $\varepsilon$ is its reference (the point of its trajectory for that instant)
 # minus its position. From the middle waypoint's time on, the reference is the goal, so the error
@@ -205,9 +235,14 @@ plt.show()
 # **Weights while the hand holds still.** From its middle waypoint's time to its end, each hand is
 # asked to hold its goal. The cell reads, from the hand tasks the run used (eqs. 5–13 are fixed
 # before the run), how far each reference moves in that hold and how low its y weight falls.
+# These are the *planned* weights: a hand deactivated during the run weighs 0 from then on, so the
+# run never uses its planned weights after that instant (the cell says which).
 
 # %%
 hands = {task.name: task for task in hand_tasks(scenario, robot, q0, "variable")}
+floor = (1 - scenario.max_scaled_variance) / scenario.hands[0].beta   # both hands: β = 1
+print(f"the bound on the scaled variance {scenario.max_scaled_variance:g}: no weight below"
+      f" (1 − {scenario.max_scaled_variance:g})/β = {floor:.3f}")
 held_still, lowest_y = {}, {}
 for spec in scenario.hands:
     task = hands[spec.name]
@@ -215,9 +250,14 @@ for spec in scenario.hands:
     held_still[spec.name] = float(np.ptp(task.trajectory.sample(hold).position, axis=0).max())
     w_y = np.array([task.weighting(t_hold)[1] for t_hold in hold])
     lowest_y[spec.name] = (float(w_y.min()), float(hold[np.argmin(w_y)]))
+    at_floor = hold[np.isclose(w_y, floor)]
+    t_off = variable["tasks"][spec.name]["deactivated_at_s"]
     print(f"{spec.name}: from {spec.times[-2]:g} s to {spec.times[-1]:g} s the reference moves"
-          f" {held_still[spec.name] * 1000:.1f} mm; its y weight falls to"
-          f" {lowest_y[spec.name][0]:.3f} at {lowest_y[spec.name][1]:.2f} s")
+          f" {held_still[spec.name] * 1000:.1f} mm; its planned y weight falls to"
+          f" {lowest_y[spec.name][0]:.3f} at {lowest_y[spec.name][1]:.2f} s"
+          + (f" and stays at that floor until {at_floor[-1]:.2f} s" if len(at_floor) > 1 else "")
+          + ("" if t_off is None or t_off > lowest_y[spec.name][1] else
+             f" (planned only: the hand is deactivated at {t_off:.2f} s)"))
 reasons.say("hold", "The weights fall although the reference stands still because the variance "
             "of eqs. 8–13 is a function of the waypoints' *indices*, not of their positions. "
             "Between the middle waypoint and the goal (the same point) it rises and falls as "
@@ -243,12 +283,13 @@ for name, task in variable["tasks"].items():
         print(f"variable, {name}: deactivated at {task['deactivated_at_s']:.2f} s, then"
               f" {back[name][1] * 100:.1f} cm from its goal at the end,"
               f" {back[name][0] * 100:.1f} cm from where it started")
-reasons.say("back", "With a hand's weight 0, the tasks that still act are the waist height, the "
-            "CoP balancing and the posture task. The posture task pulls every joint towards the "
-            "standing posture the run started from, and each deactivated hand ends nearer to "
-            "where it started than to its goal.",
-            holds=bool(back) and scenario.balance.torso_weight == 0
-            and all(start < goal for start, goal in back.values()))
+nearer_start = [name.replace("_", " ") for name, (start, goal) in back.items() if start < goal]
+display(Markdown(
+    ("Each deactivated hand ends nearer to where it started than to its goal."
+     if back and len(nearer_start) == len(back) else
+     f"Of the deactivated hands, only these end nearer to where they started: {nearer_start}.")
+    + " Which task brings a hand back is not shown here: the lesson makes no run without the "
+    "posture task."))
 
 # %% [markdown]
 # ## 4. Watch the runs
@@ -274,7 +315,7 @@ show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in 
 # ### Static weights
 
 # %% [markdown]
-# **C1**, §IV:
+# **C1**, §IV-B:
 #
 # > Figure 4(a) shows the static execution of the two hand tasks and although the hands seem to reach their goal positions, close inspection of the distance to goal plot in 4(c) shows that they never attain the 3.0cm error threshold limit.
 #
@@ -289,13 +330,13 @@ verdicts.say("C1", holds,
              instead='at least one hand reaches its goal with static weights.')
 
 # %% [markdown]
-# **C2**, §IV:
+# **C2**, §IV-B:
 #
 # > As a result, they rest in a local minimum between their two objectives.
 #
-# A **local minimum** here is a posture the QP does not leave: every small move would raise the weighted sum of the task errors that it minimises. The cell cannot test that directly; it tests the signs of one. At the end of the static run the hands are at rest (they move less than 5 mm over the last 0.5 s, a threshold far below the 3.0 cm margin), outside the goal margin, and each is held back towards the other.
+# A **local minimum** here is a posture the QP does not leave: every small move would raise the weighted sum of the task errors that it minimises. The cell cannot test that directly; it tests the signs of one. At the end of the static run the hands are at rest (they move less than 5 mm over the last 0.5 s, a threshold far below the 3.0 cm margin), outside the goal margin, and short of their goals sideways: each hand's error along y points **outwards**, away from the midline (y = 0) towards its own goal, so its task pulls it outwards, and it stays where it is.
 #
-# Held back means: its error along y points **outwards**, away from the midline (y = 0) towards its own goal, the side the other hand is not on: its task pulls it outwards, and it stays where it is.
+# "Between their two objectives" would say more: that each hand is held back by the other's task. Any hand stopped short of an outward goal has an outward error, so the cell does not show that. What holds the hands (the other hand, the waist height or the balancing task) is not shown here: the lesson makes no run with one hand alone.
 
 # %%
 run = runs["static"]
@@ -312,14 +353,14 @@ for spec in scenario.hands:
           f" ({'outwards' if outwards else 'inwards'})")
     holds &= moved < 0.005 and distance > scenario.goal_margin and outwards
 verdicts.say("C2", holds,
-             instead=('a hand still moves at the end, has reached, or is not held back towards the '
-                      'other.'))
+             instead=('a hand still moves at the end, has reached, or is not short of its goal '
+                      'sideways.'))
 
 # %% [markdown]
 # ### Variable weights
 
 # %% [markdown]
-# **C3**, §IV:
+# **C3**, §IV-B:
 #
 # > When variable weights are applied to the simultaneous execution of the two hand tasks, the robot achieves its right hand goal first, thereby deactivating the right hand task [...]
 #
@@ -342,7 +383,7 @@ verdicts.say("C3", holds,
              instead='the right hand is not the first to be deactivated (or no hand is).')
 
 # %% [markdown]
-# **C4**, §IV:
+# **C4**, §IV-B:
 #
 # > [...] and then proceeds to finish the left hand task; this is shown in Fig. 4(b).
 #
@@ -363,11 +404,11 @@ verdicts.say("C4", holds,
 # ### Why the right hand wins
 
 # %% [markdown]
-# **C5**, §IV:
+# **C5**, §IV-B:
 #
 # > In both the right and left hand movements, the y directional component develops large errors near the goal locations. The errors are roughly equivalent (see Fig. 4(c) static task error plot) [...]
 #
-# At the end of the static run, for each hand, y is the largest component of the error and exceeds the goal margin; the two hands' y errors are within 25 % of each other.
+# At the end of the static run, for each hand, y is the largest component of the error and exceeds the goal margin. "Roughly equivalent" is read as: the smaller y error is at least 0.75 of the larger (the ratio printed).
 #
 # The paper reads the errors from the *static* run, and so does this verdict; but the next sentence (C6) is about the *variable* run. So the cell also prints the variable run's y errors over the **conflict**: from the goals' time (the middle waypoints' time, when both hands are asked to be at their goals) to the first deactivation.
 
@@ -380,8 +421,8 @@ largest = all(np.argmax(np.abs(e)) == 1 for e in e_end.values())
 holds = bool(largest and e_y.min() > scenario.goal_margin and e_y.min() >= 0.75 * e_y.max())
 print(f"ratio of the smaller to the larger y error: {e_y.min() / e_y.max():.2f}")
 verdicts.say("C5", holds,
-             instead=('the y errors are not the largest components, are small, or differ by more than '
-                      '25 %.'))
+             instead=('the y errors are not the largest components, are small, or the smaller is '
+                      'less than 0.75 of the larger.'))
 conflict = read_conflict(scenario, robot, q0, variable["tasks"])
 if conflict is not None:
     run, t = runs["variable"], runs["variable"].times()
@@ -393,19 +434,22 @@ if conflict is not None:
           " error " + ", ".join(f"{name} {e * 100:+.1f} cm" for name, e in mean_e_y.items())
           + f", ratio {ratio:.2f}")
     display(Markdown(
-        "In the variable run the y errors over the conflict are "
-        + ("within 25 % of each other too." if ratio >= 0.75 else
-           "*not* within 25 % of each other: the paper's premise comes from the static run, "
-           "and C6's reading of the weights does not rest on equal errors in the variable run.")))
+        "In the variable run, over the conflict, the smaller mean y error is "
+        + (f"at least 0.75 of the larger too ({ratio:.2f})." if ratio >= 0.75 else
+           f"*less* than 0.75 of the larger ({ratio:.2f}): the paper's premise comes from the "
+           "static run, and C6's reading of the weights does not rest on equal errors in the "
+           "variable run.")))
 
 # %% [markdown]
-# **C6**, §IV:
+# **C6**, §IV-B:
 #
 # > [...] and therefore whichever task has the largest $w_{y_i}$ dominates in the WB controller output - the right hand task in this case (see Fig. 4(c) hand task weight plots).
 #
 # Under variable weights, the mean $w_y$ of each hand over the second before the first deactivation (or before the last trajectory's end, if none): the right hand's should be the larger, and the right hand the first deactivated.
 #
-# The window is the last second, because "dominates" is about the moments that decide which hand gets there. The next cell asks another question, why the right hand's weight is the larger, and reads the whole conflict: two windows, so two pairs of means.
+# Whether this rests on the package's choice of normaliser is read two cells below.
+#
+# The window is the last second before the first deactivation, because "dominates" is about the moments that decide which hand gets there. The next cell asks another question, why the right hand's weight is the larger, and so reads the whole conflict, from the goals' time to the first deactivation. The two windows are printed; they give two pairs of mean weights.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -428,15 +472,22 @@ verdicts.say("C6", holds,
 # %% [markdown]
 # **Why the right hand's $w_y$ is the larger.** The cell reads the weights over the whole
 # conflict, computed from the hand tasks (eqs. 5–13, known before the run) and checked against the
-# run's own samples. It prints them beside the trajectories' end times, and beside what sets each
-# path's variance: eq. 12 scales it by $\sigma_k^2$, the sample variance of the path's positions
-# along $k$ ([Conventions](../docs/conventions.md#gp-variance)), so a path that sweeps farther in
-# y has the larger y variance.
+# run's own samples. It prints them beside the trajectories' end times and two quantities of each
+# path.
+#
+# $\sigma_y^2$ is eq. 12's sample variance of the path's y positions
+# ([Conventions](../docs/conventions.md#gp-variance)). Eq. 12 scales the GP variance by it, so a
+# path that sweeps farther in y has the larger variance. The *largest variance* is the largest
+# value of the GP variance $V_\Upsilon$ over the path's times and directions: what eq. 5 divides by.
+# The first is the scale; the second is what the GP makes of it between the waypoints.
 #
 # One more ingredient is the package's, not the paper's. Eq. 5 as written divides *a*
-# trajectory's variance by *its own* maximum, $V_\Upsilon/\max(V_\Upsilon)$; vmwbc divides both
+# trajectory's variance by *its own* maximum, $V_\Upsilon/\max(V_\Upsilon)$. vmwbc divides both
 # hands' variances by one maximum, the larger of the two (`shared_normalizer = true` in the file:
 # [one normaliser](../docs/conventions.md#one-normaliser)).
+#
+# So the cell also computes the weights with eq. 5 as written, each hand by its own maximum, and
+# makes one more variable run with them: does the right hand still win? (This run takes a while.)
 
 # %%
 run, t = runs["variable"], runs["variable"].times()
@@ -453,20 +504,40 @@ if conflict is not None:
         sampled = float(run.hand_series(name, "weights")[in_conflict, 1].mean())
         print(f"{name}: mean w_y {mean:.3f} over ({conflict.start:g} s, {conflict.stop:.2f} s],"
               f" {sampled:.3f} in the run's samples; largest variance"
-              f" {conflict.largest_variance[name]:.2e} m²; trajectory ends at"
+              f" {conflict.largest_variance[name]:.3e} m²; trajectory ends at"
               f" {conflict.ends[name]:g} s")
         assert abs(sampled - mean) < 1e-3   # the run weighed its hands as computed
+    ratio = round(conflict.largest_variance["right_hand"] / conflict.largest_variance["left_hand"], 3)
+    print(f"ratio of the largest variances, right to left: {ratio:.3f}; with one maximum the right"
+          f" hand's scaled variance stays below it, so its weight above (1 − ratio)/β ="
+          f" {(1 - ratio) / scenario.hands[0].beta:.3f}")
 _, bears_out = conflict_reason(conflict, scenario.shared_normalizer)
+paper = replace(scenario, shared_normalizer=False)   # eq. 5 as written: each hand its own maximum
+paper_conflict = read_conflict(paper, robot, q0, variable["tasks"])   # over the same conflict
+paper_run = run_scenario(paper, "variable")
+paper_off = {name: task["deactivated_at_s"] for name, task in paper_run.metrics["tasks"].items()}
+if paper_conflict is not None:
+    print(f"eq. 5 as written: mean w_y over ({paper_conflict.start:g} s,"
+          f" {paper_conflict.stop:.2f} s] " + ", ".join(
+              f"{name} {mean:.3f}" for name, mean in paper_conflict.mean_y.items()))
+print("the run with eq. 5 as written: " + ", ".join(
+    f"{name} closest {task['min_goal_distance_m'] * 100:.1f} cm, "
+    + (f"deactivated at {task['deactivated_at_s']:.2f} s" if task["deactivated_at_s"] is not None
+       else "never deactivated")
+    for name, task in paper_run.metrics["tasks"].items()) + f"; {paper_run.metrics['status']}")
 if conflict is not None:
     first, other = conflict.first.replace("_", " "), conflict.other.replace("_", " ")
-    reasons.say("wins", f"The {first} wins, and not because its trajectory ends first: it is "
+    reasons.say("wins", f"The {first} is not deactivated because its trajectory has ended: it is "
                 f"deactivated at {conflict.stop:.2f} s, "
-                f"{conflict.ends[conflict.first] - conflict.stop:.2f} s before its own end.",
+                f"{conflict.ends[conflict.first] - conflict.stop:.2f} s before its own end "
+                f"({conflict.ends[conflict.first]:g} s). Whether the earlier end "
+                f"({conflict.ends[conflict.first]:g} s against {conflict.ends[conflict.other]:g} s) "
+                "shapes the weights is not separated here.",
                 holds=bears_out)
     reasons.say("sweep", f"The {other}'s path sweeps farther in y "
                 f"({sweep[conflict.other]:.2f} m against {sweep[conflict.first]:.2f} m), so its "
-                f"largest variance is the larger ({conflict.largest_variance[conflict.other]:.2e} "
-                f"m² against {conflict.largest_variance[conflict.first]:.2e} m²).",
+                f"largest variance is the larger ({conflict.largest_variance[conflict.other]:.3e} "
+                f"m² against {conflict.largest_variance[conflict.first]:.3e} m²).",
                 holds=bears_out and sweep[conflict.other] > sweep[conflict.first])
     reasons.say("shared", f"With one maximum for both hands, the {other}'s larger variance sets "
                 f"it, and the {other}'s weight falls lower: over the conflict the mean y weights "
@@ -474,15 +545,29 @@ if conflict is not None:
                 f"{conflict.mean_y[conflict.other]:.3f}. The {first} dominates along y, reaches "
                 f"its goal and is deactivated; the {other} is then the only hand task left.",
                 holds=bears_out)
+    paper_order = sorted((t_off, name) for name, t_off in paper_off.items() if t_off is not None)
+    paper_first = paper_order[0][1] if paper_order else None
+    paper_larger = max(paper_conflict.mean_y, key=paper_conflict.mean_y.get)
+    verdicts.say("C6 with eq. 5 as written", paper_first == "right_hand"
+                 and paper_larger == "right_hand",
+                 instead=("with each hand divided by its own maximum, the larger mean w_y is the "
+                          f"{paper_larger.replace('_', ' ')}'s, and "
+                          + ("neither hand reaches its goal: on this robot the variable run's "
+                             "success rests on the package's shared normaliser."
+                             if paper_first is None else
+                             "the left hand is deactivated first: on this robot the right hand's "
+                             "win rests on the package's shared normaliser."
+                             if paper_first == "left_hand" else
+                             "the right hand still wins, without the larger mean w_y.")))
 
 # %% [markdown]
-# **C7**, §IV:
+# **C7**, §IV-B:
 #
 # > Once the right hand task is deactivated, all conflicts are removed and the left hand task is able to recuperate its accumulated error and be deactivated as well.
 #
 # At the right hand's deactivation, the left hand is still outside the goal margin (it has accumulated error), and it is deactivated later.
 #
-# The cell also follows the left hand in between: how far it gets from its goal, how low its y weight falls, and when that weight is back above half of $1/\beta$.
+# The cell also follows the left hand in between: how far it gets from its goal, how low its y weight falls, and when that weight is back above half of $1/\beta$. Half of $1/\beta$ is the middle of the weight's range (up to $1/\beta$); the paper names no such mark, it is the lesson's way to say "back up".
 
 # %%
 run = runs["variable"]
