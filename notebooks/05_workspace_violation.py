@@ -527,7 +527,7 @@ print("the run with eq. 5 as written: " + ", ".join(
     for name, task in paper_run.metrics["tasks"].items()) + f"; {paper_run.metrics['status']}")
 if conflict is not None:
     first, other = conflict.first.replace("_", " "), conflict.other.replace("_", " ")
-    reasons.say("wins", f"The {first} is not deactivated because its trajectory has ended: it is "
+    reasons.say("wins", f"The {first}'s trajectory has not ended when it is deactivated: it is "
                 f"deactivated at {conflict.stop:.2f} s, "
                 f"{conflict.ends[conflict.first] - conflict.stop:.2f} s before its own end "
                 f"({conflict.ends[conflict.first]:g} s). Whether the earlier end "
