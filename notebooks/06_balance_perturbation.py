@@ -112,13 +112,14 @@ print(f"the hand starts at {sweep.trajectory.path[0]} m; the run goes on"
       f" {scenario.duration - sweep.trajectory.end_time:.1f} s after the trajectory's end, the"
       " reference then held at the goal")
 print(f"the hand's gains (eq. 3): Kp = {spec.kp:g} 1/s², Kd = {spec.kd:g} 1/s")
-print(f"physics step {TIME_STEP * 1000:g} ms ({1 / TIME_STEP:g} Hz), the QP at"
+print(f"physics step {TIME_STEP * 1000:g} ms ({1 / TIME_STEP:g} Hz), the QP (the quadratic program"
+      " of eq. 4, solved once per control step) at"
       f" {scenario.control_rate:g} Hz")
 
 # %% [markdown]
-# **The balancing task.** Balancing is a *task* here (weight 1), not a constraint: the package's
-# choice for this scenario ([Conventions](../docs/conventions.md#balance)). Two more choices of
-# the package, not in the paper:
+# **The balancing task.** Balancing is a weighted *task* here (weight 1), not a constraint, as in
+# the paper ("the ZMP balancing being 10x more important than the right hand task"). Two choices
+# of the package, not in the paper ([Conventions](../docs/conventions.md#balance)):
 #
 # - its error is expressed as the acceleration of the centre of mass (CoM) that a CoP offset
 #   $\delta p$ causes in the linear inverted pendulum, $\omega^2\,\delta p$ with
@@ -503,7 +504,7 @@ verdicts.say("D6", holds,
 #
 # > The CoP is deviated somewhat from its goal location in order to compensate for some of the right hand error but it remains safely within the PoS as shown in Fig. 5(c).
 #
-# The commanded CoP moves from its initial position (by more than 1 mm), less than under static weights, and stays inside the polygon of support. The static run stops at its fall, so the displacements are compared over the same time, up to that fall, as well as over the whole runs.
+# The cell checks the sentence's parts: the commanded CoP moves from its initial position (by more than 1 mm), less than under static weights, and stays inside the polygon of support. The static run stops at its fall, so the displacements are compared over the same time, up to that fall, as well as over the whole runs. Its "in order to compensate for some of the right hand error" is not tested: the cell measures how far the CoP moves, not why.
 
 # %%
 moved, moved_until_fall = {}, {}
@@ -561,8 +562,8 @@ reasons.say("alike", "With hard sole CoP limits the static run reaches its goal 
                                                    for run, t_in in reach_times.items())
             + f", while the reference itself comes within the goal margin at "
             f"{t_reference_in:.2f} s (D4): the instant is set by the trajectory's timing, not by "
-            "the weights. With this safeguard the two weightings end alike, so this variant "
-            "cannot show what the variable weights add.",
+            "the weights. In when they reach and whether they keep their balance, the two "
+            "weightings end alike with this safeguard.",
             holds=balanced(limits["static"]) and all(
                 t_in is not None and abs(t_in - t_reference_in) < 0.1
                 for t_in in reach_times.values()))

@@ -23,7 +23,7 @@
 # 1. **How sensitive is the balance perturbation (§III-C) to β and to α_l?** The paper uses β = 10 and α_l = 10 and shows one run of each weighting.
 # 2. **Do the claims survive goals moved?** Three hand-picked scenarios could be lucky. We move the goals by 2 cm in four directions, then over claim maps: 9 × 9 grids of goals over ±4 cm.
 # 3. **How does a strict hierarchy differ from a weighting?** Footnote 1 of §II-A mentions it and moves on. This lesson compares the two on a small least-squares example; it runs no scenario under a strict hierarchy.
-# 4. **Where does the method fail?** §V says: when all tasks need low variance at once. We build that case.
+# 4. **Where can the method not help?** §V says it will not work when an incompatibility occurs while all tasks require low variance, or high priority. We build a case we can measure: two tasks the variance weights alike.
 #
 # The studies hold hundreds of runs, each a full simulation, so the runs are not made here: this notebook loads their stored results (the first cell prints how long a stored run of the balance perturbation took).
 #
@@ -153,7 +153,7 @@ plt.show()
 #
 # **Static weights fall at each β tried up to the paper's 10** (1, 3 and 10) and survive at β = 30. Each of those runs stops at its fall, a foot tilted past 5° (the table's tilt column), while the net CoP is still inside the polygon of support: the margin printed is positive. §IV-C says the CoP moves outside the polygon; on this robot it has not when the robot falls (lesson 06 looks at each sole on its own, after D2). The cell below says when they fall, against the sweep's **apex** (its rightmost point), and how close the hand came before.
 #
-# Read the right panel with care: a static run that fell stopped at its fall, about 3 s in (the cell below prints when), so its smallest CoP margin is taken over a shorter run than that of a variable run, which goes on to the end.
+# Read the right panel with care: a static run that fell stopped at its fall, between 3.0 and 3.5 s in (the cell below prints when), so its smallest CoP margin is taken over a shorter run than that of a variable run, which goes on to the end.
 #
 # At β = 30, the hand 30× less important than balance, the static robot stays up, and its hand still reaches the goal: the goal is reachable, as every variable run shows by reaching it.
 #
@@ -246,7 +246,7 @@ plt.show()
 #
 # This is the raw variance only. Eq. 5 rescales a trajectory's variance by its own maximum, so taken alone its weights still dip to the clamp between waypoints, however small that maximum. What a collapsed variance does to a run is not run here.
 #
-# In the two-hand scenarios (§III-A and B) the package divides both hands' variances by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own: the package's choice ([one normaliser](../docs/conventions.md#one-normaliser)). What that does to a hand with many waypoints beside one with few is not run here either.
+# In the workspace violation (§III-B, asserted in section 5) the package divides both hands' variances by one shared maximum, where the paper's eq. 5 divides each trajectory's by its own: the package's choice ([one normaliser](../docs/conventions.md#one-normaliser)). What that does to a hand with many waypoints beside one with few is not run here either.
 #
 #
 # ### α_l in the balance perturbation
@@ -497,14 +497,14 @@ plt.show()
 # What would this mean for the paper's scenarios? None of the following is tested here: they are questions for runs this lesson does not make.
 #
 # - A hierarchy needs its order decided in advance. In the workspace violation (§III-B), would "right hand over left hand" let the right hand reach its goal, then, once it is deactivated, the left?
-# - In the constrained configuration (§III-A) the paper reports that "the right hand task weight increases approximately 0.25s prior to the left hand weight" (lesson 04 measures it); a fixed order cannot change during the motion. What would switching a hierarchy's order mid-motion do to the robot's torques?
+# - Of the constrained configuration the paper reports (§IV-A) that "the right hand task weight increases approximately 0.25s prior to the left hand weight" (lesson 04 measures it); a fixed order cannot change during the motion. What would switching a hierarchy's order mid-motion do to the robot's torques?
 # - With balance above the hand (§III-C), could the sweep still tip the robot, at some β?
 #
 # The toy above projects each task into the null space of the one above. The package's strict-priority controller instead solves one QP per level, a cascade in which each level minimises its own tasks' cost while keeping the levels above at their optimum ([Conventions](../docs/conventions.md#strict-priorities)); eq. 4 is one QP per step.
 #
-# ## 5. Where the method fails: all tasks need low variance at once
+# ## 5. Where the method cannot help: two tasks weighted alike
 #
-# §V is candid: "High task variance allows one to handle conflicts between tasks but provides no guarantee that the tasks will be accomplished. If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work." Variable weights help only if the conflict happens while one of the tasks has variance to give.
+# §V is candid: "High task variance allows one to handle conflicts between tasks but provides no guarantee that the tasks will be accomplished. If an incompatibility occurs when all tasks require low variance, or high priority, then our method will not work."
 #
 # First, the conflict the paper does show: the workspace violation (§III-B), two goals placed further apart than the arms can span standing (the scenario's design, [Conventions](../docs/conventions.md#designs)), each hand **deactivated** at its goal (section 3).
 #
@@ -522,9 +522,9 @@ for spec in violation.hands:
     print(f"{spec.name}: waypoints at {spec.times} s, the last two {spec.waypoints.tolist()} m")
 c = read_conflict(violation, robot, q0, design_run["tasks"])
 win, lose = c.first.replace("_", " "), c.other.replace("_", " ")
-reasons.say("wins", f"The {win} wins, and not because its trajectory ends first: it ends at "
-            f"{c.ends[c.first]:g} s, the {lose}'s at {c.ends[c.other]:g} s, and the {win} is "
-            f"deactivated at {c.stop:.2f} s, before either. From {c.start:g} s, when both references "
+reasons.say("wins", f"The {win} wins, though not by reaching the end of its trajectory first: it "
+            f"is deactivated at {c.stop:.2f} s, before either trajectory ends (the {win}'s at "
+            f"{c.ends[c.first]:g} s, the {lose}'s at {c.ends[c.other]:g} s). From {c.start:g} s, when both references "
             f"reach their goals, to that deactivation, the mean y weights are {win} {c.mean_y[c.first]:.3f} "
             f"against {lose} {c.mean_y[c.other]:.3f}. The shared maximum is the {lose}'s "
             f"({c.largest_variance[c.other]:.2e} m² against {c.largest_variance[c.first]:.2e} m²), "
@@ -534,7 +534,7 @@ reasons.say("wins", f"The {win} wins, and not because its trajectory ends first:
             and c.largest_variance[c.other] > c.largest_variance[c.first])
 
 # %% [markdown]
-# The case §V describes is a conflict in which no task has variance to give that the other has not. We build it with two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml`. These have goals and timings of their own (printed below), not the workspace violation's (printed above), fixed in those files independently of the tuning of `workspace_violation.toml`. Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
+# §V's case, all tasks needing low variance at once, is not one we can time exactly. A case we can measure: a conflict in which the variance gives neither task priority over the other, two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml`. These have goals and timings of their own (printed below), not the workspace violation's (printed above), fixed in those files independently of the tuning of `workspace_violation.toml`. Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
 
 # %%
 CONFLICTS = {}   # by how much earlier the right hand's trajectory ends, s
@@ -543,7 +543,7 @@ for name in ("conflict_together", "conflict_staggered"):
     ends = {spec.name: float(spec.times[-1]) for spec in scenario.hands}
     CONFLICTS[round(ends["left_hand"] - ends["right_hand"], 6)] = scenario
     print(scenario.describe())
-t_c = np.linspace(0.0, 7.0, 701)
+t_c = np.arange(0.0, max(s.duration for s in CONFLICTS.values()) + 1e-9, 0.01)  # every 10 ms
 for stagger, scenario in CONFLICTS.items():
     left, right = hand_tasks(scenario, robot, q0, "variable")
     w_l = np.array([left.weighting(s) for s in t_c])
@@ -572,7 +572,7 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# The two weights differ by less than $10^{-3}$ when the trajectories are timed together, not exactly zero: the hands' start positions (printed) are not exact mirror images, so neither are their paths. Staggered, the right hand's trajectory ending earlier (the times printed above), they differ by about half their range. The stored runs of both timings, with both weightings (the study `data/studies/conflict.toml`):
+# The two weights differ by less than $10^{-3}$ (sampled every 10 ms over the whole runs) when the trajectories are timed together, not exactly zero: the hands' start positions (printed) are not exact mirror images, so neither are their paths. Staggered, the right hand's trajectory ending earlier (the times printed above), they differ by about half their range. The stored runs of both timings, with both weightings (the study `data/studies/conflict.toml`):
 
 # %%
 print("timing     weights   left: reached  min dist (cm)   right: reached  min dist (cm)   fell")
@@ -622,7 +622,7 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 # - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none, nor at the claim maps' centre. Over the maps, some claims that held in all four variants fail at some goals within ±2 cm. Over ±4 cm the maps are not all in the method's favour: in the workspace violation's x–y map the variable run falls in more cells than the static one (section 3).
 # - **Pushes**: the push runs end before the static run's own fall; static and variable weights survive the same largest push, and hard sole CoP limits a larger one (section 3).
 # - **A strict hierarchy**, on a toy least-squares example, is the limit of the weighting as the weight ratio goes to infinity; its order is fixed in advance and its solution jumps when the order is switched, where weights move continuously between orders. What a hierarchy does on the robot is not run here.
-# - **The failure §V admits is real**: two hands timed together have weights within $10^{-3}$ of each other at every instant; static and variable weights then give the same failure. Re-timing the plan resolves it, for both weightings.
+# - **Where the weights cannot tell two tasks apart, variable weights change nothing**: two hands timed together have weights within $10^{-3}$ of each other (every 10 ms); static and variable weights then give the same failure, the kind of case §V admits. Re-timing the plan resolves it, for both weightings.
 #
 
 # %%
