@@ -127,9 +127,9 @@ class Announce:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run one scenario with static or variable weights and print its metrics."""
+    """Run one scenario with static or variable weights, or strict, and print its metrics."""
     from vmwbc.files import save_json
-    from vmwbc.runs.runner import check_weights, run_scenario
+    from vmwbc.runs.runner import check_weights, run_scenario, strict_hierarchy
     from vmwbc.runs.scenario import load_scenario
     from vmwbc.sim.pushes import parse_push
     from vmwbc.sim.world import TIME_STEP
@@ -138,6 +138,7 @@ def run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     check_weights(args.weights)
+    strict_hierarchy(scenario)
     target = writable_file(args.json, "--json") if args.json else None
     if args.duration is not None:
         check_duration("--duration", args.duration)
@@ -153,7 +154,8 @@ def run(args: argparse.Namespace) -> int:
     name = f"{scenario.name}_{args.weights}"
     recorder = Recorder(file_recording(rrd, recording_name=name)) if rrd else None
     viewer = Recorder(spawned_recording(recording_name=name)) if args.spawn else None
-    announce = Announce(f"vmwbc: running {scenario.name} with {args.weights} weights "
+    how = "strict priorities" if args.weights == "strict" else f"{args.weights} weights"
+    announce = Announce(f"vmwbc: running {scenario.name} with {how} "
                         "(Ctrl-C stops it)")
     result = run_scenario(scenario, args.weights, qp=args.qp, duration=args.duration,
                           control_rate=args.control_rate, pushes=pushes,
@@ -364,10 +366,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_jobs_argument(command)
     add_qp_argument(command)
     command.set_defaults(handler=reproduce)
-    command = commands.add_parser("run", help="run one scenario with static or variable weights",
+    command = commands.add_parser("run", help="run one scenario with static or variable weights, "
+                                  "or strict priorities",
                                   epilog=f"{OUTPUTS} {EXIT_CODES}.")
     command.add_argument("scenario", help="a name in data/scenarios/ or a path to a TOML file")
-    command.add_argument("--weights", required=True, help="static or variable")
+    command.add_argument("--weights", required=True,
+                         help="static, variable, or strict (static weights in the levels of "
+                              "the scenario's [[hierarchy]], by default balance ≻ hands ≻ "
+                              "posture)")
     command.add_argument("--json", help="also write the run's metrics to this JSON file")
     command.add_argument("--duration", type=float, help="simulated seconds (default: the "
                          "longest trajectory plus the scenario's extra_time)")

@@ -1,4 +1,4 @@
-"""What a scenario run is judged by: the metrics of §IV, measured at every control step.
+r"""What a scenario run is judged by: the metrics of §IV, measured at every control step.
 
 The paper judges a run by the hands' distances to their goals (a goal is reached within 3.0 cm)
 and, for the balance perturbation, by the CoP against the polygon of support (Figs. 3–5(c)).
@@ -10,6 +10,13 @@ The CoP judged against the polygon of support is the one the QP *commands*, the 
 wrenches :math:`w_e`: the measured CoP is a weighted mean of the contact points, so it can never
 leave their hull, while a commanded CoP outside the feet is one the ground cannot supply, and the
 feet roll (the paper's loss of balance, §IV-C). The measured CoP is logged beside it.
+
+A strict run (:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`) is also judged level by level: each
+sample holds every level's error and whether it was solved, and the metrics each level's mean
+and largest error, its unsolved steps, and the steps whose hard constraints (level 0) were
+infeasible (:meth:`RunMonitor.hierarchy_metrics`). A level's error is the norm of its tasks'
+weighted residuals :math:`\lVert W^{1/2}(A\mathbb{X} - b)\rVert` (and of its softened
+constraints' violation): a weighted acceleration error, in the tasks' own mixed units.
 """
 
 from __future__ import annotations
@@ -24,6 +31,9 @@ from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS, SOLES, WAIST
 from vmwbc.model.robot import Robot
 from vmwbc.model.support import polygon_margin, support_polygon
 from vmwbc.runs.control_loop import ControlStep
+from vmwbc.wbc.cascade import StrictSolution
+from vmwbc.wbc.controller import QPSolution
+from vmwbc.wbc.hierarchy import Hierarchy, LevelResult
 from vmwbc.wbc.tasks import CoPTask, HandPositionTask, sole_wrench_to_world
 
 #: Balance is lost when a foot tilts more than this (§IV-C's fall).
@@ -46,7 +56,13 @@ class HandSample:
 
 @dataclass(frozen=True)
 class StepSample:
-    """Everything the figures, the recording and the metrics need from one control step."""
+    """Everything the figures, the recording and the metrics need from one control step.
+
+    ``levels`` (strict runs only, empty otherwise) is every level of the hierarchy, highest
+    first, with its error and whether it was solved; a level the step did not reach (its QP
+    failed above it) has error NaN. ``feasible`` is False when the hard constraints (level 0) had
+    no solution.
+    """
 
     index: int
     t: float
@@ -60,6 +76,8 @@ class StepSample:
     waist_drop_m: float
     solve_time_s: float
     qp_success: bool
+    levels: tuple[LevelResult, ...] = ()
+    feasible: bool = True
 
 
 def sample_times(samples: Sequence[StepSample]) -> np.ndarray:
@@ -131,13 +149,15 @@ class HandRecord:
 
 @dataclass
 class RunMonitor:
-    """Measures a run step by step: hand distances, foot tilt, waist drop, CoP, QP figures."""
+    """Measures a run step by step: hand distances, foot tilt, waist drop, CoP, QP figures;
+    with a ``hierarchy`` (a strict run), each level's error too."""
 
     robot: Robot
     hand_tasks: list[HandPositionTask]
     cop_task: CoPTask
     waist_height: float
     goal_margin: float
+    hierarchy: Hierarchy | None = None
     hands: dict[str, HandRecord] = field(default_factory=dict)
     max_foot_tilt_deg: float = 0.0
     max_waist_drop_m: float = 0.0
@@ -153,6 +173,9 @@ class RunMonitor:
         self._joint_index = [self.robot.joint_names.index(name) for name in self.joints]
         self.min_limit_distance = np.full(len(self.joints), np.inf)
         self.final_limit_distance = np.full(len(self.joints), np.inf)
+        self.level_errors: list[list[float]] = []
+        self.level_solved: list[list[bool]] = []
+        self.infeasible_steps = 0
 
     def limit_distance(self, q: np.ndarray) -> np.ndarray:
         """How far each watched joint is from its nearer limit, rad."""
@@ -191,12 +214,26 @@ class RunMonitor:
         self.min_limit_distance = np.minimum(self.min_limit_distance, self.final_limit_distance)
         self.solve_times_s.append(step.solution.solve_time_s)
         self.failures += not step.solution.success
+        levels, feasible = self._levels(step.solution)
         return StepSample(
             index=len(self.solve_times_s) - 1, t=t, q=state.q.copy(), hands=hands,
             commanded_cop=commanded, measured_cop=measured_cop[:2].copy(),
             support_polygon=polygon, cop_margin_m=margin, max_foot_tilt_deg=tilt,
             waist_drop_m=drop, solve_time_s=step.solution.solve_time_s,
-            qp_success=step.solution.success)
+            qp_success=step.solution.success, levels=levels, feasible=feasible)
+
+    def _levels(self, solution: QPSolution) -> tuple[tuple[LevelResult, ...], bool]:
+        """A strict solution's levels, every level of the hierarchy (NaN where the step did not
+        reach it), folded into the level metrics; nothing for a soft run."""
+        if self.hierarchy is None or not isinstance(solution, StrictSolution):
+            return (), True
+        reached = {level.name: level for level in solution.levels}
+        levels = tuple(reached.get(level.name, LevelResult(level.name, math.nan, False))
+                       for level in self.hierarchy.levels)
+        self.level_errors.append([level.error for level in levels])
+        self.level_solved.append([level.solved for level in levels])
+        self.infeasible_steps += not solution.feasible
+        return levels, solution.feasible
 
     def deactivated(self, name: str, t: float) -> None:
         """Note that hand task ``name`` was deactivated at ``t``."""
@@ -213,8 +250,25 @@ class RunMonitor:
         return bool(self.max_foot_tilt_deg > MAX_FOOT_TILT_DEG
                     or self.max_waist_drop_m > MAX_WAIST_DROP_M)
 
+    def hierarchy_metrics(self) -> dict[str, object]:
+        """Per level, its tasks, mean and largest error over the steps that reached it and the
+        steps it was not solved on; and the steps whose hard constraints were infeasible."""
+        errors = np.array(self.level_errors, dtype=float).reshape(-1, len(self.hierarchy.levels))
+        solved = np.array(self.level_solved, dtype=bool).reshape(errors.shape)
+        levels = {}
+        for k, level in enumerate(self.hierarchy.levels):
+            reached = errors[:, k][np.isfinite(errors[:, k])]
+            levels[level.name] = {
+                "tasks": list(level.tasks),
+                "mean_error": float(reached.mean()) if reached.size else None,
+                "max_error": float(reached.max()) if reached.size else None,
+                "unsolved_steps": int((~solved[:, k]).sum())}
+        return {"levels": levels, "infeasible_steps": self.infeasible_steps}
+
     def metrics(self) -> dict[str, object]:
-        """The run's tasks, balance and QP metrics (the JSON keys of ``vmwbc run --json``)."""
+        """The run's tasks, balance and QP metrics (the JSON keys of ``vmwbc run --json``); a
+        strict run's also its levels' (:meth:`hierarchy_metrics`, under ``hierarchy``)."""
+        strict = {} if self.hierarchy is None else {"hierarchy": self.hierarchy_metrics()}
         return {
             "tasks": {name: record.as_dict() for name, record in self.hands.items()},
             "balance": {"lost": self.balance_lost,
@@ -231,4 +285,5 @@ class RunMonitor:
                    "failed_share": self.failed_share,
                    "median_solve_ms": float(np.median(self.solve_times_s) * 1e3)
                    if self.solve_times_s else 0.0},
+            **strict,
         }

@@ -1,13 +1,17 @@
-"""Run a scenario of §III on the simulated iCub, with static or with variable weights.
+"""Run a scenario of §III on the simulated iCub, with static or variable weights, or strict.
 
 The two weightings differ only in the hand tasks' weights: *variable* is eq. 6 with the
 trajectory's GP variance, *static* is the same map with the variance forced to zero,
 :math:`W = I/\\beta` (docs/conventions.md: static weights). Everything else (waypoints, gains,
-balance, controller) is the scenario's. A run lasts the longest trajectory plus the scenario's
-``extra_time``; it stops early when the robot falls (status ``fell``) or on Ctrl-C (status
-``interrupted``), and its metrics and its observers (the Rerun recording) are completed in every
-case. A run whose QP failed on most of its steps has status ``controller_failed``
-(:data:`MAX_FAILED_SHARE`).
+balance, controller) is the scenario's. *strict* (beyond the paper) keeps the static weights and
+solves the tasks in strict levels instead of eq. 4's one weighted sum
+(:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`): the scenario's ``[[hierarchy]]``, or balance ≻
+hands ≻ posture (docs/conventions.md: strict priorities).
+
+A run lasts the longest trajectory plus the scenario's ``extra_time``; it stops early when the
+robot falls (status ``fell``) or on Ctrl-C (status ``interrupted``), and its metrics and its
+observers (the Rerun recording) are completed in every case. A run whose QP failed on most of
+its steps has status ``controller_failed`` (:data:`MAX_FAILED_SHARE`).
 """
 
 from __future__ import annotations
@@ -26,10 +30,12 @@ from vmwbc.method.weights import VarianceWeights, WeightMap
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
 from vmwbc.runs.monitor import RunMonitor, StepSample, hand_series, sample_times
-from vmwbc.runs.scenario import Scenario
+from vmwbc.runs.scenario import Scenario, ScenarioError
 from vmwbc.sim.pushes import Push
 from vmwbc.sim.world import TIME_STEP, World
+from vmwbc.wbc.cascade import StrictWholeBodyQP
 from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
+from vmwbc.wbc.hierarchy import SOFTENABLE, Hierarchy, resolve
 from vmwbc.wbc.tasks import (
     CoPTask,
     HandPositionTask,
@@ -39,13 +45,20 @@ from vmwbc.wbc.tasks import (
 )
 from vmwbc.wbc.tasks.hand_position import TermFunction
 
+#: The paper's two weightings, the pair the claims of §IV compare.
 WEIGHTINGS = ("static", "variable")
+#: Static weights inside strict levels (beyond the paper).
+STRICT = "strict"
+#: Every choice of ``weights``.
+ALL_WEIGHTINGS = (*WEIGHTINGS, STRICT)
 #: A run whose QP failed on more than this share of its control steps ran on fallback torques
 #: (the last solved ones) for most of its time: what it shows is not the controller's doing, so
 #: its status is ``controller_failed``, whether it completed or fell. One failed step in two is
 #: far beyond a sound run's (the paper's scenarios fail on none) and below a broken one's (gains
 #: that saturate the solver fail on nearly all).
 MAX_FAILED_SHARE = 0.5
+#: The frames :func:`upright_tasks` keeps upright.
+UPRIGHT_FRAMES = (CHEST, WAIST)
 
 
 Severity = Literal["info", "warning", "error"]
@@ -135,11 +148,37 @@ class BalanceTasks(NamedTuple):
 
 
 def check_weights(weights: str) -> str:
-    """'static' or 'variable'."""
-    if weights not in WEIGHTINGS:
+    """'static', 'variable' or 'strict'."""
+    if weights not in ALL_WEIGHTINGS:
         raise VmwbcInputError(
-            f"--weights: got {weights!r}, expected one of {', '.join(WEIGHTINGS)}")
+            f"--weights: got {weights!r}, expected one of {', '.join(ALL_WEIGHTINGS)}")
     return weights
+
+
+def task_names(scenario: Scenario) -> list[str]:
+    """The names of the tasks :func:`run_scenario` gives ``scenario``'s controller, in order."""
+    upright = [f"upright_{frame}" for frame in UPRIGHT_FRAMES
+               if scenario.balance.torso_weight > 0.0]
+    return [*(hand.name for hand in scenario.hands), WaistHeightTask.name, CoPTask.name,
+            PostureTask.name, *upright]
+
+
+def strict_hierarchy(scenario: Scenario) -> Hierarchy | None:
+    """The scenario's ``[[hierarchy]]`` checked against its tasks; None for the default.
+
+    Every name must be one of the scenario's tasks (:func:`task_names`) or a constraint a level
+    may hold (:data:`~vmwbc.wbc.hierarchy.SOFTENABLE`; the sole CoP rows only with
+    ``cop_limits``), every task in exactly one level.
+    """
+    if not scenario.hierarchy:
+        return None
+    rows = [name for name in SOFTENABLE if name != "sole_cop" or scenario.balance.cop_limits]
+    try:
+        hierarchy = Hierarchy.of(scenario.hierarchy)
+        resolve(hierarchy, task_names(scenario), rows, 0)
+    except VmwbcInputError as error:
+        raise ScenarioError(f"{scenario.path}: {error}") from None
+    return hierarchy
 
 
 def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
@@ -190,7 +229,7 @@ def upright_tasks(robot: Robot, q0: np.ndarray, weight: float) -> list[UprightTa
         return []
     return [UprightTask(axis=robot.frame_placement(q0, frame).rotation.T @ np.array([0, 0, 1.0]),
                         frame=frame, weight=weight, name=f"upright_{frame}")
-            for frame in (CHEST, WAIST)]  # each frame's axis that is vertical at q0
+            for frame in UPRIGHT_FRAMES]  # each frame's axis that is vertical at q0
 
 
 class _ScenarioRun:
@@ -219,6 +258,9 @@ class _ScenarioRun:
             observer.step(sample, step)
         if not step.solution.success:
             self.event(step.t, f"QP {step.solution.status}: fallback torques applied", "warning")
+        if not sample.feasible and self.monitor.infeasible_steps == 1:
+            self.event(step.t, "the hard constraints (level 0 of the hierarchy) are infeasible, "
+                               "for the first time in the run", "warning")
         if self.scenario.deactivate_at_goal:
             margin = self.scenario.goal_margin
             for task in self.hands:
@@ -249,11 +291,12 @@ def run_scenario(
     weight_map: WeightMap | None = None,
     hand_term: TermFunction | None = None,
 ) -> RunResult:
-    """Run ``scenario`` with ``weights`` ('static' or 'variable') and measure it.
+    """Run ``scenario`` with ``weights`` ('static', 'variable' or 'strict') and measure it.
 
     Args:
         scenario: a scenario from :func:`~vmwbc.runs.scenario.load_scenario`.
-        weights: 'static' (W = I/β) or 'variable' (eq. 6).
+        weights: 'static' (W = I/β), 'variable' (eq. 6), or 'strict': W = I/β inside the levels
+            of :func:`strict_hierarchy` (or the default ones).
         qp: the QP path, 'dense' (fast) or 'cvxpy' (the reference formulation).
         duration: simulated seconds; by default the scenario's.
         control_rate: Hz; by default the scenario's.
@@ -263,6 +306,7 @@ def run_scenario(
             :func:`hand_tasks`).
     """
     check_weights(weights)
+    hierarchy = strict_hierarchy(scenario)
     duration = scenario.duration if duration is None else check_duration("--duration", duration)
     control_rate = scenario.control_rate if control_rate is None else control_rate
     check_control_rate(control_rate, 1.0 / TIME_STEP)
@@ -270,15 +314,19 @@ def run_scenario(
     robot = load_robot()
     with World(robot) as world:
         q0, _ = world.state()
-        hands = hand_tasks(scenario, robot, q0, weights, weight_map, hand_term)
+        hands = hand_tasks(scenario, robot, q0, "static" if weights == STRICT else weights,
+                           weight_map, hand_term)
         for task in hands:  # the trajectories are known: sample them at every control instant
             task.plan(np.arange(round(duration * control_rate)) / control_rate)
         balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
                                 scenario.balance.cop_weight, scenario.balance.posture_kp)
         stance = upright_tasks(robot, q0, scenario.balance.torso_weight)
-        controller = WholeBodyQP(robot, [*hands, *balance, *stance], settings)
+        tasks = [*hands, *balance, *stance]
+        controller = (StrictWholeBodyQP(robot, tasks, settings, hierarchy=hierarchy)
+                      if weights == STRICT else WholeBodyQP(robot, tasks, settings))
         monitor = RunMonitor(robot, hands, balance.cop, balance.waist_height.height,
-                             scenario.goal_margin)
+                             scenario.goal_margin,
+                             controller.hierarchy if weights == STRICT else None)
         run = _ScenarioRun(scenario, world, hands, monitor, observers, pushes)
         setup = RunSetup(scenario, weights, robot, q0, hands, control_rate, duration, controller)
         for each in pushes:

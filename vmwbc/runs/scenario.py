@@ -4,6 +4,25 @@ A scenario file says which hand tasks run (their waypoints after the hand's init
 their times, β and gains), how the robot balances, and the numbers of §III: the 3.0 cm goal
 margin, the 0.99 clamp, whether a hand task is deactivated at its goal. Every value is checked
 before anything is simulated, and a bad one is reported as ``file: key: got …, expected …``.
+
+A scenario may also give the levels its strict runs (``--weights strict``) solve, highest first,
+each a name and the tasks it holds (docs/conventions.md: strict priorities)::
+
+    [[hierarchy]]
+    name = "balance"
+    tasks = ["cop", "waist_height"]
+
+    [[hierarchy]]
+    name = "hands"
+    tasks = ["left_hand", "right_hand"]
+
+    [[hierarchy]]
+    name = "posture"
+    tasks = ["posture"]
+
+Without it, strict runs use the default, balance ≻ hands ≻ posture. The file is checked here for
+its form; that the names are the scenario's tasks (or the constraints a level may hold), each in
+one level, is checked by :func:`vmwbc.runs.runner.strict_hierarchy` before a run starts.
 """
 
 from __future__ import annotations
@@ -93,7 +112,8 @@ class Scenario:
     """A scenario of §III, as read from its file.
 
     ``claims`` names the scenario of §III whose claims (:mod:`vmwbc.runs.claims`) this one is judged
-    by: its own name, or the paper's scenario that it varies.
+    by: its own name, or the paper's scenario that it varies. ``hierarchy`` is the levels of its
+    strict runs as ``((name, (task, ...)), ...)``, highest first; empty for the default.
     """
 
     name: str
@@ -108,6 +128,7 @@ class Scenario:
     deactivate_at_goal: bool
     shared_normalizer: bool
     extra_time: float
+    hierarchy: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     @property
     def duration(self) -> float:
@@ -236,6 +257,7 @@ def _parse(top: CheckedTable, path: Path) -> Scenario:
         deactivate_at_goal=top.boolean("deactivate_at_goal"),
         shared_normalizer=top.boolean("shared_normalizer"),
         extra_time=top.number("extra_time", minimum=0.0),
+        hierarchy=_hierarchy(top) if "hierarchy" in top else (),
     )
     balance.done()
     hands.done()
@@ -247,6 +269,25 @@ def _parse(top: CheckedTable, path: Path) -> Scenario:
             f"{path}: extra_time: got {scenario.extra_time:g}, expected the run (the longest "
             f"trajectory plus extra_time) to last at most {MAX_DURATION_S:g} s")
     return scenario
+
+
+def _hierarchy(top: CheckedTable) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """The ``[[hierarchy]]`` levels: a non-empty list of tables, each a name and a non-empty list
+    of task names."""
+    listed = top.get("hierarchy")
+    if not isinstance(listed, list) or not listed:
+        top.fail("hierarchy", repr(listed), "[[hierarchy]] tables, each with a name and tasks")
+    levels = []
+    for k, entry in enumerate(listed):
+        level = CheckedTable(entry, top.file, f"hierarchy[{k}].")
+        name = level.string("name")
+        tasks = level.get("tasks")
+        if (not isinstance(tasks, list) or not tasks
+                or not all(isinstance(task, str) for task in tasks)):
+            level.fail("tasks", repr(tasks), "a non-empty list of task names")
+        level.done()
+        levels.append((name, tuple(tasks)))
+    return tuple(levels)
 
 
 #: How far from the world's origin (the robot stands there) a waypoint may be, m, per axis: the
