@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from qp_checks import assert_satisfies_the_constraints
 
 from vmwbc import VmwbcInputError
 from vmwbc.method.trajectory import WaypointTrajectory
@@ -99,19 +100,8 @@ def test_reaching_a_goal_15_cm_forward_10_cm_up(reaching):
 def test_every_step_satisfies_the_constraints(robot, reaching):
     """Over the first second of the reach: dynamics, friction cone, torque limits."""
     qp, _, steps = reaching
-    mu = qp.settings.friction
     for step in steps[:1000]:
-        state, solution = step.state, step.solution
-        contact_jacobian = np.vstack([state.frames[s].jacobian_local for s in qp.soles])
-        residual = (state.mass_matrix @ solution.qdd + state.nonlinear_effects
-                    - np.concatenate([np.zeros(6), solution.tau])
-                    - contact_jacobian.T @ solution.wrench)
-        assert np.abs(residual).max() <= 1e-6 * np.linalg.norm(state.nonlinear_effects)
-        for force in solution.wrench.reshape(-1, 6)[:, :3]:
-            assert force[2] >= qp.settings.min_normal_force - 1e-9
-            assert abs(force[0]) <= mu * force[2] + 1e-9
-            assert abs(force[1]) <= mu * force[2] + 1e-9
-        assert np.all(np.abs(solution.tau) <= robot.effort_limit + 1e-9)
+        assert_satisfies_the_constraints(qp, robot, step)
 
 
 def test_cvxpy_and_dense_paths_agree(robot, reaching):

@@ -1,14 +1,117 @@
-"""Strict runs: ``weights="strict"`` on the scenarios, from the library and the command line, a
-scenario's own ``[[hierarchy]]`` and its one-line errors."""
+"""Strict runs: ``weights="strict"`` on the scenarios of ``vmwbc reproduce`` (every level
+measured, the dynamics held, the first level no worse than under eq. 4's weights), from the
+library and the command line; a scenario's own ``[[hierarchy]]`` and its one-line errors."""
 
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
+from qp_checks import assert_satisfies_the_constraints
 
 from vmwbc.cli import EXIT_BAD_INPUT, main
 from vmwbc.runs.runner import run_scenario
 from vmwbc.runs.scenario import ScenarioError, load_scenario, scenario_path
+from vmwbc.studies.reproduce import REPRODUCED
+from vmwbc.wbc.controller import WholeBodyQP
+from vmwbc.wbc.hierarchy import level_error
+
+#: How far a strict solution may cross an inequality row (friction, torque limits), N or N·m.
+#: Each level is a DAQP solve that keeps the levels above as equality rows, and DAQP meets its
+#: rows to its primal tolerance, 1e-6: the worst crossing measured on these runs is 1.5e-6 N (a
+#: friction row, workspace violation), about that tolerance, where eq. 4's single solve meets
+#: them to machine precision. Ten times DAQP's tolerance.
+STRICT_TOLERANCE = 1e-5
+#: How far the strict first level's error may exceed the soft solution's (the test says why).
+LEXICOGRAPHIC_TOLERANCE = 1e-6
+#: Every this many control steps (10 Hz at 200 Hz) a state is checked: the soft QP solved beside.
+EVERY = 20
+
+
+def weighted_residuals(costs, indices, solution):
+    """The weighted residuals √w (A x − b) of the cost terms ``indices`` at ``solution``."""
+    blocks = {"qdd": solution.qdd, "wrench": solution.wrench, "tau": solution.tau}
+    return [np.sqrt(costs[k].weights) * (costs[k].matrix @ blocks[costs[k].block]
+                                         - costs[k].target) for k in indices]
+
+
+class CheckStates:
+    """A run observer: at every ``EVERY``-th step, the strict solution's constraints, and the
+    soft (eq. 4, the same static weights) solution at the same state."""
+
+    def __init__(self):
+        self.n, self.checked = 0, []
+
+    def start(self, setup):
+        self.robot, self.strict = setup.robot, setup.controller
+        self.soft = WholeBodyQP(setup.robot, self.strict.tasks, self.strict.settings)
+
+    def step(self, sample, step):
+        self.n += 1
+        if self.n % EVERY or not step.solution.success:
+            return
+        assert_satisfies_the_constraints(self.strict, self.robot, step, STRICT_TOLERANCE)
+        soft = self.soft.solve(step.state, step.t)
+        costs, _ = self.soft.terms(step.state, step.t)
+        first = self.strict.plan.levels[0]
+        self.checked.append({
+            "strict": step.solution.levels[0].error,
+            "soft": level_error(weighted_residuals(costs, first.costs, soft)),
+            "soft_success": soft.success})
+
+    def event(self, event):
+        pass
+
+    def finish(self, metrics):
+        pass
+
+
+@pytest.fixture(scope="module", params=REPRODUCED)
+def strict_run(request):
+    check = CheckStates()
+    run = run_scenario(load_scenario(request.param), "strict", observers=[check])
+    return run, check.checked
+
+
+def test_a_strict_run_measures_every_level(strict_run):
+    run, _ = strict_run
+    metrics = run.metrics
+    assert metrics["weights"] == "strict" and metrics["status"] in ("completed", "fell")
+    levels = metrics["hierarchy"]["levels"]
+    hands = [hand for hand in ("left_hand", "right_hand") if hand in metrics["tasks"]]
+    assert levels["hands"]["tasks"] == hands
+    assert list(levels) == ["balance", "hands", "posture and regularisation"]
+    infeasible = sum(not sample.feasible for sample in run.samples)
+    assert metrics["hierarchy"]["infeasible_steps"] == infeasible <= metrics["qp"]["failures"]
+    first = [event.text for event in run.events if "level 0" in event.text]
+    assert len(first) == (infeasible > 0)  # one event, at the first infeasible step
+    for name, level in levels.items():
+        errors = np.array([next(lv.error for lv in sample.levels if lv.name == name)
+                           for sample in run.samples])
+        reached = errors[np.isfinite(errors)]  # NaN: a step whose QP failed above the level
+        assert len(reached) >= len(errors) - metrics["qp"]["failures"]
+        assert level["mean_error"] == pytest.approx(reached.mean(), rel=1e-12)
+        assert level["max_error"] == reached.max() >= level["mean_error"] >= 0.0
+        assert level["unsolved_steps"] == sum(
+            not lv.solved for sample in run.samples for lv in sample.levels if lv.name == name)
+
+
+def test_the_first_level_is_no_worse_than_under_the_weights(strict_run):
+    """At states of the run, the strict balance error is ≤ the soft (eq. 4) solution's.
+
+    The soft optimum meets every hard constraint, so it is a feasible point of the strict first
+    level, whose exact optimum can only be lower or equal. The cascade's is not exact by two
+    small amounts: T₀ in the level's cost moves its optimum by about w₀/wᵢ ≈ 1e-7 of the tasks'
+    scale (docs/conventions.md: strict priorities), and DAQP meets its rows to its primal
+    tolerance, 1e-6. Hence 1e-6 (the errors are 1e-5 to 1e-2 here; the strict one was below the
+    soft one by at least 7e-5 at every state checked).
+    """
+    _, checked = strict_run
+    assert len(checked) >= 10
+    for state in checked:
+        assert state["soft_success"]
+        assert state["strict"] <= state["soft"] + LEXICOGRAPHIC_TOLERANCE
+
 
 #: A hierarchy that puts the hand above balance: the reverse of the default's first two levels.
 HANDS_FIRST = '''
