@@ -26,6 +26,7 @@ from vmwbc.views.recording import (
     blueprint,
     close_recording,
     file_recording,
+    level_entity,
 )
 
 RERUN = Path(sys.executable).parent / "rerun"
@@ -215,6 +216,40 @@ def test_every_event_severity_has_a_log_level() -> None:
 
 def test_blueprint_builds() -> None:
     assert blueprint(HANDS, LEFT_ARM_JOINTS) is not None
+
+
+def view_names(part: object) -> list[str]:
+    """The names of a blueprint part's views and containers, depth first."""
+    return [str(getattr(part, "name", None)), *(name for child in getattr(part, "contents", [])
+                                                  for name in view_names(child))]
+
+
+def test_a_strict_blueprint_adds_the_level_errors_view_and_a_soft_one_does_not() -> None:
+    levels = ["balance", "hands", "posture and regularisation"]
+    strict = view_names(blueprint(HANDS, LEFT_ARM_JOINTS, levels).root_container)
+    soft = view_names(blueprint(HANDS, LEFT_ARM_JOINTS).root_container)
+    assert "Level errors" in strict and "Level errors" not in soft
+    assert sorted(set(strict) - set(soft)) == ["Level errors"]
+    assert level_entity("posture and regularisation") == "/plots/levels/posture_and_regularisation"
+
+
+def test_a_strict_recording_logs_every_level_error_at_every_step(tmp_path: Path) -> None:
+    path = tmp_path / "strict.rrd"
+    recorder = Recorder(file_recording(path), chunk_steps=64)
+    result = run_scenario(load_scenario("balance_perturbation"), "strict", observers=[recorder],
+                          duration=0.5)
+    verify(path)
+    entities = read_back(path)
+    names = list(result.metrics["hierarchy"]["levels"])
+    assert {level_entity(name) for name in names} == {
+        entity for entity in entities if entity.startswith("/plots/levels/")}
+    for k, name in enumerate(names):
+        np.testing.assert_array_equal(series(entities[level_entity(name)]),
+                                      [sample.levels[k].error for sample in result.samples])
+
+
+def test_a_soft_recording_has_no_level_errors(recorded: tuple[Path, RunResult]) -> None:
+    assert not any(entity.startswith("/plots/levels") for entity in read_back(recorded[0]))
 
 
 def test_file_appears_only_when_complete(tmp_path: Path) -> None:

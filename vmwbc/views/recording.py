@@ -5,7 +5,7 @@ A :class:`Recorder` is a :class:`~vmwbc.runs.runner.RunObserver` that writes a r
 (:func:`spawned_recording`) or a served web viewer (:func:`served_recording`); a saved file is
 shown in a notebook by :mod:`vmwbc.views.notebook`. Each recording carries a :func:`blueprint`: the
 3D view beside the time series of Fig. 3(c) (weights, errors, distance to goal, the left arm's
-joints against their limits, the CoP).
+joints against their limits, the CoP), and, for a strict run, each level's error.
 
 What is logged where (entity paths)::
 
@@ -28,6 +28,9 @@ What is logged where (entity paths)::
     /plots/joints/{joint}[/lower|/upper]   the left arm's joints and their limits, rad, per step
     /plots/cop/{measured,commanded}/{x,y}  the CoP, m, per step
     /plots/qp/solve_time_ms, /plots/qp/status   solve time and 1 = solved / 0 = fallback
+    /plots/levels/{level}                  a strict run's level errors (NaN where a step failed
+                                           above the level), per step; {level} is the level's
+                                           name with _ for spaces (posture_and_regularisation)
     /events                                TextLog: task deactivated, QP fallback, fall, end
 
 The URDF's links are named transform frames (``root_link``, ``l_upper_arm``…); the base pose
@@ -59,6 +62,7 @@ and keeps the failure in :attr:`Recorder.error`: a recording that fails never st
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import sys
@@ -83,6 +87,7 @@ from vmwbc.runs.control_loop import ControlStep
 from vmwbc.runs.monitor import StepSample
 from vmwbc.runs.runner import WEIGHTINGS, RunEvent, RunResult, RunSetup, run_scenario
 from vmwbc.runs.scenario import Scenario
+from vmwbc.wbc.cascade import StrictWholeBodyQP
 from vmwbc.wbc.tasks import HandPositionTask
 
 AXES = ("x", "y", "z")
@@ -272,12 +277,19 @@ def close_recording(stream: rr.RecordingStream) -> Path | None:
     return Path(pending.close())
 
 
-def blueprint(hand_names: Sequence[str], joint_names: Sequence[str]) -> rrb.Blueprint:
+def level_entity(name: str) -> str:
+    """The entity path of a level's error series: its name, a word character run at a time."""
+    return "/plots/levels/" + "_".join(re.findall(r"\w+", name))
+
+
+def blueprint(hand_names: Sequence[str], joint_names: Sequence[str],
+              level_names: Sequence[str] = ()) -> rrb.Blueprint:
     """The layout of Fig. 3(c): the 3D scene beside the task and balance time series.
 
     Args:
         hand_names: the hand tasks plotted (``left_hand``, ``right_hand``).
         joint_names: the joints plotted against their limits (:data:`LEFT_ARM_JOINTS`).
+        level_names: a strict run's levels, highest first: a "Level errors" view is added.
     """
     def series(name: str, origin: str, contents: Sequence[str] | None = None,
                ) -> rrb.TimeSeriesView:
@@ -297,10 +309,12 @@ def blueprint(hand_names: Sequence[str], joint_names: Sequence[str]) -> rrb.Blue
         name="Tasks")
     joints = rrb.Grid(*[series(f"{joint} (rad)", f"/plots/joints/{joint}")
                         for joint in joint_names], name="Left arm DoF")
+    levels = ([series("Level errors", "/plots/levels",
+                      [level_entity(name) for name in level_names])] if level_names else [])
     balance = rrb.Horizontal(series("CoP (m)", "/plots/cop"),
                              series("QP solve time (ms)", "/plots/qp/solve_time_ms"),
                              series("QP solved (1) or fallback (0)", "/plots/qp/status"),
-                             name="Balance and QP")
+                             *levels, name="Balance and QP")
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(scene, rrb.TextLogView(name="Events", origin="/events"),
@@ -408,15 +422,18 @@ class Recorder:
         self._buffers: dict[str, np.ndarray] = {}
         self._rows = 0
         self._last_event_t = 0.0
+        self._levels: list[str] = []
 
     # ---- the RunObserver protocol ----------------------------------------------------------
 
     def start(self, setup: RunSetup) -> None:
         """Log the static scene, the robot and the tasks' geometry, and send the blueprint."""
         self._setup = setup
+        if isinstance(setup.controller, StrictWholeBodyQP):
+            self._levels = [level.name for level in setup.controller.hierarchy.levels]
         stream = self.stream
         stream.send_blueprint(blueprint([task.name for task in setup.hand_tasks],
-                                        LEFT_ARM_JOINTS))
+                                        LEFT_ARM_JOINTS, self._levels))
         self._log_robot(setup)
         self._log_world(setup)
         for k, task in enumerate(setup.hand_tasks):
@@ -442,6 +459,8 @@ class Recorder:
             sole_contact_arrows(step))
         buffers["qp/solve_time_ms"][row] = sample.solve_time_s * 1e3
         buffers["qp/status"][row] = float(sample.qp_success)
+        if self._levels:
+            buffers["levels"][row] = [level.error for level in sample.levels]
         self._rows += 1
         self.steps += 1
         if self._rows == self.chunk_steps:
@@ -546,6 +565,9 @@ class Recorder:
                     names=f"{which} {axis}", colors=color), static=True)
         log("/plots/qp/solve_time_ms", rr.SeriesLines(names="solve time"), static=True)
         log("/plots/qp/status", rr.SeriesPoints(names="solved (1) / fallback (0)"), static=True)
+        for k, name in enumerate(self._levels):
+            log(level_entity(name), rr.SeriesLines(names=name, colors=HAND_COLORS[
+                k % len(HAND_COLORS)]), static=True)
 
     # ---- per-step columns -------------------------------------------------------------------
 
@@ -556,6 +578,8 @@ class Recorder:
             "step": (), "t": (), "q": (setup.robot.nq,), "cop/measured": (2,),
             "cop/commanded": (2,), "contacts/origins": (2, 3), "contacts/vectors": (2, 3),
             "qp/solve_time_ms": (), "qp/status": ()}
+        if self._levels:
+            shapes["levels"] = (len(self._levels),)
         for task in setup.hand_tasks:
             shapes |= {f"{task.name}/position": (3,), f"{task.name}/reference": (3,),
                        f"{task.name}/weights": (3,), f"{task.name}/error": (3,),
@@ -628,6 +652,8 @@ class Recorder:
 
         send("/plots/qp/solve_time_ms", times, rr.Scalars.columns(scalars=b["qp/solve_time_ms"]))
         send("/plots/qp/status", times, rr.Scalars.columns(scalars=b["qp/status"]))
+        for k, name in enumerate(self._levels):
+            send(level_entity(name), times, rr.Scalars.columns(scalars=b["levels"][:, k]))
 
 
 def recorded_runs(scenario: Scenario, folder: Path) -> dict[str, RunResult]:
