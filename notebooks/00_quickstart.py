@@ -197,19 +197,22 @@ print(results_table([result.metrics], claims))
 
 # %% [markdown]
 # `vmwbc reproduce` does the whole job: the four scenarios (the three of §III and the balance
-# perturbation with hard CoP limits), each run static and variable (eight runs),
-# and writes into `results/` (git-ignored; `--out DIR` to change):
+# perturbation with hard CoP limits), each run static, variable and, beyond the paper, with
+# strict priorities (twelve runs), and writes into `results/` (git-ignored; `--out DIR` to
+# change):
 #
-# - `SCENARIO_WEIGHTS.json` and `SCENARIO_WEIGHTS.rrd`: each run's metrics and recording;
+# - `SCENARIO_WEIGHTS.json` and `SCENARIO_WEIGHTS.rrd` (WEIGHTS static, variable or strict):
+#   each run's metrics and recording;
 # - `SCENARIO.png`: each scenario's figure in the layout of Figs. 3(c)–5(c);
 # - `fig1_variance_and_weights.png`: Fig. 1;
-# - `results.md`: the claims table, each claim marked holds or **no**, and the runs' table.
+# - `results.md`: the claims table, each claim marked holds or **no**, the runs' table, and
+#   what the strict runs measured.
 #
 # ```bash
 # vmwbc reproduce        # in a clone: python3 bootstrap.py reproduce
 # ```
 #
-# The table it writes is the same call as above, on all eight runs:
+# The table it writes is the same call as above, on all twelve runs:
 # `results_table(runs, check_claims(runs))`. Here it is for one scenario, built from a static run
 # beside the variable one above:
 

@@ -1,5 +1,6 @@
-"""`vmwbc reproduce`: the six runs of §IV (and the hard-CoP-limit variant), their recordings,
-figures and claims table; each claim of §IV is asserted, and the README shows the table."""
+"""`vmwbc reproduce`: the six runs of §IV (and the hard-CoP-limit variant), a strict run of each
+scenario beside them, their recordings, figures and tables; each claim of §IV is asserted, the
+strict runs' table is what their metrics say, and the README shows the tables."""
 
 import json
 import subprocess
@@ -8,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from vmwbc.runs.claims import CLAIMS
+from vmwbc.runs.claims import CLAIMS, balanced, reached
+from vmwbc.runs.runner import ALL_WEIGHTINGS
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.studies.reproduce import REPRODUCED, reproduce
 
@@ -40,7 +42,9 @@ def reproduction(tmp_path_factory):
 
 def test_every_run_writes_its_metrics_with_the_issue_keys(reproduction):
     out, report = reproduction
-    assert len(report["runs"]) == 2 * len(REPRODUCED)
+    assert len(report["runs"]) == len(ALL_WEIGHTINGS) * len(REPRODUCED)
+    assert {(run["scenario"], run["weights"]) for run in report["runs"]} == {
+        (scenario, weights) for scenario in REPRODUCED for weights in ALL_WEIGHTINGS}
     for run in report["runs"]:
         saved = json.loads((out / f"{run['scenario']}_{run['weights']}.json").read_text())
         assert saved == run and KEYS <= set(run)
@@ -78,6 +82,26 @@ def test_the_figures_and_the_table_are_written(reproduction):
     for name in ("fig1_variance_and_weights", *REPRODUCED):
         assert (out / f"{name}.png").stat().st_size > 10_000
     assert (out / "results.md").read_text() == report["table"]
+
+
+def test_the_strict_table_says_what_each_strict_run_measured(reproduction):
+    _, report = reproduction
+    rows = {line.split(" | ")[0].strip("| "): line.split(" | ")
+            for line in report["table"].split("| Scenario (strict) |")[1].splitlines()[2:]}
+    strict = [run for run in report["runs"] if run["weights"] == "strict"]
+    assert sorted(rows) == sorted(REPRODUCED) == sorted(run["scenario"] for run in strict)
+    for run in strict:
+        _, status, hands, balance, errors, unsolved, infeasible = rows[run["scenario"]]
+        assert status.startswith(run["status"])
+        assert hands.split(", ") == ([hand.split("_")[0] for hand in run["tasks"]
+                                      if reached(run, hand)] or ["none"])
+        assert balance == ("yes" if balanced(run) else "no")
+        levels = run["hierarchy"]["levels"]
+        assert [part.split(" (")[0].rsplit(" ", 1)[0] for part in errors.split("), ")] == list(
+            levels)
+        assert unsolved == ", ".join(str(level["unsolved_steps"]) for level in levels.values())
+        assert infeasible.strip(" |") == str(run["hierarchy"]["infeasible_steps"])
+    assert not any("strict" in claim["claim"] for claim in report["claims"])
 
 
 def test_the_readme_shows_the_table_that_reproduce_writes(reproduction):

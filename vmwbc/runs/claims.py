@@ -2,7 +2,9 @@
 
 Each claim is a sentence of §IV and a test of the two runs' metrics (the JSON of
 ``vmwbc run --json``). :func:`check_claims` says which hold, and :func:`results_table` writes
-them, with the runs' figures, as the Markdown table of the README.
+them, with the runs' figures, as the Markdown table of the README. The paper makes no claim on
+strict priorities: of strict runs the table says only what they measured
+(:func:`strict_table`).
 """
 
 from __future__ import annotations
@@ -117,4 +119,33 @@ def results_table(runs: Sequence[Metrics], claims: Sequence[dict[str, object]]) 
               f"{r['balance']['max_foot_tilt_deg']:.2f} | "
               f"{'yes' if r['balance']['cop_outside_support'] else 'no'} | "
               f"{r['qp']['failures']} |" for r in runs]
+    strict = [run for run in runs if "hierarchy" in run]
+    return "\n".join(lines) + "\n" + ("\n" + strict_table(strict) if strict else "")
+
+
+def _level_errors(run: Metrics) -> str:
+    return ", ".join(f"{name} {_number(level['mean_error'])} ({_number(level['max_error'])})"
+                     for name, level in run["hierarchy"]["levels"].items())
+
+
+def _number(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.1e}"
+
+
+def strict_table(runs: Sequence[Metrics]) -> str:
+    """What strict priorities did in each strict run: the hands that reached their goals,
+    whether balance was kept (:func:`balanced`), each level's error (mean, and largest in
+    brackets, in the tasks' weighted units), the steps each level was left unsolved and those
+    whose hard constraints were infeasible."""
+    lines = ["| Scenario (strict) | Status | Hands reached | Balance kept | "
+             "Level errors, mean (max) | Unsolved steps per level | Level 0 infeasible |",
+             "|---|---|---|---|---|---|---|"]
+    for run in runs:
+        hands = ", ".join(hand.split("_")[0] for hand in run["tasks"] if reached(run, hand))
+        levels = run["hierarchy"]["levels"]
+        lines.append(
+            f"| {run['scenario']} | {run['status']} at {run['sim_time_s']:g} s | "
+            f"{hands or 'none'} | {'yes' if balanced(run) else 'no'} | {_level_errors(run)} | "
+            + ", ".join(str(level["unsolved_steps"]) for level in levels.values())
+            + f" | {run['hierarchy']['infeasible_steps']} |")
     return "\n".join(lines) + "\n"

@@ -1,12 +1,14 @@
 """``vmwbc reproduce``: the paper's results, from Fig. 1 to the three scenarios of §IV.
 
-Each scenario of §III runs with static and with variable weights. Each run's metrics are
-written as JSON and its every control step as a Rerun recording (``.rrd``); each scenario's two
-runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV, checked against
-the metrics, make a Markdown table. Runs go in parallel on the machine's cores; every output is
-written to a temporary name and moved into place, so a failed or interrupted reproduction leaves
-no half-written file. An output that cannot be written (a full disk) is named in the report's
-``failed_outputs`` and the reproduction goes on: every other output is kept.
+Each scenario of §III runs with static and with variable weights, and, beyond the paper, with strict
+priorities (static weights inside the default levels, balance ≻ hands ≻ posture). Each run's metrics
+are written as JSON and its every control step as a Rerun recording (``.rrd``); each scenario's
+three runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV, checked
+against the static and variable metrics, make a Markdown table, with each run's numbers and what the
+strict runs measured (the paper claims nothing of them). Runs go in parallel on the machine's cores;
+every output is written to a temporary name and moved into place, so a failed or interrupted
+reproduction leaves no half-written file. An output that cannot be written (a full disk) is named in
+the report's ``failed_outputs`` and the reproduction goes on: every other output is kept.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from tqdm import tqdm
 from vmwbc.files import OutputError, save_json, save_text, write_atomically
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.runs.claims import check_claims, results_table
-from vmwbc.runs.runner import WEIGHTINGS, RunResult, run_scenario
+from vmwbc.runs.runner import ALL_WEIGHTINGS, RunResult, run_scenario
 from vmwbc.runs.scenario import Scenario, load_scenario
 
 #: Fig. 1 of the paper: a 3D trajectory through 4 waypoints (positions in m, times in s).
@@ -122,11 +124,11 @@ def fig1(out: Path) -> Path:
 
 
 def save_scenario_figure(scenario: Scenario, results: dict[str, RunResult], out: Path) -> Path:
-    """The scenario's figure in the layout of Figs. 3(c)–5(c), static beside variable."""
+    """The scenario's figure in the layout of Figs. 3(c)–5(c): static, variable, strict."""
     from vmwbc.model.robot import load_robot
     from vmwbc.views.figures import scenario_figure as draw
 
-    figure = draw(scenario.title, {w: results[w].samples for w in WEIGHTINGS},
+    figure = draw(scenario.title, {w: results[w].samples for w in ALL_WEIGHTINGS},
                   scenario.goal_margin,
                   robot=load_robot() if scenario.claims == "constrained_configuration" else None,
                   cop=scenario.claims == "balance_perturbation")
@@ -142,8 +144,8 @@ def reproduce(
     jobs: int = 2,
     progress: Callable[[str], None] = print,
 ) -> dict[str, object]:
-    """Run the scenarios (:data:`REPRODUCED` by default) both ways; write the runs, figures and
-    claims table into ``out``.
+    """Run the scenarios (:data:`REPRODUCED` by default) the three ways; write the runs, figures
+    and the results' tables into ``out``.
 
     Returns:
         A dict with ``"runs"`` (each run's metrics), ``"claims"`` (each a dict with
@@ -156,12 +158,13 @@ def reproduce(
     written = keep_going(failed, fig1, out)
     if written:
         progress(f"Fig. 1: {written}")
-    work = [RunJob(scenario, weights, out, qp) for scenario in loaded for weights in WEIGHTINGS]
+    work = [RunJob(scenario, weights, out, qp) for scenario in loaded
+            for weights in ALL_WEIGHTINGS]
     done = run_jobs(work, jobs, "scenario runs", failed)
     results = {(job.scenario.name, job.weights): result
                for job, result in zip(work, done, strict=True)}
     for scenario in loaded:
-        by_weights = {w: results[scenario.name, w] for w in WEIGHTINGS}
+        by_weights = {w: results[scenario.name, w] for w in ALL_WEIGHTINGS}
         written = keep_going(failed, save_scenario_figure, scenario, by_weights, out)
         if written:
             progress(f"{scenario.title}: {written}")

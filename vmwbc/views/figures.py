@@ -70,7 +70,8 @@ def scenario_figure(
     robot: Robot | None = None,
     cop: bool = False,
 ) -> Figure:
-    """Figs. 3(c)–5(c): one column per weighting ('static', 'variable'), one row per quantity.
+    """Figs. 3(c)–5(c): one column per weighting ('static', 'variable', 'strict'), one row per
+    quantity.
 
     Rows: the hand tasks' weights per DoF (eq. 6), their errors ε per DoF, their distances to
     goal with the goal margin (a circle where a task was deactivated); with ``robot``, the
@@ -84,7 +85,8 @@ def scenario_figure(
     for column, (weights, samples) in enumerate(runs.items()):
         t = np.array([sample.t for sample in samples])
         ax_w, ax_e, ax_d = axes[:3, column]
-        ax_w.set_title(f"{weights} weights")
+        ax_w.set_title("strict priorities, static weights" if weights == "strict"
+                       else f"{weights} weights")
         for hand, style in HAND_STYLES.items():
             if hand not in samples[0].hands:
                 continue
