@@ -24,6 +24,8 @@ import pytest
 
 from vmwbc.cli import EXIT_CLUSTER_UNREACHABLE, main
 from vmwbc.errors import MAX_VARIANTS
+from vmwbc.runs.claims import CLAIMS
+from vmwbc.runs.scenario import load_scenario
 from vmwbc.studies.engine import (
     StudyInterruptedError,
     run_study,
@@ -107,6 +109,13 @@ def test_the_claim_maps_are_9_by_9_grids_over_4_cm():
     (("y = [-0.01, 0.01]", "y = [-0.01, 0.01]\n[axes.push]\nt = 1.0\nforce = 10\n"
       "duration = 0.1\naxis = \"w\""), "axes.push.axis: got 'w', expected x, y or z"),
     (("name = \"small\"", "name = "), "not valid TOML"),
+    (("duration = 0.4", "duration = 0.4\nweightings = [\"strct\"]"),
+     "weightings: got ['strct'], expected a list of distinct names among static, variable, "
+     "strict"),
+    (("duration = 0.4", "duration = 0.4\nweightings = []"), "weightings: got []"),
+    (("duration = 0.4", "duration = 0.4\nweightings = [\"strict\", \"strict\"]"),
+     "weightings: got ['strict', 'strict']"),
+    (("duration = 0.4", "duration = 0.4\nweightings = \"strict\""), "weightings: got 'strict'"),
 ])
 def test_a_bad_study_file_is_one_line_naming_file_and_key_and_exit_2(tmp_path, capsys, change,
                                                                       expected):
@@ -118,6 +127,58 @@ def test_a_bad_study_file_is_one_line_naming_file_and_key_and_exit_2(tmp_path, c
     error = capsys.readouterr().err
     assert error.count("\n") == 1 and expected in error
     assert not (tmp_path / "out").exists()
+
+
+TINY_STRICT = """\
+name = "tiny_strict"
+title = "Static, variable and strict, two goals"
+scenarios = ["balance_perturbation"]
+duration = 0.2
+weightings = ["static", "variable", "strict"]
+
+[axes.goal_offset]
+points = [[0.0, 0.0, 0.0], [0.01, 0.0, 0.0]]
+"""
+
+
+def test_a_study_runs_the_weightings_its_file_names_strict_included(tmp_path):
+    study = load_study(str(write(tmp_path, TINY_STRICT)))
+    assert study.weightings == ("static", "variable", "strict") and study.runs == 6
+    run = run_study(study, tmp_path / "out", jobs=2, progress=False)
+    assert (run.ran, run.runs) == (2, 6)
+    for result in run.results:
+        assert [r["weights"] for r in result["runs"]] == ["static", "variable", "strict"]
+        strict = result["runs"][2]
+        assert "hierarchy" in strict and all("hierarchy" not in r for r in result["runs"][:2])
+        assert list(strict["hierarchy"]["levels"]) == ["balance", "hands",
+                                                       "posture and regularisation"]
+        # The claims compare the static and the variable run, as without the strict one.
+        assert {c["claim"] for c in result["claims"]} == {
+            c.text for c in CLAIMS if c.scenario == "balance_perturbation"}
+
+
+def test_the_weightings_enter_a_variant_s_key_only_when_not_the_default(tmp_path):
+    keys = {}
+    for name, line in (("default", ""), ("explicit", 'weightings = ["static", "variable"]\n'),
+                       ("strict", 'weightings = ["static", "variable", "strict"]\n'),
+                       ("alone", 'weightings = ["strict"]\n')):
+        text = TINY_STRICT.replace('weightings = ["static", "variable", "strict"]\n', line)
+        study = load_study(str(write(tmp_path, text, f"{name}.toml")))
+        keys[name] = [variant.key for variant in study.variants]
+    assert keys["default"] == keys["explicit"]  # the stored studies' keys are kept
+    assert len({tuple(k) for k in keys.values()}) == 3
+
+
+def test_a_strict_study_on_a_bad_hierarchy_is_refused_at_load(tmp_path):
+    scenario = tmp_path / "bad.toml"
+    scenario.write_text(Path(str(load_scenario("balance_perturbation").path)).read_text()
+                        + '\n[[hierarchy]]\nname = "all"\ntasks = ["cop"]\n')
+    text = TINY_STRICT.replace('scenarios = ["balance_perturbation"]', 'scenarios = ["bad.toml"]')
+    with pytest.raises(StudyError) as raised:
+        load_study(str(write(tmp_path, text)))
+    message = str(raised.value)
+    assert "scenarios: got 'bad.toml', expected a scenario that loads" in message
+    assert "task 'right_hand' is in no level" in message and "\n" not in message
 
 
 def test_a_bad_cluster_address_or_no_dask_is_one_line_and_exit_2(tmp_path, capsys, monkeypatch):

@@ -253,7 +253,8 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
 
 
 def study(args: argparse.Namespace) -> int:
-    """Run a study file's variants, both weightings each, and print where the claims hold."""
+    """Run a study file's variants, each with the study's weightings, and print where the claims
+    hold."""
     target = writable_file(Path(args.json), "--json") if args.json else None
     figure = writable_file(Path(args.figure), "--figure") if args.figure else None
     return run_one_study(args.file, Path(args.out), args, target, figure)
@@ -386,7 +387,8 @@ def build_parser() -> argparse.ArgumentParser:
                               "(repeatable)")
     add_qp_argument(command)
     command.set_defaults(handler=run)
-    command = commands.add_parser("study", help="run a study file: variants × both weightings")
+    command = commands.add_parser("study", help="run a study file: variants × weightings "
+                                  "(static and variable, or the file's)")
     command.add_argument("file", help="a name in data/studies/ or a path to a study TOML file")
     command.add_argument("--out", required=True,
                          help="output folder: one JSON per finished variant (a study resumes)")

@@ -1,7 +1,8 @@
 """``vmwbc study``: run a study's variants on a local process pool or a Dask cluster, resumably.
 
-Each variant (:mod:`vmwbc.studies.study`) is one task: its static and its variable run and the
-claims checked on the pair. The process that runs the study collects the results as they finish
+Each variant (:mod:`vmwbc.studies.study`) is one task: a run per weighting of its study (static
+and variable by default, strict if asked) and the claims checked on the static and variable
+pair. The process that runs the study collects the results as they finish
 and writes each one to ``OUT/variants/NNNN.json`` at once (atomically, :mod:`vmwbc.files`), so
 that whatever stops the study (Ctrl-C, a killed process, a lost worker) leaves every finished
 variant on disk; run the same command again and it goes on with the missing ones only.
@@ -34,7 +35,7 @@ from tqdm import tqdm
 from vmwbc.errors import VmwbcInputError
 from vmwbc.files import save_json
 from vmwbc.runs.claims import check_claims
-from vmwbc.runs.runner import WEIGHTINGS, run_scenario
+from vmwbc.runs.runner import run_scenario
 from vmwbc.studies.study import Study, Variant
 
 #: The fields that measure the machine rather than the run: left out when results are compared.
@@ -45,10 +46,11 @@ Submit = Callable[[Callable[[Variant], dict[str, Any]], Variant], Future]
 
 
 def run_variant(variant: Variant) -> dict[str, Any]:
-    """Run ``variant`` with both weightings; its runs' metrics and the claims on the pair."""
+    """Run ``variant`` with each of its weightings; its runs' metrics and the claims on the
+    static and variable pair (none without it)."""
     runs = [run_scenario(variant.scenario, weights, duration=variant.duration,
                          control_rate=variant.control_rate, pushes=variant.pushes).metrics
-            for weights in WEIGHTINGS]
+            for weights in variant.weightings]
     if any(run["status"] == "interrupted" for run in runs):
         raise KeyboardInterrupt  # Ctrl-C reached the worker too: a cut run is not a result
     return {"index": variant.index, "key": variant.key, "variant": variant.values,
@@ -138,17 +140,19 @@ class StudyInterruptedError(RuntimeError):
 
 @dataclass(frozen=True)
 class StudyRun:
-    """What a call of :func:`run_study` did: the results, and how many runs it made, how fast."""
+    """What a call of :func:`run_study` did: the results, how many variants it ran and found
+    stored, and how many runs it made (one per variant and weighting), how fast."""
 
     results: list[dict[str, Any]]
     ran: int
     reused: int
     wall_time_s: float
+    runs: int
 
     @property
     def runs_per_minute(self) -> float:
-        """The runs this call made (two per variant run) per minute of its wall time."""
-        return 2 * self.ran * 60.0 / self.wall_time_s if self.ran else 0.0
+        """The runs this call made per minute of its wall time."""
+        return self.runs * 60.0 / self.wall_time_s if self.ran else 0.0
 
 
 def run_study(study: Study, out: Path, jobs: int = 2, cluster: str | None = None,
@@ -184,7 +188,7 @@ def run_study(study: Study, out: Path, jobs: int = 2, cluster: str | None = None
                 f"a worker process died; {saved} of {len(study.variants)} variants are saved in "
                 f"{out / 'variants'}: run the same command again to go on") from None
     return StudyRun([results[v.index] for v in study.variants], len(todo), reused,
-                    time.perf_counter() - start)
+                    time.perf_counter() - start, sum(len(v.weightings) for v in todo))
 
 
 def collate(study: Study, results: list[dict[str, Any]]) -> dict[str, Any]:

@@ -7,6 +7,7 @@ names, or paths relative to the study file) and the axes to vary::
     title = "Balance perturbation, goal moved over ±4 cm in x–y"
     scenarios = ["balance_perturbation"]
     duration = 3.1                 # optional: simulated seconds of every run
+    weightings = ["static", "variable", "strict"]   # optional: static and variable by default
 
     [axes.goal_offset]             # every hand's goal moved, m: a grid of x, y, z values ...
     x = { from = -0.04, to = 0.04, step = 0.01 }
@@ -27,9 +28,11 @@ names, or paths relative to the study file) and the axes to vary::
     force = { from = -120, to = 120, step = 10 }
 
 Every number axis is a list or a ``{from, to, step}`` range, and every key is optional. Each
-variant runs with static and with variable weights, and the claims of the paper's scenario that
-its base scenario is judged by are checked on the pair (:mod:`vmwbc.runs.claims`). Bad values
-are reported as ``file: key: got …, expected …`` before anything runs.
+variant runs with each of the ``weightings`` (static and variable weights by default; ``strict``
+adds a run with strict priorities, :mod:`vmwbc.runs.runner`), and the claims of the paper's
+scenario that its base scenario is judged by are checked on the static and variable pair
+(:mod:`vmwbc.runs.claims`), when both are run. Bad values are reported as
+``file: key: got …, expected …`` before anything runs.
 """
 
 from __future__ import annotations
@@ -46,6 +49,7 @@ import numpy as np
 
 from vmwbc.errors import MAX_DURATION_S, MAX_VARIANTS, VARIANTS_REASON, VmwbcInputError
 from vmwbc.package_data import names
+from vmwbc.runs.runner import ALL_WEIGHTINGS, WEIGHTINGS, strict_hierarchy
 from vmwbc.runs.scenario import (
     CheckedTable,
     Scenario,
@@ -109,7 +113,8 @@ class Variant:
     """One cell of a study: the axis values, the scenario they give, how it is run.
 
     ``key`` fingerprints everything the runs depend on (the values, the base scenario file's
-    text, the duration): a stored result is reused only under the same key.
+    text, the duration, the weightings when not the default two): a stored result is reused only
+    under the same key.
     """
 
     index: int
@@ -119,22 +124,24 @@ class Variant:
     control_rate: float | None
     pushes: tuple[Push, ...]
     key: str
+    weightings: tuple[str, ...] = WEIGHTINGS
 
 
 @dataclass(frozen=True)
 class Study:
-    """A study file, read and checked: its name, title and variants."""
+    """A study file, read and checked: its name, title, weightings and variants."""
 
     name: str
     title: str
     path: Path
     duration: float | None
     variants: tuple[Variant, ...]
+    weightings: tuple[str, ...] = WEIGHTINGS
 
     @property
     def runs(self) -> int:
-        """Two runs per variant, static and variable."""
-        return 2 * len(self.variants)
+        """One run per variant and weighting."""
+        return len(self.weightings) * len(self.variants)
 
 
 def known_studies() -> list[str]:
@@ -153,12 +160,24 @@ def load_study(name_or_path: str) -> Study:
     duration = top.number("duration", 0.0, strict=True) if "duration" in top else None
     if duration is not None and duration > MAX_DURATION_S:
         top.fail("duration", repr(duration), f"at most {MAX_DURATION_S:g} s")
+    weightings = _weightings(top) if "weightings" in top else WEIGHTINGS
     axes = _axes(top.table("axes")) if "axes" in top else {}
     top.done()
     cells = top.product("axes", {"scenarios": scenarios, **axes})
-    variants = tuple(_variant(i, scenario, text, dict(zip(axes, values, strict=True)), duration)
+    variants = tuple(_variant(i, scenario, text, dict(zip(axes, values, strict=True)), duration,
+                              weightings)
                      for i, ((scenario, text), *values) in enumerate(cells))
-    return Study(name, title, path, duration, variants)
+    return Study(name, title, path, duration, variants, weightings)
+
+
+def _weightings(top: StudyTable) -> tuple[str, ...]:
+    """The ``weightings`` each variant runs with: a non-empty list of distinct names."""
+    listed = top.get("weightings")
+    if (not isinstance(listed, list) or not listed or len(set(map(str, listed))) < len(listed)
+            or not all(isinstance(w, str) and w in ALL_WEIGHTINGS for w in listed)):
+        top.fail("weightings", repr(listed),
+                 f"a list of distinct names among {', '.join(ALL_WEIGHTINGS)}")
+    return tuple(listed)
 
 
 def _scenarios(top: StudyTable, path: Path) -> list[tuple[Scenario, str]]:
@@ -171,6 +190,7 @@ def _scenarios(top: StudyTable, path: Path) -> list[tuple[Scenario, str]]:
         beside = path.parent / entry
         try:
             scenario = load_scenario(str(beside) if entry.endswith(".toml") else entry)
+            strict_hierarchy(scenario)
         except VmwbcInputError as error:
             top.fail("scenarios", repr(entry), f"a scenario that loads ({error})")
         loaded.append((scenario, scenario.path.read_text(encoding="utf-8")))
@@ -232,7 +252,7 @@ def _pushes(table: StudyTable) -> list[dict[str, Any]]:
 
 
 def _variant(index: int, base: Scenario, text: str, values: dict[str, Any],
-             duration: float | None) -> Variant:
+             duration: float | None, weightings: tuple[str, ...] = WEIGHTINGS) -> Variant:
     """The scenario that ``values`` make of ``base``, and how it is run."""
     scenario = base
     if "goal_offset" in values:
@@ -247,6 +267,8 @@ def _variant(index: int, base: Scenario, text: str, values: dict[str, Any],
         scenario = scenario.with_hands(kp=kp, kd=kd)
     pushes = (Push(**values["push"]),) if "push" in values else ()
     described = {"scenario": base.name, **values}
-    fingerprint = json.dumps([described, text, duration], sort_keys=True)
+    # The default weightings stay out of the fingerprint: the stored studies' keys predate them.
+    chosen = [list(weightings)] if weightings != WEIGHTINGS else []
+    fingerprint = json.dumps([described, text, duration, *chosen], sort_keys=True)
     return Variant(index, described, scenario, duration, values.get("control_rate"), pushes,
-                   hashlib.sha256(fingerprint.encode()).hexdigest()[:16])
+                   hashlib.sha256(fingerprint.encode()).hexdigest()[:16], weightings)
