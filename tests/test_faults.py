@@ -146,8 +146,10 @@ def test_reproduce_names_the_outputs_that_failed_and_keeps_the_others(tmp_path, 
         "the incomplete file was removed"]
     kept = {p.name for p in out.iterdir() if p.is_file()}
     assert kept == {"workspace_violation_static.json", "workspace_violation_variable.json",
-                    "workspace_violation_variable.rrd", "workspace_violation.png", "results.md"}
+                    "workspace_violation_variable.rrd", "workspace_violation_strict.json",
+                    "workspace_violation_strict.rrd", "workspace_violation.png", "results.md"}
     verify(out / "workspace_violation_variable.rrd")
+    verify(out / "workspace_violation_strict.rrd")
 
 
 def test_the_exit_codes_are_in_the_help():
