@@ -189,6 +189,8 @@ def test_soft_runs_of_a_scenario_with_a_hierarchy_are_as_without_it(tmp_path):
     ('[[hierarchy]]\nname = "a"\ntask = ["cop"]\n', "hierarchy[0].tasks: missing"),
     ('[[hierarchy]]\nname = "a"\ntasks = ["cop"]\nweight = 2\n', "hierarchy[0].weight: got an "
      "unknown key"),
+    ('[[hierarchy]]\nname = "a"\ntasks = ["cop"]\n[[hierarchy]]\nname = "a"\ntasks = ["posture"]\n',
+     "hierarchy[1].name: got 'a', expected a name no other level has"),
 ])
 def test_a_badly_formed_hierarchy_is_one_line_at_load(tmp_path, extra, expected):
     with pytest.raises(ScenarioError) as error:

@@ -272,8 +272,8 @@ def _parse(top: CheckedTable, path: Path) -> Scenario:
 
 
 def _hierarchy(top: CheckedTable) -> tuple[tuple[str, tuple[str, ...]], ...]:
-    """The ``[[hierarchy]]`` levels: a non-empty list of tables, each a name and a non-empty list
-    of task names."""
+    """The ``[[hierarchy]]`` levels: a non-empty list of tables, each a name of its own and a
+    non-empty list of task names."""
     listed = top.get("hierarchy")
     if not isinstance(listed, list) or not listed:
         top.fail("hierarchy", repr(listed), "[[hierarchy]] tables, each with a name and tasks")
@@ -285,6 +285,8 @@ def _hierarchy(top: CheckedTable) -> tuple[tuple[str, tuple[str, ...]], ...]:
         if (not isinstance(tasks, list) or not tasks
                 or not all(isinstance(task, str) for task in tasks)):
             level.fail("tasks", repr(tasks), "a non-empty list of task names")
+        if name in dict(levels):
+            level.fail("name", repr(name), "a name no other level has")
         level.done()
         levels.append((name, tuple(tasks)))
     return tuple(levels)
