@@ -309,7 +309,7 @@ def test_the_default_hierarchy_places_each_task_by_its_kind():
     run_scenario(load_scenario("constrained_configuration"), "static", observers=[Keep()],
                  duration=0.01)
     levels = default_hierarchy(setup["tasks"]).levels
-    assert [level.name for level in levels] == ["balance", "hands", "posture and regularisation"]
+    assert [level.name for level in levels] == ["balance", "hands and posture"]
     assert set(levels[0].tasks) == {"cop", "waist_height", "upright_chest", "upright_waist"}
-    assert set(levels[1].tasks) == {"left_hand", "right_hand"}
-    assert levels[2].tasks == ("posture",)
+    # The posture with the hands, not below them: docs/conventions.md, strict priorities.
+    assert set(levels[1].tasks) == {"left_hand", "right_hand", "posture"}

@@ -79,8 +79,8 @@ def test_a_strict_run_measures_every_level(strict_run):
     assert metrics["weights"] == "strict" and metrics["status"] in ("completed", "fell")
     levels = metrics["hierarchy"]["levels"]
     hands = [hand for hand in ("left_hand", "right_hand") if hand in metrics["tasks"]]
-    assert levels["hands"]["tasks"] == hands
-    assert list(levels) == ["balance", "hands", "posture and regularisation"]
+    assert levels["hands and posture"]["tasks"] == [*hands, "posture"]
+    assert list(levels) == ["balance", "hands and posture"]
     infeasible = sum(not sample.feasible for sample in run.samples)
     assert metrics["hierarchy"]["infeasible_steps"] == infeasible <= metrics["qp"]["failures"]
     first = [event.text for event in run.events if "level 0" in event.text]
@@ -111,6 +111,61 @@ def test_the_first_level_is_no_worse_than_under_the_weights(strict_run):
     for state in checked:
         assert state["soft_success"]
         assert state["strict"] <= state["soft"] + LEXICOGRAPHIC_TOLERANCE
+
+
+#: The posture in a level of its own below the hand: the default levels before they held the
+#: posture with the hands (docs/conventions.md: strict priorities).
+POSTURE_LAST = '''
+[[hierarchy]]
+name = "balance"
+tasks = ["cop", "waist_height"]
+
+[[hierarchy]]
+name = "hands"
+tasks = ["right_hand"]
+
+[[hierarchy]]
+name = "posture"
+tasks = ["posture"]
+'''
+#: The largest joint acceleration a standing strict run may ask, rad/s². Over the first 2.6 s of
+#: the balance perturbation, eq. 4 (static weights) peaks at 14 rad/s² and the default levels at
+#: 16; with the posture below the hand, the hand's level asks up to 1251 (the wrists, the neck,
+#: the torso). 100 is ~6× above the one and ~12× below the other.
+MAX_JOINT_ACCELERATION = 100.0
+
+
+class PeakAcceleration:
+    """A run observer: the largest joint acceleration the controller asked, rad/s²."""
+
+    peak = 0.0
+
+    def start(self, setup):
+        self.na = setup.robot.na
+
+    def step(self, sample, step):
+        if step.solution.success:
+            self.peak = max(self.peak, float(np.max(np.abs(step.solution.qdd[-self.na:]))))
+
+    def event(self, event):
+        pass
+
+    def finish(self, metrics):
+        pass
+
+
+@pytest.mark.parametrize("plan, stands", [("", True), (POSTURE_LAST, False)],
+                         ids=["default levels", "posture last"])
+def test_the_posture_must_share_the_hands_level(tmp_path, plan, stands):
+    """The balance perturbation's sweep, strictly: with the posture below the hand (the old
+    default), the hand's level has only T₀ (1e-7 on q̈) to bound its least-squares optimum as
+    the arm stretches out, asks joint accelerations of ~1000 rad/s², and the robot falls at
+    2.48 s; with the posture in the hand's level it stands, its accelerations those of eq. 4."""
+    peak = PeakAcceleration()
+    run = run_scenario(load_scenario(str(scenario_file(tmp_path, plan))), "strict",
+                       observers=[peak], duration=2.6)
+    assert (run.metrics["status"] == "completed") == stands
+    assert (peak.peak <= MAX_JOINT_ACCELERATION) == stands, peak.peak
 
 
 #: A hierarchy that puts the hand above balance: the reverse of the default's first two levels.
@@ -149,9 +204,9 @@ def test_strict_weights_on_the_command_line(capsys, tmp_path):
                  "--json", str(target)]) == 0
     metrics = json.loads(target.read_text())
     assert metrics["weights"] == "strict" and metrics["status"] == "completed"
-    assert list(metrics["hierarchy"]["levels"]) == ["balance", "hands",
-                                                    "posture and regularisation"]
-    assert metrics["hierarchy"]["levels"]["hands"]["tasks"] == ["right_hand"]
+    assert list(metrics["hierarchy"]["levels"]) == ["balance", "hands and posture"]
+    assert metrics["hierarchy"]["levels"]["hands and posture"]["tasks"] == ["right_hand",
+                                                                           "posture"]
 
 
 def test_a_misspelt_weighting_is_one_line_and_exit_2(capsys):

@@ -150,8 +150,7 @@ def test_a_study_runs_the_weightings_its_file_names_strict_included(tmp_path):
         assert [r["weights"] for r in result["runs"]] == ["static", "variable", "strict"]
         strict = result["runs"][2]
         assert "hierarchy" in strict and all("hierarchy" not in r for r in result["runs"][:2])
-        assert list(strict["hierarchy"]["levels"]) == ["balance", "hands",
-                                                       "posture and regularisation"]
+        assert list(strict["hierarchy"]["levels"]) == ["balance", "hands and posture"]
         # The claims compare the static and the variable run, as without the strict one.
         assert {c["claim"] for c in result["claims"]} == {
             c.text for c in CLAIMS if c.scenario == "balance_perturbation"}

@@ -373,8 +373,8 @@ def build_parser() -> argparse.ArgumentParser:
     command.add_argument("scenario", help="a name in data/scenarios/ or a path to a TOML file")
     command.add_argument("--weights", required=True,
                          help="static, variable, or strict (static weights in the levels of "
-                              "the scenario's [[hierarchy]], by default balance ≻ hands ≻ "
-                              "posture)")
+                              "the scenario's [[hierarchy]], by default balance ≻ hands "
+                              "and posture)")
     command.add_argument("--json", help="also write the run's metrics to this JSON file")
     command.add_argument("--duration", type=float, help="simulated seconds (default: the "
                          "longest trajectory plus the scenario's extra_time)")

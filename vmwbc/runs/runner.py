@@ -6,7 +6,7 @@ trajectory's GP variance, *static* is the same map with the variance forced to z
 balance, controller) is the scenario's. *strict* (beyond the paper) keeps the static weights and
 solves the tasks in strict levels instead of eq. 4's one weighted sum
 (:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`): the scenario's ``[[hierarchy]]``, or balance ≻
-hands ≻ posture (docs/conventions.md: strict priorities).
+hands and posture (docs/conventions.md: strict priorities).
 
 A run lasts the longest trajectory plus the scenario's ``extra_time``; it stops early when the
 robot falls (status ``fell``) or on Ctrl-C (status ``interrupted``), and its metrics and its

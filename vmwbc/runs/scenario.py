@@ -20,7 +20,7 @@ each a name and the tasks it holds (docs/conventions.md: strict priorities)::
     name = "posture"
     tasks = ["posture"]
 
-Without it, strict runs use the default, balance ≻ hands ≻ posture. The file is checked here for
+Without it, strict runs use the default, balance ≻ hands and posture. The file is checked here for
 its form; that the names are the scenario's tasks (or the constraints a level may hold), each in
 one level, is checked by :func:`vmwbc.runs.runner.strict_hierarchy` before a run starts.
 """

@@ -1,14 +1,15 @@
 """``vmwbc reproduce``: the paper's results, from Fig. 1 to the three scenarios of §IV.
 
 Each scenario of §III runs with static and with variable weights, and, beyond the paper, with strict
-priorities (static weights inside the default levels, balance ≻ hands ≻ posture). Each run's metrics
-are written as JSON and its every control step as a Rerun recording (``.rrd``); each scenario's
-three runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV, checked
-against the static and variable metrics, make a Markdown table, with each run's numbers and what the
-strict runs measured (the paper claims nothing of them). Runs go in parallel on the machine's cores;
-every output is written to a temporary name and moved into place, so a failed or interrupted
-reproduction leaves no half-written file. An output that cannot be written (a full disk) is named in
-the report's ``failed_outputs`` and the reproduction goes on: every other output is kept.
+priorities (static weights inside the default levels, balance ≻ hands and posture). Each run's
+metrics are written as JSON and its every control step as a Rerun recording (``.rrd``); each
+scenario's three runs are drawn as a figure in the layout of Figs. 3(c)–5(c); the claims of §IV,
+checked against the static and variable metrics, make a Markdown table, with each run's numbers and
+what the strict runs measured (the paper claims nothing of them). Runs go in parallel on the
+machine's cores; every output is written to a temporary name and moved into place, so a failed or
+interrupted reproduction leaves no half-written file. An output that cannot be written (a full disk)
+is named in the report's ``failed_outputs`` and the reproduction goes on: every other output is
+kept.
 """
 
 from __future__ import annotations

@@ -197,7 +197,7 @@ class StrictWholeBodyQP(WholeBodyQP):
         robot, tasks, settings, soles: as for :class:`~vmwbc.wbc.controller.WholeBodyQP`;
             ``settings.qp`` chooses the path, 'dense' (:mod:`vmwbc.wbc.dense_hierarchy`) or
             'cvxpy' (:class:`CascadeQP`).
-        hierarchy: the levels; by default balance ≻ hands ≻ posture
+        hierarchy: the levels; by default balance ≻ hands and posture
             (:func:`~vmwbc.wbc.hierarchy.default_hierarchy`).
 
     As :class:`~vmwbc.wbc.controller.WholeBodyQP`, :meth:`solve` never raises: when the hard

@@ -5,7 +5,14 @@ level keeps them. Below it, each :class:`Level` names the tasks it holds; the we
 stay as they are inside it, so one level holding every task is eq. 4 itself. The default is
 
 .. math::  [\text{dynamics, contacts, limits}] \succ [\text{CoP, waist height, upright}]
-           \succ [\text{hands}] \succ [\text{posture, regularisation}]
+           \succ [\text{hands, posture}]
+
+The posture shares the hands' level, with its own small weight, as in eq. 4: there it is what
+bounds the hands' least-squares optimum along the directions a hand barely moves (an arm
+stretched towards a goal out of reach, its shoulder at a limit: the wrists, the neck, the torso's
+yaw). Strictly below the hands it cannot, and :math:`T_0` (:math:`10^{-7}` on q̈, against a
+hand's 0.1) is too small to: the hands' level then asked up to ~1000 rad/s² of those joints and
+every scenario's strict run fell (docs/results.md: strict priorities).
 
 A level may also hold one of the inequality constraints of :data:`SOFTENABLE`: it then leaves
 level 0 and becomes that level's objective (its violation, least squares), as inequality tasks
@@ -32,8 +39,7 @@ SOFTENABLE = ("joint_limits", "sole_cop")
 #: The levels of the default hierarchy, highest first, and the tasks each holds, by type.
 DEFAULT_LEVELS = (
     ("balance", (CoPTask, WaistHeightTask, UprightTask)),
-    ("hands", (HandPositionTask,)),
-    ("posture and regularisation", (PostureTask,)),
+    ("hands and posture", (HandPositionTask, PostureTask)),
 )
 
 
@@ -78,7 +84,8 @@ class Hierarchy:
 
 
 def default_hierarchy(tasks: Sequence[object]) -> Hierarchy:
-    """Balance ≻ hands ≻ posture over ``tasks``, each placed by its type; empty levels left out."""
+    """Balance ≻ hands and posture over ``tasks``, each task placed by its type; empty levels
+    left out."""
     levels = [(name, [task.name for task in tasks if isinstance(task, types)])
               for name, types in DEFAULT_LEVELS]
     placed = {name for _, names in levels for name in names}
