@@ -194,14 +194,17 @@ class Quiet:
 class Compare(Quiet):
     """Solves every ``every``-th step's state with both strict paths."""
 
-    def __init__(self, every):
+    def __init__(self, every, hierarchy=None):
         self.every, self.n, self.checked = every, 0, []
+        self.hierarchy = hierarchy  # None: the default levels
 
     def start(self, setup):
         controller = setup.controller
-        self.fast = StrictWholeBodyQP(setup.robot, controller.tasks, controller.settings)
+        self.fast = StrictWholeBodyQP(setup.robot, controller.tasks, controller.settings,
+                                      hierarchy=self.hierarchy)
         self.reference = StrictWholeBodyQP(setup.robot, controller.tasks,
-                                           replace(controller.settings, qp="cvxpy"))
+                                           replace(controller.settings, qp="cvxpy"),
+                                           hierarchy=self.hierarchy)
 
     def step(self, sample, step):
         self.n += 1
@@ -245,8 +248,8 @@ def test_the_two_strict_paths_give_the_same_torques(run):
 class CompareBetween(Compare):
     """Solves every step's state between two instants with both strict paths."""
 
-    def __init__(self, start, stop):
-        super().__init__(1)
+    def __init__(self, start, stop, hierarchy=None):
+        super().__init__(1, hierarchy)
         self.window = (start, stop)
 
     def step(self, sample, step):
@@ -254,18 +257,36 @@ class CompareBetween(Compare):
             super().step(sample, step)
 
 
-@pytest.mark.xfail(strict=True, reason="open: where the levels above leave the posture level "
-                   "almost no room (joints at their limits, hands out of reach), one DAQP path "
-                   "or the other misses its optimum (Clarabel, a third opinion, sides with each "
-                   "in turn); docs/conventions.md: strict priorities")
-def test_the_two_strict_paths_agree_on_degenerate_levels():
-    """Every step of 5.78–5.85 s of the constrained configuration with variable weights, where
-    `vmwbc bench`'s every-step comparison found the two paths apart by up to 2 % of ‖τ‖."""
-    compare = CompareBetween(5.78, 5.85)
+#: The constrained configuration's tasks with the posture in a level of its own, below the hands.
+POSTURE_LAST = Hierarchy.of([
+    ("balance", ["cop", "waist_height", "upright_chest", "upright_waist"]),
+    ("hands", ["left_hand", "right_hand"]), ("posture", ["posture"])])
+
+
+def paths_on_degenerate_states(hierarchy):
+    """Both paths at every step of 5.78–5.85 s of the constrained configuration with variable
+    weights, where `vmwbc bench`'s every-step comparison, with the posture below the hands, found
+    them apart by up to 2 % of ‖τ‖."""
+    compare = CompareBetween(5.78, 5.85, hierarchy)
     run_scenario(load_scenario("constrained_configuration"), "variable", observers=[compare],
                  duration=5.85)
     assert len(compare.checked) > 10
-    for fast, reference in compare.checked:
+    return compare.checked
+
+
+@pytest.mark.xfail(strict=True, reason="open: where the levels above leave a posture level of "
+                   "its own almost no room (joints at their limits, hands out of reach), one DAQP "
+                   "path or the other misses its optimum (Clarabel, a third opinion, sides with "
+                   "each in turn); docs/conventions.md: strict priorities")
+def test_the_two_strict_paths_agree_on_degenerate_levels():
+    for fast, reference in paths_on_degenerate_states(POSTURE_LAST):
+        assert np.linalg.norm(fast.tau - reference.tau) <= 1e-6 * np.linalg.norm(reference.tau)
+
+
+def test_the_default_levels_leave_no_degenerate_posture_level():
+    """The same states under the default levels, the posture beside the hands: no level is left
+    almost no room, and the two paths agree."""
+    for fast, reference in paths_on_degenerate_states(None):
         assert np.linalg.norm(fast.tau - reference.tau) <= 1e-6 * np.linalg.norm(reference.tau)
 
 
