@@ -20,11 +20,16 @@ run_scenario, load_scenario``), imported when first used.
 import os
 
 #: The variable ``rerun_notebook`` reads, once, when it is first imported, to know where the
-#: notebook viewer's files come from. ``import vmwbc`` sets it (unless it is set already) to
-#: ``serve-local``: the installed files, served from localhost, nothing from the network
+#: notebook viewer's files come from. ``import vmwbc`` sets it (unless it is set already) to the
+#: installed files, nothing from the network: served by the Jupyter server that started this
+#: kernel if it says so in :data:`SERVED_VIEWER_VARIABLE`, else (``serve-local``) from localhost
 #: (see :mod:`vmwbc.views.notebook`).
 NOTEBOOK_ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
-os.environ.setdefault(NOTEBOOK_ASSET_VARIABLE, "serve-local")
+#: Set by vmwbc's Jupyter server extension (``vmwbc_jupyter``) for the kernels it starts: the
+#: address of the viewer's ``widget.js`` on that server.
+SERVED_VIEWER_VARIABLE = "VMWBC_JUPYTER_VIEWER_URL"
+os.environ.setdefault(NOTEBOOK_ASSET_VARIABLE,
+                      os.environ.get(SERVED_VIEWER_VARIABLE, "serve-local"))
 
 from vmwbc import method, model, runs, sim, studies, views, wbc  # noqa: E402
 from vmwbc.errors import VmwbcInputError as VmwbcInputError  # noqa: E402

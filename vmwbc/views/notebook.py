@@ -22,17 +22,21 @@ and the command that opens them in a browser.
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
+import json
+import os
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import ipywidgets
 import matplotlib.pyplot as plt
 import rerun.blueprint as rrb
 from IPython.display import Image, Markdown, display
 
-from vmwbc import NOTEBOOK_ASSET_VARIABLE
+from vmwbc import NOTEBOOK_ASSET_VARIABLE, SERVED_VIEWER_VARIABLE
 from vmwbc.errors import VmwbcInputError
 from vmwbc.views.snapshot import recording_figure
 
@@ -51,7 +55,22 @@ def _viewer_class() -> type:
             "rerun_notebook was imported before vmwbc, with its default: the viewer would be "
             f"loaded from {HOSTED_ASSETS}. Restart the kernel and import vmwbc first, or set "
             f"{NOTEBOOK_ASSET_VARIABLE}=serve-local before anything imports rerun_notebook")
+    if rerun_notebook.ASSET_ENV == os.environ.get(SERVED_VIEWER_VARIABLE):
+        return _served_viewer_class(rerun_notebook.Viewer, urlsplit(rerun_notebook.ASSET_ENV).path)
     return rerun_notebook.Viewer
+
+
+@functools.cache
+def _served_viewer_class(viewer: type, path: str) -> type:
+    """``viewer``, loading its widget from ``path`` on the server of the notebook's page.
+
+    The address the Jupyter server gives is its own (``http://127.0.0.1:8888/user/…``); the
+    browser may reach it under another (a JupyterHub's proxy), so the widget is imported from
+    the same path at the page's origin, by a two-line module that anywidget gets as source.
+    """
+    loader = (f"const widget = await import(new URL({json.dumps(path)}, document.baseURI));\n"
+              "export default widget.default;\n")
+    return type("ServedViewer", (viewer,), {"_esm": loader})
 
 
 def notebook_viewer(path: Path, width: int | str = "auto", height: int | str = 640,
