@@ -276,16 +276,18 @@ class OfflinePage:
     errors: list[str]
 
 
-def offline_page(browser: Browser) -> OfflinePage:
-    """A new page (in a new context) that blocks every request to another host, and keeps its
-    Rerun viewers reachable (:data:`VIEWER_HOOK`)."""
+def offline_page(browser: Browser, only: str | None = None) -> OfflinePage:
+    """A new page (in a new context) that blocks every request to another host, or with
+    ``only`` (a ``host:port``) to any other address than that one, and keeps its Rerun viewers
+    reachable (:data:`VIEWER_HOOK`)."""
     context = browser.new_context(viewport=VIEWPORT)
     blocked: list[str] = []
 
     def only_local(route: Route) -> None:
         url = route.request.url
         parsed = urlparse(url)
-        if parsed.scheme in ("data", "blob") or parsed.hostname in LOCAL_HOSTS:
+        reachable = parsed.netloc == only if only else parsed.hostname in LOCAL_HOSTS
+        if parsed.scheme in ("data", "blob") or reachable:
             route.continue_()
         else:
             blocked.append(url)
@@ -551,18 +553,24 @@ def test_lesson_00_in_jupyterlab_draws_the_run_offline(
     lab.page.context.close()
 
 
-def test_two_runs_side_by_side_in_jupyterlab(
-        browser: Browser, jupyterlab: tuple[str, Path], recordings: dict[str, Path]) -> None:
+def one_cell_notebook(path: Path, call: str) -> None:
+    """Write a notebook of one cell that imports ``Path`` and ``show_recordings``, then makes
+    ``call``."""
     import nbformat
 
-    url, folder = jupyterlab
-    runs = {title: str(recordings[title]) for title in ("static", "variable")}
     notebook = nbformat.v4.new_notebook(metadata={"kernelspec": {
         "name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}})
     notebook.cells = [nbformat.v4.new_code_cell(
-        "from pathlib import Path\nfrom vmwbc import show_recordings\n\n"
-        f"show_recordings({{title: Path(path) for title, path in {runs!r}.items()}})")]
-    nbformat.write(notebook, folder / "side_by_side.ipynb")
+        f"from pathlib import Path\nfrom vmwbc import show_recordings\n\n{call}")]
+    nbformat.write(notebook, path)
+
+
+def test_two_runs_side_by_side_in_jupyterlab(
+        browser: Browser, jupyterlab: tuple[str, Path], recordings: dict[str, Path]) -> None:
+    url, folder = jupyterlab
+    runs = {title: str(recordings[title]) for title in ("static", "variable")}
+    one_cell_notebook(folder / "side_by_side.ipynb",
+                      f"show_recordings({{title: Path(path) for title, path in {runs!r}.items()}})")
     lab = offline_page(browser)
     start = time.monotonic()
     run_all(lab, f"{url}/lab/tree/side_by_side.ipynb")
@@ -576,6 +584,47 @@ def test_two_runs_side_by_side_in_jupyterlab(
     assert_no_errors(lab, "side_by_side")
     assert pictures == 1, f"{pictures} pictures under the viewers, expected 1"
     lab.page.context.close()
+
+
+# ---- a browser on another machine than the kernel ----------------------------------------------
+
+SERVER_EXTENSION = ROOT / "jupyter-config" / "jupyter_server_config.d" / "vmwbc.json"
+"""What an installed vmwbc puts in ``etc/jupyter/`` to enable its server extension
+(``vmwbc_jupyter``); an editable install does not."""
+
+
+@pytest.mark.parametrize("served", [
+    True, pytest.param(False, marks=pytest.mark.xfail(
+        strict=True, raises=AssertionError,
+        reason="serve-local: the viewer's files are on the kernel's localhost, out of reach"))],
+    ids=["served by the Jupyter server", "serve-local"])
+def test_a_browser_that_reaches_only_the_jupyter_server_draws_the_run(
+        browser: Browser, recordings: dict[str, Path], tmp_path: Path, served: bool) -> None:
+    """A JupyterHub's student reaches one address, the hub's, which forwards to the Jupyter
+    server; ``localhost`` is the student's own computer, where nothing of the kernel's listens.
+    The page here may reach only the Jupyter server's host and port: every other request is
+    aborted, as it would fail from another machine (the kernel's own server for the viewer's
+    files, on this machine's ``localhost``, included), so what draws comes through the server.
+    With the server extension off (``serve-local``), the same check must fail."""
+    extension = json.loads(SERVER_EXTENSION.read_text())
+    extension["ServerApp"]["jpserver_extensions"]["vmwbc_jupyter"] = served
+    config = tmp_path / ".config" / "jupyter_server_config.d"
+    config.mkdir(parents=True)
+    (config / "vmwbc.json").write_text(json.dumps(extension))
+    one_cell_notebook(tmp_path / "one_run.ipynb",
+                      f"show_recordings(Path({str(recordings['variable'])!r}))")
+    name = "only_the_jupyter_server" if served else "only_the_jupyter_server_serve_local"
+    with jupyterlab_server(tmp_path) as url:
+        lab = offline_page(browser, only=urlparse(url).netloc)
+        try:
+            run_all(lab, f"{url}/lab/tree/one_run.ipynb")
+            watched = check_viewers(lab, [recordings["variable"]], FULL_SCENE, FULL_PLOTS, name)
+            wait_for_the_kernel(lab)
+            note(name, viewers=[vars(viewer) for viewer in watched],
+                 load_average=os.getloadavg(), blocked=lab.blocked, page_errors=lab.errors)
+            assert_no_errors(lab, name)
+        finally:
+            lab.page.context.close()
 
 
 # ---- nothing left running ---------------------------------------------------------------------

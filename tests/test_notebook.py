@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import os
 import subprocess
 import sys
@@ -28,8 +29,10 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, RunResult]
 
 
 def in_fresh_python(code: str, **environment: str) -> subprocess.CompletedProcess:
-    """Run ``code`` in a new interpreter, without ``RERUN_NOTEBOOK_ASSET`` unless given."""
-    base = {key: value for key, value in os.environ.items() if key != "RERUN_NOTEBOOK_ASSET"}
+    """Run ``code`` in a new interpreter, without ``RERUN_NOTEBOOK_ASSET`` nor the Jupyter
+    server's address for the viewer unless given."""
+    base = {key: value for key, value in os.environ.items()
+            if key not in ("RERUN_NOTEBOOK_ASSET", "VMWBC_JUPYTER_VIEWER_URL")}
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=300, env=base | environment)
 
@@ -46,6 +49,20 @@ def test_the_viewer_is_served_from_the_installed_files_unless_the_user_says_othe
                              "print(os.environ['RERUN_NOTEBOOK_ASSET'])",
                              RERUN_NOTEBOOK_ASSET="https://example.invalid/widget.js")
     assert chosen.stdout.split() == ["https://example.invalid/widget.js"]
+
+
+def test_a_kernel_of_a_jupyter_server_with_the_extension_loads_the_viewer_from_its_page() -> None:
+    served = "http://127.0.0.1:8888/user/ada/vmwbc/rerun/0.41.0/widget.js"
+    done = in_fresh_python(
+        "from vmwbc.views.notebook import _viewer_class\nimport rerun_notebook\n"
+        "print(repr(rerun_notebook.ESM_MOD))\nprint(repr(_viewer_class()._esm))",
+        VMWBC_JUPYTER_VIEWER_URL=served)
+    assert done.returncode == 0, done.stderr
+    module, loader = map(ast.literal_eval, done.stdout.splitlines()[-2:])
+    assert module == served  # no server of the kernel's own on localhost
+    assert 'import(new URL("/user/ada/vmwbc/rerun/0.41.0/widget.js", document.baseURI))' in loader
+    assert "export default widget.default;" in loader
+    assert len(loader) < 200  # a reference to the viewer, not the viewer
 
 
 def test_a_viewer_imported_before_vmwbc_is_refused_with_the_remedy(recorded: tuple) -> None:

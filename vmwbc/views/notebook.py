@@ -3,15 +3,20 @@
 **Where the viewer comes from.** ``rerun_notebook`` loads its widget (``widget.js``, 0.5 MB) and
 the viewer itself (``re_viewer_bg.wasm``, 67 MB) from Rerun's web site unless the environment
 variable ``RERUN_NOTEBOOK_ASSET`` says otherwise when ``rerun_notebook`` is first imported.
-``import vmwbc`` sets it, if it is not set already, to ``serve-local``
-(:data:`vmwbc.NOTEBOOK_ASSET_VARIABLE`): ``rerun_notebook`` then serves the
-files installed with it (``rerun_notebook/static/``) from a small HTTP server on ``localhost``,
-started in the kernel, and the browser fetches them from there. Nothing comes from the network,
-and the notebook stores only a reference to the widget, never the viewer. (``inline`` would put
-the whole 67 MB viewer inside every widget: a kernel of about 400 MB and notebooks that
-JupyterLab struggles to reopen.) The browser must run on the kernel's machine; for a remote
-kernel, set ``RERUN_NOTEBOOK_ASSET`` before importing vmwbc: ``inline``, or the URL of a
-``widget.js`` served by ``python -m rerun_notebook serve``.
+``import vmwbc`` sets it, if it is not set already (:data:`vmwbc.NOTEBOOK_ASSET_VARIABLE`), to
+the files installed with it (``rerun_notebook/static/``), served from one of two places:
+
+- by the Jupyter server that started the kernel, if vmwbc's server extension
+  (``vmwbc_jupyter``) runs there: it serves them under the server's base URL and login, and
+  gives their address in :data:`vmwbc.SERVED_VIEWER_VARIABLE`. The widget then imports them
+  from that path on the notebook page's own address (:func:`_served_viewer_class`), so a
+  browser on another machine (a JupyterHub) gets them from where it gets the notebook;
+- otherwise (``serve-local``) by a small HTTP server on ``localhost``, started in the kernel,
+  which only a browser on the kernel's machine reaches.
+
+Nothing comes from the network, and the notebook stores only a reference to the widget, never
+the viewer. (``inline`` would put the whole 67 MB viewer inside every widget: a kernel of about
+400 MB and notebooks that JupyterLab struggles to reopen.)
 
 **What stays in a saved notebook.** A live viewer exists only while the kernel runs: a saved
 notebook, its HTML or a repository's web page show nothing in its place. :func:`show_recordings`
@@ -66,7 +71,9 @@ def _served_viewer_class(viewer: type, path: str) -> type:
 
     The address the Jupyter server gives is its own (``http://127.0.0.1:8888/user/…``); the
     browser may reach it under another (a JupyterHub's proxy), so the widget is imported from
-    the same path at the page's origin, by a two-line module that anywidget gets as source.
+    the same path at the page's origin, by a two-line module that anywidget gets as source. It
+    passes the widget's ``default`` export on by name (``export *`` would leave it out, and
+    anywidget reads only that one).
     """
     loader = (f"const widget = await import(new URL({json.dumps(path)}, document.baseURI));\n"
               "export default widget.default;\n")
