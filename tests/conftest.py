@@ -37,7 +37,7 @@ interrupt_on_sigterm()
 ROOT = Path(__file__).resolve().parents[1]
 #: What the build reads: the project file, the package and the folders it ships.
 BUILD_INPUTS = ("pyproject.toml", "README.md", "vmwbc", "data", "notebooks", "course/exercises",
-                "course/solutions", "docs")
+                "course/solutions", "docs", "vmwbc_jupyter.py", "jupyter-config")
 
 
 @dataclass(frozen=True)

@@ -4,20 +4,27 @@ from __future__ import annotations
 
 import ast
 import os
+import shutil
 import subprocess
 import sys
+import urllib.request
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import numpy as np
 import pytest
 from IPython.display import Image, Markdown
+from owned_processes import BIN, free_port, owned, wait_for_port
 
+import vmwbc_jupyter
 from vmwbc.errors import VmwbcInputError
 from vmwbc.runs.runner import RunResult, run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.views import notebook
 from vmwbc.views.recording import Recorder, file_recording
 from vmwbc.views.snapshot import read_hand_tracks, recording_figure
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -63,6 +70,30 @@ def test_a_kernel_of_a_jupyter_server_with_the_extension_loads_the_viewer_from_i
     assert 'import(new URL("/user/ada/vmwbc/rerun/0.41.0/widget.js", document.baseURI))' in loader
     assert "export default widget.default;" in loader
     assert len(loader) < 200  # a reference to the viewer, not the viewer
+
+
+def test_the_server_extension_serves_the_viewer_to_a_logged_in_browser_only(
+        tmp_path: Path) -> None:
+    config = tmp_path / "config" / "jupyter_server_config.d"
+    config.mkdir(parents=True)
+    shutil.copy(ROOT / "jupyter-config" / "jupyter_server_config.d" / "vmwbc.json", config)
+    port = free_port()
+    environment = {**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
+                   "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime"), "CI": "1"}
+    with owned([str(BIN / "jupyter"), "server", "--no-browser", "--allow-root", "--ip",
+                "127.0.0.1", f"--port={port}", "--IdentityProvider.token=secret",
+                "--ServerApp.base_url=/user/ada/", f"--ServerApp.root_dir={tmp_path}"],
+               env=environment) as server:
+        wait_for_port(port, server)
+        folder = f"http://127.0.0.1:{port}/user/ada/vmwbc/rerun/{vmwbc_jupyter.VERSION}/"
+        with urllib.request.urlopen(folder + "widget.js", timeout=60) as anonymous:
+            assert urlsplit(anonymous.url).path == "/user/ada/login"  # sent to log in
+        for name, kind in (("widget.js", "javascript"), ("re_viewer_bg.wasm", "application/wasm")):
+            request = urllib.request.Request(folder + name,
+                                             headers={"Authorization": "token secret"})
+            with urllib.request.urlopen(request, timeout=60) as response:
+                assert kind in response.headers["Content-Type"]
+                assert response.read() == (vmwbc_jupyter.STATIC / name).read_bytes()
 
 
 def test_a_viewer_imported_before_vmwbc_is_refused_with_the_remedy(recorded: tuple) -> None:

@@ -137,6 +137,17 @@ def test_the_wheel_carries_its_data_and_imports_from_its_own_folder(installed) -
         assert Path(line).is_relative_to(site), f"{line} is not the installed copy"
 
 
+def test_the_wheel_enables_its_jupyter_server_extension(installed) -> None:
+    listed = subprocess.run(
+        [str(installed.python), "-m", "jupyter", "server", "extension", "list"],
+        cwd=installed.work, env={**_environment(), "JUPYTER_CONFIG_DIR": str(installed.work)},
+        capture_output=True, text=True, timeout=120)
+    assert listed.returncode == 0, listed.stderr
+    lines = (listed.stdout + listed.stderr).splitlines()
+    assert any("vmwbc_jupyter" in line and "enabled" in line for line in lines), lines
+    assert any("vmwbc_jupyter" in line and "OK" in line for line in lines), lines  # it loads
+
+
 def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed) -> None:
     site, elsewhere = installed.site_packages(), installed.work / "elsewhere"
     elsewhere.mkdir()
