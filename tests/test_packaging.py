@@ -139,7 +139,7 @@ def test_the_wheel_carries_its_data_and_imports_from_its_own_folder(installed) -
 
 def test_the_wheel_enables_its_jupyter_server_extension(installed) -> None:
     listed = subprocess.run(
-        [str(installed.python), "-m", "jupyter", "server", "extension", "list"],
+        [str(installed.python), "-m", "jupyter_server", "extension", "list"],
         cwd=installed.work, env={**_environment(), "JUPYTER_CONFIG_DIR": str(installed.work)},
         capture_output=True, text=True, timeout=120)
     assert listed.returncode == 0, listed.stderr
