@@ -10,7 +10,9 @@ pixels of screenshots: the robot in the 3D view and the task weights in the plot
 last screenshot in ``results/browser/`` (with the blocked requests and the times) for CI to keep.
 A machine too slow to get there within :data:`LOAD_LIMIT_S` gets an error saying so: its load
 average, the time waited, how far the viewer had loaded and what it had drawn. A recording
-without the robot is shown to fail the judgement.
+without the robot is shown to fail the judgement. One test lets the browser reach only the Jupyter
+server, as a JupyterHub's student would: the viewer comes through the server's extension, and
+does not come without it.
 """
 
 from __future__ import annotations
