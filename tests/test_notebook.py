@@ -2,22 +2,30 @@
 
 from __future__ import annotations
 
+import ast
 import os
 import re
+import shutil
 import subprocess
 import sys
+import urllib.request
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import numpy as np
 import pytest
 from IPython.display import Image, Markdown
+from owned_processes import BIN, free_port, owned, wait_for_port
 
+import vmwbc_jupyter
 from vmwbc.errors import VmwbcInputError
 from vmwbc.runs.runner import RunResult, run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.views import notebook
 from vmwbc.views.recording import Recorder, file_recording
 from vmwbc.views.snapshot import read_hand_tracks, recording_figure
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -29,8 +37,10 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, RunResult]
 
 
 def in_fresh_python(code: str, **environment: str) -> subprocess.CompletedProcess:
-    """Run ``code`` in a new interpreter, without ``RERUN_NOTEBOOK_ASSET`` unless given."""
-    base = {key: value for key, value in os.environ.items() if key != "RERUN_NOTEBOOK_ASSET"}
+    """Run ``code`` in a new interpreter, without ``RERUN_NOTEBOOK_ASSET`` nor the Jupyter
+    server's address for the viewer unless given."""
+    base = {key: value for key, value in os.environ.items()
+            if key not in ("RERUN_NOTEBOOK_ASSET", "VMWBC_JUPYTER_VIEWER_URL")}
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=300, env=base | environment)
 
@@ -47,6 +57,44 @@ def test_the_viewer_is_served_from_the_installed_files_unless_the_user_says_othe
                              "print(os.environ['RERUN_NOTEBOOK_ASSET'])",
                              RERUN_NOTEBOOK_ASSET="https://example.invalid/widget.js")
     assert chosen.stdout.split() == ["https://example.invalid/widget.js"]
+
+
+def test_a_kernel_of_a_jupyter_server_with_the_extension_loads_the_viewer_from_its_page() -> None:
+    served = "http://127.0.0.1:8888/user/ada/vmwbc/rerun/0.41.0/widget.js"
+    done = in_fresh_python(
+        "from vmwbc.views.notebook import _viewer_class\nimport rerun_notebook\n"
+        "print(repr(rerun_notebook.ESM_MOD))\nprint(repr(_viewer_class()._esm))",
+        VMWBC_JUPYTER_VIEWER_URL=served)
+    assert done.returncode == 0, done.stderr
+    module, loader = map(ast.literal_eval, done.stdout.splitlines()[-2:])
+    assert module == served  # no server of the kernel's own on localhost
+    assert 'import(new URL("/user/ada/vmwbc/rerun/0.41.0/widget.js", document.baseURI))' in loader
+    assert "export default widget.default;" in loader
+    assert len(loader) < 200  # a reference to the viewer, not the viewer
+
+
+def test_the_server_extension_serves_the_viewer_to_a_logged_in_browser_only(
+        tmp_path: Path) -> None:
+    config = tmp_path / "config" / "jupyter_server_config.d"
+    config.mkdir(parents=True)
+    shutil.copy(ROOT / "jupyter-config" / "jupyter_server_config.d" / "vmwbc.json", config)
+    port = free_port()
+    environment = {**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
+                   "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime"), "CI": "1"}
+    with owned([str(BIN / "jupyter"), "server", "--no-browser", "--allow-root", "--ip",
+                "127.0.0.1", f"--port={port}", "--IdentityProvider.token=secret",
+                "--ServerApp.base_url=/user/ada/", f"--ServerApp.root_dir={tmp_path}"],
+               env=environment) as server:
+        wait_for_port(port, server)
+        folder = f"http://127.0.0.1:{port}/user/ada/vmwbc/rerun/{vmwbc_jupyter.VERSION}/"
+        with urllib.request.urlopen(folder + "widget.js", timeout=60) as anonymous:
+            assert urlsplit(anonymous.url).path == "/user/ada/login"  # sent to log in
+        for name, kind in (("widget.js", "javascript"), ("re_viewer_bg.wasm", "application/wasm")):
+            request = urllib.request.Request(folder + name,
+                                             headers={"Authorization": "token secret"})
+            with urllib.request.urlopen(request, timeout=60) as response:
+                assert kind in response.headers["Content-Type"]
+                assert response.read() == (vmwbc_jupyter.STATIC / name).read_bytes()
 
 
 def test_a_viewer_imported_before_vmwbc_is_refused_with_the_remedy(recorded: tuple) -> None:
