@@ -39,9 +39,9 @@
 # The hand tasks' weights are eq. 6, one per direction: $(1 - \bar V_\Upsilon)/\beta$, where
 # $\Upsilon$ is the hand's trajectory, $\bar V_\Upsilon$ its variance scaled into [0, 1] by eq. 5,
 # and β the paper's "maximum weight factor". *Static* weights force the variance to zero,
-# $W = I/\beta$. In eq. 6 β *divides* the weight. The paper's next sentence reads
-# "$\beta < 1$ means the variable weight task is less important than the other tasks", which the
-# formula contradicts; vmwbc implements the formula
+# $W = I/\beta$. In eq. 6 β *divides* the weight. A later sentence of the same paragraph reads
+# "assuming all tasks have a baseline weight of 1, $\beta < 1$ means the variable weight task is
+# less important than the other tasks", which the formula contradicts; vmwbc implements the formula
 # ([Conventions](../docs/conventions.md#beta-divides)). Here both hands have β = 1 (section 1), so
 # the two readings agree.
 #
@@ -201,7 +201,7 @@ grade_prediction(
     outcome=next(iter(missed)) if len(missed) == 1 else {0: "neither", 2: "both"}[len(missed)],
     why=(f"closest approaches under static weights: {closest}, against the {margin * 100:.1f} cm "
          f"margin.{by} Section 5 (A2) shows which hand the torso serves, and section 6 how the "
-         "outcome changes when the goals are moved by 1 cm."))
+         "outcome changes when the goals are moved by 1 cm or more."))
 
 # %%
 for run in runs.values():
@@ -419,7 +419,7 @@ verdicts.say("A4", holds,
 #
 # > The waypoints along the trajectory are indicated by the peaks in the task weight curves in Fig. 3(c).
 #
-# Under variable weights each hand's weights return to $1/\beta$ at each of its waypoint times (zero variance there, eqs. 8 and 6) and are lower in between.
+# Under variable weights each hand's weights return to $1/\beta$ at each of its waypoint times (zero variance there, eqs. 8 and 6) and dip in between, some directions much more than others (the figure above; the lowest direction is what the cells below use).
 
 # %%
 run = runs["variable"]
@@ -511,7 +511,7 @@ verdicts.say("B1, both at once", together,
 #
 # > By looking at the left arm DoF plots in Fig. 3(c) we can see that the right hand task weight increases approximately 0.25s prior to the left hand weight.
 #
-# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest). B2 is a claim about timing only. The pair judged is the rises on the way to the middle waypoints: the right hand's last rise before its middle waypoint, and the left hand's next. The lead counts if it is within a factor of two of the paper's, 0.125 s to 0.5 s: the paper reads it off a plot and gives one digit.
+# A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest). B2 is a claim about timing only. The pair judged is the rises on the way to the middle waypoints: the right hand's last rise before its middle waypoint, and the left hand's next. The lead counts if it is within a factor of two of the paper's, 0.125 s to 0.5 s: the paper reads it off a plot and gives it as "approximately 0.25s".
 #
 # The cell also prints the gap between the middle waypoints (the weights peak there by construction, A5), every later pair (not judged), and how long after the judged rise the right hand reaches. Whether that rise helps the reach is not shown here.
 

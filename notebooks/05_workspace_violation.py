@@ -96,8 +96,9 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # first being the hand's position at the start.
 #
 # β, the paper's "maximum weight factor", scales a hand task's weight: eq. 6 *divides* by it, so a
-# larger β makes the task less important. The paper's next sentence reads "$\beta < 1$ means the
-# variable weight task is less important than the other tasks", which the formula contradicts;
+# larger β makes the task less important. A later sentence of the same paragraph reads "assuming
+# all tasks have a baseline weight of 1, $\beta < 1$ means the variable weight task is less
+# important than the other tasks", which the formula contradicts;
 # vmwbc implements the formula ([Conventions](../docs/conventions.md#beta-divides)). Here both
 # hands have β = 1, so the two readings agree.
 #
@@ -540,11 +541,15 @@ if conflict is not None:
                 f"m² against {conflict.largest_variance[conflict.first]:.3e} m²).",
                 holds=bears_out and sweep[conflict.other] > sweep[conflict.first])
     reasons.say("shared", f"With one maximum for both hands, the {other}'s larger variance sets "
-                f"it, and the {other}'s weight falls lower: over the conflict the mean y weights "
-                f"are {first} {conflict.mean_y[conflict.first]:.3f} against {other} "
-                f"{conflict.mean_y[conflict.other]:.3f}. The {first} dominates along y, reaches "
+                f"it, so the {first}'s variance is divided by more than its own maximum and its "
+                f"weight is the higher: over the conflict the mean y weights are {first} "
+                f"{conflict.mean_y[conflict.first]:.3f} against {other} "
+                f"{conflict.mean_y[conflict.other]:.3f} (with each hand its own maximum: {first} "
+                f"{paper_conflict.mean_y[conflict.first]:.3f}, {other} "
+                f"{paper_conflict.mean_y[conflict.other]:.3f}). The {first} dominates along y, reaches "
                 f"its goal and is deactivated; the {other} is then the only hand task left.",
-                holds=bears_out)
+                holds=bears_out and conflict.mean_y[conflict.first]
+                > paper_conflict.mean_y[conflict.first])
     paper_order = sorted((t_off, name) for name, t_off in paper_off.items() if t_off is not None)
     paper_first = paper_order[0][1] if paper_order else None
     paper_larger = max(paper_conflict.mean_y, key=paper_conflict.mean_y.get)
