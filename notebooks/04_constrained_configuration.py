@@ -193,7 +193,7 @@ missed = {name.split("_")[0]: task["min_goal_distance_m"] - margin
 closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.2f} cm"
                     for name, task in static["tasks"].items())
 by = "".join(f" The {name} hand misses by {miss * 1000:.1f} mm, {miss / margin:.0%} of the margin:"
-             " the outcome turns on a few millimetres." for name, miss in missed.items())
+             " a small miss; section 6 moves the goals by 1 cm to see whether it holds." for name, miss in missed.items())
 grade_prediction(
     prediction,
     {"left": "the left hand misses", "right": "the right hand misses",
@@ -551,7 +551,8 @@ if before and after:
                 f"the right hand's weight rises through half of 1/β {early['right_hand']:.2f} s "
                 f"before its middle waypoint, the left's {early['left_hand']:.2f} s before its own. "
                 f"The right hand's dip is shallower (lowest {lowest['right_hand']:.3f} against "
-                f"{lowest['left_hand']:.3f}, A5), so it climbs back through half of 1/β sooner.",
+                f"{lowest['left_hand']:.3f}, A5) and climbs back through half of 1/β sooner; that "
+                "the shallower dip is why is not separated here.",
                 holds=early["right_hand"] > early["left_hand"]
                 and lowest["right_hand"] > lowest["left_hand"])
 
@@ -575,9 +576,10 @@ final_weights = [run.hand_series(spec.name, "weights")[t >= max(ends)] for spec 
 print(f"from {max(ends):g} s (the later trajectory's end) the weights are all 1/β:"
       f" {all(np.allclose(w, 1 / beta) for w in final_weights)}")
 reasons.say("lag", f"The left hand lags its reference by up to {error[peak] * 100:.1f} cm at "
-            f"{t[peak]:.2f} s because its y weight is then only {w_peak['left_hand'][1]:.3f}, "
-            f"against the right hand's {w_peak['right_hand'][1]:.3f}: the QP trades the left "
-            "hand's y error for the right hand's, which is within the margin at that instant.",
+            f"{t[peak]:.2f} s, while its y weight is only {w_peak['left_hand'][1]:.3f}, against "
+            f"the right hand's {w_peak['right_hand'][1]:.3f}, and the right hand is within the "
+            "margin. That eq. 4 trades the one hand's y error for the other's is the reading; no "
+            "run here changes the weights to separate it.",
             holds=bool(w_peak["left_hand"][1] < w_peak["right_hand"][1] / 2
                        and right_in[0] <= t[peak] <= right_in[-1]))
 ends_at = {w: runs[w].metrics["tasks"]["right_hand"]["final_goal_distance_m"] for w in runs}

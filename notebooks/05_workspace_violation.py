@@ -603,8 +603,8 @@ if holds:
           f" {w_y[low]:.3f} at {t[low]:.2f} s"
           + (f", back above half of 1/β at {back_up[0]:.2f} s" if len(back_up) else
              ", not back above half of 1/β before the deactivation"))
-    reasons.say("delay", f"The left hand does not recover at once because its own y weight is "
-                f"still low: it falls to {w_y[low]:.3f} at {t[low]:.2f} s, and meanwhile the "
+    reasons.say("delay", f"The left hand does not recover at once, and its own y weight is "
+                f"still low (that the low weight is the cause is not separated here): it falls to {w_y[low]:.3f} at {t[low]:.2f} s, and meanwhile the "
                 f"hand drifts to {distance[far] * 100:.1f} cm from its goal. It closes in as the "
                 "weight climbs back, "
                 + (f"which is above half of 1/β from {back_up[0]:.2f} s, "

@@ -528,7 +528,9 @@ reasons.say("wins", f"The {win} wins, though not by reaching the end of its traj
             f"reach their goals, to that deactivation, the mean y weights are {win} {c.mean_y[c.first]:.3f} "
             f"against {lose} {c.mean_y[c.other]:.3f}. The shared maximum is the {lose}'s "
             f"({c.largest_variance[c.other]:.2e} m² against {c.largest_variance[c.first]:.2e} m²), "
-            f"so the {lose}'s scaled variance is the higher and its weight the lower.",
+            f"so the {lose}'s scaled variance is the higher and its weight the lower. Whether "
+            "that weight difference is what makes the winner win is not run here (lesson 05 runs "
+            "each hand with its own maximum).",
             holds=violation.shared_normalizer and c.stop < min(c.ends.values())
             and c.mean_y[c.first] > c.mean_y[c.other]
             and c.largest_variance[c.other] > c.largest_variance[c.first])
@@ -611,7 +613,7 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 #
 # **Timed together, static and variable weights fail the same way**: neither hand gets within the 3 cm goal margin, and each ends between 3 and 4 cm from its goal (the final distances printed). The variable weights do dip between the waypoints (the plot: both y weights fall to the clamp), but the two hands' weights stay within $10^{-3}$ of each other (max |W_left − W_right|, printed above the plot): nothing breaks the tie, and the variable weights end in the same compromise as the static ones. Of what the lines above compare, the two runs differ in the CoP margin along the way (larger for the variable run), not in the final distances.
 #
-# **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows (the times printed). What resolves this conflict is the *timing of the plan*, not the weights — which is §V's conclusion: when all tasks need low variance at once, "some form of planning must occur".
+# **Staggered, both weightings succeed**: the right hand gets there first, is deactivated, and the left follows (the times printed). Here the *timing of the plan*, not the weights, resolves the conflict. §V also points to planning ("some form of planning must occur"), there in the sense of its ref. [17], optimising the tasks over their entire execution, not re-timing waypoints.
 #
 #
 # ## Summary

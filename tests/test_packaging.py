@@ -20,7 +20,8 @@ PACKAGE = ROOT / "vmwbc"
 #: The tree's layers, lowest first: a module may import only from its own layer or below, and
 #: within a layer of several subpackages only from its own subpackage.
 LAYERS = [
-    {"vmwbc.errors", "vmwbc.frames", "vmwbc.files", "vmwbc.package_data", "vmwbc.exports"},
+    {"vmwbc.errors", "vmwbc.frames", "vmwbc.files", "vmwbc.package_data", "vmwbc.exports",
+     "vmwbc.numerics"},
     {"vmwbc.method"},
     {"vmwbc.model"},
     {"vmwbc.sim", "vmwbc.wbc"},
