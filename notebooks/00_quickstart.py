@@ -63,8 +63,9 @@ print("scenarios:", ", ".join(known_scenarios()))
 # Besides the three of §III (`constrained_configuration`, `workspace_violation`,
 # `balance_perturbation`), the list has the balance perturbation with hard CoP limits (the CoP, centre of
 # pressure, is the point of the ground through which the contact forces act) and the two
-# `conflict_*` cases of lesson 07: a workspace conflict where the method fails (§V), and the same
-# conflict with the hands' timings staggered, which resolves it.
+# `conflict_*` cases of lesson 07: a workspace conflict whose two hands the variance weights alike
+# (the package's case, after §V's "our method will not work"), and the same conflict with the
+# hands' timings staggered (lesson 07 shows what each does).
 
 # %% [markdown]
 # ## 1. Run a scenario
@@ -100,8 +101,9 @@ assert path.is_file() and recorder.finished
 # joints' distances to their limits (Fig. 3(c)), the smallest over the run and the last; the QP's
 # failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
 # timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
-# the QP bounds the joints' accelerations so that they stop at their limits within a short horizon,
-# and a joint driven hard against its limit may end a few hundredths of a degree past it.
+# the QP bounds the joints' accelerations so that they stop at their limits within a short horizon
+# (lesson 03a), and a joint driven hard against its limit may end a few hundredths of a degree
+# past it; this lesson does not show which of the two happens here.
 
 # %%
 metrics = result.metrics
