@@ -61,9 +61,11 @@ def clean(x):
 # We take a two-hand reaching task in the spirit of the **constrained configuration** scenario (§III-A), written down here rather than read from `data/scenarios/` so that this lesson's numbers do not move when the scenario files are tuned. It is a `Scenario` like the ones the files hold, and its tasks are built exactly as `vmwbc.runs.runner` builds them:
 #
 # - `hand_tasks`: the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
-# - `balance_tasks`: the waist height task of §III-A (static weight 1), CoP balancing (weight 1) and a posture task (weight $10^{-4}$) that only decides what the others leave free: its target is the standing posture itself, each joint's angle in $q_0$, held by a PD with $K_p = 10$, $K_d = 2\sqrt{10}$.
+# - `balance_tasks`: the waist height task of §III-A (static weight 1), the CoP balancing task (weight 1, section 3) and a **posture task** (weight $10^{-4}$, the lowest): its target is the standing posture itself, each joint's angle in $q_0$, held by a PD whose only gain given, `posture_kp`, is $K_p = 10$; `balance_tasks` sets $K_d = 2\sqrt{K_p}$ (printed in section 2).
 #
-# Of the `Scenario`'s fields, three do not matter at one state: `claims` names the scenario of §III whose claims a run would be judged by, `extra_time` how long a run goes on after the last goal, and `via=None` makes each segment a straight line (a `via` point, an extra point a segment must pass through, would bend it). $K_d = 12.6 \approx 2\sqrt{K_p}$, with $K_p = 40$, damps the PD of eq. 3 (section 2, next) critically, without overshoot ([Conventions](../docs/conventions.md#authors-numbers)).
+# The gains and the posture task's weight are the authors' later controller code's, not the paper's ([Conventions](../docs/conventions.md#authors-numbers)): the hands' $K_p = 40$, $K_d = 12.6$, a damping ratio $K_d / (2\sqrt{K_p})$ just under 1 (printed in section 2).
+#
+# Of the `Scenario`'s other fields, one matters at one state: `max_scaled_variance` = 0.99, the clamp of §II-C on the scaled variance, which keeps every weight at least $1 - 0.99 = 0.01$ (for β = 1; section 2 prints which axes sit at it). The rest only matter in a run: `control_rate` (how often the QP is solved, 200 Hz), `goal_margin` (a hand is *reached* within 3 cm of its goal), `deactivate_at_goal` (whether a reached hand's weight drops to 0, as in §III-B), `claims` (the scenario of §III whose claims a run would be judged by), `extra_time` (how long a run goes on after the last goal). `via=None` makes each segment a straight line (a `via` point, an extra point a segment must pass through, would bend it).
 #
 # `WholeBodyQP(robot, tasks, settings)` builds eq. 4 for them, with the constraints of lesson 03a (here with the hard sole CoP limits, as `run_scenario` sets them for this scenario). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
 
@@ -100,9 +102,9 @@ print("frames computed:", ", ".join(state.frames), f"; X has {layout.size} entri
 #
 # A motion task asks the acceleration of a frame to follow a reference acceleration $\xi_i^*$, given by a feedforward PD controller (eq. 3):
 #
-# $$\xi_i^* = \xi_{des_i} + K_p \epsilon_i + K_d \dot\epsilon_i \qquad (3)$$
+# $$\xi_i^*(t + \delta t) = \xi_{des_i}(t + \delta t) + K_p \epsilon_i(t) + K_d \dot\epsilon_i(t), \qquad (3)$$
 #
-# with $r_{des}(t)$ the task's trajectory, $\xi_{des} = \ddot r_{des}$ its acceleration, $\epsilon = r_{des}(t) - p_i(q)$ the error of the frame's position $p_i(q)$, $\dot\epsilon$ its rate, and $K_p$, $K_d$ the PD gains.
+# with $r_{des}(t)$ the task's trajectory, $\xi_{des} = \ddot r_{des}$ its acceleration, $\epsilon = r_{des}(t) - p_i(q)$ the error of the frame's position $p_i(q)$, $\dot\epsilon$ its rate, and $K_p$, $K_d$ the PD gains. `vmwbc` evaluates all of it at the time $t$ of the solve (one step of $\delta t$ = 5 ms at 200 Hz).
 #
 # **A slip in the paper's eq. 2.** The paper prints the task error as
 #
@@ -116,7 +118,9 @@ print("frames computed:", ", ".join(state.frames), f"; X has {layout.size} entri
 #
 # $$T_i = (A_i \mathbb{X}_{block} - b_i)^T W_i (A_i \mathbb{X}_{block} - b_i), \qquad A_i = J_i,\ \ b_i = \xi_i^* - \dot J_i \dot q.$$
 #
-# We rebuild the left hand's term by hand at $t = 1.5$ s. At our state the robot is still at rest while the references have already moved on for 1.5 s: the hands lag their trajectories, as they do in the paper's experiments where errors accumulate.
+# We rebuild the left hand's term by hand at $t = 1.5$ s. At our state the robot is still at rest while the references have already moved on for 1.5 s, so the hand lags its trajectory: the cell prints its error $\epsilon$.
+#
+# The cell also prints the diagonal of $W_i$, one weight per axis x, y, z. Where the scaled variance of an axis reaches the clamp 0.99, its weight sits at the floor $(1 - 0.99)/\beta$; the cell says which axes do.
 
 # %%
 t = 1.5
@@ -132,13 +136,22 @@ assert term.block == "qdd"                                    # J q̈: the term 
 np.testing.assert_array_equal(term.matrix, frame.jacobian_world[:3])
 np.testing.assert_allclose(term.target, xi_star - frame.drift_world[:3])
 np.testing.assert_allclose(term.weights, left.weighting(t))   # the diagonal of W_i, eq. 6
-print(f"K_p = {left.kp}, K_d = {left.kd};  A: {term.matrix.shape}, b: {term.target.shape},"
-      f" W: {clean(term.weights)}")
+print(f"K_p = {left.kp}, K_d = {left.kd} (damping ratio {left.kd / (2 * np.sqrt(left.kp)):.3f});"
+      f" posture: K_p = {balance.posture.kp}, K_d = {balance.posture.kd:.3f} = 2√K_p")
+print(f"ε = {clean(epsilon)} m (|ε| = {np.linalg.norm(epsilon):.4f} m);"
+      f"  A: {term.matrix.shape}, b: {term.target.shape}, W: {clean(term.weights)}")
+floor = (1 - scenario.max_scaled_variance) / left.weighting.beta
+at_floor = [axis for axis, w in zip("xyz", term.weights, strict=True) if np.isclose(w, floor)]
+assert np.linalg.norm(epsilon) > 0 and term.weights.min() >= floor - 1e-12
+print(f"the floor (1 − {scenario.max_scaled_variance})/β = {floor:.2f}; axes at it:",
+      ", ".join(at_floor) or "none")
 
 # %% [markdown]
 # ## 3. The balance tasks
 #
-# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task of §III-C is different: it acts on the contact wrenches, and to read it we need a model of balance. Two short primers first.
+# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task is the paper's "Zero Moment Point (ZMP) balancing" of §III-C (on flat ground the ZMP is the CoP, the point of the ground through which the contact forces act, lesson 03a): "The objective of the ZMP balancing task is to maintain the Center of Pressure, or CoP, (x, y) coordinates at $(0, 0)$, its initial position." §III-A lists only the waist height and the hands; the package gives this scenario the CoP task too ([Conventions](../docs/conventions.md#balance)).
+#
+# The task acts on the contact wrenches, and `vmwbc` writes it with two choices of its own, not the paper's: its error scaled by $\omega^2/(mg)$, and a reference that follows the capture point ([Conventions](../docs/conventions.md#balance)). Two short primers explain both.
 #
 # ### Primer: the linear inverted pendulum (LIP)
 #
@@ -193,14 +206,19 @@ display(Markdown(
 # %% [markdown]
 # ### The CoP task's term
 #
-# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$. The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$; divided by the robot's weight $mg$ ($\approx F_z$) it is in metres, and multiplied by $\omega^2$ it becomes the CoM acceleration that a CoP offset $\delta p$ causes in the LIP, $\omega^2\,\delta p$: m/s², the units of the hand tasks, so that the weights compare like for like ([Conventions](../docs/conventions.md#balance)).
+# The CoP task keeps the CoP of the net contact wrench at a reference $p_{ref}$.
 #
-# A CoP pinned to a fixed target $p_0$ cannot stop the CoM from running away (the primer). So $p_{ref}$ moves with the capture point,
+# **Linear in the wrenches.** The CoP is a ratio (lesson 03a: $p_x = -\tau_{O,y}/F_z$), but the error $F_z(p - p_{ref})$ is linear in $\mathbf{w}_e$, so it can be a term of the QP.
 #
-# $$p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0) \quad\Rightarrow\quad \dot\xi = \omega(\xi - p_{ref}) = \omega\big((\xi - p_0) - (1 + k_\xi/\omega)(\xi - p_0)\big) = -k_\xi(\xi - p_0),$$
+# **In the hand tasks' units** (the package's choice). Divided by the robot's weight $mg$ ($\approx F_z$) the error is in metres; multiplied by $\omega^2$ it becomes $\omega^2\,\delta p$, the CoM acceleration a CoP offset $\delta p$ causes in the LIP, in m/s² like the hand tasks' errors.
 #
-# (the primer's $\dot\xi = \omega(\xi - p)$ with the CoP at $p_{ref}$), with $k_\xi$ (1/s, `capture_point_gain`) the rate at which the capture point is brought back,
-# and so the CoM and the CoP with it, to $p_0$: the initial CoP, which the paper takes as its origin (0, 0); `vmwbc` takes the standing CoM's ground projection, printed below. At rest over $p_0$, $p_{ref} = p_0$. We check the term on our state, and the rows of every term:
+# **A reference that follows the capture point** (the package's choice). The paper's target is the initial CoP, $p_0$. A CoP pinned there cannot stop the CoM from running away (the primer), so `vmwbc` moves $p_{ref}$ with the capture point:
+#
+# $$p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0).$$
+#
+# Put into the primer's $\dot\xi = \omega(\xi - p)$ with the CoP at $p_{ref}$, it gives $\dot\xi = -k_\xi(\xi - p_0)$: the capture point, and the CoM and the CoP with it, is brought back to $p_0$ at the rate $k_\xi$ (1/s, `capture_point_gain`). At rest over $p_0$, $p_{ref} = p_0$, the paper's target.
+#
+# **Where $p_0$ is.** The paper takes the initial CoP as its origin (0, 0); `vmwbc` takes the standing CoM's ground projection, printed below. We check the term on our state, and the rows of every term:
 
 # %%
 cop_term = cop_task.term(state, t)
@@ -228,7 +246,9 @@ for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
 #
 # ### The weights enter once
 #
-# Eq. 4 sums $w_i T_i$; with per-DoF weights $W_i$ the term is $(A\mathbb{X} - b)^T W_i (A\mathbb{X} - b)$: **$W_i$ appears once, not squared** ([Conventions](../docs/conventions.md#weights-once)). Written as a least-squares residual, it is $\lVert W_i^{1/2} (A\mathbb{X} - b)\rVert^2$: the cvxpy formulation folds $\sqrt{W_i}$ into its parameters for exactly this reason. Expanded, the term adds $A^T W_i A$ to the QP's Hessian and $-A^T W_i b$ to its gradient. A weight twice as large doubles the term's pull — not quadruples it.
+# Eq. 4 sums $w_i T_i$; with per-DoF weights $W_i$ the term is $(A\mathbb{X} - b)^T W_i (A\mathbb{X} - b)$: **$W_i$ appears once, not squared** ([Conventions](../docs/conventions.md#weights-once)). Written as a least-squares residual, it is $\lVert W_i^{1/2} (A\mathbb{X} - b)\rVert^2$, with the square root of $W_i$. That is how `vmwbc`'s cvxpy formulation writes it (cvxpy: a Python library that states a convex optimisation problem as written and hands it to a solver); lesson 03c's appendix checks that its cost is the one with $W_i$ once.
+#
+# Expanded, the term adds $A^T W_i A$ to the QP's Hessian and $-A^T W_i b$ to its gradient: both are linear in $W_i$.
 #
 # ### The regularisation $T_0$
 #
@@ -267,7 +287,7 @@ assert sum(ranks.values()) >= rank
 # %%
 display(Markdown(f"""
 - **Cost**: each task's $(A\\mathbb{{X}} - b)^T W (A\\mathbb{{X}} - b)$, with $A = J$, $b = \\xi^* - \\dot J\\dot q$ and $\\xi^*$ the PD of eq. 3 — the acceleration $J\\ddot q + \\dot J\\dot q$, where the paper's eq. 2 prints $J\\dot q$ — and $W$ once, not squared.
-- **Balance**: the CoP task's error is the CoM acceleration a CoP offset causes in the linear inverted pendulum, $\\omega^2\\delta p$ with $\\omega = \\sqrt{{g/z_c}}$ = {omega:.2f} s⁻¹ here; its reference follows the capture point $\\xi = c + \\dot c/\\omega$, the point where the CoP must be for the CoM to stop.
+- **Balance**: the CoP task's error is the CoM acceleration a CoP offset causes in the linear inverted pendulum, $\\omega^2\\delta p$ with $\\omega = \\sqrt{{g/z_c}}$ = {omega:.2f} s⁻¹ here; its reference follows the capture point $\\xi = c + \\dot c/\\omega$, the point where the CoP must be for the CoM to stop. The task, keeping the CoP at its initial position, is the paper's ZMP balancing; the $\\omega^2$ scaling and the capture point are the package's choices ([Conventions](../docs/conventions.md#balance)).
 - **$T_0$** makes the minimiser unique: the task terms alone leave the Hessian of rank {rank} of {layout.size}; with $T_0$ its smallest eigenvalue is {smallest:.1e}.
 """))
 

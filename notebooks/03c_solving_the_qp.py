@@ -13,7 +13,6 @@
 #     name: python3
 # ---
 
-
 # %% [markdown]
 # # 03c — Solving the QP: one solve, its active constraints, and one task traded against another
 #
@@ -34,6 +33,8 @@
 # 3. **trade one task against another** by changing one hand's weight.
 #
 # An optional appendix compares the two ways `vmwbc` solves the same problem: the readable cvxpy formulation, and the fast dense path. No simulation runs here: everything happens at one (or two) states of the model.
+#
+# A paragraph headed **Why (…)** under a cell is an explanation that the cell checks against the numbers it prints: it is shown only if they bear it out, and the cell fails otherwise.
 
 # %%
 # %matplotlib inline
@@ -75,14 +76,14 @@ def blocks_of(solution):
 #
 # - the two hand tasks, each through one waypoint at 3 s to a goal far forward at 6 s, with variable weights (eq. 6, β = 1);
 # - the waist height task (§III-A), which holds the waist at its standing height;
-# - the CoP task, which keeps the centre of pressure (CoP: the point of the ground through which the contact forces act, lesson 03a) at a reference that follows the capture point (lesson 03b §3), a task the package adds to the paper's list ([Conventions](../docs/conventions.md#balance));
-# - the posture task, which holds each joint at its angle in $q_0$ and, with the lowest weight, only decides what the others leave free (its gains from the authors' later controller code, [Conventions](../docs/conventions.md#authors-numbers)).
+# - the CoP task, the paper's "Zero Moment Point (ZMP) balancing" of §III-C, which keeps the centre of pressure (CoP: the point of the ground through which the contact forces act, lesson 03a) at its initial position; §III-A lists only the waist height and the hands, and the package gives this scenario the CoP task too. Its error scaled by $\omega^2/(mg)$ and its reference following the capture point (lesson 03b §3) are the package's choices ([Conventions](../docs/conventions.md#balance));
+# - the posture task, which holds each joint at its angle in $q_0$, with the lowest weight, $10^{-4}$ (its weight and gains from the authors' later controller code, [Conventions](../docs/conventions.md#authors-numbers)).
 #
-# The QP has the hard sole CoP limits (each sole's CoP kept inside that sole), the package's choice for this scenario, as `run_scenario` sets them ([Conventions](../docs/conventions.md#balance)). The cell prints each task's weight (the hands' vary along their trajectories) and the weights of the three $T_0$ terms (lesson 03b §4).
+# The QP has the hard sole CoP limits (each sole's CoP kept inside that sole), the package's choice for this scenario, as `run_scenario` sets them ([Conventions](../docs/conventions.md#balance)). The cell prints each task's weight (the hands' vary along their trajectories) and the block of 𝕏 its term acts on, and the weights of the three $T_0$ terms, one per block (lesson 03b §4).
 
 # %%
 scenario = Scenario(
-    name="notebook_reach", title="two-hand reach (lesson 03b)", claims="constrained_configuration",
+    name="notebook_reach", title="two-hand reach (lessons 03b and 03c)", claims="constrained_configuration",
     path=Path("notebooks/03c_solving_the_qp.ipynb"), control_rate=200.0, goal_margin=0.03,
     hands=tuple(HandTaskSpec(hand, times=np.array([0.0, 3.0, 6.0]), via=None, beta=1.0, kp=40.0,
                              kd=12.6, waypoints=np.array([[0.40, 0.25 * side, 0.75],
@@ -106,14 +107,17 @@ S = joint_selection(robot.nv, robot.na)
 costs, rows = qp.terms(state, t)
 t0_weights = {c.block: c.weights.max() for c in costs[len(tasks):]}      # the T0 terms, last
 assert [task.name for task in tasks] == ["left_hand", "right_hand", "waist_height", "cop", "posture"]
-print("tasks (weight):", ", ".join(f"{task.name} ({getattr(task, 'weight', 'variable')})"
-                                   for task in tasks), f"; X has {layout.size} entries")
+print("tasks (weight, block):", ", ".join(f"{task.name} ({getattr(task, 'weight', 'variable')},"
+                                          f" {c.block})" for task, c in zip(tasks, costs[:len(tasks)], strict=True)),
+      f"; X has {layout.size} entries")
 print("T0's weights:", ", ".join(f"{block} {w:.0e}" for block, w in t0_weights.items()))
 
 # %% [markdown]
 # ## 2. One solve
 #
 # `qp.solve(state, t)` assembles the terms and rows of section 1 and solves it (how, the appendix says). It returns a `QPSolution` with the three blocks of 𝕏 and a status.
+#
+# ### The dynamics residual and the contact forces
 #
 # **The dynamics residual.** The solution must satisfy the equations of motion up to round-off (the cell checks it below $10^{-6}$ and prints the size of the terms it balances), $M\ddot q + h - S^T\boldsymbol\tau - J_c^T\mathbf{w}_e \approx 0$, and keep the soles still.
 
@@ -146,18 +150,26 @@ assert len(joint_names) == robot.na
 by_part = {part: sum(J_com_z[6 + j] * solution.qdd[6 + j] for j, name in enumerate(joint_names)
                      if any(word in name for word in words))
            for part, words in (("arms", ("shoulder", "elbow", "wrist")), ("torso", ("torso",)))}
+by_part["legs and base"] = com_acceleration[2] - by_part["arms"] - by_part["torso"]
 waist_error = robot.frame_position(q0, "waist")[2] - waist_task.height
-print(f"share of c̈_z: arms {by_part['arms']:.3f}, torso {by_part['torso']:.3f} m/s²;"
-      f" waist height error at q0: {waist_error:.1e} m")
+no_hands = WholeBodyQP(robot, tasks[2:], settings).solve(state, t)    # the same QP, hands removed
+no_hands_lift = pin.jacobianCenterOfMass(robot.model, robot.data, q0)[2] @ no_hands.qdd
+print("share of c̈_z:", ", ".join(f"{part} {value:+.3f}" for part, value in by_part.items()),
+      f"m/s²; waist height error at q0: {waist_error:.1e} m")
+print(f"without the two hand tasks: c̈_z = {no_hands_lift:.1e} m/s²")
 reasons.say("lift", f"The CoM rises although the robot is at rest and the waist is exactly at "
-            f"its target height: the hand tasks accelerate the arms along their trajectories, "
-            f"and the arm joints alone give {by_part['arms']:.3f} of the {com_acceleration[2]:.3f}"
-            f" m/s², the torso {by_part['torso']:.3f}.",
-            holds=bool(abs(waist_error) < 1e-9 and by_part["arms"] > com_acceleration[2] / 2))
+            f"its target height: the hand tasks ask for it (without them c̈_z is "
+            f"{no_hands_lift:.0e} m/s²), and the arm joints give {by_part['arms']:.3f} of the "
+            f"{com_acceleration[2]:.3f} m/s², the torso {by_part['torso']:+.3f}, the legs and the "
+            f"floating base {by_part['legs and base']:+.3f}.",
+            holds=bool(abs(waist_error) < 1e-9 and by_part["arms"] > com_acceleration[2] / 2
+                       and abs(no_hands_lift) < 1e-3 * abs(com_acceleration[2])))
 
 
 # %% [markdown]
-# **Which inequalities are active?** A row of $G\mathbb{X} \preceq \mathbf{h}$ is *active* when it holds with equality: the solution is pressed against it, and without it the solution would be different. We evaluate every inequality group of `qp.terms` at the solution and name each row that has no slack left, after its group and its place in it.
+# ### Which inequalities are active?
+#
+# A row of $G\mathbb{X} \preceq \mathbf{h}$ is *active* when it holds with equality: the solution is pressed against it. We evaluate every inequality group of `qp.terms` at the solution and name each row that has no slack left, after its group and its place in it.
 
 # %%
 def row_name(row, k):
@@ -189,7 +201,7 @@ print("inequality rows:", n_inequality, "; active at this state:",
       active_rows(qp, state, t, solution) or "none")
 
 # %% [markdown]
-# None: standing still, the robot is far from every limit, and the solution is decided by the tasks alone. To see constraints at work, take a second state: the same posture, but the body **swaying forward** at 0.3 m/s, feet still on the ground — the velocity $\dot q$ of least norm with $J_c \dot q = 0$ (soles at rest) and a CoM velocity of 0.3 m/s along x. The capture point is then ahead of the CoM (lesson 03b's primer), and the CoP task asks for a CoP ahead of it; the cell shows whether the hard sole CoP limits let it have it.
+# None: standing still, no inequality row is within $10^{-7}$ of its bound. The minimiser of a convex QP that meets its inequalities with slack to spare is also the minimiser without them, so here the inequalities play no part. To see constraints at work, take a second state: the same posture, but the body **swaying forward** at 0.3 m/s, feet still on the ground — the velocity $\dot q$ of least norm with $J_c \dot q = 0$ (soles at rest) and a CoM velocity of 0.3 m/s along x. The capture point $\xi = c + \dot c/\omega$ is then ahead of the CoM (lesson 03b's primer), and the CoP task asks for $p_{ref} = p_0 + (1 + k_\xi/\omega)(\xi - p_0)$, ahead of it (lesson 03b §3; the cell prints $\omega$, $k_\xi$ and $p_0$); the cell shows whether the hard sole CoP limits let it have it.
 
 # %%
 J_com = pin.jacobianCenterOfMass(robot.model, robot.data, q0)
@@ -198,6 +210,8 @@ v_sway = np.linalg.lstsq(np.vstack([J_c, J_com]),
 sway = qp.dynamics(q0, v_sway)
 assert np.abs(J_c @ v_sway).max() < 1e-12
 toe = robot.sole_corners["left_sole"][:, 0].max()
+print(f"lesson 03b's numbers: ω = {cop_task.omega:.2f} 1/s, k_ξ = {cop_task.capture_point_gain} 1/s,"
+      f" p_0 = {clean(cop_task.reference)} m")
 print("CoM velocity:", clean(sway.com_velocity), " capture point (x, y):",
       clean(cop_task.capture_point(sway)), " CoP the task asks for:",
       clean(cop_task.cop_reference(sway)))
@@ -213,6 +227,8 @@ print("CoP of the solution (x, y):", clean(cop), f" toe at x = {toe:.4f}")
 assert any(name.startswith("sole_cop") for name in active)
 
 # %% [markdown]
+# ### Why these rows
+#
 # The x rows at the toes are the CoP task's doing. The y rows have another cause, which the cell below reads from each sole's share of the contact wrench: its normal force, and its CoP across the sole (in the sole's frame, $p_y = M_x / F_z$ for a wrench at the sole's origin).
 
 # %%
@@ -268,21 +284,20 @@ print(f"left toe ahead of the right toe by {ahead * 1000:.2f} mm;  normal forces
 print(f"curvature of the cost along the difference: {curvature:.1e} per N²")
 reasons.say(
     "uneven split", f"The model is not exactly mirror-symmetric: at $q_0$ the left toe is "
-    f"{ahead * 1000:.2f} mm ahead of the right. With both CoPs pressed at the toes and the CoP task "
-    "asking for more, load moved onto the sole whose toe is further forward brings the net CoP a "
-    "hair forward, which lowers the CoP task's cost. The cost is curved along that shift of load "
-    f"by only {curvature:.1e} per N², the order of $T_0$'s weight on the wrenches, "
-    f"{t0_weights['wrench']:.0e} per N² (lesson 03b §4), so that small pull "
-    f"moves the load to {load['left_sole']:.0f} N against {load['right_sole']:.0f} N, until the y "
-    f"edges stop it. Put the left toe as far behind instead and the split mirrors: "
-    f"{mirrored_load[0]:.0f} N on the left, {mirrored_load[1]:.0f} N on the right. Mirror-image "
-    "tasks are not enough for a mirror-image answer: the QP's one minimiser is that of this "
-    "robot, its small asymmetries included.",
+    f"{ahead * 1000:.2f} mm ahead of the right. The cost is curved along the shift of load "
+    f"between the two solutions by only {curvature:.1e} per N², the order of $T_0$'s weight on "
+    f"the wrenches, {t0_weights['wrench']:.0e} per N² (lesson 03b §4), so a difference of the "
+    f"model this small can move the load far: {load['left_sole']:.0f} N against "
+    f"{load['right_sole']:.0f} N, until the y edges stop it. Put the left toe as far behind "
+    f"instead and the split mirrors: {mirrored_load[0]:.0f} N on the left, "
+    f"{mirrored_load[1]:.0f} N on the right. Through which term the toe's position pulls the "
+    "load is not shown here. Mirror-image tasks are not enough for a mirror-image answer: the "
+    "QP's one minimiser is that of this robot, its small asymmetries included.",
     holds=bool(ahead > 0 and curvature < 100 * t0_weights["wrench"]
                and np.allclose(mirrored_load[::-1], [load[s] for s in soles], atol=1.0)))
 
 # %% [markdown]
-# The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`, the balance-perturbation setting) the same QP places the CoP beyond the toes, which the real feet cannot do (lesson 03a's primer): the robot would start to tip over. We check it:
+# The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`) the same QP places the CoP beyond the toes, which real feet cannot produce: a CoP lies inside the polygon of support (the hull of the soles' corners, lesson 03a's primer). We check it, and then what pushes the free CoP past the task's own reference:
 
 # %%
 free = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=False))
@@ -320,7 +335,7 @@ reasons.say("overshoot", f"The free CoP lands past what its own task asks ({free
 # %% [markdown]
 # ## 3. Trading one task against another
 #
-# Task weights decide the compromise when tasks cannot all be met. Back at the standing state, we scale the **left hand's** weight by changing its β (eq. 6: weights $\propto 1/\beta$) and look at each task's remaining error $\lVert A_i\mathbb{X} - b_i\rVert$ (m/s² for the hands, the waist and the CoP, rad/s² for the posture), and at the weighted cost of all the other terms together. The hands share the torso and compete with balance and posture for the same joints.
+# Task weights decide the compromise when tasks cannot all be met. Back at the standing state, we scale the **left hand's** weight by changing its β (eq. 6: weights $\propto 1/\beta$) and look at each task's remaining error $\lVert A_i\mathbb{X} - b_i\rVert$ (m/s² for the hands, the waist and the CoP, rad/s² for the posture), and at the weighted cost of all the other terms together.
 
 # %%
 def task_errors(qp, state, t, solution):
@@ -343,13 +358,16 @@ def trend(values):
     return moves[0] if len(set(moves)) == 1 else ", then ".join(moves)
 
 betas = (10.0, 1.0, 0.1)                 # left-hand weight ×0.1, ×1, ×10
-table, others = [], []
+table, others, solutions = [], [], []
 for beta in betas:
     left.weighting.beta = beta
     sol = qp.solve(state, t)
+    solutions.append(sol)
     table.append(task_errors(qp, state, t, sol))
     others.append(sum(weighted_cost(c, sol) for c in qp.terms(state, t)[0][1:]))  # all but left
 left.weighting.beta = 1.0                # back to the scenario's β
+own_term = left.term(state, t)           # its weights W_0 at β = 1
+own = [weighted_cost(own_term, sol) for sol in solutions]   # ½ rᵀ W_0 r at each β
 
 print("left weight ×" + "".join(f"{name:>13s}" for name in table[0]) + "   others' cost")
 for beta, errors, other in zip(betas, table, others, strict=True):
@@ -359,6 +377,9 @@ for beta, errors, other in zip(betas, table, others, strict=True):
 column = {name: [row[name] for row in table] for name in table[0]}
 assert column["left_hand"][0] > column["left_hand"][1] > column["left_hand"][2]   # its error falls
 assert others[0] < others[1] < others[2]                      # the rest of the cost rises
+assert own[0] > own[1] > own[2]                                # its own weighted cost falls
+print(f"W_0 = {clean(own_term.weights)};  left hand's ½ rᵀ W_0 r:",
+      " → ".join(f"{value:.4f}" for value in own))
 display(Markdown(
     f"Raising the left hand's weight from ×{1 / betas[0]:g} to ×{1 / betas[-1]:g} brings its error"
     f" from {column['left_hand'][0]:.2f} to {column['left_hand'][-1]:.2f} m/s², and the weighted"
@@ -368,23 +389,25 @@ display(Markdown(
                 f" ({values[0]:.4f} → {values[-1]:.4f})"
                 for name, values in column.items() if name != "left_hand") + "."))
 joint_acceleration = np.linalg.norm(qp.solve(state, t).qdd[robot.nv - robot.na:])
-reasons.say("posture error", "The posture task's error is the largest by far because its "
-            "reference acceleration is zero here (the joints at their angles in $q_0$, at rest): "
-            "its error is the norm of the joints' accelerations, "
-            f"{joint_acceleration:.2f} rad/s² at the scenario's β, which the other tasks ask "
-            "for; with the lowest weight, it takes what the others leave.",
+no_hands_joints = np.linalg.norm(no_hands.qdd[robot.nv - robot.na:])
+reasons.say("posture error", "The posture column is in rad/s², the others in m/s², so it does "
+            "not compare with them. Its reference acceleration is zero here (the joints at their "
+            "angles in $q_0$, at rest), so its error is the norm of the joints' accelerations, "
+            f"{joint_acceleration:.2f} rad/s² at the scenario's β; the hand tasks ask for them "
+            f"(without the hands, section 2, the norm is {no_hands_joints:.0e} rad/s²).",
             holds=bool(np.isclose(table[1]["posture"], joint_acceleration)
-                       and table[1]["posture"] == max(table[1].values())
-                       and posture_task.weight < min(cop_task.weight, waist_task.weight)))
+                       and no_hands_joints < 1e-3 * joint_acceleration))
 
 # %% [markdown]
-# Only the first two of these are a general property of a weighted sum (the cell asserts them): raising one term's weight can only lower that term's error and raise the rest of the cost. How that rest is shared among the other tasks depends on the state, and the line above says, from the table, which of them pay and which do not. This is the lever the paper pulls: with variable weights, a hand whose trajectory has high variance at that moment (small $W$) gives way to the other tasks, and takes its accuracy back at its waypoints.
+# Two things follow from the weighted sum alone: scaling one term's weight up never raises that term's own weighted cost, $\tfrac12 r^T W_0 r$ with $W_0$ its weights at β = 1, and never lowers the weighted cost of the rest (the cell asserts both, and prints the first). The table's $\lVert A_i\mathbb{X} - b_i\rVert$ is unweighted; with $W_0$ uneven across the axes (printed), the left hand's unweighted error need not fall, though here it does (asserted too). How the rest of the cost is shared among the other tasks depends on the state, and the line above says, from the table, which of them pay and which do not. This is the lever the paper pulls: with variable weights, a hand whose trajectory has high variance at that moment (small $W$) gives way to the other tasks, and takes its accuracy back at its waypoints.
 #
 # ## Summary
 
 # %%
 display(Markdown(f"""
 - **One solve** satisfies the dynamics up to round-off (below 10⁻⁶); standing still, {len(active_rows(qp, state, t, solution))} of the {n_inequality} inequality rows are active; swaying forward, {len(active)} are, all of them {" and ".join(sorted({name.split(":")[0] for name in active}))} rows.
+- **Swaying**, the solution loads the feet unevenly ({load[heavier]:.0f} N against {load[lighter]:.0f} N) along a direction the cost barely curves ({curvature:.1e} per N²), and the split follows a {ahead * 1000:.2f} mm difference between the toes.
+- **Without the sole CoP rows** the CoP lands beyond the toes, at x = {free_cop[0]:.4f} m, past the {x_ask:.4f} m its task asks; without the posture task it lands at {cop_without["posture"]:.4f} m: the posture task, lowest in weight, still trades against the CoP task.
 - **Weights set the compromise**: raising the left hand's weight from ×{1 / betas[0]:g} to ×{1 / betas[-1]:g} lowers its error and raises the rest of the cost; the right hand's error {trend(column["right_hand"])}, the waist height's {trend(column["waist_height"])}.
 """))
 
@@ -395,8 +418,8 @@ display(Markdown(f"""
 #
 # *Engineering, not the paper: skip it on a first reading.* `vmwbc` solves eq. 4 in two ways from the *same* terms and rows:
 #
-# - `qp="cvxpy"` formulates the problem once in cvxpy over all the unknowns of 𝕏, with a `cp.Parameter` for every matrix so that each step only assigns values (cvxpy's DPP rules). It is the **readable specification**: `controller.problem` is eq. 4 as written, $\tfrac12\sum\lVert\sqrt{W_i}(A_i x - b_i)\rVert^2$ subject to the rows of lesson 03a.
-# - `qp="dense"` (the default) solves the **same problem with τ eliminated**, as dense matrices handed directly to DAQP (`daqp`, a dual active-set solver for small dense QPs, Arnström, Bemporad and Axehill 2022).
+# - `qp="cvxpy"` formulates the problem once in cvxpy over all the unknowns of 𝕏, with a `cp.Parameter` for every matrix so that each step only assigns values (cvxpy's DPP rules, *disciplined parametrized programming*, which let it compile the problem once). It is the **readable specification**: `controller.problem` is $\tfrac12\sum_i\lVert\sqrt{W_i}(A_i x - b_i)\rVert^2$ over every term, $T_0$ included, subject to the rows of lesson 03a. Eq. 4 as printed puts $w_0 T_0$ outside the ½; the package puts it inside, the same as eq. 4 with $w_0$ halved ($T_0$'s weights are not the paper's anyway: [Conventions](../docs/conventions.md#authors-numbers)).
+# - `qp="dense"` (the default, printed below) solves the **same problem with τ eliminated**, as dense matrices handed directly to DAQP (`daqp`, a dual active-set solver for small dense QPs, Arnström, Bemporad and Axehill 2022).
 #
 # ### The fast path eliminates τ
 #
@@ -404,9 +427,11 @@ display(Markdown(f"""
 #
 # $$\boldsymbol\tau = T\mathbf{y} + \mathbf{t}_0, \qquad \mathbf{y} = [\ddot q;\ \mathbf{w}_e],\quad T = [M_a,\ -J_{c,a}^T],\quad \mathbf{t}_0 = h_a.$$
 #
-# Substituting it wherever τ appears leaves a QP in $\mathbf{y}$ alone, with the same minimiser. A term on $\mathbb{X}_{q̈}$ or $\mathbb{X}_{w}$ is unchanged; a term $(A\boldsymbol\tau - b)^T W (A\boldsymbol\tau - b)$ on τ (only $T_0$ has one) becomes a term in $\mathbf{y}$ with $AT$ for $A$ and $b - A\mathbf{t}_0$ for $b$. What remains of $A\mathbb{X} = \mathbf{b}$ is the 6 base rows of the dynamics and the contact rows; the inequalities keep their number, the torque limits written through $T$: $\pm(T\mathbf{y} + \mathbf{t}_0) \le \boldsymbol\tau_{max}$. `dense_qp.assemble` returns the `DenseQP` in $\mathbf{y}$ and the `TorqueMap` $(T, \mathbf{t}_0)$; we rebuild both by hand.
+# Substituting it wherever τ appears leaves a QP in $\mathbf{y}$ alone, with the same minimiser. A term on $\mathbb{X}_{q̈}$ or $\mathbb{X}_{w}$ is unchanged; a term $(A\boldsymbol\tau - b)^T W (A\boldsymbol\tau - b)$ on τ (only $T_0$ has one: section 1 lists each task's block) becomes a term in $\mathbf{y}$ with $AT$ for $A$ and $b - A\mathbf{t}_0$ for $b$. What remains of $A\mathbb{X} = \mathbf{b}$ is the 6 base rows of the dynamics and the contact rows; the inequalities keep their number, the torque limits written through $T$: $\pm(T\mathbf{y} + \mathbf{t}_0) \le \boldsymbol\tau_{max}$. `dense_qp.assemble` returns the `DenseQP` in $\mathbf{y}$ and the `TorqueMap` $(T, \mathbf{t}_0)$; we rebuild both by hand.
 
 # %%
+print("ControllerSettings' default qp:", ControllerSettings().qp)
+assert ControllerSettings().qp == "dense" and [c.block for c in costs].count("tau") == 1
 problem, torque_map = dense_qp.assemble(qp.layout, costs, rows)
 n_y = layout.nv + layout.n_wrench                                         # y = [q̈; w_e]
 actuated = slice(robot.nv - robot.na, robot.nv)
