@@ -107,8 +107,9 @@ S = joint_selection(robot.nv, robot.na)
 costs, rows = qp.terms(state, t)
 t0_weights = {c.block: c.weights.max() for c in costs[len(tasks):]}      # the T0 terms, last
 assert [task.name for task in tasks] == ["left_hand", "right_hand", "waist_height", "cop", "posture"]
-print("tasks (weight, block):", ", ".join(f"{task.name} ({getattr(task, 'weight', 'variable')},"
-                                          f" {c.block})" for task, c in zip(tasks, costs[:len(tasks)], strict=True)),
+print("tasks (weight, block):",
+      ", ".join(f"{task.name} ({getattr(task, 'weight', 'variable')}, {c.block})"
+                for task, c in zip(tasks, costs[:len(tasks)], strict=True)),
       f"; X has {layout.size} entries")
 print("T0's weights:", ", ".join(f"{block} {w:.0e}" for block, w in t0_weights.items()))
 
@@ -159,7 +160,7 @@ print("share of c̈_z:", ", ".join(f"{part} {value:+.3f}" for part, value in by_
 print(f"without the two hand tasks: c̈_z = {no_hands_lift:.1e} m/s²")
 reasons.say("lift", f"The CoM rises although the robot is at rest and the waist is exactly at "
             f"its target height: the hand tasks ask for it (without them c̈_z is "
-            f"{no_hands_lift:.0e} m/s²), and the arm joints give {by_part['arms']:.3f} of the "
+            f"{no_hands_lift:.1e} m/s²), and the arm joints give {by_part['arms']:.3f} of the "
             f"{com_acceleration[2]:.3f} m/s², the torso {by_part['torso']:+.3f}, the legs and the "
             f"floating base {by_part['legs and base']:+.3f}.",
             holds=bool(abs(waist_error) < 1e-9 and by_part["arms"] > com_acceleration[2] / 2
@@ -394,7 +395,7 @@ reasons.say("posture error", "The posture column is in rad/s², the others in m/
             "not compare with them. Its reference acceleration is zero here (the joints at their "
             "angles in $q_0$, at rest), so its error is the norm of the joints' accelerations, "
             f"{joint_acceleration:.2f} rad/s² at the scenario's β; the hand tasks ask for them "
-            f"(without the hands, section 2, the norm is {no_hands_joints:.0e} rad/s²).",
+            f"(in section 2's QP without the hands the norm is {no_hands_joints:.1e} rad/s²).",
             holds=bool(np.isclose(table[1]["posture"], joint_acceleration)
                        and no_hands_joints < 1e-3 * joint_acceleration))
 
