@@ -61,7 +61,7 @@ def clean(x):
 # We take a two-hand reaching task in the spirit of the **constrained configuration** scenario (§III-A), written down here rather than read from `data/scenarios/` so that this lesson's numbers do not move when the scenario files are tuned. It is a `Scenario` like the ones the files hold, and its tasks are built exactly as `vmwbc.runs.runner` builds them:
 #
 # - `hand_tasks`: the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
-# - `balance_tasks`: the waist height task of §III-A (static weight 1), the CoP balancing task (weight 1, section 3) and a **posture task** (weight $10^{-4}$, the lowest): its target is the standing posture itself, each joint's angle in $q_0$, held by a PD whose only gain given, `posture_kp`, is $K_p = 10$; `balance_tasks` sets $K_d = 2\sqrt{K_p}$ (printed in section 2).
+# - `balance_tasks`: the waist height task of §III-A (static weight 1), the CoP balancing task (weight 1, section 3) and a **posture task** (weight $10^{-4}$, the lowest): its target is the standing posture itself, each joint's angle in $q_0$, held by a PD whose one gain the scenario gives, `posture_kp`, is $K_p = 10$; `balance_tasks` sets $K_d = 2\sqrt{K_p}$ (printed in section 2).
 #
 # The gains and the posture task's weight are the authors' later controller code's, not the paper's ([Conventions](../docs/conventions.md#authors-numbers)): the hands' $K_p = 40$, $K_d = 12.6$, a damping ratio $K_d / (2\sqrt{K_p})$ just under 1 (printed in section 2).
 #
@@ -149,7 +149,7 @@ print(f"the floor (1 − {scenario.max_scaled_variance})/β = {floor:.2f}; axes 
 # %% [markdown]
 # ## 3. The balance tasks
 #
-# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task is the paper's "Zero Moment Point (ZMP) balancing" of §III-C (on flat ground the ZMP is the CoP, the point of the ground through which the contact forces act, lesson 03a): "The objective of the ZMP balancing task is to maintain the Center of Pressure, or CoP, (x, y) coordinates at $(0, 0)$, its initial position." §III-A lists only the waist height and the hands; the package gives this scenario the CoP task too ([Conventions](../docs/conventions.md#balance)).
+# The waist height task is a motion task like the hands' (one row: the waist's vertical acceleration), and the posture task has one row per joint. The CoP balancing task is the paper's "Zero Moment Point (ZMP) balancing" of §III-C (with the feet flat the ZMP and the CoP, the point of the ground through which the contact forces act, coincide: lesson 03a): "The objective of the ZMP balancing task is to maintain the Center of Pressure, or CoP, (x, y) coordinates at $(0, 0)$, its initial position." §III-A lists only the waist height and the hands; the package gives this scenario the CoP task too ([Conventions](../docs/conventions.md#balance)).
 #
 # The task acts on the contact wrenches, and `vmwbc` writes it with two choices of its own, not the paper's: its error scaled by $\omega^2/(mg)$, and a reference that follows the capture point ([Conventions](../docs/conventions.md#balance)). Two short primers explain both.
 #
