@@ -538,23 +538,6 @@ def assert_no_errors(lab: OfflinePage, name: str) -> None:
     assert not elsewhere, f"{name}: the page asked for {elsewhere}"
 
 
-def test_lesson_00_in_jupyterlab_draws_the_run_offline(
-        browser: Browser, jupyterlab: tuple[str, Path]) -> None:
-    url, folder = jupyterlab
-    shutil.copy(ROOT / "notebooks" / "00_quickstart.ipynb", folder)
-    lab = offline_page(browser)
-    start = time.monotonic()
-    run_all(lab, f"{url}/lab/tree/00_quickstart.ipynb")
-    watched = check_viewers(lab, [folder / "results" / QUICKSTART_RECORDING], FULL_SCENE,
-                            FULL_PLOTS, "jupyterlab_00_quickstart")
-    wait_for_the_kernel(lab)
-    note("jupyterlab_00_quickstart", viewers=[vars(viewer) for viewer in watched],
-         run_all_done_s=round(time.monotonic() - start, 1), load_average=os.getloadavg(),
-         blocked=lab.blocked, page_errors=lab.errors)
-    assert_no_errors(lab, "00_quickstart")
-    lab.page.context.close()
-
-
 def one_cell_notebook(path: Path, call: str) -> None:
     """Write a notebook of one cell that imports ``Path`` and ``show_recordings``, then makes
     ``call``."""
@@ -600,29 +583,40 @@ SERVER_EXTENSION = ROOT / "jupyter-config" / "jupyter_server_config.d" / "vmwbc.
         strict=True, raises=AssertionError,
         reason="serve-local: the viewer's files are on the kernel's localhost, out of reach"))],
     ids=["served by the Jupyter server", "serve-local"])
-def test_a_browser_that_reaches_only_the_jupyter_server_draws_the_run(
+def test_lesson_00_through_the_jupyter_server_alone_draws_the_run(
         browser: Browser, recordings: dict[str, Path], tmp_path: Path, served: bool) -> None:
     """A JupyterHub's student reaches one address, the hub's, which forwards to the Jupyter
     server; ``localhost`` is the student's own computer, where nothing of the kernel's listens.
     The page here may reach only the Jupyter server's host and port: every other request is
     aborted, as it would fail from another machine (the kernel's own server for the viewer's
     files, on this machine's ``localhost``, included), so what draws comes through the server.
-    With the server extension off (``serve-local``), the same check must fail."""
+    With the server extension off (``serve-local``), the same check must fail.
+
+    Served, the page is lesson 00 itself, run whole in JupyterLab (its own run, its recording and
+    its embedded viewer); with serve-local, a notebook of one cell showing a saved recording is
+    enough for the check to fail, and cheaper."""
     extension = json.loads(SERVER_EXTENSION.read_text())
     extension["ServerApp"]["jpserver_extensions"]["vmwbc_jupyter"] = served
     config = tmp_path / ".config" / "jupyter_server_config.d"
     config.mkdir(parents=True)
     (config / "vmwbc.json").write_text(json.dumps(extension))
-    one_cell_notebook(tmp_path / "one_run.ipynb",
-                      f"show_recordings(Path({str(recordings['variable'])!r}))")
-    name = "only_the_jupyter_server" if served else "only_the_jupyter_server_serve_local"
+    if served:
+        shutil.copy(ROOT / "notebooks" / "00_quickstart.ipynb", tmp_path)
+        page, recording = "00_quickstart.ipynb", tmp_path / "results" / QUICKSTART_RECORDING
+    else:
+        one_cell_notebook(tmp_path / "one_run.ipynb",
+                          f"show_recordings(Path({str(recordings['variable'])!r}))")
+        page, recording = "one_run.ipynb", recordings["variable"]
+    name = "jupyterlab_00_quickstart" if served else "only_the_jupyter_server_serve_local"
     with jupyterlab_server(tmp_path) as url:
         lab = offline_page(browser, only=urlparse(url).netloc)
         try:
-            run_all(lab, f"{url}/lab/tree/one_run.ipynb")
-            watched = check_viewers(lab, [recordings["variable"]], FULL_SCENE, FULL_PLOTS, name)
+            start = time.monotonic()
+            run_all(lab, f"{url}/lab/tree/{page}")
+            watched = check_viewers(lab, [recording], FULL_SCENE, FULL_PLOTS, name)
             wait_for_the_kernel(lab)
             note(name, viewers=[vars(viewer) for viewer in watched],
+                 run_all_done_s=round(time.monotonic() - start, 1),
                  load_average=os.getloadavg(), blocked=lab.blocked, page_errors=lab.errors)
             assert_no_errors(lab, name)
         finally:
