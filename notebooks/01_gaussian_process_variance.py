@@ -334,7 +334,7 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then $10^{-4}\sigma_k^2$ or less (printed above for 15 waypoints), and as $N_\lambda$ grows $K$ becomes singular in double precision: the cell below prints its condition number against $1/\varepsilon$ of double precision, and where the weights of a 15-waypoint trajectory still dip.
+# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then about $4 \times 10^{-4}\sigma_k^2$ (printed above for 15 waypoints), and as $N_\lambda$ grows $K$ becomes singular in double precision: the cell below prints its condition number against $1/\varepsilon$ of double precision, and where the weights of a 15-waypoint trajectory still dip.
 
 # %%
 print(" N_λ   cond(K)    numerical rank of K")

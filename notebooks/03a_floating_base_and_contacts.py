@@ -22,7 +22,7 @@
 #
 # $$\underset{\mathbb{X}}{\operatorname{argmin}}\ \frac12 \sum_{i=1}^{n_T} w_i T_i + w_0 T_0 \quad\text{subject to}\quad G\mathbb{X} \preceq \mathbf{h},\quad A\mathbb{X} = \mathbf{b} \qquad (4)$$
 #
-# over the dynamic variable $\mathbb{X} = [\ddot{\mathbf{q}}^T, \mathbf{w}_e^T, \boldsymbol\tau^T]^T$: joint-space accelerations, external (contact) wrenches (a wrench is a force and a moment together) and joint torques. The paper leaves $G$, $\mathbf{h}$, $A$, $\mathbf{b}$ to "considerations such as contacts, joint limits, and actuator limits". This lesson builds every one of those constraints for the iCub standing on its two soles and checks each against the library; lesson 03b adds the cost (the tasks $T_i$, their weights and $T_0$) and solves the problem.
+# over the dynamic variable $\mathbb{X} = [\ddot{\mathbf{q}}^T, \mathbf{w}_e^T, \boldsymbol\tau^T]^T$: joint-space accelerations, external (contact) wrenches (a wrench is a force and a moment together) and joint torques. The paper ties $A\mathbb{X} = \mathbf{b}$ to the equations of motion and leaves $G$, $\mathbf{h}$ to "considerations such as contacts, joint limits, and actuator limits". This lesson builds every one of those constraints for the iCub standing on its two soles and checks each against the library; lesson 03b adds the cost (the tasks $T_i$, their weights and $T_0$) and solves the problem.
 #
 # In this lesson you will:
 #
@@ -133,7 +133,7 @@ np.testing.assert_allclose(pin.difference(robot.model, q0, q_turned), 0.5 * v_tu
 np.testing.assert_array_equal(q_turned[FREE_FLYER_NQ:], q0[FREE_FLYER_NQ:])   # joints unmoved
 
 # %% [markdown]
-# Only the 32 joints have motors: **the base's 6 DoF are moved by the contact forces alone** (section 3 shows it in the equations of motion).
+# Only the 32 joints have motors: **no motor torque acts on the base's 6 DoF**: they are moved by gravity, the motion of the rest of the body and the contact forces (section 3 shows it in the equations of motion).
 #
 # ### The variable 𝕏
 #
