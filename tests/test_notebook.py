@@ -73,6 +73,14 @@ def test_a_kernel_of_a_jupyter_server_with_the_extension_loads_the_viewer_from_i
     assert len(loader) < 200  # a reference to the viewer, not the viewer
 
 
+def test_the_extension_and_the_kernel_name_the_same_variable() -> None:
+    """The server extension cannot import vmwbc (a heavy import in the server's process), so it
+    spells the variable it sets for its kernels itself: the one ``import vmwbc`` reads."""
+    import vmwbc
+
+    assert vmwbc_jupyter.VIEWER_URL_VARIABLE == vmwbc.SERVED_VIEWER_VARIABLE
+
+
 def test_the_server_extension_serves_the_viewer_to_a_logged_in_browser_only(
         tmp_path: Path) -> None:
     config = tmp_path / "config" / "jupyter_server_config.d"

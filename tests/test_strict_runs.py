@@ -10,8 +10,8 @@ import pytest
 from qp_checks import assert_satisfies_the_constraints
 
 from vmwbc.cli import EXIT_BAD_INPUT, main
-from vmwbc.runs.runner import run_scenario
-from vmwbc.runs.scenario import ScenarioError, load_scenario, scenario_path
+from vmwbc.runs.runner import run_scenario, task_names
+from vmwbc.runs.scenario import ScenarioError, known_scenarios, load_scenario, scenario_path
 from vmwbc.studies.reproduce import REPRODUCED
 from vmwbc.wbc.controller import WholeBodyQP
 from vmwbc.wbc.hierarchy import level_error
@@ -268,3 +268,19 @@ def test_a_hierarchy_that_does_not_fit_the_tasks_is_one_line_before_a_run(capsys
         assert "joint_limits" in err
         assert ("sole_cop" in err) == load_scenario(str(path)).balance.cop_limits
     assert not rrd.exists() and not list(tmp_path.glob("*.rrd*"))
+
+
+@pytest.mark.parametrize("name", known_scenarios())
+def test_the_task_names_a_hierarchy_is_checked_against_are_the_controllers(name):
+    """``task_names`` lists, before any robot is loaded, the tasks ``run_scenario`` builds: a
+    scenario's ``[[hierarchy]]`` is checked against it before a run starts."""
+    class Tasks(CheckStates):
+        def start(self, setup):
+            self.names = [task.name for task in setup.controller.tasks]
+
+        def step(self, sample, step):
+            pass
+
+    tasks = Tasks()
+    run_scenario(load_scenario(name), "static", observers=[tasks], duration=0.01)
+    assert task_names(load_scenario(name)) == tasks.names
