@@ -193,7 +193,7 @@ for b_ in (0.5, 1.0, 10.0):
 assert np.isclose((1 / 10) / (1 / 10 + 1), 1 / 11)   # β = 10: the hand gets 1/11 of its way
 
 # %% [markdown]
-# With $\beta = 10$ the formula lets balancing win ten to one, as §III-C intends. The sentence's reading would let the hand win ten to one — the opposite of the experiment.
+# With $\beta = 10$ the formula lets balancing win ten to one, as §IV-C's sentence says. The sentence's reading would let the hand win ten to one — the opposite of the experiment.
 #
 # ## 5. Static weights: $W = I/\beta$
 #
@@ -342,7 +342,7 @@ display(Markdown(
 #
 # ### β = 10 in the balance scenario
 #
-# §III-C runs one right hand task with $\beta = 10$ beside balancing at weight 1: a task that keeps the centre of pressure (CoP) of the contact forces where it started, which the paper calls ZMP balancing (lesson 03a defines both). The hand's variable weights lie in $[0.001, 0.1]$, its static ones are $0.1$: balancing is at least ten times as important at every instant.
+# §III-C runs one right hand task with $\beta = 10$ beside balancing: a task that keeps the centre of pressure (CoP) of the contact forces where it started, which the paper calls ZMP balancing (lesson 03a defines both). The paper gives balancing no weight; the package gives it 1, printed below ([Conventions](../docs/conventions.md#balance)). The hand's variable weights lie in $[0.001, 0.1]$, its static ones are $0.1$: balancing is at least ten times as important at every instant.
 
 # %%
 sc = scenarios["balance_perturbation"]
@@ -358,7 +358,7 @@ print(f"hand weights in [{w.min():.4f}, {w.max():.4f}], static {static_hand.weig
 # %% [markdown]
 # ## Explore: the weights under sliders
 #
-# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints (or a small $\alpha_l$) the variance between waypoints collapses: the weights then dip to the clamp only in the first and last segments, where eq. 5's division by the largest variance brings them back, and much less in the segments inside (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
+# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints at $\alpha_l = 10$ the variance between waypoints collapses: the weights then dip to the clamp only in the first and last segments, where eq. 5's division by the largest variance brings them back, and much less in the segments inside (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
 
 # %%
 # NBVAL_IGNORE_OUTPUT

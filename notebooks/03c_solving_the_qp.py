@@ -230,9 +230,27 @@ assert any(name.startswith("sole_cop") for name in active)
 # %% [markdown]
 # ### Why these rows
 #
-# The x rows at the toes are the CoP task's doing. The y rows have another cause, which the cell below reads from each sole's share of the contact wrench: its normal force, and its CoP across the sole (in the sole's frame, $p_y = M_x / F_z$ for a wrench at the sole's origin).
+# The x rows and the y rows have different causes. For the x rows, the cell below solves the same QP again without some of the tasks, and counts the toe rows still active. For the y rows, it reads each sole's share of the contact wrench: its normal force, and its CoP across the sole (in the sole's frame, $p_y = M_x / F_z$ for a wrench at the sole's origin).
 
 # %%
+def toe_rows_without(dropped):
+    # the toe rows active at the swaying state when the tasks named in `dropped` are left out
+    fewer = WholeBodyQP(robot, [task for task in tasks if task.name not in dropped], settings)
+    return [name for name in active_rows(fewer, sway, t, fewer.solve(sway, t)) if "(toe)" in name]
+
+hands = ("left_hand", "right_hand")
+toe_counts = {dropped: len(toe_rows_without(dropped)) for dropped in
+              [(), ("cop",), hands, ("cop", "left_hand"), ("cop", "right_hand"), ("cop", *hands)]}
+for dropped, count in toe_counts.items():
+    print(f"without {', '.join(dropped) or 'nothing'}: {count} toe rows active")
+x_asked = cop_task.cop_reference(sway)[0]
+reasons.say("x edges", f"The x rows at the toes have more than one cause. The CoP task asks for "
+            f"the CoP at x = {x_asked:.4f} m, {(x_asked - toe) * 1000:.1f} mm past the toe, and "
+            "presses it there without the hands; either hand alone, reaching forward, presses it "
+            "there without the CoP task; only without all three is no toe row active.",
+            holds=bool(x_asked > toe and all(toe_counts[d] == 2 for d in list(toe_counts)[:5])
+                       and toe_counts["cop", *hands] == 0))
+
 load, across = {}, {}
 for sole, wrench in zip(soles, sway_solution.wrench.reshape(2, 6), strict=True):
     fz, mx = wrench[2], wrench[3]                    # the sole's wrench is (f, m), in its frame
@@ -298,7 +316,7 @@ reasons.say(
                and np.allclose(mirrored_load[::-1], [load[s] for s in soles], atol=1.0)))
 
 # %% [markdown]
-# The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task wants more than the feet can give, and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`) the same QP places the CoP beyond the toes, which real feet cannot produce: a CoP lies inside the polygon of support (the hull of the soles' corners, lesson 03a's primer). We check it, and then what pushes the free CoP past the task's own reference:
+# The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task and the hands want more than the feet can give (the cells above), and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`) the same QP places the CoP beyond the toes, which real feet cannot produce: a CoP lies inside the polygon of support (the hull of the soles' corners, lesson 03a's primer). We check it, and then what pushes the free CoP past the task's own reference:
 
 # %%
 free = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=False))
