@@ -73,7 +73,7 @@ from vmwbc.runs.claims import balanced, reached
 from vmwbc.runs.monitor import foot_tilt_deg
 from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.sim.world import TIME_STEP
-from vmwbc.views.recording import sole_contact_arrows
+from vmwbc.views.recorder import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts
 
 np.set_printoptions(precision=3, suppress=True)

@@ -18,8 +18,8 @@ import pytest
 import rerun as rr
 
 from vmwbc.errors import VmwbcInputError
-from vmwbc.views import recording
-from vmwbc.views.recording import NO_ANALYTICS
+from vmwbc.views import sinks
+from vmwbc.views.sinks import NO_ANALYTICS
 
 BIN = Path(sys.executable).parent
 
@@ -86,6 +86,6 @@ def test_the_viewer_vmwbc_spawns_is_started_with_analytics_off(monkeypatch) -> N
     monkeypatch.delenv("CI", raising=False)
     monkeypatch.setattr(rr, "spawn", spawn)
     with pytest.raises(VmwbcInputError, match="could not start the Rerun viewer"):
-        recording.spawned_recording(port=19876)
+        sinks.spawned_recording(port=19876)
     assert seen == [NO_ANALYTICS]
     assert "CI" not in os.environ  # the user's own environment is left as it was

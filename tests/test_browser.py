@@ -42,7 +42,7 @@ from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from rerun.chunk import RrdReader
 
 from vmwbc import Recorder, file_recording, load_scenario, run_scenario
-from vmwbc.views.recording import AXIS_COLORS
+from vmwbc.views.blueprint import AXIS_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "results" / "browser"

@@ -40,7 +40,8 @@ from vmwbc.files import OutputError, partial_path
 from vmwbc.method.variance import waypoint_variance
 from vmwbc.runs.runner import MAX_FAILED_SHARE, run_scenario
 from vmwbc.runs.scenario import MAX_SCENARIO_BYTES, Scenario, load_scenario
-from vmwbc.views.recording import Recorder, close_recording, file_recording
+from vmwbc.views.recorder import Recorder
+from vmwbc.views.sinks import close_recording, file_recording
 from vmwbc.wbc.controller import WholeBodyQP
 
 RERUN = Path(sys.executable).parent / "rerun"

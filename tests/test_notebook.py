@@ -22,7 +22,8 @@ from vmwbc.errors import VmwbcInputError
 from vmwbc.runs.runner import RunResult, run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.views import notebook
-from vmwbc.views.recording import Recorder, file_recording
+from vmwbc.views.recorder import Recorder
+from vmwbc.views.sinks import file_recording
 from vmwbc.views.snapshot import read_hand_tracks, recording_figure
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,4 +1,5 @@
-"""vmwbc.views.recording: a recorded run verifies, holds every step and ends with its cause."""
+"""vmwbc.views.recorder (with its sinks and blueprint): a recorded run verifies, holds every
+step and ends with its cause."""
 
 from __future__ import annotations
 
@@ -18,16 +19,9 @@ from vmwbc.frames import HANDS, LEFT_ARM_JOINTS
 from vmwbc.model.robot import load_robot
 from vmwbc.runs.runner import RunResult, Severity, run_scenario
 from vmwbc.runs.scenario import load_scenario
-from vmwbc.views.recording import (
-    EVENT_LEVELS,
-    NO_ANALYTICS,
-    Recorder,
-    RevoluteJointColumns,
-    blueprint,
-    close_recording,
-    file_recording,
-    level_entity,
-)
+from vmwbc.views.blueprint import blueprint, level_entity
+from vmwbc.views.recorder import EVENT_LEVELS, Recorder, RevoluteJointColumns
+from vmwbc.views.sinks import NO_ANALYTICS, close_recording, file_recording
 
 RERUN = Path(sys.executable).parent / "rerun"
 

@@ -14,7 +14,8 @@ from vmwbc import VmwbcInputError
 from vmwbc.runs.runner import run_scenario
 from vmwbc.runs.scenario import load_scenario
 from vmwbc.sim.pushes import PushError, parse_push
-from vmwbc.views.recording import Recorder, file_recording
+from vmwbc.views.recorder import Recorder
+from vmwbc.views.sinks import file_recording
 
 RERUN = Path(sys.executable).parent / "rerun"
 
@@ -167,7 +168,7 @@ def test_a_run_describes_how_it_ended_and_each_hands_reach():
 
 
 def test_recorded_runs_makes_both_weightings_each_with_its_recording(tmp_path):
-    from vmwbc.views.recording import recorded_runs
+    from vmwbc.studies.reproduce import recorded_runs
 
     scenario = load_scenario("workspace_violation")
     short = scenario.with_time_scale(0.05)   # a 0.3 s trajectory, 1.3 s with extra_time

@@ -133,7 +133,8 @@ def run(args: argparse.Namespace) -> int:
     from vmwbc.runs.scenario import load_scenario
     from vmwbc.sim.pushes import parse_push
     from vmwbc.sim.world import TIME_STEP
-    from vmwbc.views.recording import Recorder, file_recording, spawned_recording
+    from vmwbc.views.recorder import Recorder
+    from vmwbc.views.sinks import file_recording, spawned_recording
     from vmwbc.wbc.controller import check_control_rate
 
     scenario = load_scenario(args.scenario)

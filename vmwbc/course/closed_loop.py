@@ -89,7 +89,8 @@ def grade_closed_loop(answer: Any, recording: Path | str | None = None) -> Feedb
     reference = run_scenario(scenario, "variable").metrics
     observers = []
     if recording is not None:
-        from vmwbc.views.recording import Recorder, file_recording
+        from vmwbc.views.recorder import Recorder
+        from vmwbc.views.sinks import file_recording
 
         observers.append(Recorder(file_recording(Path(recording),
                                                  recording_name="closed_loop_yours")))

@@ -3,7 +3,7 @@
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
-    "reproduce": ["reproduce"],
+    "reproduce": ["recorded_runs", "reproduce"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
 __all__ = sorted(name for names in _MODULES.values() for name in names)

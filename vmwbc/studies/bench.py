@@ -150,7 +150,8 @@ def _summary(values: list[float] | np.ndarray) -> dict[str, float]:
 
 def bench_scenario(name: str, weights: str = "variable") -> dict[str, object]:
     """A plain run's phase times, the real-time factors, and both paths on the same states."""
-    from vmwbc.views.recording import Recorder, file_recording
+    from vmwbc.views.recorder import Recorder
+    from vmwbc.views.sinks import file_recording
 
     scenario = load_scenario(name)
     # Both real-time factors are of the whole run: loading the robot, the run, the recording.

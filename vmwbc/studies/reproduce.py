@@ -26,7 +26,7 @@ from tqdm import tqdm
 from vmwbc.files import OutputError, save_json, save_text, write_atomically
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.runs.claims import check_claims, results_table
-from vmwbc.runs.runner import ALL_WEIGHTINGS, RunResult, run_scenario
+from vmwbc.runs.runner import ALL_WEIGHTINGS, WEIGHTINGS, RunResult, run_scenario
 from vmwbc.runs.scenario import Scenario, load_scenario
 
 #: Fig. 1 of the paper: a 3D trajectory through 4 waypoints (positions in m, times in s).
@@ -65,7 +65,8 @@ def run_job(job: RunJob) -> tuple[RunResult, list[str]]:
     """
     if job.out is None:
         return run_scenario(job.scenario, job.weights, qp=job.qp), []
-    from vmwbc.views.recording import Recorder, file_recording
+    from vmwbc.views.recorder import Recorder
+    from vmwbc.views.sinks import file_recording
 
     failed = []
     try:
@@ -77,6 +78,26 @@ def run_job(job: RunJob) -> tuple[RunResult, list[str]]:
     keep_going(failed, save_json, job.out / f"{job.stem}.json", result.metrics)
     failed += [str(recorder.error) for recorder in recorders if recorder.error is not None]
     return result, failed
+
+
+def recorded_runs(scenario: Scenario, folder: Path) -> dict[str, RunResult]:
+    """Run ``scenario`` with static and with variable weights, each recorded by a
+    :class:`Recorder` into ``folder/NAME_WEIGHTS.rrd``: the two runs §IV compares.
+
+    Each run is ``run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])``.
+
+    Returns:
+        The runs by weighting, ``{"static": ..., "variable": ...}``.
+    """
+    from vmwbc.views.recorder import Recorder
+    from vmwbc.views.sinks import file_recording
+
+    runs = {}
+    for weights in WEIGHTINGS:
+        name = f"{scenario.name}_{weights}"
+        recorder = Recorder(file_recording(Path(folder) / f"{name}.rrd", recording_name=name))
+        runs[weights] = run_scenario(scenario, weights, observers=[recorder])
+    return runs
 
 
 def keep_going(failed: list[str], write: Callable[..., Path | None], *args: object,

@@ -7,7 +7,8 @@ _MODULES = {
     "figures": ["fig1_variance_and_weights", "scenario_figure", "static_vs_variable_figure"],
     "joint_limits": ["limit_distances", "limit_figure", "limit_table", "weight_rises"],
     "notebook": ["notebook_viewer", "show_recordings"],
-    "recording": ["Recorder", "file_recording", "recorded_runs"],
+    "recorder": ["Recorder"],
+    "sinks": ["file_recording"],
     "snapshot": ["recording_figure"],
 }
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)

@@ -89,7 +89,7 @@ def notebook_viewer(path: Path, width: int | str = "auto", height: int | str = 6
     widget by leaving it last in a cell; :func:`show_recordings` also leaves a picture of it.
 
     Args:
-        path: a ``.rrd`` file (by :func:`~vmwbc.views.recording.file_recording`).
+        path: a ``.rrd`` file (by :func:`~vmwbc.views.sinks.file_recording`).
         width: pixels, or ``"auto"`` for the cell's width.
         height: pixels, or ``"auto"`` for 16:9 of the width.
         layout: a blueprint to show the recording with instead of its own, in this viewer

@@ -2,7 +2,7 @@
 
 A live Rerun viewer exists only while its notebook runs: a saved notebook, its HTML or a
 repository's web page keep no trace of it. :func:`recording_figure` draws instead what matters
-in the viewer, from the file itself (the entity paths of :mod:`vmwbc.views.recording`): each hand's
+in the viewer, from the file itself (the entity paths of :mod:`vmwbc.views.recorder`): each hand's
 desired path, waypoints and goal seen from in front of the robot (world y, the robot's left, to the
 right of the picture; z up), the path the hand actually took, and its per-DoF task weights
 over the run. One column per recording, so a static run stands beside a variable one.
@@ -22,7 +22,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from rerun.chunk import RrdReader
 
-from vmwbc.views.recording import AXES, AXIS_COLORS, GOAL_RADIUS_M, HAND_COLORS
+from vmwbc.views.blueprint import AXIS_COLORS, HAND_COLORS
+from vmwbc.views.recorder import AXES, GOAL_RADIUS_M
 
 FRONT = (1, 2)
 """The coordinates drawn: world y and z, the robot seen from in front (x points forward, y to

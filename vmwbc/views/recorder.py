@@ -1,11 +1,8 @@
 """Record a run in Rerun: the robot, its tasks and every control step, to watch and to replay.
 
 A :class:`Recorder` is a :class:`~vmwbc.runs.runner.RunObserver` that writes a run into a
-``rerun.RecordingStream``: a file (:func:`file_recording`, the default), a spawned viewer
-(:func:`spawned_recording`) or a served web viewer (:func:`served_recording`); a saved file is
-shown in a notebook by :mod:`vmwbc.views.notebook`. Each recording carries a :func:`blueprint`: the
-3D view beside the time series of Fig. 3(c) (weights, errors, distance to goal, the left arm's
-joints against their limits, the CoP), and, for a strict run, each level's error.
+``rerun.RecordingStream`` made by :mod:`vmwbc.views.sinks` (a file, a spawned viewer or a served
+web viewer), with the layout of :func:`vmwbc.views.blueprint.blueprint`.
 
 What is logged where (entity paths)::
 
@@ -43,50 +40,66 @@ step's numbers into numpy buffers, and every ``chunk_steps`` steps (and in
 :meth:`Recorder.finish`) the buffers go out as columns (``send_columns``), which keeps the cost of
 recording small beside the control loop's.
 
-A file recording is written under a partial name beside its path (``run.partial-PID.rrd`` for
-``run.rrd``, see :func:`vmwbc.files.partial_path`) and moved into place when the recorder
-finishes (the runner calls ``finish`` from a
-``finally``, so also after a fall, a Ctrl-C or an exception): a file at the path given is always
-a complete recording, and a process killed outright leaves only the partial file. A device, a
-FIFO or ``-`` (standard output) is written in place (:mod:`vmwbc.files`).
+What is logged where (entity paths)::
 
-Rerun does not write the file itself: its file sink writes into a private FIFO, and a thread
-copies what comes out to the output (:class:`_CopiedRecording`). Rerun's own sink reports a
-failed write (a full disk, a file-size limit) only once the run is over, as "File-writer thread
-shut down prematurely", after lines of its own on stderr; copying the bytes here turns it into
-an ``OSError`` with its reason when it happens, and the partial file is removed at once, so a
-full disk gets its space back for the run's metrics. The recorder then goes on without a file
-and keeps the failure in :attr:`Recorder.error`: a recording that fails never stops a run.
+    /robot                                 the iCub: URDF visual meshes (rr.urdf), static
+    /robot/tf_static                       the URDF's fixed transforms, static
+    /robot/base                            the waist (URDF root) pose, from q[:7], per step
+    /robot/joints/{joint}                  each joint's transform, per step
+    /world/ground                          the ground plane, static
+    /world/support_polygon                 the feet's polygon of support at q0, static
+    /world/cop                             the measured CoP (point on the ground), per step
+    /world/contacts/{sole}                 each sole's contact force (arrow at its CoP), per step
+    /tasks/{hand}/waypoints                the waypoints (spheres), static
+    /tasks/{hand}/goal                     the goal: a translucent 3 cm sphere, static
+    /tasks/{hand}/path                     the desired path, coloured by variance, static
+    /tasks/{hand}/variance_tube            ellipsoids of radii σ per DoF along the path (Fig. 1)
+    /tasks/{hand}/position, /reference     the hand and its current reference, per step
+    /plots/weights/{hand}/{x,y,z}          the task's per-DoF weights (diagonal of W), per step
+    /plots/errors/{hand}/{x,y,z}           the position error r_des − p, m, per step
+    /plots/distance_to_goal/{hand}         distance from the hand to its goal, m, per step
+    /plots/joints/{joint}[/lower|/upper]   the left arm's joints and their limits, rad, per step
+    /plots/cop/{measured,commanded}/{x,y}  the CoP, m, per step
+    /plots/qp/solve_time_ms, /plots/qp/status   solve time and 1 = solved / 0 = fallback
+    /plots/levels/{level}                  a strict run's level errors (NaN where a step failed
+                                           above the level), per step; {level} is the level's
+                                           name with _ for spaces (posture_and_regularisation)
+    /events                                TextLog: task deactivated, QP fallback, fall, end
+
+The URDF's links are named transform frames (``root_link``, ``l_upper_arm``…); the base pose
+parents ``root_link`` to :data:`WORLD_FRAME`, the frame of everything under ``/world`` and
+``/tasks``. The commanded CoP is NaN at a step where the QP commands no normal force.
+
+Per-step data go on two timelines: ``sim_time`` (a duration, s) and ``step`` (the control step
+index). Steps are not logged one ``rr.log`` call at a time: :meth:`Recorder.step` copies the
+step's numbers into numpy buffers, and every ``chunk_steps`` steps (and in
+:meth:`Recorder.finish`) the buffers go out as columns (``send_columns``), which keeps the cost of
+recording small beside the control loop's.
 """
 
 from __future__ import annotations
 
-import os
-import re
-import shutil
-import socket
 import sys
-import tempfile
-import threading
-import uuid
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
 from pathlib import Path
-from urllib.parse import quote
 
 import numpy as np
 import pinocchio as pin
 import rerun as rr
-import rerun.blueprint as rrb
 
-from vmwbc.errors import VmwbcInputError
-from vmwbc.files import OutputError, OutputStream
+from vmwbc.files import OutputError
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS, SOLES
 from vmwbc.model.support import support_polygon
 from vmwbc.runs.control_loop import ControlStep
 from vmwbc.runs.monitor import StepSample
-from vmwbc.runs.runner import WEIGHTINGS, RunEvent, RunResult, RunSetup, run_scenario
-from vmwbc.runs.scenario import Scenario
+from vmwbc.runs.runner import RunEvent, RunSetup
+from vmwbc.views.blueprint import (
+    AXIS_COLORS,
+    HAND_COLORS,
+    blueprint,
+    level_entity,
+    variance_colors,
+)
+from vmwbc.views.sinks import close_recording
 from vmwbc.wbc.cascade import StrictWholeBodyQP
 from vmwbc.wbc.tasks import HandPositionTask
 
@@ -100,240 +113,6 @@ FORCE_SCALE_M_PER_N = 0.001
 """Arrow length per newton of contact force (the iCub's 324 N make two arrows of ~16 cm)."""
 TUBE_STRIDE = 5
 """One ellipsoid of the variance tube every this many path samples (every 50 ms of the path)."""
-AXIS_COLORS = {"x": (220, 50, 47), "y": (60, 170, 60), "z": (38, 110, 220)}
-HAND_COLORS = [(255, 140, 0), (150, 80, 220), (0, 170, 170), (200, 60, 120)]
-
-
-class _CopiedRecording:
-    """A file recording's bytes: Rerun writes them into a private FIFO, a thread copies them out.
-
-    The FIFO's read end is opened first (without waiting for a writer), so that Rerun's file sink
-    opens its end at once; both ends open, the FIFO's name is removed. The thread then copies
-    until Rerun closes its end, and after a failed write goes on reading (and dropping), so that
-    Rerun never waits on a full pipe. POSIX only (``os.mkfifo``).
-    """
-
-    def __init__(self, stream: rr.RecordingStream, path: Path | str) -> None:
-        self.output = OutputStream(path)
-        folder = tempfile.mkdtemp(prefix="vmwbc-recording-")
-        pipe = Path(folder) / "pipe.rrd"
-        try:
-            os.mkfifo(pipe)
-            read_end = os.open(pipe, os.O_RDONLY | os.O_NONBLOCK)
-            stream.save(pipe)  # Rerun opens the write end here
-        except BaseException:
-            self.output.discard()
-            raise
-        finally:
-            pipe.unlink(missing_ok=True)
-            os.rmdir(folder)
-        os.set_blocking(read_end, True)
-        self._thread = threading.Thread(target=self._copy, args=(read_end,), daemon=True,
-                                        name=f"vmwbc recording to {path}")
-        self._thread.start()
-
-    def _copy(self, read_end: int) -> None:
-        with open(read_end, "rb") as pipe:
-            while chunk := pipe.read(1 << 16):
-                self.output.write(chunk)
-
-    def close(self) -> Path | str:
-        """Wait for the last bytes (Rerun has closed its end) and close the output."""
-        self._thread.join()
-        return self.output.close()
-
-
-_PENDING_FILES: dict[str, _CopiedRecording] = {}
-"""Recording id -> the copy of each stream made by :func:`file_recording`."""
-
-
-def _new_stream(application_id: str) -> rr.RecordingStream:
-    """A recording stream with a fresh recording id (so that two runs never merge)."""
-    return rr.RecordingStream(application_id, recording_id=str(uuid.uuid4()))
-
-
-def _name(stream: rr.RecordingStream, recording_name: str | None) -> rr.RecordingStream:
-    """``stream``, named ``recording_name`` in the viewer's recording list if one is given."""
-    if recording_name is not None:
-        stream.send_recording_name(recording_name)
-    return stream
-
-
-def file_recording(path: Path | str, application_id: str = "vmwbc",
-                   recording_name: str | None = None) -> rr.RecordingStream:
-    """A recording stream saved to ``path``, complete once the :class:`Recorder` finishes.
-
-    The data go to :func:`~vmwbc.files.partial_path` first; :func:`close_recording` (called by
-    :meth:`Recorder.finish`) flushes and closes the file and renames it to ``path``. A device,
-    a FIFO or ``-`` (standard output) is written in place.
-
-    Args:
-        path: the ``.rrd`` file to write; its folder is created if needed.
-        application_id: Rerun's application id (recordings of one id share a blueprint).
-        recording_name: a name shown in the viewer's recording list.
-
-    Raises:
-        OutputError: ``path`` cannot be opened for writing.
-    """
-    stream = _new_stream(application_id)
-    _PENDING_FILES[stream.get_recording_id()] = _CopiedRecording(stream, path)
-    return _name(stream, recording_name)
-
-
-def _rerun_executable() -> str | None:
-    """The ``rerun`` CLI beside this Python (a venv's ``bin``), else whatever is on PATH."""
-    beside = Path(sys.executable).parent / "rerun"
-    return str(beside) if beside.exists() else shutil.which("rerun")
-
-
-#: The environment under which Rerun 0.41's native analytics (the usage reports of the
-#: ``rerun`` program and viewer) stay off: it reads ``CI`` (any value) for that, and no other
-#: variable (``RERUN_ANALYTICS`` is not one). Its user setting, ``rerun analytics disable``, is
-#: the user's own; vmwbc gives this environment to the viewer it starts, so that even without
-#: that setting no report is written or queued. Recording to a file or serving a web viewer
-#: from the Python SDK writes none.
-NO_ANALYTICS = {"CI": "1"}
-
-
-@contextmanager
-def no_analytics_environment() -> Iterator[None]:
-    """:data:`NO_ANALYTICS` in ``os.environ`` while a Rerun program is started, then as it was."""
-    before = {name: os.environ.get(name) for name in NO_ANALYTICS}
-    os.environ.update(NO_ANALYTICS)
-    try:
-        yield
-    finally:
-        for name, value in before.items():
-            if value is None:
-                os.environ.pop(name, None)
-            else:
-                os.environ[name] = value
-
-
-def spawned_recording(application_id: str = "vmwbc", recording_name: str | None = None,
-                      port: int = 9876, memory_limit: str = "25%") -> rr.RecordingStream:
-    """A recording stream sent live to a newly spawned Rerun viewer (``--spawn``), started with
-    its analytics off (:data:`NO_ANALYTICS`).
-
-    Raises:
-        VmwbcInputError: the viewer could not be started (no ``rerun`` executable, no display…).
-    """
-    executable = _rerun_executable()
-    if executable is None:
-        raise VmwbcInputError("--spawn: no `rerun` executable found; save a recording instead")
-    stream = _new_stream(application_id)
-    try:
-        with no_analytics_environment():
-            rr.spawn(port=port, memory_limit=memory_limit, hide_welcome_screen=True,
-                     executable_path=executable, recording=stream)
-        problem = None if _listening(port) else "it exited at once: is there a display?"
-    except Exception as error:  # the bindings raise RuntimeError, OSError, …
-        problem = " ".join(str(error).split()) or type(error).__name__
-    if problem is not None:
-        stream.disconnect()
-        raise VmwbcInputError(f"--spawn: could not start the Rerun viewer ({problem}); "
-                              "save a recording to a file instead")
-    return _name(stream, recording_name)
-
-
-def _listening(port: int) -> bool:
-    """Whether something accepts connections on ``port`` of this machine."""
-    try:
-        socket.create_connection(("127.0.0.1", port), timeout=2.0).close()
-    except OSError:
-        return False
-    return True
-
-
-def served_recording(application_id: str = "vmwbc", recording_name: str | None = None,
-                     grpc_port: int = 9876, web_port: int = 9090,
-                     ) -> tuple[rr.RecordingStream, str]:
-    """A recording stream served over gRPC with a web viewer, both on this machine.
-
-    Returns:
-        The stream, and the URL to open in a browser (the viewer is served, not opened).
-    """
-    stream = _new_stream(application_id)
-    uri = stream.serve_grpc(grpc_port=grpc_port)
-    rr.serve_web_viewer(web_port=web_port, open_browser=False, connect_to=uri)
-    return _name(stream, recording_name), f"http://127.0.0.1:{web_port}/?url={quote(uri, safe='')}"
-
-
-def close_recording(stream: rr.RecordingStream) -> Path | None:
-    """Flush ``stream``; for a :func:`file_recording`, close the file and move it into place.
-
-    Returns:
-        The path of the finished file (``-`` for standard output), or ``None`` if the stream
-        does not write one.
-
-    Raises:
-        OutputError: the file could not be written; no partial file is left.
-    """
-    stream.flush()
-    pending = _PENDING_FILES.pop(stream.get_recording_id(), None)
-    if pending is None:
-        return None
-    stream.disconnect()  # closes the file sink: writes the footer and the last bytes
-    return Path(pending.close())
-
-
-def level_entity(name: str) -> str:
-    """The entity path of a level's error series: its name, a word character run at a time."""
-    return "/plots/levels/" + "_".join(re.findall(r"\w+", name))
-
-
-def blueprint(hand_names: Sequence[str], joint_names: Sequence[str],
-              level_names: Sequence[str] = ()) -> rrb.Blueprint:
-    """The layout of Fig. 3(c): the 3D scene beside the task and balance time series.
-
-    Args:
-        hand_names: the hand tasks plotted (``left_hand``, ``right_hand``).
-        joint_names: the joints plotted against their limits (:data:`LEFT_ARM_JOINTS`).
-        level_names: a strict run's levels, highest first: a "Level errors" view is added.
-    """
-    def series(name: str, origin: str, contents: Sequence[str] | None = None,
-               ) -> rrb.TimeSeriesView:
-        return rrb.TimeSeriesView(
-            name=name, origin=origin, contents="$origin/**" if contents is None else contents,
-            plot_legend=rrb.PlotLegend(corner="RightTop", visible=True))
-
-    def per_hand(kind: str) -> list[str]:
-        return [f"/plots/{kind}/{hand}/**" for hand in hand_names]
-
-    scene = rrb.Spatial3DView(name="iCub", origin="/",
-                              contents=["+ /**", "- /plots/**", "- /events/**"])
-    tasks = rrb.Vertical(
-        series("Task weights", "/plots/weights", per_hand("weights")),
-        series("Task errors (m)", "/plots/errors", per_hand("errors")),
-        series("Distance to goal (m)", "/plots/distance_to_goal", per_hand("distance_to_goal")),
-        name="Tasks")
-    joints = rrb.Grid(*[series(f"{joint} (rad)", f"/plots/joints/{joint}")
-                        for joint in joint_names], name="Left arm DoF")
-    levels = ([series("Level errors", "/plots/levels",
-                      [level_entity(name) for name in level_names])] if level_names else [])
-    balance = rrb.Horizontal(series("CoP (m)", "/plots/cop"),
-                             series("QP solve time (ms)", "/plots/qp/solve_time_ms"),
-                             series("QP solved (1) or fallback (0)", "/plots/qp/status"),
-                             *levels, name="Balance and QP")
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Vertical(scene, rrb.TextLogView(name="Events", origin="/events"),
-                         row_shares=[4, 1]),
-            rrb.Vertical(tasks, joints, balance, row_shares=[3, 2, 1]),
-            column_shares=[1, 1]),
-        collapse_panels=True)
-
-
-def variance_colors(variance: np.ndarray, max_variance: float) -> np.ndarray:
-    """RGBA colours from blue (no variance) to red (``max_variance``), one per row of ``variance``.
-
-    Args:
-        variance: (N, D) per-DoF variance; a row's colour follows its largest entry.
-        max_variance: the variance that gets pure red.
-    """
-    level = np.clip(np.max(variance, axis=1) / max(max_variance, 1e-12), 0.0, 1.0)[:, None]
-    blue, red = np.array([40, 90, 230, 255]), np.array([230, 40, 40, 255])
-    return ((1.0 - level) * blue + level * red).astype(np.uint8)
 
 
 #: The TextLog level of each event severity.
@@ -406,7 +185,7 @@ class Recorder:
     """Records a run into a Rerun stream (see the module docstring for what goes where).
 
     Args:
-        stream: where the recording goes (:func:`file_recording`, :func:`spawned_recording`…).
+        stream: where the recording goes (:mod:`vmwbc.views.sinks`: a file, a viewer…).
         chunk_steps: how many control steps are buffered before they are sent as columns (2000,
             10 s at 200 Hz: few, large chunks, which the viewer loads fastest).
     """
@@ -654,20 +433,3 @@ class Recorder:
         send("/plots/qp/status", times, rr.Scalars.columns(scalars=b["qp/status"]))
         for k, name in enumerate(self._levels):
             send(level_entity(name), times, rr.Scalars.columns(scalars=b["levels"][:, k]))
-
-
-def recorded_runs(scenario: Scenario, folder: Path) -> dict[str, RunResult]:
-    """Run ``scenario`` with static and with variable weights, each recorded by a
-    :class:`Recorder` into ``folder/NAME_WEIGHTS.rrd``: the two runs §IV compares.
-
-    Each run is ``run_scenario(scenario, weights, observers=[Recorder(file_recording(path))])``.
-
-    Returns:
-        The runs by weighting, ``{"static": ..., "variable": ...}``.
-    """
-    runs = {}
-    for weights in WEIGHTINGS:
-        name = f"{scenario.name}_{weights}"
-        recorder = Recorder(file_recording(Path(folder) / f"{name}.rrd", recording_name=name))
-        runs[weights] = run_scenario(scenario, weights, observers=[recorder])
-    return runs
