@@ -86,7 +86,7 @@ def test_an_unreachable_goal_with_huge_gains_is_handled_by_the_fallback(tmp_path
     "t=3,force=40,axis=y,duration=0.1,colour=red", "t=3;force=40",
 ])
 def test_a_bad_push_is_refused(text):
-    with pytest.raises(PushError, match="--push"):
+    with pytest.raises(PushError, match=r"^push: "):
         parse_push(text)
 
 

@@ -134,11 +134,11 @@ def run(args: argparse.Namespace) -> int:
     from vmwbc.sim.pushes import parse_push
     from vmwbc.sim.world import TIME_STEP
     from vmwbc.views.recorder import Recorder
-    from vmwbc.views.sinks import file_recording, spawned_recording
+    from vmwbc.views.sinks import file_recording
     from vmwbc.wbc.controller import check_control_rate
 
     scenario = load_scenario(args.scenario)
-    check_weights(args.weights)
+    check_weights(args.weights, "--weights")
     strict_hierarchy(scenario)
     target = writable_file(args.json, "--json") if args.json else None
     if args.duration is not None:
@@ -147,14 +147,14 @@ def run(args: argparse.Namespace) -> int:
     if target is not None and rrd is not None and is_stdout(target) and is_stdout(rrd):
         raise VmwbcInputError("--rrd: got '-', but --json already writes to standard output; "
                               "expected one of them to go elsewhere")
-    pushes = [parse_push(text) for text in args.push]
+    pushes = [parse_push(text, "--push") for text in args.push]
     # run_scenario checks these too, but only after the recording streams below exist: checked
     # here, bad input leaves no recording file behind.
     check_control_rate(scenario.control_rate if args.control_rate is None else args.control_rate,
                        1.0 / TIME_STEP)
     name = f"{scenario.name}_{args.weights}"
     recorder = Recorder(file_recording(rrd, recording_name=name)) if rrd else None
-    viewer = Recorder(spawned_recording(recording_name=name)) if args.spawn else None
+    viewer = Recorder(spawn_viewer(name)) if args.spawn else None
     how = "strict priorities" if args.weights == "strict" else f"{args.weights} weights"
     announce = Announce(f"vmwbc: running {scenario.name} with {how} "
                         "(Ctrl-C stops it)")
@@ -184,6 +184,17 @@ def run(args: argparse.Namespace) -> int:
               f"steps ({qp['failed_share']:.0%})", file=sys.stderr)
         return code or EXIT_CONTROLLER_FAILED
     return code
+
+
+def spawn_viewer(name: str) -> Any:
+    """``--spawn``: a recording stream to a live viewer, a failure to start it named after the
+    option."""
+    from vmwbc.views.sinks import spawned_recording
+
+    try:
+        return spawned_recording(recording_name=name)
+    except VmwbcInputError as error:
+        raise VmwbcInputError(f"--spawn: {error}") from None
 
 
 def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
@@ -219,7 +230,7 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
 
     study = load_study(name_or_path)
     if args.cluster:
-        check_cluster(args.cluster)
+        check_cluster(args.cluster, "--cluster")
     axes = goal_grid_axes([{"variant": variant.values} for variant in study.variants])
     if figure is not None and not axes:
         raise VmwbcInputError(f"--figure: got {str(figure)!r} for a study that is not a claim "

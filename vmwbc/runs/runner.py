@@ -147,11 +147,11 @@ class BalanceTasks(NamedTuple):
     posture: PostureTask
 
 
-def check_weights(weights: str) -> str:
-    """'static', 'variable' or 'strict'."""
+def check_weights(weights: str, name: str = "weights") -> str:
+    """'static', 'variable' or 'strict'; an error names the argument ``name``."""
     if weights not in ALL_WEIGHTINGS:
         raise VmwbcInputError(
-            f"--weights: got {weights!r}, expected one of {', '.join(ALL_WEIGHTINGS)}")
+            f"{name}: got {weights!r}, expected one of {', '.join(ALL_WEIGHTINGS)}")
     return weights
 
 
@@ -307,7 +307,7 @@ def run_scenario(
     """
     check_weights(weights)
     hierarchy = strict_hierarchy(scenario)
-    duration = scenario.duration if duration is None else check_duration("--duration", duration)
+    duration = scenario.duration if duration is None else check_duration("duration", duration)
     control_rate = scenario.control_rate if control_rate is None else control_rate
     check_control_rate(control_rate, 1.0 / TIME_STEP)
     settings = ControllerSettings(cop_limits=scenario.balance.cop_limits, qp=qp)

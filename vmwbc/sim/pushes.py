@@ -41,20 +41,21 @@ class Push:
         return vector
 
 
-def parse_push(text: str) -> Push:
-    """A :class:`Push` from ``"t=3.0,force=40,axis=y,duration=0.1"``."""
+def parse_push(text: str, name: str = "push") -> Push:
+    """A :class:`Push` from ``"t=3.0,force=40,axis=y,duration=0.1"``; an error names the
+    argument ``name``."""
     expected = 'expected "t=S,force=N,axis=x|y|z,duration=S"'
     fields: dict[str, str] = {}
     for item in text.split(","):
         key, sep, value = item.partition("=")
         if not sep or key.strip() not in KEYS or key.strip() in fields:
-            raise PushError(f"--push: got {text!r} (bad item {item!r}), {expected}")
+            raise PushError(f"{name}: got {text!r} (bad item {item!r}), {expected}")
         fields[key.strip()] = value.strip()
     if set(fields) != set(KEYS):
         missing = ", ".join(k for k in KEYS if k not in fields)
-        raise PushError(f"--push: got {text!r}, missing {missing}; {expected}")
+        raise PushError(f"{name}: got {text!r}, missing {missing}; {expected}")
     if fields["axis"] not in AXES:
-        raise PushError(f"--push: axis: got {fields['axis']!r}, expected x, y or z")
+        raise PushError(f"{name}: axis: got {fields['axis']!r}, expected x, y or z")
     numbers = {}
     for key in ("t", "force", "duration"):
         try:
@@ -63,5 +64,5 @@ def parse_push(text: str) -> Push:
             numbers[key] = math.nan
         if not math.isfinite(numbers[key]) or (key != "force" and numbers[key] < 0):
             what = "a finite number" if key == "force" else "a finite number ≥ 0"
-            raise PushError(f"--push: {key}: got {fields[key]!r}, expected {what}")
+            raise PushError(f"{name}: {key}: got {fields[key]!r}, expected {what}")
     return Push(numbers["t"], numbers["force"], fields["axis"], numbers["duration"])

@@ -72,10 +72,11 @@ def stored_result(out: Path, variant: Variant) -> dict[str, Any] | None:
     return result if result.get("key") == variant.key else None
 
 
-def check_cluster(address: str) -> str:
-    """``address`` checked to be ``tcp://HOST:PORT`` or ``local:N``."""
+def check_cluster(address: str, name: str = "cluster") -> str:
+    """``address`` checked to be ``tcp://HOST:PORT`` or ``local:N``; an error names the argument
+    ``name``."""
     if not re.fullmatch(r"tcp://[^\s:/]+:\d+|local:[1-9]\d*", address):
-        raise VmwbcInputError(f"--cluster: got {address!r}, expected {CLUSTER_FORMS}")
+        raise VmwbcInputError(f"{name}: got {address!r}, expected {CLUSTER_FORMS}")
     return address
 
 
@@ -95,7 +96,7 @@ def dask_cluster(address: str) -> Iterator[tuple[Submit, Callable]]:
         from distributed import as_completed as dask_as_completed
     except ImportError:
         raise VmwbcInputError(
-            f"--cluster: got {address!r}, but Dask is not installed; expected it "
+            f"cluster: got {address!r}, but Dask is not installed; expected it "
             "installed with: pip install 'vmwbc[cluster]'") from None
     cluster = None
     if address.startswith("local:"):

@@ -157,7 +157,8 @@ def spawned_recording(application_id: str = "vmwbc", recording_name: str | None 
     """
     executable = _rerun_executable()
     if executable is None:
-        raise VmwbcInputError("--spawn: no `rerun` executable found; save a recording instead")
+        raise VmwbcInputError("no `rerun` executable found to start a viewer; save a recording "
+                              "instead")
     stream = _new_stream(application_id)
     try:
         with no_analytics_environment():
@@ -168,7 +169,7 @@ def spawned_recording(application_id: str = "vmwbc", recording_name: str | None 
         problem = " ".join(str(error).split()) or type(error).__name__
     if problem is not None:
         stream.disconnect()
-        raise VmwbcInputError(f"--spawn: could not start the Rerun viewer ({problem}); "
+        raise VmwbcInputError(f"could not start the Rerun viewer ({problem}); "
                               "save a recording to a file instead")
     return _name(stream, recording_name)
 
