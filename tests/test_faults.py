@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 
 import vmwbc.runs.runner
+from vmwbc.checked_toml import MAX_SCENARIO_BYTES
 from vmwbc.cli import (
     EXIT_BAD_INPUT,
     EXIT_CONTROLLER_FAILED,
@@ -39,7 +40,7 @@ from vmwbc.errors import MAX_WAYPOINTS, VmwbcInputError
 from vmwbc.files import OutputError, partial_path
 from vmwbc.method.variance import waypoint_variance
 from vmwbc.runs.runner import MAX_FAILED_SHARE, run_scenario
-from vmwbc.runs.scenario import MAX_SCENARIO_BYTES, Scenario, load_scenario
+from vmwbc.runs.scenario import Scenario, load_scenario
 from vmwbc.views.recorder import Recorder
 from vmwbc.views.sinks import close_recording, file_recording
 from vmwbc.wbc.controller import WholeBodyQP

@@ -21,7 +21,7 @@ PACKAGE = ROOT / "vmwbc"
 #: within a layer of several subpackages only from its own subpackage.
 LAYERS = [
     {"vmwbc.errors", "vmwbc.frames", "vmwbc.files", "vmwbc.package_data", "vmwbc.exports",
-     "vmwbc.numerics"},
+     "vmwbc.numerics", "vmwbc.checked_toml"},
     {"vmwbc.method"},
     {"vmwbc.model"},
     {"vmwbc.sim", "vmwbc.wbc"},
