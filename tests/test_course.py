@@ -7,6 +7,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import cvxpy as cp
 import jupytext
 import nbformat
 import numpy as np
@@ -15,6 +16,7 @@ from nbclient import NotebookClient
 
 from vmwbc.course import (
     Feedback,
+    grade_cascade,
     grade_closed_loop,
     grade_friction_rows,
     grade_kernel,
@@ -49,7 +51,7 @@ def _tagged(source, tag):
 
 def _solutions():
     """The solution functions and answers, executed from the notebooks' sources."""
-    namespace = {"np": np}
+    namespace = {"np": np, "cp": cp}
     for source in SOURCES:
         for cell in _tagged(source, "solution"):
             if cell.cell_type == "code":
@@ -62,6 +64,7 @@ SOLUTION = _solutions()
 kernel, variance, weights = SOLUTION["kernel"], SOLUTION["variance"], SOLUTION["weights"]
 term, friction_rows = SOLUTION["term"], SOLUTION["friction_rows"]
 weight_bounds, trade_off = SOLUTION["weight_bounds"], SOLUTION["trade_off"]
+cascade = SOLUTION["cascade"]
 
 
 def rejects(feedback, *fragments):
@@ -75,7 +78,7 @@ def rejects(feedback, *fragments):
 FUNCTION_GRADERS = {
     grade_kernel: kernel, grade_variance: variance, grade_weights: weights,
     grade_task_term: term, grade_friction_rows: friction_rows,
-    grade_weight_bounds: weight_bounds, grade_trade_off: trade_off,
+    grade_weight_bounds: weight_bounds, grade_trade_off: trade_off, grade_cascade: cascade,
 }
 
 

@@ -7,11 +7,14 @@ rejected), and correct variants (another but equivalent formula, lists instead o
 
 from __future__ import annotations
 
+import cvxpy as cp
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from scipy.linalg import null_space
 
 from vmwbc.course import (
+    grade_cascade,
     grade_friction_rows,
     grade_kernel,
     grade_scenario,
@@ -21,6 +24,7 @@ from vmwbc.course import (
     grade_weight_bounds,
     grade_weights,
 )
+from vmwbc.course.priorities import CASES, SLIPS, TOLERANCE, TOY, reference_cascade
 from vmwbc.course.scenario_design import PAPER_SETTINGS, TEMPLATE, Run
 from vmwbc.runs.monitor import RunSeries
 from vmwbc.views.figures import static_vs_variable_figure
@@ -461,7 +465,137 @@ TRADE_WRONG = {
                      "relative error"),
 }
 
+# --- Exercise 8: the two-level cascade -----------------------------------------------------
+
+
+def cascade(a1, b1, a2, b2, w2, c, d, keep="equality", hard=True, weights=np.sqrt):
+    """Two cvxpy problems, as the solution; ``keep``, ``hard`` and ``weights`` make the slips."""
+    x = cp.Variable(2)
+    limits = [c @ x <= d] if hard else []
+    cp.Problem(cp.Minimize(cp.sum_squares(a1 @ x - b1)), limits).solve()
+    kept = {"equality": [a1 @ x == a1 @ x.value], "inequality": [a1 @ x <= a1 @ x.value],
+            "nothing": []}[keep]
+    cost = cp.sum_squares(cp.multiply(weights(np.asarray(w2, dtype=float)), a2 @ x - b2))
+    cp.Problem(cp.Minimize(cost), [*limits, *kept]).solve()
+    return x.value
+
+
+def _null_space_cascade(a1, b1, a2, b2, w2, c, d, null_of="a1"):
+    """numpy: each level moves x along an orthonormal basis of the null space left above it,
+    first without the inequality, then, if C x ≤ d is broken, on C x = d (one row: the answer
+    then lies on its boundary)."""
+    root = np.sqrt(w2)
+    levels = ((a1, b1), (root[:, None] * a2, root * b2))
+
+    def solve(e_rows, e):
+        x = np.linalg.lstsq(e_rows, e, rcond=None)[0] if len(e_rows) else np.zeros(2)
+        z = null_space(e_rows) if len(e_rows) else np.eye(2)
+        for a, b in levels:
+            x = x + z @ np.linalg.lstsq(a @ z, b - a @ x, rcond=None)[0]
+            z = z @ null_space((a if null_of == "a1" else levels[1][0]) @ z)
+        return x
+
+    x = solve(np.zeros((0, 2)), np.zeros(0))
+    return x if np.all(c @ x <= d + 1e-12) else solve(c, d)
+
+
+def _weighted_sum(a1, b1, a2, b2, w2, c, d):
+    x = cp.Variable(2)
+    cost = cp.sum_squares(a1 @ x - b1) + cp.sum_squares(cp.multiply(np.sqrt(w2), a2 @ x - b2))
+    cp.Problem(cp.Minimize(cost), [c @ x <= d]).solve()
+    return x.value
+
+
+def _swapped(a1, b1, a2, b2, w2, c, d):
+    root = np.sqrt(w2)
+    return cascade(root[:, None] * a2, root * b2, a1, b1, np.ones(len(b1)), c, d)
+
+
+def _residual_kept(a1, b1, a2, b2, w2, c, d):
+    # level 1's residual itself kept, A1 x − b1 == r1*, with the residual squared as a quad form
+    x = cp.Variable(2)
+    level_1 = cp.Problem(cp.Minimize(cp.sum_squares(a1 @ x - b1)), [c @ x <= d])
+    level_1.solve()
+    r1 = a1 @ x.value - b1
+    cp.Problem(cp.Minimize(cp.quad_form(a2 @ x - b2, np.diag(w2))),
+               [c @ x <= d, a1 @ x - b1 == r1]).solve()
+    return x.value
+
+
+CASCADE_RIGHT = {
+    "two cvxpy problems": cascade,
+    "numpy, null-space projection, the inequality's row made active if broken":
+        _null_space_cascade,
+    "the residual kept as A1 x − b1 == r1*, a quad_form cost": _residual_kept,
+    "a list": lambda *args: cascade(*args).tolist(),
+}
+CASCADE_WRONG = {
+    "a plain weighted sum": (_weighted_sum, "level 1's error", "one weighted sum of both levels"),
+    "kept as an inequality": (lambda *a: cascade(*a, keep="inequality"),
+                              "kept as an inequality only"),
+    "level 1 not kept at all": (lambda *a: cascade(*a, keep="nothing"), "level 1's error",
+                                "level 1 must keep its optimum"),
+    "levels swapped": (_swapped, "the levels are swapped"),
+    "w2 dropped": (lambda *a: cascade(*a, weights=np.ones_like), "level 2's weights w2 are "
+                   "dropped", "level 1 is at its optimum, but level 2's weighted error"),
+    "w2 squared": (lambda *a: cascade(*a, weights=lambda w: w), "the weights enter once"),
+    "the null space from a2": (lambda *a: _null_space_cascade(*a, null_of="a2"),
+                               "level 2 moved nothing", "N₁ = I − A₁⁺A₁"),
+    "the toy's w2 hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        a1, b1, a2, b2, np.array([1.0, 0.01]), c, d), "use the w2 argument"),
+    "the toy's limit hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        a1, b1, a2, b2, w2, c, np.array([0.4])), "use the d argument"),
+    "a column": (lambda *a: cascade(*a)[:, None], "wrong shape", "(2, 1), expected (2,)"),
+    "the inequality ignored": (lambda *a: cascade(*a, hard=False), "breaks the hard constraint",
+                               "the inequality C x ≤ d is ignored"),
+    "a tiny ridge on level 2": (lambda *a: cascade(*a) + 1e-4, "expected"),
+}
+
+
+def test_the_cascade_reference_is_the_library_cascade_in_cvxpy():
+    """The exact reference against the solution's two cvxpy problems, with the margins that
+    TOLERANCE claims: the solution within 1e-9 of it, every slip 6e-3 or more off on some case."""
+    for case in CASES:
+        assert np.abs(cascade(*case[1:]) - reference_cascade(case)).max() < 1e-9, case.name
+    for hint, slip in SLIPS.items():
+        off = []
+        for case in CASES:
+            try:
+                off.append(np.abs(slip(case) - reference_cascade(case)).max())
+            except ValueError:  # an argument of the toy's shape that does not fit this case
+                off.append(np.inf)
+        assert max(off) >= 6e-3 > 1e3 * TOLERANCE, hint
+
+
+def test_the_cascade_cases_hold_every_kind_of_solution():
+    """A line of optima or x fixed by level 1, a rank-deficient A1, level 2 met or not, the
+    inequality inactive, binding at level 1, binding at level 2 only; every argument varied."""
+    kinds = set()
+    for case in CASES:
+        x, rank = reference_cascade(case), np.linalg.matrix_rank(case.A1)
+        binding = bool(np.isclose(case.C @ x, case.d).any())
+        free = reference_cascade(case._replace(d=case.d + 10.0))
+        level_1_needs_it = not np.isclose(np.sum((case.A1 @ free - case.b1) ** 2),
+                                          np.sum((case.A1 @ x - case.b1) ** 2))
+        root = np.sqrt(case.w2)
+        kinds |= {f"rank {rank}", "rank-deficient" if rank < min(case.A1.shape) else "",
+                  "level 2 met" if np.allclose(root * (case.A2 @ x - case.b2), 0) else
+                  "level 2 unmet", "level 1 unmet" if not np.allclose(case.A1 @ x, case.b1)
+                  else "", ("binds at level 1" if level_1_needs_it else "binds at level 2")
+                  if binding else "inactive"}
+    assert kinds - {""} == {"rank 1", "rank 2", "rank-deficient", "level 2 met", "level 2 unmet",
+                            "level 1 unmet", "binds at level 1", "binds at level 2", "inactive"}
+    for name in ("A1", "b1", "A2", "b2", "w2", "C", "d"):
+        assert len({getattr(case, name).tobytes() for case in CASES}) >= 3, name
+
+
+def test_a_cascade_slip_is_named_with_the_case_that_shows_it():
+    feedback = grade_cascade(_weighted_sum)
+    assert TOY.name in feedback.message and "CASES[0]" in feedback.message, feedback
+
+
 CATALOGUE = {
+    grade_cascade: (CASCADE_RIGHT, CASCADE_WRONG),
     grade_kernel: (KERNEL_RIGHT, KERNEL_WRONG),
     grade_variance: (VARIANCE_RIGHT, VARIANCE_WRONG),
     grade_weights: (WEIGHTS_RIGHT, WEIGHTS_WRONG),

@@ -12,6 +12,7 @@ from vmwbc.course.feedback import NOT_SOLVED, Feedback
 from vmwbc.course.friction import grade_friction_rows
 from vmwbc.course.gp import grade_kernel, grade_variance
 from vmwbc.course.predictions import grade_prediction
+from vmwbc.course.priorities import grade_cascade
 from vmwbc.course.scenario_design import grade_scenario
 from vmwbc.course.task_term import grade_task_term
 from vmwbc.course.weights import grade_weights
@@ -19,6 +20,7 @@ from vmwbc.course.weights import grade_weights
 __all__ = [
     "NOT_SOLVED",
     "Feedback",
+    "grade_cascade",
     "grade_closed_loop",
     "grade_friction_rows",
     "grade_kernel",

@@ -1,0 +1,256 @@
+r"""Exercise 8: strict priorities, the two-level cascade on a 2-DoF toy.
+
+The student writes ``cascade(A1, b1, A2, b2, w2, C, d)`` that returns the :math:`x \in
+\mathbb{R}^2` of a two-level lexicographic least-squares problem, the cascade of
+:mod:`vmwbc.wbc.cascade` (Escande, Mansard, Wieber, IJRR 2014) cut down to two levels and one
+hard inequality:
+
+.. math::
+
+    r_1^* = A_1 x_1 - b_1,\quad
+    x_1 \in \arg\min_x \lVert A_1 x - b_1\rVert^2 \ \text{s.t.}\ C x \le d, \\
+    x^* = \arg\min_x\ (A_2 x - b_2)^T W_2 (A_2 x - b_2)
+    \ \text{s.t.}\ C x \le d,\ A_1 x - b_1 = r_1^*,
+
+with :math:`W_2 = \mathrm{diag}(w_2)`, a diagonal of per-row weights as in eq. 6: level 1 keeps
+its optimum, its residual, as an equality below it, and the hard constraint holds at every level.
+In the toy, level 1 is balance (the CoM over the foot), level 2 the hand and the arm's posture,
+the inequality the arm's joint limit: balance strictly above the hand, as in the package's
+default hierarchy.
+
+The reference, :func:`lexicographic`, is exact: a problem this small is solved by trying every
+set of active inequality rows. The grader checks the student's x on :data:`CASES` (every argument
+varied: a level 1 that leaves a line of optima or fixes x, a rank-deficient :math:`A_1`, a level 2
+met or not, the inequality inactive, active at level 1 or at level 2 only), and on the first that
+differs says which level is off (the inequality broken, level 1 above its optimum, level 2 above
+its best on level 1's optima) and names the slip that explains every case.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from itertools import combinations
+from typing import Any, NamedTuple
+
+import numpy as np
+from scipy.linalg import null_space
+
+from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
+
+EXERCISE = "Exercise 8a"
+
+#: The arguments of the student's function, in order.
+ARGUMENTS = ("A1", "b1", "A2", "b2", "w2", "C", "d")
+#: Below this an equation or an inequality counts as met: the reference is exact to ~1e-15.
+EXACT = 1e-10
+#: How close the student's x must be to the reference (m): the solution's two cvxpy problems
+#: (Clarabel, cvxpy's default here) land within 1e-12 of it on every case, and each slip moves x
+#: by 6e-3 or more on some case (tests/test_graders.py checks both margins).
+TOLERANCE = 1e-6
+
+
+class CascadeCase(NamedTuple):
+    """One call of the student's function: the two levels and the hard inequality."""
+
+    name: str
+    A1: np.ndarray
+    b1: np.ndarray
+    A2: np.ndarray
+    b2: np.ndarray
+    w2: np.ndarray
+    C: np.ndarray
+    d: np.ndarray
+
+
+def _case(name: str, a1: Any, b1: Any, a2: Any, b2: Any, w2: Any, c: Any, d: Any) -> CascadeCase:
+    values = (a1, b1, a2, b2, w2, c, d)
+    return CascadeCase(name, *(np.array(value, dtype=float) for value in values))
+
+
+#: The toy of the notebook: x = (s, a), the torso's forward shift and the arm's extension (m).
+#: Level 1, balance: the CoM c = s + 0.3 a over the foot, c = 0. Level 2: the hand h = s + a at
+#: its goal 0.5 m (weight 1) and the arm at home, a = 0 (weight 0.01). The joint limit a ≤ 0.4.
+TOY = _case("the toy: the hand's goal 0.5 m ahead, the arm held at its limit",
+            [[1.0, 0.3]], [0.0], [[1.0, 1.0], [0.0, 1.0]], [0.5, 0.0], [1.0, 0.01],
+            [[0.0, 1.0]], [0.4])
+
+#: The cases of the checks: each argument takes several values, each kind of solution appears.
+CASES = (
+    TOY,
+    TOY._replace(name="the toy with the goal 0.2 m ahead: the limit does not bind",
+                 b2=np.array([0.2, 0.0])),
+    _case("the goal 0.3 m behind, other weights, a torso limit s ≥ −0.05 that binds",
+          [[1.0, 0.3]], [0.02], [[1.0, 1.0], [0.0, 1.0]], [-0.3, 0.0], [2.0, 0.5],
+          [[-1.0, 0.0]], [0.05]),
+    _case("level 1 fixes x: the CoM and the torso's shift both prescribed",
+          [[1.0, 0.3], [1.0, 0.0]], [0.0, 0.05], [[1.0, 1.0], [0.0, 1.0]], [0.5, 0.0],
+          [1.0, 0.01], [[0.0, 1.0]], [0.4]),
+    _case("a rank-deficient A1 whose two rows disagree: level 1 unmet, a line of optima",
+          [[1.0, 0.3], [2.0, 0.6]], [0.1, 0.0], [[1.0, 1.0], [0.0, 1.0]], [0.4, 0.1],
+          [1.0, 0.1], [[0.0, 1.0]], [0.5]),
+    _case("level 1 unmet because of the limit: the arm asked 0.6 m, held at 0.4 m",
+          [[0.0, 1.0]], [0.6], [[1.0, 1.0], [1.0, 0.0]], [0.5, 0.1], [2.0, 0.5],
+          [[0.0, 1.0]], [0.4]),
+    _case("the limit on s + a binds at level 1, which then fixes x",
+          [[1.0, 0.0], [0.0, 1.0]], [0.3, 0.3], [[1.0, -1.0], [0.0, 1.0]], [0.0, 0.2],
+          [1.0, 1.0], [[1.0, 1.0]], [0.4]),
+    _case("level 2 met: the hand and the arm both reach their targets on level 1's line",
+          [[1.0, 0.3]], [0.05], [[1.0, 1.0], [0.0, 1.0]], [0.26, 0.3], [1.0, 3.0],
+          [[0.0, 1.0]], [0.6]),
+    _case("a level 2 that pulls the CoM back, another CoM row, the limit far",
+          [[1.0, 0.5]], [0.0], [[1.0, 1.0], [1.0, -1.0]], [-0.4, 0.2], [0.3, 1.5],
+          [[0.0, 1.0]], [1.0]),
+)
+
+
+Level = tuple[np.ndarray, np.ndarray]
+
+
+def _best(a: np.ndarray, b: np.ndarray, m: np.ndarray, r: np.ndarray,
+          g: np.ndarray, h: np.ndarray) -> np.ndarray | None:
+    r"""The minimum-norm minimiser of ‖a x − b‖² on :math:`\{m x = r\}`, moved along an
+    orthonormal basis Z of m's null space, if that set is not empty and the point meets
+    g x ≤ h; else None."""
+    x0 = np.linalg.lstsq(m, r, rcond=None)[0] if len(m) else np.zeros(m.shape[1])
+    if np.abs(m @ x0 - r).max(initial=0.0) > EXACT:
+        return None  # the equations disagree: the set is empty
+    z = null_space(m) if len(m) else np.eye(m.shape[1])
+    x = x0 + z @ np.linalg.lstsq(a @ z, b - a @ x0, rcond=None)[0]
+    return x if np.all(g @ x <= h + EXACT) else None
+
+
+def _solve_level(a: np.ndarray, b: np.ndarray, m: np.ndarray, r: np.ndarray, g: np.ndarray,
+                 h: np.ndarray) -> np.ndarray:
+    """argmin ‖a x − b‖² s.t. m x = r, g x ≤ h, by every set of active rows of g (fewest first,
+    so that a tie keeps the point with the fewest rows active)."""
+    best, cost = None, np.inf
+    for size in range(len(g) + 1):
+        for active in combinations(range(len(g)), size):
+            rows = list(active)
+            x = _best(a, b, np.vstack([m, g[rows]]), np.concatenate([r, h[rows]]), g, h)
+            if x is not None and (value := float(np.sum((a @ x - b) ** 2))) < cost - EXACT:
+                best, cost = x, value
+    if best is None:
+        raise ValueError("the hard constraints have no solution")
+    return best
+
+
+def lexicographic(levels: Sequence[Level], g: np.ndarray | None = None,
+                  h: np.ndarray | None = None, keep_as_inequality: bool = False) -> np.ndarray:
+    """The strict-priority solution of ``levels`` [(A, b), highest first] under g x ≤ h.
+
+    Each level minimises ‖A x − b‖² with the residuals of the levels above kept as equalities
+    (their optimal set), the hard inequality at every level. ``keep_as_inequality`` keeps them
+    as A x − b ≤ r* instead: one of the slips, not the cascade.
+    """
+    n = levels[0][0].shape[1]
+    g = np.zeros((0, n)) if g is None else g
+    h = np.zeros(0) if h is None else h
+    m, r = np.zeros((0, n)), np.zeros(0)
+    x = np.zeros(n)
+    for a, b in levels:
+        x = _solve_level(a, b, m, r, g, h)
+        if keep_as_inequality:
+            g, h = np.vstack([g, a]), np.concatenate([h, a @ x])
+        else:
+            m, r = np.vstack([m, a]), np.concatenate([r, a @ x])
+    return x
+
+
+def _weighted(case: CascadeCase, weights: np.ndarray | None = None) -> Level:
+    """Level 2 as least-squares rows: √w₂ A₂ and √w₂ b₂, so that w₂ enters the cost once."""
+    root = np.sqrt(case.w2 if weights is None else weights)
+    return root[:, None] * case.A2, root * case.b2
+
+
+def reference_cascade(case: CascadeCase) -> np.ndarray:
+    """The cascade's x for one case: balance (level 1) ≻ level 2, C x ≤ d at both."""
+    return lexicographic([(case.A1, case.b1), _weighted(case)], case.C, case.d)
+
+
+def level_errors(case: CascadeCase, x: np.ndarray) -> tuple[float, float]:
+    """‖A₁x − b₁‖² and (A₂x − b₂)ᵀ W₂ (A₂x − b₂) at x."""
+    a2, b2 = _weighted(case)
+    return float(np.sum((case.A1 @ x - case.b1) ** 2)), float(np.sum((a2 @ x - b2) ** 2))
+
+
+def _with_toy(name: str) -> Callable[[CascadeCase], np.ndarray]:
+    """The slip of an argument fixed at the toy's value."""
+    return lambda case: reference_cascade(case._replace(**{name: getattr(TOY, name)}))
+
+
+def _weighted_sum(case: CascadeCase, inequality: bool) -> np.ndarray:
+    a2, b2 = _weighted(case)
+    stacked = (np.vstack([case.A1, a2]), np.concatenate([case.b1, b2]))
+    return lexicographic([stacked], *((case.C, case.d) if inequality else ()))
+
+
+#: The usual slips, each as the x it gives on a case.
+SLIPS: dict[str, Callable[[CascadeCase], np.ndarray]] = {
+    "level 1's optimum is not kept: this is one weighted sum of both levels, eq. 4's "
+    "compromise. Solve level 1 first, then level 2 with level 1's residual kept as an equality, "
+    "A₁x − b₁ = r₁*": lambda c: _weighted_sum(c, inequality=True),
+    "level 1's optimum is not kept and the inequality is ignored: this is one weighted sum of "
+    "both levels, without C x ≤ d. Solve level 1 first (under C x ≤ d), then level 2 with "
+    "A₁x − b₁ = r₁* and C x ≤ d": lambda c: _weighted_sum(c, inequality=False),
+    "level 1's optimum is kept as an inequality only, A₁x − b₁ ≤ r₁*: level 2 then pushes level "
+    "1's residual below r₁*, away from its optimum. Keep it as an equality, A₁x − b₁ = r₁*":
+        lambda c: lexicographic([(c.A1, c.b1), _weighted(c)], c.C, c.d,
+                                keep_as_inequality=True),
+    "the levels are swapped: level 1 (A1, b1, balance) comes first, level 2 (A2, b2, w2) is "
+    "solved on level 1's optima, not the other way round":
+        lambda c: lexicographic([_weighted(c), (c.A1, c.b1)], c.C, c.d),
+    "level 2's weights w2 are dropped: its cost is (A₂x − b₂)ᵀ W₂ (A₂x − b₂) with W₂ = "
+    "diag(w2); as least squares, scale its rows by √w2":
+        lambda c: lexicographic([(c.A1, c.b1), (c.A2, c.b2)], c.C, c.d),
+    "the weights enter once: scale level 2's rows by √w2, not by w2 (that squares them)":
+        lambda c: lexicographic([(c.A1, c.b1), _weighted(c, c.w2 ** 2)], c.C, c.d),
+    "the inequality C x ≤ d is ignored: it is a hard constraint, kept at both levels":
+        lambda c: lexicographic([(c.A1, c.b1), _weighted(c)]),
+    "level 2 moved nothing: x is level 1's minimum-norm solution. Level 2 is solved in level 1's "
+    "null space, N₁ = I − A₁⁺A₁ (from A1: I − A₂⁺A₂ is level 2's own, and A₂N₂ = 0 leaves it no "
+    "room)": lambda c: lexicographic([(c.A1, c.b1)], c.C, c.d),
+    **{f"use the {name} argument: your x is the cascade's with {name} fixed at the toy's value "
+       f"{fmt(getattr(TOY, name))}": _with_toy(name) for name in ARGUMENTS},
+}
+
+
+def _call(case: CascadeCase) -> str:
+    return "cascade(" + ", ".join(f"{name}={fmt(getattr(case, name))}"
+                                  for name in ARGUMENTS) + ")"
+
+
+def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
+    """Which level the student's x gets wrong, in words."""
+    excess = case.C @ x - case.d
+    if np.any(excess > TOLERANCE):
+        return (f"it breaks the hard constraint C x ≤ d (C x = {fmt(case.C @ x)}, d = "
+                f"{fmt(case.d)}), which holds at both levels")
+    error_1, error_2 = level_errors(case, x)
+    best_1, best_2 = level_errors(case, reference_cascade(case))
+    if error_1 > best_1 + TOLERANCE:
+        return (f"level 1's error ‖A₁x − b₁‖² is {fmt(error_1)} there, its optimum "
+                f"{fmt(best_1)}: level 1 must keep its optimum whatever level 2 asks")
+    if error_2 > best_2 + TOLERANCE:
+        return (f"level 1 is at its optimum, but level 2's weighted error is {fmt(error_2)}, "
+                f"its best on level 1's optima {fmt(best_2)}")
+    return "both levels' errors are right but x is not the cascade's"
+
+
+def _check(cascade: Any) -> str:
+    got = [as_array(call(cascade, _call(case), *case[1:]), f"the result of {_call(case)}",
+                    (2,), "x, one entry per DoF: (s, a)") for case in CASES]
+    for k, (case, x) in enumerate(zip(CASES, got, strict=True)):
+        expected = reference_cascade(case)
+        if not np.allclose(x, expected, rtol=0.0, atol=TOLERANCE):
+            raise Failed(f"on {case.name} (vmwbc.course.priorities.CASES[{k}]), {_call(case)} "
+                         f"returned x = {fmt(x)}, expected {fmt(expected)}: "
+                         f"{_diagnosis(case, x)}"
+                         + named_slip(got, CASES, SLIPS, rtol=0.0, atol=TOLERANCE))
+    return (f"on {len(CASES)} problems level 1 keeps its optimum, level 2 does its best on level "
+            "1's optima, and C x ≤ d holds at both")
+
+
+def grade_cascade(answer: Any) -> Feedback:
+    """Exercise 8a: ``answer(A1, b1, A2, b2, w2, C, d)`` returns the cascade's x."""
+    return grade(EXERCISE, answer, "a function cascade(A1, b1, A2, b2, w2, C, d)", _check)
