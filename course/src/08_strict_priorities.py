@@ -142,6 +142,11 @@ def weighted_sum(hand_weight):
     return x.value
 
 
+def com(x):
+    """The CoM's offset from the foot's centre (m), rounded so that −1e-17 prints as 0."""
+    return np.round(TOY.A1[0] @ x, 6) + 0.0
+
+
 def toy_cascade(w2):
     return np.asarray(answer(TOY.A1, TOY.b1, TOY.A2, TOY.b2, np.asarray(w2, dtype=float), TOY.C,
                              TOY.d), dtype=float)
@@ -149,12 +154,12 @@ def toy_cascade(w2):
 
 if cascade_feedback.passed:
     x_star = toy_cascade(TOY.w2)
-    print(f"cascade: x = {x_star}, CoM {TOY.A1[0] @ x_star:+.4f} m, hand {x_star.sum():.4f} m "
+    print(f"cascade: x = {x_star}, CoM {com(x_star):+.4f} m, hand {x_star.sum():.4f} m "
           f"(goal {TOY.b2[0]} m), arm {x_star[1]:.4f} m (limit {TOY.d[0]} m)")
     for hand_weight in (1.0, 10.0, 100.0):
         strict, weighted = toy_cascade([hand_weight, TOY.w2[1]]), weighted_sum(hand_weight)
-        print(f"hand weight {hand_weight:5.0f}: CoM {TOY.A1[0] @ strict:+.4f} m under the "
-              f"cascade, {TOY.A1[0] @ weighted:+.4f} m under eq. 4 (the foot ends at ±{FOOT} m)")
+        print(f"hand weight {hand_weight:5.0f}: CoM {com(strict):+.4f} m under the "
+              f"cascade, {com(weighted):+.4f} m under eq. 4 (the foot ends at ±{FOOT} m)")
     fig, axes = plt.subplots(1, 2, figsize=(8, 4))
     draw(axes[0], x_star, "the cascade")
     draw(axes[1], weighted_sum(100.0), "eq. 4, hand weight 100")
