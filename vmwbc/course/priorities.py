@@ -36,6 +36,7 @@ import numpy as np
 from scipy.linalg import null_space
 
 from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
+from vmwbc.errors import VmwbcInputError
 
 EXERCISE = "Exercise 8a"
 
@@ -131,7 +132,7 @@ def _solve_level(a: np.ndarray, b: np.ndarray, m: np.ndarray, r: np.ndarray, g: 
             if x is not None and (value := float(np.sum((a @ x - b) ** 2))) < cost - EXACT:
                 best, cost = x, value
     if best is None:
-        raise ValueError("the hard constraints have no solution")
+        raise VmwbcInputError("lexicographic: the hard constraints g x ≤ h have no solution")
     return best
 
 
