@@ -534,8 +534,8 @@ CASCADE_WRONG = {
     "kept as an inequality": (lambda *a: cascade(*a, keep="inequality"),
                               "kept as an inequality only"),
     "level 1 not kept at all": (lambda *a: cascade(*a, keep="nothing"), "level 1's error",
-                                "level 1 must keep its optimum"),
-    "levels swapped": (_swapped, "the levels are swapped"),
+                                "level 1 must keep its optimum", "level 1 were dropped"),
+    "levels swapped": (_swapped, "as if the levels were swapped"),
     "w2 dropped": (lambda *a: cascade(*a, weights=np.ones_like), "level 2's weights w2 are "
                    "dropped", "level 1 is at its optimum, but level 2's weighted error"),
     "w2 squared": (lambda *a: cascade(*a, weights=lambda w: w), "the weights enter once"),
@@ -548,7 +548,8 @@ CASCADE_WRONG = {
     "a column": (lambda *a: cascade(*a)[:, None], "wrong shape", "(2, 1), expected (2,)"),
     "the inequality ignored": (lambda *a: cascade(*a, hard=False), "breaks the hard constraint",
                                "the inequality C x ≤ d is ignored"),
-    "a tiny ridge on level 2": (lambda *a: cascade(*a) + 1e-4, "expected"),
+    "x off by 1e-4": (lambda *a: cascade(*a) + 1e-4, "breaks the hard constraint C x ≤ d by "
+                      "0.0001"),
 }
 
 

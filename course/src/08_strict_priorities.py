@@ -95,8 +95,8 @@ plt.show()
 # constraints in a list), or numpy. Without the inequality the numpy way is the null-space
 # projection of lesson 07: $x_1 = A_1^+ b_1$, $N_1 = I - A_1^+ A_1$, then level 2 moves $x_1$
 # only along $N_1$. Hint for cvxpy: $A_1 x - b_1 = r_1^*$ is the same as $A_1 x = A_1 x_1$, and
-# that form stays consistent when $A_1$ is rank-deficient and $x_1$ is a solver's answer,
-# correct to ~1e-9 only.
+# that form stays consistent when $A_1$ is rank-deficient and $x_1$ is a solver's answer, exact
+# only to the solver's tolerance.
 
 # %% tags=["solution"]
 def cascade(A1, b1, A2, b2, w2, C, d):
@@ -182,20 +182,23 @@ else:
 # `"same"`, before you run the cells below.
 
 # %%
+RAISED = np.array([TOY.w2[0], 10 * TOY.w2[1]])
+print(f"w2 = {TOY.w2.tolist()} → {RAISED.tolist()}")
 prediction = None   # "closer", "farther" or "same"
 
 # %%
 CHOICES = {"closer": "the hand ends closer to its goal", "farther": "the hand ends farther "
            "from its goal", "same": "the hand ends at the same place"}
 if cascade_feedback.passed:
-    hands = {w: toy_cascade([1.0, w]).sum() for w in (0.01, 0.1)}
-    free = {w: answer(TOY.A1, TOY.b1, TOY.A2, TOY.b2, np.array([1.0, w]), TOY.C,
-                      np.array([10.0]))[1] for w in (0.01, 0.1)}   # the arm without its limit
-    change = abs(hands[0.1] - TOY.b2[0]) - abs(hands[0.01] - TOY.b2[0])
+    weights = (TOY.w2, RAISED)
+    hands = [toy_cascade(w2).sum() for w2 in weights]
+    free = [answer(TOY.A1, TOY.b1, TOY.A2, TOY.b2, w2, TOY.C, np.array([10.0]))[1]
+            for w2 in weights]                                  # the arm without its limit
+    change = abs(hands[1] - TOY.b2[0]) - abs(hands[0] - TOY.b2[0])
     outcome = "same" if abs(change) < 1e-6 else ("closer" if change < 0 else "farther")
-    why = (f"the hand ends at {hands[0.01]:.4f} m with the posture's weight 0.01 and at "
-           f"{hands[0.1]:.4f} m with 0.1. Without the joint limit level 2 would extend the arm "
-           f"to {free[0.01]:.4f} m and {free[0.1]:.4f} m: both beyond the limit {TOY.d[0]} m, "
+    why = (f"the hand ends at {hands[0]:.4f} m with the posture's weight {TOY.w2[1]:g} and at "
+           f"{hands[1]:.4f} m with {RAISED[1]:g}. Without the joint limit level 2 would extend "
+           f"the arm to {free[0]:.4f} m and {free[1]:.4f} m: both beyond the limit {TOY.d[0]} m, "
            "so in both the arm ends at its limit, and the torso cannot help without moving the "
            "CoM, which level 1 forbids. A weight moves the solution only within the room the "
            "levels above and the hard constraints leave.")

@@ -198,8 +198,9 @@ SLIPS: dict[str, Callable[[CascadeCase], np.ndarray]] = {
     "1's residual below r₁*, away from its optimum. Keep it as an equality, A₁x − b₁ = r₁*":
         lambda c: lexicographic([(c.A1, c.b1), _weighted(c)], c.C, c.d,
                                 keep_as_inequality=True),
-    "the levels are swapped: level 1 (A1, b1, balance) comes first, level 2 (A2, b2, w2) is "
-    "solved on level 1's optima, not the other way round":
+    "x is level 2's own optimum, as if the levels were swapped or level 1 were dropped: level 1 "
+    "(A1, b1, balance) comes first, and level 2 (A2, b2, w2) is solved only among level 1's "
+    "optima":
         lambda c: lexicographic([_weighted(c), (c.A1, c.b1)], c.C, c.d),
     "level 2's weights w2 are dropped: its cost is (A₂x − b₂)ᵀ W₂ (A₂x − b₂) with W₂ = "
     "diag(w2); as least squares, scale its rows by √w2":
@@ -225,8 +226,8 @@ def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     """Which level the student's x gets wrong, in words."""
     excess = case.C @ x - case.d
     if np.any(excess > TOLERANCE):
-        return (f"it breaks the hard constraint C x ≤ d (C x = {fmt(case.C @ x)}, d = "
-                f"{fmt(case.d)}), which holds at both levels")
+        return (f"it breaks the hard constraint C x ≤ d by {fmt(excess.max())} (C x = "
+                f"{fmt(case.C @ x)}, d = {fmt(case.d)}), which holds at both levels")
     error_1, error_2 = level_errors(case, x)
     best_1, best_2 = level_errors(case, reference_cascade(case))
     if error_1 > best_1 + TOLERANCE:
