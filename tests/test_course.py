@@ -215,3 +215,22 @@ def test_the_beta_analysis_takes_every_answer_its_grader_accepts(shape):
     namespace["plt"].close("all")
     assert namespace["trade_off_feedback"].passed
     assert any("β =   10.0" in line and "the hand gets 0.091" in line for line in out), out
+
+
+@pytest.mark.parametrize(("prediction", "passed"), [("same", True), (" Same ", True),
+                                                    ("closer", False), ("farther", False)])
+def test_the_cascade_prediction_is_what_the_solved_toy_does(prediction, passed):
+    """8c grades the prediction against the solved toy: the hand ends where it was, the arm at
+    its limit both times, the numbers in the explanation read off the student's cascade."""
+    made = MAKE.notebook(MAKE.SOURCES / "08_strict_priorities.py", solution=True)
+    cells = [cell.source for cell in made.cells if cell.cell_type == "code"]
+    namespace = {}
+    for source in cells[:-1]:
+        exec("\n".join(line for line in source.splitlines() if not line.startswith("%")),
+             namespace)
+    namespace["plt"].close("all")
+    namespace["prediction"] = prediction
+    feedback = eval(cells[-1], namespace)
+    assert feedback.passed == passed, feedback
+    assert "the hand ends at 0.2800 m with the posture's weight 0.01 and at 0.2800 m with 0.1" in (
+        feedback.message), feedback

@@ -553,11 +553,15 @@ CASCADE_WRONG = {
 }
 
 
-def test_the_cascade_reference_is_the_library_cascade_in_cvxpy():
-    """The exact reference against the solution's two cvxpy problems, with the margins that
-    TOLERANCE claims: the solution within 1e-9 of it, every slip 6e-3 or more off on some case."""
+def test_the_cascade_reference_is_two_cvxpy_problems_and_the_tolerance_has_room():
+    """The exact reference against the solution's two cvxpy problems (the form of
+    vmwbc/wbc/cascade.py) and the numpy variant, with the margins that TOLERANCE claims: both
+    within TOLERANCE / 10 of it (cvxpy's default solver: 2.4e-8), every slip 6e-3 or more off on
+    some case."""
     for case in CASES:
-        assert np.abs(cascade(*case[1:]) - reference_cascade(case)).max() < 1e-9, case.name
+        for right in (cascade, _null_space_cascade):
+            assert np.abs(right(*case[1:]) - reference_cascade(case)).max() < TOLERANCE / 10, (
+                case.name)
     for hint, slip in SLIPS.items():
         off = []
         for case in CASES:

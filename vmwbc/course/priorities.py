@@ -19,11 +19,12 @@ the inequality the arm's joint limit: balance strictly above the hand, as in the
 default hierarchy.
 
 The reference, :func:`lexicographic`, is exact: a problem this small is solved by trying every
-set of active inequality rows. The grader checks the student's x on :data:`CASES` (every argument
-varied: a level 1 that leaves a line of optima or fixes x, a rank-deficient :math:`A_1`, a level 2
-met or not, the inequality inactive, active at level 1 or at level 2 only), and on the first that
-differs says which level is off (the inequality broken, level 1 above its optimum, level 2 above
-its best on level 1's optima) and names the slip that explains every case.
+set of active inequality rows. The grader checks the student's x on :data:`CASES`: hand-made ones
+(every argument varied: a level 1 that leaves a line of optima or fixes x, a rank-deficient
+:math:`A_1`, a level 2 met or not, the inequality inactive, active at level 1 or at level 2 only),
+then problems generated with a fixed seed. On the first that differs it says which level is off
+(the inequality broken, level 1 above its optimum, level 2 above its best on level 1's optima) and
+names the slip that explains every case.
 """
 
 from __future__ import annotations
@@ -45,8 +46,8 @@ ARGUMENTS = ("A1", "b1", "A2", "b2", "w2", "C", "d")
 #: Below this an equation or an inequality counts as met: the reference is exact to ~1e-15.
 EXACT = 1e-10
 #: How close the student's x must be to the reference (m): the solution's two cvxpy problems
-#: (Clarabel, cvxpy's default here) land within 1e-12 of it on every case, and each slip moves x
-#: by 6e-3 or more on some case (tests/test_graders.py checks both margins).
+#: (Clarabel, cvxpy's default here, at its default tolerances) land within 2.4e-8 of it on every
+#: case, and each slip moves x by 6e-3 or more on some case (tests/test_graders.py checks both).
 TOLERANCE = 1e-6
 
 
@@ -75,8 +76,9 @@ TOY = _case("the toy: the hand's goal 0.5 m ahead, the arm held at its limit",
             [[1.0, 0.3]], [0.0], [[1.0, 1.0], [0.0, 1.0]], [0.5, 0.0], [1.0, 0.01],
             [[0.0, 1.0]], [0.4])
 
-#: The cases of the checks: each argument takes several values, each kind of solution appears.
-CASES = (
+#: The hand-made cases of the checks: each argument takes several values, each kind of solution
+#: appears; the first that differs is the one a message names, so they come first.
+HANDMADE = (
     TOY,
     TOY._replace(name="the toy with the goal 0.2 m ahead: the limit does not bind",
                  b2=np.array([0.2, 0.0])),
@@ -167,6 +169,36 @@ def _weighted(case: CascadeCase, weights: np.ndarray | None = None) -> Level:
 def reference_cascade(case: CascadeCase) -> np.ndarray:
     """The cascade's x for one case: balance (level 1) ≻ level 2, C x ≤ d at both."""
     return lexicographic([(case.A1, case.b1), _weighted(case)], case.C, case.d)
+
+
+def generated_cases(count: int = 12, seed: int = 8) -> tuple[CascadeCase, ...]:
+    """``count`` random problems, the same at every call (numpy's generator, ``seed``): A1 of one
+    row, two or two parallel ones, a well-conditioned A2 (level 2 has one optimum), w2 in
+    [0.05, 2], one inequality row whose bound d lies up to 0.2 m on either side of the
+    cascade's x without it (within 2 m of 0), so that it binds about half the time."""
+    rng = np.random.default_rng(seed)
+    cases: list[CascadeCase] = []
+    while len(cases) < count:
+        kind = len(cases) % 3                  # 0: one row, 1: two rows, 2: two parallel rows
+        a1 = rng.uniform(-1.0, 1.0, (1 if kind == 0 else 2, 2))
+        if kind == 2:
+            a1[1] = rng.uniform(0.5, 2.0) * a1[0]
+        a2 = rng.uniform(-1.0, 1.0, (2, 2))
+        if np.linalg.cond(a2) > 20.0 or (kind == 1 and np.linalg.cond(a1) > 20.0):
+            continue                           # an ill-conditioned draw: draw again
+        c = rng.normal(size=(1, 2))
+        case = _case(f"generated problem {len(cases) + 1} of {count} (numpy seed {seed})", a1,
+                     rng.uniform(-0.5, 0.5, len(a1)), a2, rng.uniform(-0.5, 0.5, 2),
+                     rng.uniform(0.05, 2.0, 2), c / np.linalg.norm(c), [0.0])
+        free = reference_cascade(case._replace(d=np.array([1e3])))
+        if np.abs(free).max() > 2.0:
+            continue                           # far from the toy's scale (m): draw again
+        cases.append(case._replace(d=case.C @ free + rng.uniform(-0.2, 0.2)))
+    return tuple(cases)
+
+
+#: Every case of the checks: the hand-made ones, then the generated ones.
+CASES = (*HANDMADE, *generated_cases())
 
 
 def level_errors(case: CascadeCase, x: np.ndarray) -> tuple[float, float]:
