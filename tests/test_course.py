@@ -7,6 +7,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import cvxpy as cp
 import jupytext
 import nbformat
 import numpy as np
@@ -15,6 +16,7 @@ from nbclient import NotebookClient
 
 from vmwbc.course import (
     Feedback,
+    grade_cascade,
     grade_closed_loop,
     grade_friction_rows,
     grade_kernel,
@@ -49,7 +51,7 @@ def _tagged(source, tag):
 
 def _solutions():
     """The solution functions and answers, executed from the notebooks' sources."""
-    namespace = {"np": np}
+    namespace = {"np": np, "cp": cp}
     for source in SOURCES:
         for cell in _tagged(source, "solution"):
             if cell.cell_type == "code":
@@ -62,6 +64,7 @@ SOLUTION = _solutions()
 kernel, variance, weights = SOLUTION["kernel"], SOLUTION["variance"], SOLUTION["weights"]
 term, friction_rows = SOLUTION["term"], SOLUTION["friction_rows"]
 weight_bounds, trade_off = SOLUTION["weight_bounds"], SOLUTION["trade_off"]
+cascade = SOLUTION["cascade"]
 
 
 def rejects(feedback, *fragments):
@@ -75,7 +78,7 @@ def rejects(feedback, *fragments):
 FUNCTION_GRADERS = {
     grade_kernel: kernel, grade_variance: variance, grade_weights: weights,
     grade_task_term: term, grade_friction_rows: friction_rows,
-    grade_weight_bounds: weight_bounds, grade_trade_off: trade_off,
+    grade_weight_bounds: weight_bounds, grade_trade_off: trade_off, grade_cascade: cascade,
 }
 
 
@@ -212,3 +215,22 @@ def test_the_beta_analysis_takes_every_answer_its_grader_accepts(shape):
     namespace["plt"].close("all")
     assert namespace["trade_off_feedback"].passed
     assert any("β =   10.0" in line and "the hand gets 0.091" in line for line in out), out
+
+
+@pytest.mark.parametrize(("prediction", "passed"), [("same", True), (" Same ", True),
+                                                    ("closer", False), ("farther", False)])
+def test_the_cascade_prediction_is_what_the_solved_toy_does(prediction, passed):
+    """8c grades the prediction against the solved toy: the hand ends where it was, the arm at
+    its limit both times, the numbers in the explanation read off the student's cascade."""
+    made = MAKE.notebook(MAKE.SOURCES / "08_strict_priorities.py", solution=True)
+    cells = [cell.source for cell in made.cells if cell.cell_type == "code"]
+    namespace = {}
+    for source in cells[:-1]:
+        exec("\n".join(line for line in source.splitlines() if not line.startswith("%")),
+             namespace)
+    namespace["plt"].close("all")
+    namespace["prediction"] = prediction
+    feedback = eval(cells[-1], namespace)
+    assert feedback.passed == passed, feedback
+    assert "the hand ends at 0.2800 m with the posture's weight 0.01 and at 0.2800 m with 0.1" in (
+        feedback.message), feedback
