@@ -1,13 +1,15 @@
 """The method of the paper: a trajectory's Gaussian-process variance and the task weights it gives.
 
 Data flow: a trajectory through timed waypoints (:mod:`~vmwbc.method.trajectory`, §II-B) → its
-variance between the waypoints (:mod:`~vmwbc.method.variance`, eqs. 7–13) → the diagonal task
+variance between the waypoints (:mod:`~vmwbc.method.variance`, eqs. 7–13), or that of
+demonstrations read from a file (:mod:`~vmwbc.method.demonstrations`, §II-B) → the diagonal task
 weights (:mod:`~vmwbc.method.weights`, eqs. 5–6).
 """
 
 from vmwbc.exports import lazy_exports
 
 _MODULES = {
+    "demonstrations": ["Demonstrations", "read_demonstrations"],
     "trajectory": ["TrajectorySample", "WaypointTrajectory"],
     "variance": ["demonstration_variance", "squared_exponential", "waypoint_variance"],
     "weights": ["VarianceWeights", "variance_to_weights"],

@@ -2,8 +2,8 @@ r"""Smooth trajectories through timed waypoints, with the variance and weights o
 
 A task trajectory Υ has a path (positions :math:`\mathbf{r}_i`) and a temporal evolution
 (§II-B). Here the path is made of minimum-jerk segments between consecutive waypoints, and the
-trajectory carries its Gaussian-process variance profile, so that a task can ask it for its
-reference *and* its weights at any instant.
+trajectory carries its variance profile (the Gaussian process's, or demonstrations'), so that a
+task can ask it for its reference *and* its weights at any instant.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline
 
 from vmwbc.errors import VmwbcInputError, as_finite_array, check_positive, check_strictly_increasing
+from vmwbc.method.demonstrations import Demonstrations
 from vmwbc.method.variance import waypoint_variance
 from vmwbc.method.weights import VarianceWeights
 
@@ -73,6 +74,12 @@ class WaypointTrajectory:
     every ``sample_period`` seconds, with each waypoint on a sample; the variance at any instant
     is interpolated linearly between samples.
 
+    Given ``demonstrations`` (§II-B), the variance profile is theirs instead
+    (:attr:`Demonstrations.variance <vmwbc.method.demonstrations.Demonstrations.variance>`), at
+    their instants, which must include every waypoint time; the path is still the waypoints'.
+    The hand follows the trajectory its scenario designs, and the demonstrations say only how
+    freely it may deviate from it when tasks conflict (docs/conventions.md: demonstrations).
+
     Args:
         waypoints: (N_λ, D) positions, N_λ ≥ 2.
         times: (N_λ,) strictly increasing times in seconds.
@@ -80,6 +87,7 @@ class WaypointTrajectory:
         sample_period: the time between samples of the path for the variance profile.
         via: optional (N_λ − 1, D) control points :math:`\mathbf{c}_j`, one per segment, that
             curve each segment into a quadratic Bézier sweep; ``None`` gives straight segments.
+        demonstrations: optional time-aligned demonstrations whose variance replaces the GP's.
     """
 
     def __init__(
@@ -89,6 +97,7 @@ class WaypointTrajectory:
         alpha_l: float = 10.0,
         sample_period: float = 0.01,
         via: np.ndarray | None = None,
+        demonstrations: Demonstrations | None = None,
     ) -> None:
         self.waypoints = as_finite_array("waypoints", waypoints, ndim=2)
         self.times = as_finite_array("times", times, ndim=1)
@@ -112,9 +121,15 @@ class WaypointTrajectory:
         self.alpha_l = check_positive("alpha_l", alpha_l)
         self.sample_period = check_positive("sample_period", sample_period)
 
-        self.sample_times, self.waypoint_samples = self._sample_times()
+        if demonstrations is None:
+            self.sample_times, self.waypoint_samples = self._sample_times()
+        else:
+            self.sample_times = demonstrations.times
+            self.waypoint_samples = demonstrations.waypoint_rows(self.times)
         self.path = self.sample(self.sample_times).position
-        self.variance_profile = waypoint_variance(self.path, self.waypoint_samples, self.alpha_l)
+        self.variance_profile = (
+            waypoint_variance(self.path, self.waypoint_samples, self.alpha_l)
+            if demonstrations is None else demonstrations.variance)
         self.max_variance = float(self.variance_profile.max())
 
     @property
@@ -249,11 +264,13 @@ def make_trajectory(
     profile: str = "stop",
     alpha_l: float = 10.0,
     via: np.ndarray | None = None,
+    demonstrations: Demonstrations | None = None,
 ) -> WaypointTrajectory:
     """The trajectory of a hand task: ``profile`` 'stop' (minimum-jerk segments that pause at
     every waypoint, :class:`WaypointTrajectory`) or 'through' (one minimum-jerk path through the
-    middle waypoints, :class:`ThroughWaypointTrajectory`)."""
+    middle waypoints, :class:`ThroughWaypointTrajectory`); its variance from ``demonstrations``
+    if given, else from its waypoints (eqs. 7–13)."""
     if profile not in PROFILES:
         raise VmwbcInputError(f"profile: got {profile!r}, expected one of {', '.join(PROFILES)}")
     kind = WaypointTrajectory if profile == "stop" else ThroughWaypointTrajectory
-    return kind(waypoints, times, alpha_l=alpha_l, via=via)
+    return kind(waypoints, times, alpha_l=alpha_l, via=via, demonstrations=demonstrations)

@@ -1,12 +1,12 @@
 """Run a scenario of §III on the simulated iCub, with static or variable weights, or strict.
 
 The two weightings differ only in the hand tasks' weights: *variable* is eq. 6 with the
-trajectory's GP variance, *static* is the same map with the variance forced to zero,
-:math:`W = I/\\beta` (docs/conventions.md: static weights). Everything else (waypoints, gains,
-balance, controller) is the scenario's. *strict* (beyond the paper) keeps the static weights and
-solves the tasks in strict levels instead of eq. 4's one weighted sum
-(:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`): the scenario's ``[[hierarchy]]``, or balance ≻
-hands and posture (docs/conventions.md: strict priorities).
+trajectory's GP variance (or its demonstrations', when the scenario gives them), *static* is the
+same map with the variance forced to zero, :math:`W = I/\\beta` (docs/conventions.md: static
+weights). Everything else (waypoints, gains, balance, controller) is the scenario's. *strict*
+(beyond the paper) keeps the static weights and solves the tasks in strict levels instead of
+eq. 4's one weighted sum (:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`): the scenario's
+``[[hierarchy]]``, or balance ≻ hands and posture (docs/conventions.md: strict priorities).
 
 A run lasts the longest trajectory plus the scenario's ``extra_time``; it stops early when the
 robot falls (status ``fell``) or on Ctrl-C (status ``interrupted``), and its metrics and its
@@ -193,7 +193,8 @@ def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
     trajectories = {
         spec.name: make_trajectory(
             np.vstack([robot.frame_position(q0, spec.name), spec.waypoints]), spec.times,
-            profile=spec.profile, alpha_l=spec.alpha_l, via=spec.via)
+            profile=spec.profile, alpha_l=spec.alpha_l, via=spec.via,
+            demonstrations=spec.demonstrations)
         for spec in scenario.hands
     }
     # Eq. 5's one scalar: the largest variance of all the scenario's hands.

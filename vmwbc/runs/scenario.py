@@ -23,6 +23,12 @@ each a name and the tasks it holds (docs/conventions.md: strict priorities)::
 Without it, strict runs use the default, balance ≻ hands and posture. The file is checked here for
 its form; that the names are the scenario's tasks (or the constraints a level may hold), each in
 one level, is checked by :func:`vmwbc.runs.runner.strict_hierarchy` before a run starts.
+
+A hand task may take its variance from demonstrations instead of its waypoints' Gaussian process
+(§II-B): ``demonstrations = "FILE.csv"`` in its table names a file of time-aligned demonstrations
+(:mod:`vmwbc.method.demonstrations`), beside the scenario file or else shipped in
+``data/scenarios/``. It is read and checked here, against the task's waypoint times and
+waypoints; the hand still follows its waypoints (docs/conventions.md: demonstrations).
 """
 
 from __future__ import annotations
@@ -50,6 +56,7 @@ from vmwbc.errors import (
     VmwbcInputError,
 )
 from vmwbc.frames import HANDS
+from vmwbc.method.demonstrations import Demonstrations, read_demonstrations
 from vmwbc.method.trajectory import PROFILES
 from vmwbc.package_data import data_file, names
 
@@ -73,6 +80,8 @@ class HandTaskSpec:
         profile: how the trajectory goes through its middle waypoints (optional in the file):
             'stop' (the default: minimum-jerk segments that pause at each waypoint) or 'through'
             (one minimum-jerk path that passes through them without stopping).
+        demonstrations: the demonstrations whose variance the task takes (optional in the file,
+            as a file name), or None for the GP variance of its waypoints (eqs. 7–13).
     """
 
     name: str
@@ -84,6 +93,7 @@ class HandTaskSpec:
     kd: float
     alpha_l: float = 10.0
     profile: str = "stop"
+    demonstrations: Demonstrations | None = None
 
     @property
     def goal(self) -> np.ndarray:
@@ -168,9 +178,11 @@ class Scenario:
         return replace(self, hands=tuple(replace(hand, **values) for hand in self.hands))
 
     def with_time_scale(self, scale: float) -> Scenario:
-        """The same scenario with every waypoint time multiplied by ``scale``."""
-        return replace(self, hands=tuple(replace(hand, times=hand.times * scale)
-                                         for hand in self.hands))
+        """The same scenario with every waypoint time (and demonstration time) multiplied by
+        ``scale``."""
+        return replace(self, hands=tuple(replace(
+            hand, times=hand.times * scale, demonstrations=None if hand.demonstrations is None
+            else hand.demonstrations.time_scaled(scale)) for hand in self.hands))
 
 
 def known_scenarios() -> list[str]:
@@ -237,7 +249,7 @@ def _parse(top: CheckedTable, path: Path) -> Scenario:
         title=top.string("title"),
         claims=top.string("claims") if "claims" in top else name,
         path=path,
-        hands=tuple(_hand(hands.table(name), name) for name in hands.keys(HANDS)),
+        hands=tuple(_hand(hands.table(name), name, path) for name in hands.keys(HANDS)),
         balance=BalanceSpec(
             waist_height_weight=balance.number("waist_height_weight", minimum=0.0,
                                                below=MAX_WEIGHT, reason=WEIGHT_REASON),
@@ -298,9 +310,38 @@ MAX_DISTANCE_M = 10.0
 #: The shortest segment between two waypoints, s: one physics step. A shorter one cannot be
 #: followed, and its acceleration (about distance / T²) grows without bound in the QP's terms.
 MIN_SEGMENT_S = 1e-3
+#: How far the demonstrations' mean may pass from a waypoint at its time, m: the goal margin of
+#: §III (3.0 cm). Farther, they do not demonstrate the task's movement.
+DEMONSTRATED_WAYPOINT_M = 0.03
 
 
-def _hand(table: CheckedTable, name: str) -> HandTaskSpec:
+def _demonstrations(table: CheckedTable, path: Path | Traversable, times: np.ndarray,
+                    waypoints: np.ndarray) -> Demonstrations:
+    """The demonstrations named by the table's ``demonstrations`` key, read from beside the
+    scenario file or else from the shipped ``data/scenarios/``, checked against the task's
+    waypoint times and its waypoints after the initial position."""
+    name = table.string("demonstrations")
+    beside, shipped = Path(str(path)).parent / name, data_file("scenarios", name)
+    file = next((each for each in (beside, shipped) if each.is_file()), None)
+    if file is None:
+        table.fail("demonstrations", repr(name), f"a demonstrations file beside {path} or "
+                   "shipped in data/scenarios/")
+    try:
+        demonstrations = read_demonstrations(file)
+        rows = demonstrations.waypoint_rows(times)
+    except VmwbcInputError as error:
+        raise ScenarioError(f"{table.file}: {table.prefix}demonstrations: {error}") from None
+    misses = np.linalg.norm(demonstrations.mean[rows[1:]] - waypoints, axis=1)
+    if misses.max() > DEMONSTRATED_WAYPOINT_M:
+        worst = int(np.argmax(misses))
+        table.fail("demonstrations", f"a mean {misses[worst]:.3f} m from the waypoint "
+                   f"{waypoints[worst].tolist()} at {times[worst + 1]:g} s", "demonstrations of "
+                   f"this task, their mean within {DEMONSTRATED_WAYPOINT_M * 100:g} cm of each "
+                   "waypoint at its time")
+    return demonstrations
+
+
+def _hand(table: CheckedTable, name: str, path: Path | Traversable) -> HandTaskSpec:
     times = table.array("times", ndim=1)
     waypoints = table.array("waypoints", ndim=2, columns=3)
     via = table.array("via", ndim=2, columns=3) if "via" in table else None
@@ -339,6 +380,8 @@ def _hand(table: CheckedTable, name: str) -> HandTaskSpec:
         kd=table.number("kd", minimum=0.0, below=MAX_KD, reason=GAIN_REASON),
         alpha_l=table.number("alpha_l", minimum=0.0, strict=True) if "alpha_l" in table else 10.0,
         profile=profile,
+        demonstrations=_demonstrations(table, path, times, waypoints)
+        if "demonstrations" in table else None,
     )
     table.done()
     return spec

@@ -113,8 +113,8 @@ class Variant:
     """One cell of a study: the axis values, the scenario they give, how it is run.
 
     ``key`` fingerprints everything the runs depend on (the values, the base scenario file's
-    text, the duration, the weightings when not the default two): a stored result is reused only
-    under the same key.
+    text and its demonstrations' numbers if it has any, the duration, the weightings when not
+    the default two): a stored result is reused only under the same key.
     """
 
     index: int
@@ -193,7 +193,12 @@ def _scenarios(top: StudyTable, path: Path) -> list[tuple[Scenario, str]]:
             strict_hierarchy(scenario)
         except VmwbcInputError as error:
             top.fail("scenarios", repr(entry), f"a scenario that loads ({error})")
-        loaded.append((scenario, scenario.path.read_text(encoding="utf-8")))
+        # A run depends on its demonstrations too: their numbers join the file's text.
+        demonstrated = [hashlib.sha256(hand.demonstrations.times.tobytes()
+                                       + hand.demonstrations.paths.tobytes()).hexdigest()
+                        for hand in scenario.hands if hand.demonstrations is not None]
+        loaded.append((scenario, "".join([scenario.path.read_text(encoding="utf-8"),
+                                          *demonstrated])))
     return loaded
 
 
