@@ -21,6 +21,7 @@ comes from the demonstrations (:class:`~vmwbc.method.trajectory.WaypointTrajecto
 from __future__ import annotations
 
 import io
+import warnings
 from dataclasses import dataclass
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -98,8 +99,10 @@ class Demonstrations:
         return Demonstrations(self.times * scale, self.paths)
 
 
-def read_demonstrations(file: Path | Traversable) -> Demonstrations:
-    """The demonstrations in ``file`` (the format of this module's docstring), each problem a
+def read_demonstrations(file: Path | Traversable,
+                        waypoint_times: np.ndarray | None = None) -> Demonstrations:
+    """The demonstrations in ``file`` (the format of this module's docstring), with a row at each
+    of ``waypoint_times`` if given (:meth:`Demonstrations.waypoint_rows`); each problem a
     one-line :class:`~vmwbc.errors.VmwbcInputError` naming the file."""
     try:
         with file.open("rb") as stream:
@@ -111,22 +114,31 @@ def read_demonstrations(file: Path | Traversable) -> Demonstrations:
             f"{file}: got a file of more than {MAX_DEMONSTRATIONS_BYTES} bytes, expected at most "
             f"{MAX_DEMONSTRATIONS_BYTES} (ten demonstrations of a minute at 100 Hz take 1.7 MB)")
     try:
-        table = np.loadtxt(io.StringIO(raw.decode("utf-8")), delimiter=",", comments="#",
-                           ndmin=2)
+        with warnings.catch_warnings():  # a file of comments only: an empty table, refused below
+            warnings.simplefilter("ignore", UserWarning)
+            table = np.loadtxt(io.StringIO(raw.decode("utf-8")), delimiter=",", comments="#",
+                               ndmin=2)
     except (ValueError, UnicodeDecodeError) as problem:
-        first_line = str(problem).splitlines()[0] if str(problem) else type(problem).__name__
-        raise VmwbcInputError(f"{file}: got {first_line}, expected {FORMAT}") from None
-    columns = table.shape[1]
-    if table.size == 0 or (columns - 1) % AXES or columns < 1 + 2 * AXES:
+        # numpy's own words, up to its advice on its own arguments
+        said = (str(problem).splitlines() or [type(problem).__name__])[0].split(";")[0]
+        raise VmwbcInputError(f"{file}: {said.rstrip('.')}, expected {FORMAT}") from None
+    rows, columns = table.shape
+    if table.size == 0 or (columns - 1) % AXES or columns == 1:
+        raise VmwbcInputError(f"{file}: got {rows} rows of {columns} columns, expected {FORMAT}: "
+                              f"1 + {AXES}n columns")
+    if columns < 1 + 2 * AXES:
         raise VmwbcInputError(
-            f"{file}: got {table.shape[0]} rows of {columns} columns, expected {FORMAT}, so "
-            f"1 + 3n columns with n ≥ 2")
+            f"{file}: got 1 demonstration ({columns} columns), expected at least 2 "
+            f"({1 + 2 * AXES} columns or more): the variance of one demonstration is undefined")
     if not np.isfinite(table).all():
         row, column = np.argwhere(~np.isfinite(table))[0]
         raise VmwbcInputError(f"{file}: row {row + 1}, column {column + 1}: got "
                               f"{table[row, column]}, expected finite numbers (no nan or inf)")
     paths = table[:, 1:].reshape(table.shape[0], -1, AXES).transpose(1, 0, 2)
     try:
-        return Demonstrations(table[:, 0], paths)
+        demonstrations = Demonstrations(table[:, 0], paths)
+        if waypoint_times is not None:
+            demonstrations.waypoint_rows(waypoint_times)
     except VmwbcInputError as error:
         raise VmwbcInputError(f"{file}: {error}") from None
+    return demonstrations

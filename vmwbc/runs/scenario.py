@@ -327,17 +327,17 @@ def _demonstrations(table: CheckedTable, path: Path | Traversable, times: np.nda
         table.fail("demonstrations", repr(name), f"a demonstrations file beside {path} or "
                    "shipped in data/scenarios/")
     try:
-        demonstrations = read_demonstrations(file)
-        rows = demonstrations.waypoint_rows(times)
+        demonstrations = read_demonstrations(file, times)
     except VmwbcInputError as error:
         raise ScenarioError(f"{table.file}: {table.prefix}demonstrations: {error}") from None
+    rows = demonstrations.waypoint_rows(times)
     misses = np.linalg.norm(demonstrations.mean[rows[1:]] - waypoints, axis=1)
     if misses.max() > DEMONSTRATED_WAYPOINT_M:
         worst = int(np.argmax(misses))
-        table.fail("demonstrations", f"a mean {misses[worst]:.3f} m from the waypoint "
-                   f"{waypoints[worst].tolist()} at {times[worst + 1]:g} s", "demonstrations of "
-                   f"this task, their mean within {DEMONSTRATED_WAYPOINT_M * 100:g} cm of each "
-                   "waypoint at its time")
+        table.fail("demonstrations", f"{name!r}, whose mean passes {misses[worst]:.3f} m from "
+                   f"the waypoint {waypoints[worst].tolist()} at {times[worst + 1]:g} s",
+                   f"demonstrations of this task, their mean within "
+                   f"{DEMONSTRATED_WAYPOINT_M * 100:g} cm of each waypoint at its time")
     return demonstrations
 
 
