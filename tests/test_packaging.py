@@ -10,6 +10,7 @@ import tomllib
 from importlib import metadata
 from pathlib import Path
 
+import pytest
 from packaging.requirements import Requirement
 
 import vmwbc
@@ -128,6 +129,9 @@ def _environment() -> dict[str, str]:
 def test_the_wheel_carries_its_data_and_imports_from_its_own_folder(installed) -> None:
     site = installed.site_packages()
     assert (site / "vmwbc" / "data" / "scenarios" / "balance_perturbation.toml").is_file()
+    demonstrations = site / "vmwbc" / "data" / "scenarios"
+    assert len(list(demonstrations.glob("constrained_configuration_demonstrated_*.csv"))) == 2
+    assert not (demonstrations / "make_demonstrations.py").exists()  # the script stays out
     assert (site / "vmwbc" / "data" / "postures" / "standing.toml").is_file()
     assert not (site / "vmwbc" / "data" / "images").exists()  # the README's pictures stay out
     where = subprocess.run(
@@ -149,18 +153,20 @@ def test_the_wheel_enables_its_jupyter_server_extension(installed) -> None:
     assert any("vmwbc_jupyter" in line and "OK" in line for line in lines), lines  # it loads
 
 
-def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed) -> None:
-    site, elsewhere = installed.site_packages(), installed.work / "elsewhere"
+@pytest.mark.parametrize("name", ["balance_perturbation",
+                                  "constrained_configuration_demonstrated"])  # its .csv files
+def test_the_installed_command_runs_a_shipped_scenario_elsewhere(installed, name) -> None:
+    site, elsewhere = installed.site_packages(), installed.work / f"elsewhere_{name}"
     elsewhere.mkdir()
     before = _files(site)
     run = subprocess.run(
-        [str(installed.vmwbc), "run", "balance_perturbation",
+        [str(installed.vmwbc), "run", name,
          "--weights", "variable", "--duration", "0.2", "--json", "out/run.json",
          "--rrd", "out/run.rrd"],
         cwd=elsewhere, env=_environment(), capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     metrics = json.loads((elsewhere / "out" / "run.json").read_text())
-    assert metrics["scenario"] == "balance_perturbation" and metrics["status"] == "completed"
+    assert metrics["scenario"] == name and metrics["status"] == "completed"
     assert (elsewhere / "out" / "run.rrd").stat().st_size > 0
     assert _files(site) == before  # the outputs went where the user asked, not into the package
 
