@@ -29,7 +29,7 @@ import pytest
 from hypothesis import settings
 from owned_processes import interrupt_on_sigterm
 
-import vmwbc  # noqa: F401  first: it pins NumPy's and OpenBLAS's kernels (test_numerics.py)
+import vmwbc  # first: it pins NumPy's and OpenBLAS's kernels (test_numerics.py)
 
 settings.register_profile("reproducible", derandomize=True, database=None, print_blob=True)
 settings.register_profile("explore", max_examples=1000)
@@ -94,6 +94,15 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Installed:
     subprocess.run([str(target.vmwbc), "course", "copy", str(target.course)], cwd=work,
                    check=True, stdout=subprocess.DEVNULL)
     return target
+
+
+@pytest.fixture(scope="module")
+def start() -> tuple[vmwbc.Robot, object]:
+    """``(robot, q0)``: the iCub and the configuration a run starts from (standing, in PyBullet)."""
+    robot = vmwbc.load_robot()
+    with vmwbc.World(robot) as world:
+        q0, _ = world.state()
+    return robot, q0
 
 
 #: The test files that take longest, longest first: with ``--dist loadfile`` each file goes whole

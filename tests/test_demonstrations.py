@@ -10,10 +10,8 @@ from vmwbc.cli import EXIT_BAD_INPUT, main
 from vmwbc.method import demonstrations as demonstrations_module
 from vmwbc.method.demonstrations import Demonstrations, read_demonstrations
 from vmwbc.method.trajectory import make_trajectory
-from vmwbc.model.robot import load_robot
 from vmwbc.runs.runner import hand_tasks, run_scenario
 from vmwbc.runs.scenario import ScenarioError, load_scenario, scenario_path
-from vmwbc.sim.world import World
 from vmwbc.studies.study import load_study
 
 NAME = "constrained_configuration_demonstrated"
@@ -24,17 +22,8 @@ CSV = {hand: SHIPPED / f"{NAME}_{hand}.csv" for hand in ("left_hand", "right_han
 POSITION_ROUNDING_M = 1e-6
 
 
-@pytest.fixture(scope="module")
-def standing():
-    """The iCub and its initial configuration q0, as a run starts."""
-    robot = load_robot()
-    with World(robot) as world:
-        q0, _ = world.state()
-    return robot, q0
-
-
-def tasks_of(name, standing, weights="variable"):
-    robot, q0 = standing
+def tasks_of(name, start, weights="variable"):
+    robot, q0 = start
     return {task.name: task for task in hand_tasks(load_scenario(name), robot, q0, weights)}
 
 
@@ -48,12 +37,12 @@ def test_the_shipped_files_are_what_their_script_writes(tmp_path):
         assert (tmp_path / shipped.name).read_bytes() == shipped.read_bytes(), hand
 
 
-def test_the_demonstrations_mean_is_the_trajectory_and_they_agree_at_the_waypoints(standing):
+def test_the_demonstrations_mean_is_the_trajectory_and_they_agree_at_the_waypoints(start):
     """As the script makes them: offsets that sum to zero over the demonstrations and vanish at
     the waypoints. The file's positions are rounded to 1 µm, so the mean is the path to half
     of that."""
     hands = {hand.name: hand for hand in load_scenario(NAME).hands}
-    for task in tasks_of(NAME, standing).values():
+    for task in tasks_of(NAME, start).values():
         trajectory, demonstrations = task.trajectory, hands[task.name].demonstrations
         np.testing.assert_allclose(demonstrations.mean, trajectory.path, rtol=0,
                                    atol=POSITION_ROUNDING_M / 2)
@@ -61,8 +50,8 @@ def test_the_demonstrations_mean_is_the_trajectory_and_they_agree_at_the_waypoin
         assert np.all(trajectory.variance_profile.max(axis=0) > 0.0)
 
 
-def test_the_weights_equal_the_gp_weights_where_the_demonstrations_agree(standing):
-    demonstrated, gp = tasks_of(NAME, standing), tasks_of("constrained_configuration", standing)
+def test_the_weights_equal_the_gp_weights_where_the_demonstrations_agree(start):
+    demonstrated, gp = tasks_of(NAME, start), tasks_of("constrained_configuration", start)
     scenario = load_scenario(NAME)
     for name, task in demonstrated.items():
         beta = task.weighting.beta
@@ -89,11 +78,11 @@ def test_the_weights_equal_the_gp_weights_where_the_demonstrations_agree(standin
 
 
 @pytest.mark.parametrize("weights", ["static", "variable"])
-def test_a_run_of_the_scenario_completes_with_the_demonstrations_weights(weights, standing):
+def test_a_run_of_the_scenario_completes_with_the_demonstrations_weights(weights, start):
     scenario = load_scenario(NAME)
     run = run_scenario(scenario, weights, duration=1.0)
     assert run.metrics["status"] == "completed" and run.metrics["sim_time_s"] == 1.0
-    expected = tasks_of(NAME, standing, weights)
+    expected = tasks_of(NAME, start, weights)
     for name, task in expected.items():
         # The run's instants are sums of control periods, these a division: the same instants
         # to rounding, so the same weights to rounding.

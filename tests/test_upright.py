@@ -3,17 +3,9 @@
 import numpy as np
 import pytest
 
-from vmwbc import UprightTask, VmwbcInputError, World, compute_dynamics, load_robot
+from vmwbc import UprightTask, VmwbcInputError, compute_dynamics
 from vmwbc.frames import FREE_FLYER_NQ
 from vmwbc.runs.runner import upright_tasks
-
-
-@pytest.fixture(scope="module")
-def standing():
-    robot = load_robot()
-    with World(robot) as world:
-        q0, _ = world.state()
-    return robot, q0
 
 
 def state_at(robot, q):
@@ -21,8 +13,8 @@ def state_at(robot, q):
                             ("chest", "waist"))
 
 
-def test_the_standing_posture_is_upright_and_a_pitched_torso_is_pulled_back(standing):
-    robot, q0 = standing
+def test_the_standing_posture_is_upright_and_a_pitched_torso_is_pulled_back(start):
+    robot, q0 = start
     upright = upright_tasks(robot, q0, 0.3)
     assert [t.frame for t in upright] == ["chest", "waist"]
     assert all(t.weight == 0.3 for t in upright)
@@ -43,8 +35,8 @@ def test_the_standing_posture_is_upright_and_a_pitched_torso_is_pulled_back(stan
     assert term.matrix.shape == (2, robot.nv) and term.block == "qdd"
 
 
-def test_no_upright_task_without_a_torso_weight(standing):
-    robot, q0 = standing
+def test_no_upright_task_without_a_torso_weight(start):
+    robot, q0 = start
     assert upright_tasks(robot, q0, 0.0) == []
 
 
