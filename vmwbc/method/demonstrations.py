@@ -37,8 +37,8 @@ AXES = 3
 #: control instant's key (:func:`~vmwbc.method.weights.instant_key`), far below any sampling.
 TIME_TOLERANCE_S = 1e-9
 #: The longest demonstrations file, bytes. Ten demonstrations of a 60 s movement at 100 Hz (6 001
-#: rows of 31 numbers of about 9 characters) take about 1.7 MB; only this much is read, so a huge
-#: file is refused before it is parsed.
+#: rows of 31 numbers, written to the micrometre as the shipped ones) take 1.9 MB; only this much
+#: is read, so a huge file is refused before it is parsed.
 MAX_DEMONSTRATIONS_BYTES = 4 * 1024 * 1024
 #: What a demonstrations file holds, for the error messages.
 FORMAT = ("comma-separated rows: a time (s), then x, y, z (m) of each of at least 2 "
@@ -112,7 +112,7 @@ def read_demonstrations(file: Path | Traversable,
     if len(raw) > MAX_DEMONSTRATIONS_BYTES:
         raise VmwbcInputError(
             f"{file}: got a file of more than {MAX_DEMONSTRATIONS_BYTES} bytes, expected at most "
-            f"{MAX_DEMONSTRATIONS_BYTES} (ten demonstrations of a minute at 100 Hz take 1.7 MB)")
+            f"{MAX_DEMONSTRATIONS_BYTES} (ten demonstrations of a minute at 100 Hz take 1.9 MB)")
     try:
         with warnings.catch_warnings():  # a file of comments only: an empty table, refused below
             warnings.simplefilter("ignore", UserWarning)
