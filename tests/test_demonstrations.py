@@ -53,6 +53,7 @@ def test_the_demonstrations_mean_is_the_trajectory_and_they_agree_at_the_waypoin
 def test_the_weights_equal_the_gp_weights_where_the_demonstrations_agree(start):
     demonstrated, gp = tasks_of(NAME, start), tasks_of("constrained_configuration", start)
     scenario = load_scenario(NAME)
+    lowest = []
     for name, task in demonstrated.items():
         beta = task.weighting.beta
         # Demonstrations that agree may differ in the file by its rounding, 1 µm: a variance
@@ -68,10 +69,14 @@ def test_the_weights_equal_the_gp_weights_where_the_demonstrations_agree(start):
         instants = np.arange(round(scenario.duration * scenario.control_rate)) / (
             scenario.control_rate)
         weights = task.weighting(instants)
-        assert np.abs(weights - gp[name].weighting(instants)).max() > 0.1
+        assert not np.allclose(weights, gp[name].weighting(instants), rtol=0, atol=tolerance)
         # Eq. 6 with the 0.99 clamp: the weights lie in [(1 − 0.99)/β, 1/β].
         low = (1.0 - scenario.max_scaled_variance) / beta
-        assert np.all(weights >= low - 1e-15) and np.all(weights <= 1.0 / beta)
+        assert np.all(weights >= low) and np.all(weights <= 1.0 / beta)
+        lowest.append(weights.min() / low)
+    # The largest variance is on a row, and every row is a control instant (0.05 s apart, at
+    # 200 Hz): there the hand that holds it reaches the lower bound.
+    assert min(lowest) == 1.0
     # One normaliser over both hands (shared_normalizer): the largest variance of either.
     assert {float(task.weighting.normalizer) for task in demonstrated.values()} == {
         max(task.trajectory.max_variance for task in demonstrated.values())}
