@@ -97,6 +97,12 @@ def test_a_run_of_the_scenario_completes_with_the_demonstrations_weights(weights
         assert np.all(run.hand_series("left_hand", "weights") == 1.0)
 
 
+def test_the_scenario_says_where_its_variance_comes_from():
+    lines = load_scenario(NAME).describe().splitlines()
+    assert all(line.endswith(", variance from 5 demonstrations") for line in lines[1:])
+    assert "demonstrations" not in load_scenario("constrained_configuration").describe()
+
+
 def test_the_command_line_runs_the_scenario(capsys):
     assert main(["run", NAME, "--weights", "variable", "--duration", "0.05"]) == 0
     assert '"status": "completed"' in capsys.readouterr().out

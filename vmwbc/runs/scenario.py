@@ -147,11 +147,13 @@ class Scenario:
 
     def describe(self) -> str:
         """The scenario in a few lines: its duration, rate and goal margin, then each hand task's
-        β, waypoint times and goal."""
+        β, waypoint times and goal (and its demonstrations, if it has some)."""
         lines = [f"{self.title}: {self.duration:g} s at {self.control_rate:g} Hz, goal margin "
                  f"{self.goal_margin * 100:g} cm"]
         lines += [f"{hand.name}: β = {hand.beta:g}, waypoint times {hand.times} s, goal "
-                  f"{hand.goal} m" for hand in self.hands]
+                  f"{hand.goal} m" + ("" if hand.demonstrations is None else
+                                      f", variance from {len(hand.demonstrations.paths)} "
+                                      "demonstrations") for hand in self.hands]
         return "\n".join(lines)
 
     def comments(self) -> str:
