@@ -55,7 +55,7 @@ from vmwbc.errors import (
 from vmwbc.frames import HANDS
 from vmwbc.method.demonstrations import Demonstrations, read_demonstrations
 from vmwbc.method.trajectory import PROFILES
-from vmwbc.package_data import names
+from vmwbc.package_data import data_file, names
 
 
 class ScenarioError(VmwbcInputError):
