@@ -40,12 +40,12 @@ from IPython.display import Markdown, display
 from vmwbc import (
     VarianceWeights,
     WaypointTrajectory,
+    hand_tasks,
     load_posture,
     load_robot,
     load_scenario,
     variance_to_weights,
 )
-from vmwbc.runs.runner import hand_tasks
 from vmwbc.studies.reproduce import FIG1_TIMES, FIG1_WAYPOINTS
 from vmwbc.views.figures import DOF_COLORS, DOF_NAMES
 
@@ -219,7 +219,7 @@ print("static, x:  ", W_sta[:, 0])
 #
 # ## 6. Two hands, normalised together
 #
-# In the scenarios of §III-A and §III-B two hand tasks run together. Eq. 5's scalar is then taken over **both hands** ([Conventions](../docs/conventions.md#one-normaliser): the authors' code used one maximum across the two), so that the hands' weights are scaled relative to one another just as the DoF of one hand are. `vmwbc.runs.runner.hand_tasks` does this when the scenario says `shared_normalizer = true`.
+# In the scenarios of §III-A and §III-B two hand tasks run together. Eq. 5's scalar is then taken over **both hands** ([Conventions](../docs/conventions.md#one-normaliser): the authors' code used one maximum across the two), so that the hands' weights are scaled relative to one another just as the DoF of one hand are. `hand_tasks` (in `vmwbc.runs.stack`, where every run builds its tasks) does this when the scenario says `shared_normalizer = true`.
 #
 # First a clean example of why it matters. Two hands leave at the same time through a middle waypoint, one travelling 10 cm, the other 30 cm. Variance scales with the square of the distance (σ_k², eq. 12), so the short movement has a ninth of the long one's variance.
 

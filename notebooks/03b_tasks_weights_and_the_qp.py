@@ -41,9 +41,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from vmwbc import ControllerSettings, Scenario, WholeBodyQP, load_posture, load_robot
+from vmwbc import Scenario, build_stack, load_posture, load_robot
 from vmwbc.frames import GRAVITY
-from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
 from vmwbc.wbc.tasks import sole_wrench_to_world
 
@@ -58,16 +57,16 @@ def clean(x):
 # %% [markdown]
 # ## 1. The tasks, and the model at one state
 #
-# We take a two-hand reaching task in the spirit of the **constrained configuration** scenario (§III-A), written down here rather than read from `data/scenarios/` so that this lesson's numbers do not move when the scenario files are tuned. It is a `Scenario` like the ones the files hold, and its tasks are built exactly as `vmwbc.runs.runner` builds them:
+# We take a two-hand reaching task in the spirit of the **constrained configuration** scenario (§III-A), written down here rather than read from `data/scenarios/` so that this lesson's numbers do not move when the scenario files are tuned. It is a `Scenario` like the ones the files hold, and `build_stack(scenario, "variable", robot, q0)` builds its tasks and the QP's settings, the one function every run calls (`run_scenario` too):
 #
-# - `hand_tasks`: the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
-# - `balance_tasks`: the waist height task of §III-A (static weight 1), the CoP balancing task (weight 1, section 3) and a **posture task** (weight $10^{-4}$, the lowest): its target is the standing posture itself, each joint's angle in $q_0$, held by a PD whose one gain the scenario gives, `posture_kp`, is $K_p = 10$; `balance_tasks` sets $K_d = 2\sqrt{K_p}$ (printed in section 2).
+# - `stack.hands` (made by `hand_tasks`): the left and right hand tasks, each following its waypoint trajectory (one intermediate waypoint, then the goal) with variable weights (eq. 6, β = 1, one shared normaliser — notebook 02);
+# - `stack.balance` (made by `balance_tasks`): the waist height task of §III-A (static weight 1), the CoP balancing task (weight 1, section 3) and a **posture task** (weight $10^{-4}$, the lowest): its target is the standing posture itself, each joint's angle in $q_0$, held by a PD whose one gain the scenario gives, `posture_kp`, is $K_p = 10$; `balance_tasks` sets $K_d = 2\sqrt{K_p}$ (printed in section 2).
 #
 # The gains and the posture task's weight are the authors' later controller code's, not the paper's ([Conventions](../docs/conventions.md#authors-numbers)): the hands' $K_p = 40$, $K_d = 12.6$, a damping ratio $K_d / (2\sqrt{K_p})$ just under 1 (printed in section 2).
 #
 # Of the `Scenario`'s other fields, one matters at one state: `max_scaled_variance` = 0.99, the clamp of §II-C on the scaled variance, which keeps every weight at least $1 - 0.99 = 0.01$ (for β = 1; section 2 prints which axes sit at it). The rest only matter in a run: `control_rate` (how often the QP is solved, 200 Hz), `goal_margin` (a hand is *reached* within 3 cm of its goal), `deactivate_at_goal` (whether a reached hand's weight drops to 0, as in §III-B), `claims` (the scenario of §III whose claims a run would be judged by), `extra_time` (how long a run goes on after the last goal). `via=None` makes each segment a straight line (a `via` point, an extra point a segment must pass through, would bend it).
 #
-# `WholeBodyQP(robot, tasks, settings)` builds eq. 4 for them, with the constraints of lesson 03a (here with the hard sole CoP limits, as `run_scenario` sets them for this scenario). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
+# `stack.controller()` builds eq. 4 for them, `WholeBodyQP(robot, stack.tasks, stack.settings)`, with the constraints of lesson 03a (here with the hard sole CoP limits, which this scenario's `BalanceSpec` asks for). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
 
 # %%
 def reach(name, side):
@@ -86,12 +85,9 @@ scenario = Scenario(
 robot = load_robot()
 q0 = robot.standing_configuration(load_posture())
 v0 = np.zeros(robot.nv)
-hands = hand_tasks(scenario, robot, q0, "variable")
-balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
-                        scenario.balance.cop_weight, scenario.balance.posture_kp)
-tasks = [*hands, *balance]
-settings = ControllerSettings(cop_limits=scenario.balance.cop_limits)   # as run_scenario does
-qp = WholeBodyQP(robot, tasks, settings)
+stack = build_stack(scenario, "variable", robot, q0)
+hands, balance, tasks, settings = stack.hands, stack.balance, stack.tasks, stack.settings
+qp = stack.controller()
 layout, soles = qp.layout, qp.soles
 state = qp.dynamics(q0, v0)
 print("tasks:", ", ".join(task.name for task in tasks))

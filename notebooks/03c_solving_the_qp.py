@@ -46,9 +46,8 @@ import numpy as np
 import pinocchio as pin
 from IPython.display import Markdown, display
 
-from vmwbc import ControllerSettings, Scenario, WholeBodyQP, load_posture, load_robot
+from vmwbc import ControllerSettings, Scenario, WholeBodyQP, build_stack, load_posture, load_robot
 from vmwbc.frames import GRAVITY
-from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
 from vmwbc.views.verdicts import Reasons
 from vmwbc.wbc import dense_qp
@@ -93,12 +92,9 @@ scenario = Scenario(
     max_scaled_variance=0.99, deactivate_at_goal=False, shared_normalizer=True, extra_time=1.0)
 robot = load_robot()
 q0 = robot.standing_configuration(load_posture())
-spec = scenario.balance
-tasks = [*hand_tasks(scenario, robot, q0, "variable"),
-         *balance_tasks(robot, q0, spec.waist_height_weight, spec.cop_weight, spec.posture_kp)]
+stack = build_stack(scenario, "variable", robot, q0)     # as every run builds its stack
+tasks, settings, qp = stack.tasks, stack.settings, stack.controller()
 left, right, waist_task, cop_task, posture_task = tasks
-settings = ControllerSettings(cop_limits=spec.cop_limits)
-qp = WholeBodyQP(robot, tasks, settings)
 layout, soles, t = qp.layout, qp.soles, 1.5
 state = qp.dynamics(q0, np.zeros(robot.nv))
 M, h = state.mass_matrix, state.nonlinear_effects

@@ -73,6 +73,7 @@ from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
+    hand_tasks,
     load_posture,
     load_robot,
     load_scenario,
@@ -85,7 +86,6 @@ from vmwbc.course import grade_prediction
 from vmwbc.frames import FREE_FLYER_NQ, LEFT_ARM_JOINTS
 from vmwbc.runs.claims import AT_LIMIT_DEG, balanced, joints_at_limit, joints_move_away, reached
 from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
-from vmwbc.runs.runner import hand_tasks
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.studies.summaries import goal_grid_axes, zone_shares
 from vmwbc.views.claim_maps import claim_map_figure

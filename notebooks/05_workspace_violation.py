@@ -63,6 +63,7 @@ from IPython.display import Markdown, display
 
 from vmwbc import (
     check_claims,
+    hand_tasks,
     load_posture,
     load_robot,
     load_scenario,
@@ -74,7 +75,6 @@ from vmwbc import (
 from vmwbc.course import grade_prediction
 from vmwbc.runs.claims import balanced, one_then_the_other, reached
 from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
-from vmwbc.runs.runner import hand_tasks
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.conflict import conflict_reason, read_conflict
 from vmwbc.views.verdicts import Reasons, Verdicts

@@ -57,7 +57,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from vmwbc import (
+    balance_tasks,
     check_claims,
+    hand_tasks,
     load_posture,
     load_robot,
     load_scenario,
@@ -71,7 +73,6 @@ from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached
 from vmwbc.runs.monitor import foot_tilt_deg
-from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.recorder import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts

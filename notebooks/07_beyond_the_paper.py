@@ -47,9 +47,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from vmwbc import WaypointTrajectory, load_posture, load_robot, load_scenario
+from vmwbc import WaypointTrajectory, hand_tasks, load_posture, load_robot, load_scenario
 from vmwbc.package_data import data_file
-from vmwbc.runs.runner import hand_tasks
 from vmwbc.studies.study import load_study
 from vmwbc.studies.summaries import claim_counts, largest_pushes, zone_shares
 from vmwbc.views.conflict import read_conflict

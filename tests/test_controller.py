@@ -11,7 +11,7 @@ from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.method.weights import VarianceWeights
 from vmwbc.model.robot import load_posture, load_robot
 from vmwbc.runs.control_loop import run_controller
-from vmwbc.runs.runner import balance_tasks
+from vmwbc.runs.stack import balance_tasks
 from vmwbc.sim.world import World
 from vmwbc.studies.demos import run_demo
 from vmwbc.wbc import dense_qp

@@ -10,8 +10,9 @@ from vmwbc.cli import EXIT_BAD_INPUT, main
 from vmwbc.method import demonstrations as demonstrations_module
 from vmwbc.method.demonstrations import Demonstrations, read_demonstrations
 from vmwbc.method.trajectory import make_trajectory
-from vmwbc.runs.runner import hand_tasks, run_scenario
+from vmwbc.runs.runner import run_scenario
 from vmwbc.runs.scenario import ScenarioError, load_scenario, scenario_path
+from vmwbc.runs.stack import hand_tasks
 from vmwbc.studies.study import load_study
 
 NAME = "constrained_configuration_demonstrated"

@@ -16,7 +16,7 @@ import pinocchio as pin
 import pytest
 
 from vmwbc.model.robot import load_posture, load_robot
-from vmwbc.runs.runner import balance_tasks
+from vmwbc.runs.stack import balance_tasks
 from vmwbc.wbc import dense_qp
 from vmwbc.wbc.controller import WholeBodyQP
 

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from vmwbc.runs.claims import CLAIMS, balanced, reached
-from vmwbc.runs.runner import ALL_WEIGHTINGS
 from vmwbc.runs.scenario import load_scenario
+from vmwbc.runs.stack import ALL_WEIGHTINGS
 from vmwbc.studies.reproduce import REPRODUCED, reproduce
 
 README = Path(__file__).resolve().parent.parent / "README.md"

@@ -10,8 +10,9 @@ import pytest
 from qp_checks import assert_satisfies_the_constraints
 
 from vmwbc.cli import EXIT_BAD_INPUT, main
-from vmwbc.runs.runner import run_scenario, task_names
+from vmwbc.runs.runner import run_scenario
 from vmwbc.runs.scenario import ScenarioError, known_scenarios, load_scenario, scenario_path
+from vmwbc.runs.stack import task_names
 from vmwbc.studies.reproduce import REPRODUCED
 from vmwbc.wbc.controller import WholeBodyQP
 from vmwbc.wbc.hierarchy import level_error

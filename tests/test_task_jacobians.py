@@ -22,8 +22,8 @@ import pytest
 
 from vmwbc.frames import CHEST, GRAVITY, SOLES, WAIST
 from vmwbc.model.robot import load_posture, load_robot
-from vmwbc.runs.runner import balance_tasks, hand_tasks
 from vmwbc.runs.scenario import load_scenario
+from vmwbc.runs.stack import balance_tasks, hand_tasks
 from vmwbc.wbc.controller import WholeBodyQP
 from vmwbc.wbc.tasks import UprightTask, sole_wrench_to_world
 

@@ -5,7 +5,7 @@ import pytest
 
 from vmwbc import UprightTask, VmwbcInputError, compute_dynamics
 from vmwbc.frames import FREE_FLYER_NQ
-from vmwbc.runs.runner import upright_tasks
+from vmwbc.runs.stack import upright_tasks
 
 
 def state_at(robot, q):

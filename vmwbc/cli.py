@@ -129,8 +129,9 @@ class Announce:
 def run(args: argparse.Namespace) -> int:
     """Run one scenario with static or variable weights, or strict, and print its metrics."""
     from vmwbc.files import save_json
-    from vmwbc.runs.runner import check_weights, run_scenario, strict_hierarchy
+    from vmwbc.runs.runner import run_scenario
     from vmwbc.runs.scenario import load_scenario
+    from vmwbc.runs.stack import check_weights, strict_hierarchy
     from vmwbc.sim.pushes import parse_push
     from vmwbc.sim.world import TIME_STEP
     from vmwbc.views.recorder import Recorder

@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from vmwbc.model.robot import load_robot
-from vmwbc.runs.runner import hand_tasks
 from vmwbc.runs.scenario import load_scenario
+from vmwbc.runs.stack import hand_tasks
 from vmwbc.sim.world import World
 
 #: The scenario whose trajectories are demonstrated.

@@ -1,11 +1,11 @@
 """Run a scenario of §III on the simulated iCub, with static or variable weights, or strict.
 
-The two weightings differ only in the hand tasks' weights: *variable* is eq. 6 with the
-trajectory's GP variance (or its demonstrations', when the scenario gives them), *static* is the
-same map with the variance forced to zero, :math:`W = I/\\beta` (docs/conventions.md: static
-weights). Everything else (waypoints, gains, balance, controller) is the scenario's. *strict*
-(beyond the paper) keeps the static weights and solves the tasks in strict levels instead of
-eq. 4's one weighted sum (:class:`~vmwbc.wbc.cascade.StrictWholeBodyQP`): the scenario's
+The weightings (:class:`~vmwbc.runs.stack.Weighting`) differ only in the hand tasks' weights
+and, for *strict*, in how the tasks are traded; everything else (waypoints, gains, balance,
+controller) is the scenario's, built by :func:`~vmwbc.runs.stack.build_stack`: *variable* is eq. 6
+with the trajectory's GP variance (or its demonstrations', when the scenario gives them),
+*static* the same map with the variance forced to zero, :math:`W = I/\\beta`, and *strict*
+(beyond the paper) the static weights solved in strict levels: the scenario's
 ``[[hierarchy]]``, or balance ≻ hands and posture (docs/conventions.md: strict priorities).
 
 A run lasts the longest trajectory plus the scenario's ``extra_time``; it stops early when the
@@ -23,44 +23,25 @@ from typing import Literal, NamedTuple, Protocol
 
 import numpy as np
 
-from vmwbc.errors import VmwbcInputError, check_duration
-from vmwbc.frames import CHEST, FREE_FLYER_NQ, WAIST
-from vmwbc.method.trajectory import make_trajectory
-from vmwbc.method.weights import VarianceWeights, WeightMap
+from vmwbc.errors import check_duration
+from vmwbc.method.weights import WeightMap
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
 from vmwbc.runs.monitor import RunMonitor, StepSample, hand_series, sample_times
-from vmwbc.runs.scenario import Scenario, ScenarioError
+from vmwbc.runs.scenario import Scenario
+from vmwbc.runs.stack import Weighting, build_stack, check_weights, strict_hierarchy
 from vmwbc.sim.pushes import Push
 from vmwbc.sim.world import TIME_STEP, World
-from vmwbc.wbc.cascade import StrictWholeBodyQP
-from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
-from vmwbc.wbc.hierarchy import SOFTENABLE, Hierarchy, resolve
-from vmwbc.wbc.tasks import (
-    CoPTask,
-    HandPositionTask,
-    PostureTask,
-    UprightTask,
-    WaistHeightTask,
-)
+from vmwbc.wbc.controller import WholeBodyQP, check_control_rate
+from vmwbc.wbc.tasks import HandPositionTask
 from vmwbc.wbc.tasks.hand_position import TermFunction
 
-#: The paper's two weightings, the pair the claims of §IV compare.
-WEIGHTINGS = ("static", "variable")
-#: Static weights inside strict levels (beyond the paper).
-STRICT = "strict"
-#: Every choice of ``weights``.
-ALL_WEIGHTINGS = (*WEIGHTINGS, STRICT)
 #: A run whose QP failed on more than this share of its control steps ran on fallback torques
 #: (the last solved ones) for most of its time: what it shows is not the controller's doing, so
 #: its status is ``controller_failed``, whether it completed or fell. One failed step in two is
 #: far beyond a sound run's (the paper's scenarios fail on none) and below a broken one's (gains
 #: that saturate the solver fail on nearly all).
 MAX_FAILED_SHARE = 0.5
-#: The frames :func:`upright_tasks` keeps upright.
-UPRIGHT_FRAMES = (CHEST, WAIST)
-
-
 Severity = Literal["info", "warning", "error"]
 
 
@@ -81,7 +62,7 @@ class RunSetup:
     """What a run is made of, for observers: the robot, its start, its tasks, its controller."""
 
     scenario: Scenario
-    weights: str
+    weighting: Weighting
     robot: Robot
     q0: np.ndarray
     hand_tasks: list[HandPositionTask]
@@ -139,100 +120,6 @@ class RunResult:
         return "\n".join(lines)
 
 
-class BalanceTasks(NamedTuple):
-    """The tasks that keep the robot standing while the hands work, by name."""
-
-    waist_height: WaistHeightTask
-    cop: CoPTask
-    posture: PostureTask
-
-
-def check_weights(weights: str, name: str = "weights") -> str:
-    """'static', 'variable' or 'strict'; an error names the argument ``name``."""
-    if weights not in ALL_WEIGHTINGS:
-        raise VmwbcInputError(
-            f"{name}: got {weights!r}, expected one of {', '.join(ALL_WEIGHTINGS)}")
-    return weights
-
-
-def task_names(scenario: Scenario) -> list[str]:
-    """The names of the tasks :func:`run_scenario` gives ``scenario``'s controller, in order."""
-    upright = [f"upright_{frame}" for frame in UPRIGHT_FRAMES
-               if scenario.balance.torso_weight > 0.0]
-    return [*(hand.name for hand in scenario.hands), WaistHeightTask.name, CoPTask.name,
-            PostureTask.name, *upright]
-
-
-def strict_hierarchy(scenario: Scenario) -> Hierarchy | None:
-    """The scenario's ``[[hierarchy]]`` checked against its tasks; None for the default.
-
-    Every name must be one of the scenario's tasks (:func:`task_names`) or a constraint a level
-    may hold (:data:`~vmwbc.wbc.hierarchy.SOFTENABLE`; the sole CoP rows only with
-    ``cop_limits``), every task in exactly one level.
-    """
-    if not scenario.hierarchy:
-        return None
-    rows = [name for name in SOFTENABLE if name != "sole_cop" or scenario.balance.cop_limits]
-    try:
-        hierarchy = Hierarchy.of(scenario.hierarchy)
-        resolve(hierarchy, task_names(scenario), rows, 0)
-    except VmwbcInputError as error:
-        raise ScenarioError(f"{scenario.path}: {error}") from None
-    return hierarchy
-
-
-def hand_tasks(scenario: Scenario, robot: Robot, q0: np.ndarray, weights: str,
-               weight_map: WeightMap | None = None, hand_term: TermFunction | None = None,
-               ) -> list[HandPositionTask]:
-    """The scenario's hand tasks, each from the hand's position at ``q0``, weighted ``weights``.
-
-    ``weight_map`` and ``hand_term`` replace the library's eqs. 5–6 and the hand task's term
-    (see :class:`~vmwbc.method.weights.VarianceWeights` and
-    :class:`~vmwbc.wbc.tasks.HandPositionTask`): the course runs a student's code with them.
-    """
-    trajectories = {
-        spec.name: make_trajectory(
-            np.vstack([robot.frame_position(q0, spec.name), spec.waypoints]), spec.times,
-            profile=spec.profile, alpha_l=spec.alpha_l, via=spec.via,
-            demonstrations=spec.demonstrations)
-        for spec in scenario.hands
-    }
-    # Eq. 5's one scalar: the largest variance of all the scenario's hands.
-    normalizer = (max(trajectory.max_variance for trajectory in trajectories.values())
-                  if scenario.shared_normalizer else None)
-    if weight_map is not None and normalizer is not None and len(trajectories) > 1:
-        raise VmwbcInputError(
-            f"weight_map: {scenario.name} shares one normaliser between its hands, while a weight "
-            "map normalises each hand by its own largest variance: expected a one-hand scenario")
-    return [
-        HandPositionTask(spec.name, spec.name, trajectories[spec.name], VarianceWeights(
-            trajectories[spec.name], spec.beta, scenario.max_scaled_variance, normalizer,
-            variable=weights == "variable", weight_map=weight_map), kp=spec.kp, kd=spec.kd,
-            term_of=hand_term)
-        for spec in scenario.hands
-    ]
-
-
-def balance_tasks(robot: Robot, q0: np.ndarray, waist_height_weight: float = 1.0,
-                  cop_weight: float = 1.0, posture_kp: float = 10.0) -> BalanceTasks:
-    """Waist height (§III-A), CoP balancing at the initial CoP (§III-C) and posture, at ``q0``."""
-    com = robot.center_of_mass(q0)
-    return BalanceTasks(
-        waist_height=WaistHeightTask(height=robot.frame_position(q0, WAIST)[2],
-                                     weight=waist_height_weight),
-        cop=CoPTask(com[:2], robot.total_mass, com[2], weight=cop_weight),
-        posture=PostureTask(q0[FREE_FLYER_NQ:], kp=posture_kp, kd=2.0 * np.sqrt(posture_kp)))
-
-
-def upright_tasks(robot: Robot, q0: np.ndarray, weight: float) -> list[UprightTask]:
-    """The chest and the waist kept upright with static ``weight`` (beyond §III-A); none at 0."""
-    if weight <= 0.0:
-        return []
-    return [UprightTask(axis=robot.frame_placement(q0, frame).rotation.T @ np.array([0, 0, 1.0]),
-                        frame=frame, weight=weight, name=f"upright_{frame}")
-            for frame in UPRIGHT_FRAMES]  # each frame's axis that is vertical at q0
-
-
 class _ScenarioRun:
     """One run in progress: it turns control steps into samples, events and deactivations."""
 
@@ -282,7 +169,7 @@ class _ScenarioRun:
 
 def run_scenario(
     scenario: Scenario,
-    weights: str,
+    weighting: str,
     *,
     qp: str = "dense",
     duration: float | None = None,
@@ -292,44 +179,40 @@ def run_scenario(
     weight_map: WeightMap | None = None,
     hand_term: TermFunction | None = None,
 ) -> RunResult:
-    """Run ``scenario`` with ``weights`` ('static', 'variable' or 'strict') and measure it.
+    """Run ``scenario`` with ``weighting`` ('static', 'variable' or 'strict') and measure it.
 
     Args:
         scenario: a scenario from :func:`~vmwbc.runs.scenario.load_scenario`.
-        weights: 'static' (W = I/β), 'variable' (eq. 6), or 'strict': W = I/β inside the levels
-            of :func:`strict_hierarchy` (or the default ones).
+        weighting: 'static' (W = I/β), 'variable' (eq. 6), or 'strict': W = I/β inside the
+            levels of :func:`~vmwbc.runs.stack.strict_hierarchy` (or the default ones); a
+            :class:`~vmwbc.runs.stack.Weighting` or its name.
         qp: the QP path, 'dense' (fast) or 'cvxpy' (the reference formulation).
         duration: simulated seconds; by default the scenario's.
         control_rate: Hz; by default the scenario's.
         observers: followers of the run (see :class:`RunObserver`).
         pushes: external forces on the chest during the run (beyond the paper).
         weight_map, hand_term: replace eqs. 5–6 and the hand tasks' term (see
-            :func:`hand_tasks`).
+            :func:`~vmwbc.runs.stack.hand_tasks`).
     """
-    check_weights(weights)
-    hierarchy = strict_hierarchy(scenario)
+    weighting = check_weights(weighting)
+    strict_hierarchy(scenario)  # a bad hierarchy stops here, before the world is made
     duration = scenario.duration if duration is None else check_duration("duration", duration)
     control_rate = scenario.control_rate if control_rate is None else control_rate
     check_control_rate(control_rate, 1.0 / TIME_STEP)
-    settings = ControllerSettings(cop_limits=scenario.balance.cop_limits, qp=qp)
     robot = load_robot()
     with World(robot) as world:
         q0, _ = world.state()
-        hands = hand_tasks(scenario, robot, q0, "static" if weights == STRICT else weights,
-                           weight_map, hand_term)
+        stack = build_stack(scenario, weighting, robot, q0, qp=qp, weight_map=weight_map,
+                            hand_term=hand_term)
+        hands, balance = stack.hands, stack.balance
         for task in hands:  # the trajectories are known: sample them at every control instant
             task.plan(np.arange(round(duration * control_rate)) / control_rate)
-        balance = balance_tasks(robot, q0, scenario.balance.waist_height_weight,
-                                scenario.balance.cop_weight, scenario.balance.posture_kp)
-        stance = upright_tasks(robot, q0, scenario.balance.torso_weight)
-        tasks = [*hands, *balance, *stance]
-        controller = (StrictWholeBodyQP(robot, tasks, settings, hierarchy=hierarchy)
-                      if weights == STRICT else WholeBodyQP(robot, tasks, settings))
+        controller = stack.controller()
         monitor = RunMonitor(robot, hands, balance.cop, balance.waist_height.height,
                              scenario.goal_margin,
-                             controller.hierarchy if weights == STRICT else None)
+                             controller.hierarchy if weighting is Weighting.STRICT else None)
         run = _ScenarioRun(scenario, world, hands, monitor, observers, pushes)
-        setup = RunSetup(scenario, weights, robot, q0, hands, control_rate, duration, controller)
+        setup = RunSetup(scenario, weighting, robot, q0, hands, control_rate, duration, controller)
         for each in pushes:
             run.event(each.t, f"push of {each.force:g} N along {each.axis} for {each.duration:g} s")
         status = "error"  # until the loop ends; an unexpected exception still closes the run
@@ -355,7 +238,7 @@ def run_scenario(
         finally:
             wall = time.perf_counter() - start
             run.result.metrics = {
-                "scenario": scenario.name, "claims": scenario.claims, "weights": weights,
+                "scenario": scenario.name, "claims": scenario.claims, "weights": str(weighting),
                 "status": status,
                 "sim_time_s": round(len(run.result.samples) / control_rate, 9),
                 "wall_time_s": wall, **monitor.metrics()}

@@ -22,7 +22,7 @@ each a name and the tasks it holds (docs/conventions.md: strict priorities)::
 
 Without it, strict runs use the default, balance ≻ hands and posture. The file is checked here for
 its form; that the names are the scenario's tasks (or the constraints a level may hold), each in
-one level, is checked by :func:`vmwbc.runs.runner.strict_hierarchy` before a run starts.
+one level, is checked by :func:`vmwbc.runs.stack.strict_hierarchy` before a run starts.
 
 A hand task may take its variance from demonstrations instead of its waypoints' Gaussian process
 (§II-B): ``demonstrations = "FILE.csv"`` in its table names a file of time-aligned demonstrations

@@ -18,7 +18,7 @@ from vmwbc.method.weights import VarianceWeights
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
 from vmwbc.runs.monitor import foot_tilt_deg
-from vmwbc.runs.runner import balance_tasks
+from vmwbc.runs.stack import balance_tasks
 from vmwbc.sim.world import World
 from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP
 from vmwbc.wbc.tasks import HandPositionTask

@@ -26,8 +26,9 @@ from tqdm import tqdm
 from vmwbc.files import OutputError, save_json, save_text, write_atomically
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.runs.claims import check_claims, results_table
-from vmwbc.runs.runner import ALL_WEIGHTINGS, WEIGHTINGS, RunResult, run_scenario
+from vmwbc.runs.runner import RunResult, run_scenario
 from vmwbc.runs.scenario import Scenario, load_scenario
+from vmwbc.runs.stack import ALL_WEIGHTINGS, WEIGHTINGS
 
 #: Fig. 1 of the paper: a 3D trajectory through 4 waypoints (positions in m, times in s).
 FIG1_WAYPOINTS = np.array(

@@ -50,8 +50,8 @@ import numpy as np
 from vmwbc.checked_toml import CheckedTable, read_toml, shipped_or_file
 from vmwbc.errors import MAX_DURATION_S, MAX_VARIANTS, VARIANTS_REASON, VmwbcInputError
 from vmwbc.package_data import names
-from vmwbc.runs.runner import ALL_WEIGHTINGS, WEIGHTINGS, strict_hierarchy
 from vmwbc.runs.scenario import Scenario, load_scenario
+from vmwbc.runs.stack import ALL_WEIGHTINGS, WEIGHTINGS, strict_hierarchy
 from vmwbc.sim.pushes import AXES, Push
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.wbc.controller import check_control_rate

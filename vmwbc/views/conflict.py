@@ -3,7 +3,7 @@
 Under variable weights the two hands of §III-B both want the torso along y, and the hand that is
 deactivated first wins. The hand tasks' weights are functions of time fixed before the run (eqs.
 5-13), so what each hand weighs while they fight is computed here from the scenario's hand
-tasks, as :func:`~vmwbc.runs.runner.hand_tasks` builds them for the run, and set beside the run's
+tasks, as :func:`~vmwbc.runs.stack.hand_tasks` builds them for the run, and set beside the run's
 deactivation times. :func:`conflict_reason` writes the explanation from these quantities, with
 whether they bear it out, for :meth:`~vmwbc.views.verdicts.Reasons.say`.
 """
@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from vmwbc.model.robot import Robot
-from vmwbc.runs.runner import hand_tasks
 from vmwbc.runs.scenario import Scenario
+from vmwbc.runs.stack import hand_tasks
 
 
 @dataclass(frozen=True)
