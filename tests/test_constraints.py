@@ -16,7 +16,7 @@ import pytest
 from vmwbc.frames import SOLES
 from vmwbc.model.robot import load_posture, load_robot
 from vmwbc.wbc import constraints
-from vmwbc.wbc.controller import WholeBodyQP
+from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP, standing_constraints
 
 
 @pytest.fixture(scope="module")
@@ -140,3 +140,20 @@ def test_a_joint_at_its_acceleration_bound_ends_the_horizon_at_its_limit(robot, 
     qdd[6:] = 0.5 * (upper + lower)
     assert np.all(residual(rows, {"qdd": qdd}) <= 0.0)
     np.testing.assert_array_equal(selection[:, 6:], np.eye(n))
+
+
+# ---- the controller's list ------------------------------------------------------------------
+
+def test_the_controller_solves_with_the_constraints_it_is_given(robot, qp, state):
+    """By default a standing robot's six families (the sole CoP rows with ``cop_limits``); a list
+    given instead is what the QP holds, row for row."""
+    names = [c.name for c in standing_constraints(robot, ControllerSettings(cop_limits=False))]
+    assert names == ["dynamics", "rigid_contacts", "joint_limits", "friction", "torque_limits"]
+    assert [c.name for c in qp.constraints] == [*names, "sole_cop"]
+    chosen = [constraints.EquationsOfMotion(SOLES, robot.na),
+              constraints.FrictionCones(len(SOLES), 0.3)]
+    custom = WholeBodyQP(robot, [], constraints=chosen)
+    _, rows = custom.terms(state, 0.0)
+    assert [row.name for row in rows] == ["dynamics", "friction"]
+    np.testing.assert_array_equal(rows[1].blocks["wrench"],
+                                  constraints.friction_cones(len(SOLES), 0.3).blocks["wrench"])

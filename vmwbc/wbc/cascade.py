@@ -41,7 +41,7 @@ import pinocchio as pin
 from vmwbc.frames import SOLES
 from vmwbc.model.dynamics import DynamicsState
 from vmwbc.model.robot import Robot
-from vmwbc.wbc.constraints import ConstraintRows
+from vmwbc.wbc.constraints import Constraint, ConstraintRows
 from vmwbc.wbc.controller import (
     ControllerSettings,
     QPSolution,
@@ -194,7 +194,8 @@ class StrictWholeBodyQP(WholeBodyQP):
     """The whole-body controller with strict priorities: the tasks of eq. 4 in levels.
 
     Args:
-        robot, tasks, settings, soles: as for :class:`~vmwbc.wbc.controller.WholeBodyQP`;
+        robot, tasks, settings, soles, constraints: as for
+            :class:`~vmwbc.wbc.controller.WholeBodyQP`;
             ``settings.qp`` chooses the path, 'dense' (:mod:`vmwbc.wbc.dense_hierarchy`) or
             'cvxpy' (:class:`CascadeQP`).
         hierarchy: the levels; by default balance ≻ hands and posture
@@ -207,8 +208,9 @@ class StrictWholeBodyQP(WholeBodyQP):
 
     def __init__(self, robot: Robot, tasks: Sequence[Task],
                  settings: ControllerSettings | None = None, soles: tuple[str, ...] = SOLES,
-                 hierarchy: Hierarchy | None = None) -> None:
-        super().__init__(robot, tasks, settings, soles)
+                 hierarchy: Hierarchy | None = None,
+                 constraints: Sequence[Constraint] | None = None) -> None:
+        super().__init__(robot, tasks, settings, soles, constraints)
         self.hierarchy = hierarchy or default_hierarchy(self.tasks)
         # The rows and their names are the same at every state: read them at the neutral one.
         neutral = self.dynamics(pin.neutral(robot.model), np.zeros(robot.nv))

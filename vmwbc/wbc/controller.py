@@ -8,7 +8,8 @@ r"""The weighted whole-body QP of eq. 4, formulated once in cvxpy and solved at 
 over :math:`\mathbb{X} = [\ddot q, w_e, \tau]`, where each :math:`T_i` is a task's weighted term
 (:mod:`vmwbc.wbc.tasks`, eqs. 2–3, its weights :math:`W_i` inside it) and the rows of
 :math:`A, b, G, h`
-come from :mod:`vmwbc.wbc.constraints`. The problem is built once with ``cp.Parameter`` s and obeys
+come from the constraints of :mod:`vmwbc.wbc.constraints` (:func:`standing_constraints` by
+default). The problem is built once with ``cp.Parameter`` s and obeys
 cvxpy's DPP rules, so that each step only assigns new parameter values (the state's matrices and
 the tasks' new weights) and re-solves; it is never rebuilt inside the loop.
 
@@ -31,7 +32,17 @@ from vmwbc.errors import VmwbcInputError, check_non_negative, check_positive
 from vmwbc.frames import SOLES, WAIST
 from vmwbc.model.dynamics import DynamicsState, compute_dynamics
 from vmwbc.model.robot import Robot
-from vmwbc.wbc import constraints, dense_qp
+from vmwbc.wbc import dense_qp
+from vmwbc.wbc.constraints import (
+    Constraint,
+    ConstraintRows,
+    EquationsOfMotion,
+    FrictionCones,
+    JointLimits,
+    RigidContacts,
+    SoleCoPLimits,
+    TorqueLimits,
+)
 from vmwbc.wbc.layout import BLOCKS, VariableLayout
 from vmwbc.wbc.tasks import Regularization, Task, TaskTerm
 
@@ -77,6 +88,23 @@ class ControllerSettings:
         check_non_negative("min_normal_force", self.min_normal_force)
 
 
+def standing_constraints(robot: Robot, settings: ControllerSettings,
+                         soles: tuple[str, ...] = SOLES) -> list[Constraint]:
+    """The constraints of a robot standing on ``soles``: the equations of motion, the soles'
+    rigid contact, the joint limits, the friction cones, the torque limits and, with
+    ``settings.cop_limits``, each sole's CoP inside it (in this order, the order of the rows)."""
+    listed: list[Constraint] = [
+        EquationsOfMotion(soles, robot.na),
+        RigidContacts(soles, settings.contact_damping),
+        JointLimits(robot.position_lower, robot.position_upper, settings.limit_horizon),
+        FrictionCones(len(soles), settings.friction, settings.min_normal_force),
+        TorqueLimits(robot.effort_limit),
+    ]
+    if settings.cop_limits:
+        listed.append(SoleCoPLimits(tuple(robot.sole_corners[s] for s in soles)))
+    return listed
+
+
 @dataclass(frozen=True)
 class QPSolution:
     """What one control step computed.
@@ -112,6 +140,10 @@ class WholeBodyQP:
         tasks: the tasks T_i, each of a fixed size; a task of weight 0 contributes nothing.
         settings: friction, CoP limits, limit horizon, regularisation, solver.
         soles: the frames in rigid contact with the ground, for the whole run.
+        constraints: the rows of ``A X = b`` and ``G X ⪯ h``, each a
+            :class:`~vmwbc.wbc.constraints.Constraint` of a fixed size; by default
+            :func:`standing_constraints` of ``settings``. They must include the equations of
+            motion (named ``dynamics``), which the fast path solves for τ.
 
     If the solver fails or the problem is infeasible, :meth:`solve` does not raise: it returns
     the last successful torques (before any success, the joint part of h(q, v), which would hold
@@ -125,6 +157,7 @@ class WholeBodyQP:
         tasks: Sequence[Task],
         settings: ControllerSettings | None = None,
         soles: tuple[str, ...] = SOLES,
+        constraints: Sequence[Constraint] | None = None,
     ) -> None:
         self.robot = robot
         self.tasks = list(tasks)
@@ -142,7 +175,8 @@ class WholeBodyQP:
         self._last_tau: np.ndarray | None = None
         self._dense_solver = dense_qp.DenseSolver()
         self._assembler: dense_qp.DenseAssembler | None = None
-        self._constant_rows = self._constant_constraints()
+        self.constraints = (standing_constraints(robot, self.settings, soles)
+                            if constraints is None else list(constraints))
         sizes = {b: self.layout.block_size(b) for b in BLOCKS}
         self._regularization_terms = self.settings.regularization.terms(sizes)
         self._problem: cp.Problem | None = None
@@ -160,34 +194,15 @@ class WholeBodyQP:
         return compute_dynamics(self.robot.model, self.robot.data, q, v, self.robot.frame_ids,
                                 self.frames)
 
-    def _constant_constraints(self) -> list[constraints.ConstraintRows]:
-        """The rows that do not depend on the state: friction, sole CoP, torque limits."""
-        rows = [
-            constraints.friction_cones(len(self.soles), self.settings.friction,
-                                       self.settings.min_normal_force),
-            constraints.torque_limits(self.robot.effort_limit),
-        ]
-        if self.settings.cop_limits:
-            rows.append(constraints.sole_cop_limits([self.robot.sole_corners[s]
-                                                     for s in self.soles]))
-        return rows
-
     def terms(
         self, state: DynamicsState, t: float
-    ) -> tuple[list[TaskTerm], list[constraints.ConstraintRows]]:
+    ) -> tuple[list[TaskTerm], list[ConstraintRows]]:
         """Every cost term and every constraint's rows at ``state``, time ``t``: the QP's data."""
         costs = [task.term(state, t) for task in self.tasks] + self._regularization_terms
-        rows = [
-            constraints.equations_of_motion(state, self.soles, self.robot.na),
-            constraints.rigid_contacts(state, self.soles, self.settings.contact_damping),
-            constraints.joint_limits(state, self.robot.position_lower, self.robot.position_upper,
-                                     self.settings.limit_horizon),
-            *self._constant_rows,
-        ]
-        return costs, rows
+        return costs, [constraint.rows(state) for constraint in self.constraints]
 
     def _build(
-        self, costs: list[TaskTerm], rows: list[constraints.ConstraintRows]
+        self, costs: list[TaskTerm], rows: list[ConstraintRows]
     ) -> None:
         """Formulate eq. 4 once, with a Parameter for every matrix and vector."""
         self.x = {b: cp.Variable(self.layout.block_size(b), name=b) for b in BLOCKS}
@@ -208,7 +223,7 @@ class WholeBodyQP:
             constraint_list.append(lhs == bound if row.equality else lhs <= bound)
         self._problem = cp.Problem(cp.Minimize(objective), constraint_list)
 
-    def _assign(self, costs: list[TaskTerm], rows: list[constraints.ConstraintRows]) -> None:
+    def _assign(self, costs: list[TaskTerm], rows: list[ConstraintRows]) -> None:
         """Give the parameters this step's values, the weights folded in (√W A, √W b)."""
         assign_parameters(self._cost_parameters, self._row_parameters, costs, rows)
 
@@ -270,7 +285,7 @@ class WholeBodyQP:
 def assign_parameters(
     cost_parameters: list[tuple[cp.Parameter, cp.Parameter]],
     row_parameters: list[tuple[dict[str, cp.Parameter], cp.Parameter]],
-    costs: list[TaskTerm], rows: list[constraints.ConstraintRows],
+    costs: list[TaskTerm], rows: list[ConstraintRows],
 ) -> None:
     """Give each term's (√W A, √W b) and each row's blocks and bound this step's values."""
     for (a, b), term in zip(cost_parameters, costs, strict=True):
