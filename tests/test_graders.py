@@ -21,10 +21,14 @@ from vmwbc.course import (
     grade_weight_bounds,
     grade_weights,
 )
+from vmwbc.course.beta import reference_bounds, reference_trade_off
 from vmwbc.course.scenario_design import PAPER_SETTINGS, TEMPLATE, Run
+from vmwbc.method.variance import squared_exponential, waypoint_variance
+from vmwbc.method.weights import variance_to_weights
 from vmwbc.runs.monitor import RunSeries
 from vmwbc.views.figures import static_vs_variable_figure
 from vmwbc.wbc.constraints import friction_cones
+from vmwbc.wbc.tasks import HandPositionTask
 
 # --- Exercise 1a: the kernel -----------------------------------------------------------------
 
@@ -57,6 +61,10 @@ KERNEL_WRONG = {
                 "must be squared"),
     "σ² ignored": (lambda m, c, s2, ell: kernel(m, c, 0.5, ell), "use the sigma2 argument"),
     "l ignored": (lambda m, c, s2, ell: kernel(m, c, s2, 0.4), "use the length argument"),
+    "l left out": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / 2), "leaves l_k out"),
+    "l⁴": (lambda m, c, s2, ell: kernel(m, c, s2, ell**2), "not 2 l_k⁴"),
+    "centres shifted by 1": (lambda m, c, s2, ell: kernel(m, np.asarray(c) + 1.0, s2, ell),
+                             "shifted by +1"),
     "transposed": (lambda m, c, s2, ell: kernel(m, c, s2, ell).T, "looks transposed"),
     "a column dropped": (lambda m, c, s2, ell: kernel(m, c, s2, ell)[:, 1:], "wrong shape"),
 }
@@ -137,6 +145,14 @@ VARIANCE_WRONG = {
                     "never negative", "K** is missing"),
     "a jitter 1e-3 on K": (lambda p, s, a=10.0: variance(p, s, a, jitter=1e-3),
                            "small but not zero", "jitter"),
+    "eq. 8's sign flipped, K** + K* K⁻¹ K*ᵀ": (
+        lambda p, s, a=10.0: 2 * np.var(p, axis=0, ddof=1) - variance(p, s, a),
+        "expected 0", "check the sign in eq. 8"),
+    "the inputs 5 samples ahead": (lambda p, s, a=10.0: variance(
+        p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) + 5, s, np.arange(1.0, n + 1.0))),
+        "vanishes 5 samples before each waypoint"),
+    "√ of the unit variance, times σ²": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a, unit=True))
+                                         * np.var(p, axis=0, ddof=1), "take no square root"),
 }
 
 # --- Exercise 2: the weights -----------------------------------------------------------------
@@ -235,6 +251,10 @@ WEIGHTS_WRONG = {
     "ε = 1e-6 added to max(V)": (
         lambda v, b, c=0.99: (1 - np.minimum(np.asarray(v) / (np.max(v) + 1e-6), c)) / b,
         "relative error", "close but not equal", "small ε"),
+    "one sample late": (lambda v, b, c=0.99: np.roll(weights(v, b, c), 1, axis=0),
+                        "one sample late"),
+    "one sample early": (lambda v, b, c=0.99: np.roll(weights(v, b, c), -1, axis=0),
+                         "one sample early"),
 }
 
 # --- Exercise 3: the task term ---------------------------------------------------------------
@@ -354,6 +374,14 @@ def _flip_normal_row(rows):
     return g, h
 
 
+def _mu_sign_flipped(rows):
+    # the library's pyramid with +μ in the rows of f_x and f_y: f_x + μ f_z ≤ 0
+    g, h = rows
+    g = g.copy()
+    g[np.any(g[:, :2] != 0, axis=1), 2] *= -1
+    return g, h
+
+
 def friction_rows(mu, f_min):
     rows = friction_cones(1, mu, f_min)
     return rows.blocks["wrench"], rows.bound
@@ -402,6 +430,8 @@ FRICTION_WRONG = {
                        "0.002] N"),
     "narrower than the inscribed pyramid (0.6 μ)": (lambda mu, f: friction_rows(0.6 * mu, f),
                                                     "too narrow", "0.6 μ f_z", "0.7071 μ f_z"),
+    "μ's sign flipped in the side rows": (lambda mu, f: _mu_sign_flipped(friction_rows(mu, f)),
+                                          "inside the cone", "the sign of the μ f_z entries"),
     "integer G and h": (lambda mu, f: tuple(x.astype(int) for x in friction_rows(mu, f)),
                         "integer array", "truncates"),
 }
@@ -428,11 +458,16 @@ BOUNDS_WRONG = {
     "swapped": (lambda b, c=0.99: (1 / b, (1 - c) / b), "smallest weight comes first"),
     "β multiplies": (lambda b, c=0.99: ((1 - c) * b, b), "β divides"),
     "no clamp": (lambda b, c=0.99: (0.0, 1 / b), "never reaches 0"),
-    "the clamp ignored": (lambda b, c=0.99: (0.01 / b, 1 / b), "with the clamp given"),
-    "the floor not divided by β": (lambda b, c=0.99: (1 - c, 1 / b), "divide it by β too"),
-    "clamp/β": (lambda b, c=0.99: (c / b, 1 / b), "not clamp/β"),
+    "the clamp ignored": (lambda b, c=0.99: (0.01 / b, 1 / b), "whatever clamp"),
+    "β ignored (fixed at 10)": (lambda b, c=0.99: ((1 - c) / 10, 0.1), "use the beta argument"),
+    "the floor not divided by β": (lambda b, c=0.99: (1 - c, 1 / b), "the smallest one too"),
+    "clamp/β": (lambda b, c=0.99: (c / b, 1 / b), "falls as the variance grows"),
+    "the sign flipped, (clamp − 1)/β": (lambda b, c=0.99: ((c - 1) / b, 1 / b),
+                                        "never negative"),
     "one number": (lambda b, c=0.99: 1 / b, "expected two numbers"),
-    "largest = 1": (lambda b, c=0.99: ((1 - c) / b, 1.0), "the largest weight is 1/β", "not 1"),
+    "a (2, 1) array": (lambda b, c=0.99: np.array([[(1 - c) / b], [1 / b]]), "shape (2, 1)",
+                       "a pair of shape (2,)"),
+    "largest = 1": (lambda b, c=0.99: ((1 - c) / b, 1.0), "the largest weight too"),
 }
 TRADE_RIGHT = {
     "the formula": trade_off,
@@ -459,6 +494,12 @@ TRADE_WRONG = {
                        "check the signs"),
     "a tiny ridge": (lambda beta, a, b, w: (a / beta + w * b) / (1 / beta + w + 1e-6),
                      "relative error"),
+    "1/β missing from the denominator": (lambda beta, a, b, w: (a / beta + w * b) / w,
+                                         "divide by the sum of both weights", "1/β too"),
+    "w_b missing from the denominator": (lambda beta, a, b, w: (a / beta + w * b) * beta,
+                                         "divide by the sum of both weights", "w_b too"),
+    "no denominator": (lambda beta, a, b, w: a / beta + w * b, "(x* − b)/(a − b)",
+                       "not between the two targets"),
 }
 
 CATALOGUE = {
@@ -470,6 +511,27 @@ CATALOGUE = {
     grade_weight_bounds: (BOUNDS_RIGHT, BOUNDS_WRONG),
     grade_trade_off: (TRADE_RIGHT, TRADE_WRONG),
 }
+
+
+#: Each grader's library function, which the student is to write: passing it is refused.
+LIBRARY = {grade_kernel: squared_exponential, grade_variance: waypoint_variance,
+           grade_weights: variance_to_weights, grade_task_term: HandPositionTask.term,
+           grade_friction_rows: friction_cones, grade_weight_bounds: reference_bounds,
+           grade_trade_off: reference_trade_off}
+
+
+@pytest.mark.parametrize("grader", list(LIBRARY), ids=lambda g: g.__name__)
+def test_a_grader_refuses_the_librarys_own_function(grader):
+    feedback = grader(LIBRARY[grader])
+    assert not feedback.passed and "the exercise is to write it yourself" in (
+        feedback.message), feedback
+    assert LIBRARY[grader].__qualname__ in feedback.message, feedback
+
+
+def test_the_weight_bounds_messages_never_print_the_formula():
+    for answer, *_ in BOUNDS_WRONG.values():
+        message = grade_weight_bounds(answer).message
+        assert "/β" not in message and "1 − c" not in message, message
 
 
 def test_a_named_trade_off_slip_is_not_also_read_as_a_share_of_the_conflict():
@@ -716,3 +778,11 @@ def test_the_closed_loop_names_the_half_of_the_pair_that_is_not_a_function():
     assert not feedback.passed and "the pair's term is None" in feedback.message, feedback
     feedback = grade_closed_loop((3, term))
     assert "the pair's weights is an int" in feedback.message, feedback
+
+
+def test_the_closed_loop_names_a_pair_the_wrong_way_round():
+    from vmwbc.course import grade_closed_loop
+
+    feedback = grade_closed_loop((term, weights))   # refused before any run
+    assert not feedback.passed and "the pair is the wrong way round" in feedback.message, feedback
+    assert "answer = (weights, term)" in feedback.message and "Error" not in feedback.message

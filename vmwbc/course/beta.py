@@ -75,16 +75,20 @@ BOUND_CASES = tuple((beta, clamp) for clamp in (0.99, 0.8) for beta in BETAS)
 BOUND_SLIPS = {
     "the smallest weight comes first: return (smallest, largest)":
         lambda c: reference_bounds(*c)[::-1],
-    "β divides (eq. 6): the weights are (1 − clamp)/β and 1/β, not multiplied by β":
-        lambda c: ((1.0 - c[1]) * c[0], c[0]),
-    "the scaled variance is clamped, so the weight never reaches 0: the smallest is "
-    "(1 − clamp)/β": lambda c: (0.0, 1.0 / c[0]),
-    "use the max_scaled_variance argument: the smallest weight is (1 − clamp)/β with the clamp "
-    "given, not 0.99": lambda c: ((1.0 - 0.99) / c[0], 1.0 / c[0]),
-    "the smallest weight is (1 − clamp)/β: divide it by β too":
+    "β divides in eq. 6, it does not multiply": lambda c: ((1.0 - c[1]) * c[0], c[0]),
+    "the scaled variance is clamped at max_scaled_variance, so the weight never reaches 0":
+        lambda c: (0.0, 1.0 / c[0]),
+    "use the max_scaled_variance argument: your smallest weight stays the same whatever clamp "
+    "it is given": lambda c: ((1.0 - 0.99) / c[0], 1.0 / c[0]),
+    "use the beta argument: your weights stay the same whatever β they are given":
+        lambda c: ((1.0 - c[1]) / 10.0, 1.0 / 10.0),
+    "β divides the whole weight of eq. 6, the smallest one too":
         lambda c: (1.0 - c[1], 1.0 / c[0]),
-    "the smallest weight is (1 − clamp)/β, not clamp/β": lambda c: (c[1] / c[0], 1.0 / c[0]),
-    "the largest weight is 1/β (zero variance, W = (1 − 0)/β), not 1: divide it by β too":
+    "the weight of eq. 6 is 1 minus the scaled variance, over β: it falls as the variance "
+    "grows": lambda c: (c[1] / c[0], 1.0 / c[0]),
+    "a weight is never negative: the scaled variance is at most the clamp, which is below 1":
+        lambda c: ((c[1] - 1.0) / c[0], 1.0 / c[0]),
+    "β divides the largest weight too (the weight where the variance is zero)":
         lambda c: ((1.0 - c[1]) / c[0], 1.0),
 }
 
@@ -94,6 +98,9 @@ def _pair(result: Any, what: str) -> tuple[float, float]:
     if not isinstance(result, tuple | list | np.ndarray) or len(result) != 2:
         raise Failed(f"{what} returned {describe_type(result)}, expected two numbers: "
                      "(smallest weight, largest weight)")
+    if np.ndim(result) != 1:
+        raise Failed(f"{what} returned an array of shape {np.shape(result)}, expected two plain "
+                     "numbers (smallest weight, largest weight), a pair of shape (2,)")
     low, high = (_number(x, f"the {name} weight from {what}")
                  for x, name in zip(result, ("smallest", "largest"), strict=True))
     return low, high
@@ -106,8 +113,8 @@ def _check_bounds(bounds: Any) -> str:
         exp_low, exp_high = reference_bounds(beta, clamp)
         if not (np.isclose(low, exp_low) and np.isclose(high, exp_high)):
             raise Failed(f"weight_bounds({beta:g}, {clamp:g}) returned ({fmt(low)}, "
-                         f"{fmt(high)}), expected ((1 − {clamp:g})/β, 1/β) = ({fmt(exp_low)}, "
-                         f"{fmt(exp_high)})" + named_slip(got, BOUND_CASES, BOUND_SLIPS))
+                         f"{fmt(high)}), expected ({fmt(exp_low)}, {fmt(exp_high)})"
+                         + named_slip(got, BOUND_CASES, BOUND_SLIPS))
     return "the weights lie in [(1 − clamp)/β, 1/β] for 5 values of β and 2 clamps"
 
 
@@ -133,9 +140,23 @@ TRADE_SLIPS = {
         lambda c: reference_trade_off(c[0], c[1], c[2], 1.0),
     "each target goes with its own task's weight: a with 1/β, b with w_b":
         lambda c: (c[3] * c[1] + c[2] / c[0]) / (1.0 / c[0] + c[3]),
-    "check the signs: both tasks pull x toward their targets, x* = (a/β + w_b b)/(1/β + w_b), "
-    "with + between the terms": lambda c: (c[1] / c[0] - c[3] * c[2]) / (1.0 / c[0] + c[3]),
+    "check the signs: both tasks pull x toward their targets": lambda c: (
+        c[1] / c[0] - c[3] * c[2]) / (1.0 / c[0] + c[3]),
+    "x* is a weighted mean of the two targets: divide by the sum of both weights, the hand's "
+    "1/β too": lambda c: (c[1] / c[0] + c[3] * c[2]) / c[3],
+    "x* is a weighted mean of the two targets: divide by the sum of both weights, the "
+    "balance's w_b too": lambda c: (c[1] / c[0] + c[3] * c[2]) * c[0],
 }
+
+
+def _share(x: float, a: float, b: float, expected: float) -> str:
+    """" (the hand's share … is s, expected …)" of a wrong x*, and, if s is outside [0, 1],
+    that a compromise lies between the targets."""
+    share = (x - b) / (a - b)
+    outside = "" if 0.0 <= share <= 1.0 else (
+        ": x* is not between the two targets, where a weighted compromise lies")
+    return (f" (the hand's share of the conflict, (x* − b)/(a − b), is {fmt(share, 3)}, expected "
+            f"{fmt(expected, 3)}{outside})")
 
 
 def _check_trade_off(trade_off: Any) -> str:
@@ -151,9 +172,7 @@ def _check_trade_off(trade_off: Any) -> str:
             # unless x* is a near miss, whose share reads as the expected one
             slip = named_slip(got, TRADE_CASES, TRADE_SLIPS)
             near = abs(x - expected) < CLOSE * abs(expected)
-            share = "" if slip or near else (
-                f" (the hand would get {fmt((x - b) / (a - b), 3)} of the conflict, expected "
-                f"{fmt(1.0 / (1.0 + beta * w_b), 3)})")
+            share = "" if slip or near else _share(x, a, b, 1.0 / (1.0 + beta * w_b))
             raise Failed(f"trade_off(beta={beta:g}, hand_target={a:g}, balance_target={b:g}, "
                          f"balance_weight={w_b:g}) is {versus(x, expected)}{share}{slip}")
     return ("x* = (a/β + w_b b)/(1/β + w_b): the hand's share of the conflict, 1/(1 + β w_b), "
@@ -163,11 +182,11 @@ def _check_trade_off(trade_off: Any) -> str:
 def grade_weight_bounds(answer: Any) -> Feedback:
     """Exercise 6a: ``answer(beta, max_scaled_variance)`` returns (smallest, largest) weight."""
     return grade(BOUNDS, answer, "a function weight_bounds(beta, max_scaled_variance)",
-                 _check_bounds)
+                 _check_bounds, library=(reference_bounds,))
 
 
 def grade_trade_off(answer: Any) -> Feedback:
     """Exercise 6b: ``answer(beta, hand_target, balance_target, balance_weight)`` returns x*."""
     return grade(TRADE_OFF, answer,
                  "a function trade_off(beta, hand_target, balance_target, balance_weight)",
-                 _check_trade_off)
+                 _check_trade_off, library=(reference_trade_off,))

@@ -79,9 +79,12 @@ def grade_closed_loop(answer: Any, recording: Path | str | None = None) -> Feedb
                                      f"function {name} (write `answer = (weights, term)`, the "
                                      "functions' names without parentheses)")
     weights, term = answer
-    for grader, function, name in ((grade_weights, weights, "weights (exercise 2)"),
-                                   (grade_task_term, term, "term (exercise 3)")):
-        verdict = grader(function)
+    verdicts = {"weights (exercise 2)": grade_weights(weights),
+                "term (exercise 3)": grade_task_term(term)}
+    if not any(verdicts.values()) and grade_weights(term) and grade_task_term(weights):
+        return not_yet(EXERCISE, "the pair is the wrong way round: write "
+                                 "`answer = (weights, term)`, the weights first")
+    for name, verdict in verdicts.items():
         if not verdict.passed:
             return not_yet(EXERCISE, f"first make {name} pass its own grader: "
                                      f"{verdict.message.removeprefix('not yet: ')}")

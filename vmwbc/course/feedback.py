@@ -184,16 +184,30 @@ def as_function(answer: Any, exercise: str, expected: str) -> Feedback | None:
     return None
 
 
-def grade(exercise: str, answer: Any, expected: str,
-          checks: Callable[[Any], str]) -> Feedback:
+def is_library(answer: Any, library: Callable[..., Any]) -> bool:
+    """Whether ``answer`` is the library's function ``library`` itself, or runs its very code
+    (a method of it bound to an object, say)."""
+    code = getattr(getattr(answer, "__func__", answer), "__code__", None)
+    return answer is library or (code is not None and code is getattr(library, "__code__", None))
+
+
+def grade(exercise: str, answer: Any, expected: str, checks: Callable[[Any], str],
+          library: Sequence[Callable[..., Any]] = ()) -> Feedback:
     """Run ``checks(answer)`` on a function answer: its return is the success message.
 
-    None gives 'not solved', a non-function 'not yet: … expected a function', and a
+    None gives 'not solved', a non-function 'not yet: … expected a function', the library's own
+    function (one of ``library``) 'not yet: … the exercise is to write it', and a
     :class:`Failed` (or any other exception in the checks) 'not yet: <its message>'.
     """
     verdict = as_function(answer, exercise, expected)
     if verdict is not None:
         return verdict
+    for function in library:
+        if is_library(answer, function):
+            return not_yet(exercise, f"`answer` is the library's own "
+                                     f"`{function.__qualname__}`: the exercise is to write it "
+                                     "yourself (the library's code, or a wrapper around it, "
+                                     "passes the checks and teaches nothing)")
     try:
         return correct(exercise, checks(answer))
     except Failed as failure:

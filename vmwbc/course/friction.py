@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from vmwbc.course.feedback import Failed, Feedback, as_array, call, describe_type, fmt, grade
+from vmwbc.wbc.constraints import friction_cones
 
 EXERCISE = "Exercise 4"
 
@@ -138,6 +139,12 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
     if normal.any() and all(_accepts(flip[:, None] * g, flip * h, inside) for inside in insides):
         return (" — check the sign of the normal-force row: f_z ≥ f_min reads −f_z ≤ −f_min, "
                 "a row [0, 0, −1, 0, 0, 0] with bound −f_min")
+    side = np.any(g[:, :2] != 0.0, axis=1)
+    flipped_mu = g.copy()
+    flipped_mu[side, 2] *= -1.0
+    if side.any() and all(_accepts(flipped_mu, h, inside) for inside in insides):
+        return (" — check the sign of the μ f_z entries in the rows of f_x and f_y: pressing "
+                "harder on the ground must allow more friction, not less")
     for axis, name in ((0, "f_x"), (1, "f_y")):
         turned = [np.concatenate([np.roll(inside[:3], axis + 1), inside[3:]])
                   for inside in insides]
@@ -178,9 +185,9 @@ def _check_rows(friction_rows: Any) -> str:
                 raise Failed(f"{failed}{_integer_cast(result)}") from None
             raise
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
-            "pulling, too light (even just below f_min) and sliding ones — no face of the pyramid "
-            f"outside the cone nor narrower than the inscribed one — for {len(CASES)} values of μ "
-            "and f_min")
+            "pulling, too light (even just below f_min) and sliding ones, for "
+            f"{len(CASES)} pairs of μ and f_min; every face of your pyramid lies between the "
+            "inscribed pyramid and the circumscribed one (none outside the cone)")
 
 
 def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
@@ -230,4 +237,5 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
 
 def grade_friction_rows(answer: Any) -> Feedback:
     """Exercise 4: ``answer(mu, f_min)`` returns the rows (G, h) of one sole's friction cone."""
-    return grade(EXERCISE, answer, "a function friction_rows(mu, f_min)", _check_rows)
+    return grade(EXERCISE, answer, "a function friction_rows(mu, f_min)", _check_rows,
+                 library=(friction_cones,))

@@ -64,6 +64,14 @@ KERNEL_SLIPS = {
         lambda c: KERNEL_CASES[0].sigma2 * np.exp(-_squared_distance(c) / (2.0 * c.length**2)),
     "use the length argument: your kernel's width stays the same whatever l_k it is given":
         lambda c: c.sigma2 * np.exp(-_squared_distance(c) / (2.0 * KERNEL_CASES[0].length**2)),
+    "the exponent is divided by 2 l_k²: your kernel leaves l_k out (as if l_k = 1)":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / 2.0),
+    "the length argument is l_k itself: the denominator is 2 l_k², not 2 l_k⁴ (do not square "
+    "it twice)": lambda c: c.sigma2 * np.exp(-_squared_distance(c) / (2.0 * c.length**4)),
+    "measure m from the centres as given, m − c_i: your centres are shifted by +1":
+        lambda c: squared_exponential(c.m, c.centers + 1.0, c.sigma2, c.length),
+    "measure m from the centres as given, m − c_i: your centres are shifted by −1":
+        lambda c: squared_exponential(c.m, c.centers - 1.0, c.sigma2, c.length),
 }
 
 
@@ -92,7 +100,8 @@ def _check_kernel(kernel: Any) -> str:
 
 def grade_kernel(answer: Any) -> Feedback:
     """Exercise 1a: ``answer(m, centers, sigma2, length)`` is the (N, N_k) kernel of eq. 7."""
-    return grade(KERNEL, answer, "a function kernel(m, centers, sigma2, length)", _check_kernel)
+    return grade(KERNEL, answer, "a function kernel(m, centers, sigma2, length)", _check_kernel,
+                 library=(squared_exponential,))
 
 
 def variance_cases() -> list[tuple[str, np.ndarray, np.ndarray]]:
@@ -154,7 +163,29 @@ VARIANCE_SLIPS = {
         lambda c: _unit_variance(c) * np.var(c.path, ddof=1),
     "the kernel inside the variance is eq. 7's, exp(−(m − c_i)² / (2 l_k²)): the ½ is missing":
         lambda c: waypoint_variance(c.path, c.samples, alpha_l=c.alpha_l * np.sqrt(2.0)),
+    "take no square root: the variance is the unit-kernel variance of eq. 8 itself, times σ_k²":
+        lambda c: np.sqrt(_unit_variance(c)) * np.var(c.path, axis=0, ddof=1),
 }
+
+
+def _waypoint_hint(case: VarianceCase, value: np.ndarray, prior: np.ndarray) -> str:
+    """Why a variance does not vanish at the waypoints: eq. 8's sign flipped, or the map from
+    samples to m shifted by fewer samples than a segment has (it vanishes that far from every
+    waypoint but an end one, which the shift may push off the path), else ""."""
+    tol = 1e-7 * prior.max()
+    if np.allclose(value, 2.0 * prior - waypoint_variance(case.path, case.samples, case.alpha_l),
+                   rtol=1e-5, atol=tol):
+        return (" — check the sign in eq. 8: the waypoints' kernels reduce the prior variance "
+                "K**, they do not add to it")
+    n_r, shortest = len(value), int(np.diff(case.samples).min())
+    for shift in sorted(range(1 - shortest, shortest), key=abs)[1:]:   # within a segment
+        shifted = case.samples + shift
+        shifted = shifted[(shifted >= 0) & (shifted < n_r)]   # an end waypoint may fall off
+        if len(shifted) >= max(2, len(case.samples) - 1) and np.abs(value[shifted]).max() <= tol:
+            return (f" — your variance vanishes {abs(shift)} samples "
+                    f"{'after' if shift > 0 else 'before'} each waypoint: the sample "
+                    "waypoint_samples[j − 1] itself must map to m = j")
+    return ""
 
 
 #: Below this share of σ_k², a variance left at a waypoint is a jitter's (K + εI), not a wrong
@@ -208,9 +239,11 @@ def _check_variance(variance: Any) -> str:
                         "whose centres are distinct, no jitter is needed")
                 raise Failed(
                     f"on {case.name}, at waypoint {j} (sample {sample}) the variance of DoF {k} "
-                    f"is {fmt(value[sample, k], 3)}, expected 0 — the posterior variance must "
-                    "vanish where the trajectory is certain (the kernel centres c_j = j sit on "
-                    "the waypoints, and sample waypoint_samples[j − 1] maps to m = j)")
+                    f"is {fmt(value[sample, k], 3)}, expected 0"
+                    + (_waypoint_hint(case, value, prior) or
+                       " — the posterior variance must vanish where the trajectory is certain "
+                       "(the kernel centres c_j = j sit on the waypoints, and sample "
+                       "waypoint_samples[j − 1] maps to m = j)"))
         wrong = ~np.isclose(value, expected, rtol=1e-5, atol=tol)
         if wrong.any():
             i, k = np.argwhere(wrong)[0]
@@ -225,4 +258,4 @@ def grade_variance(answer: Any) -> Feedback:
     """Exercise 1b: ``answer(path, waypoint_samples, alpha_l)`` is the (N_r, D) variance of
     eqs. 8–13."""
     return grade(VARIANCE, answer, "a function variance(path, waypoint_samples, alpha_l)",
-                 _check_variance)
+                 _check_variance, library=(waypoint_variance,))

@@ -225,4 +225,5 @@ def _check_term(term: Any) -> str:
 
 def grade_task_term(answer: Any) -> Feedback:
     """Exercise 3: ``answer(task, state, t)`` returns (A, b, w) of the hand task's term."""
-    return grade(EXERCISE, answer, "a function term(task, state, t)", _check_term)
+    return grade(EXERCISE, answer, "a function term(task, state, t)", _check_term,
+                 library=(HandPositionTask.term,))

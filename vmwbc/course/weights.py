@@ -101,6 +101,12 @@ SLIPS = {
     "1/β, not the clamp's (1 − clamp)/β":
         lambda c: variance_to_weights(c.variance, c.beta, c.clamp) if c.variance.max() > 0
         else np.full(c.variance.shape, (1.0 - c.clamp) / c.beta),
+    "each weight goes with the variance at its own index: yours are one sample late (shifted "
+    "forward, as np.roll(..., 1) does)":
+        lambda c: np.roll(variance_to_weights(c.variance, c.beta, c.clamp), 1, axis=0),
+    "each weight goes with the variance at its own index: yours are one sample early (shifted "
+    "back, as np.roll(..., -1) does)":
+        lambda c: np.roll(variance_to_weights(c.variance, c.beta, c.clamp), -1, axis=0),
 }
 
 
@@ -186,4 +192,4 @@ def grade_weights(answer: Any) -> Feedback:
     """Exercise 2: ``answer(variance, beta, max_scaled_variance)`` gives the weights of
     eqs. 5–6, the shape of ``variance``."""
     return grade(EXERCISE, answer, "a function weights(variance, beta, max_scaled_variance)",
-                 _check_weights)
+                 _check_weights, library=(variance_to_weights,))
