@@ -27,6 +27,10 @@
 #
 # Each answer cell ends with `answer = None`. Write your function, set `answer = your_function`,
 # and run the grader cell below it: it says what is right, or the first thing that is wrong.
+#
+# The grader compares your results with the library's `vmwbc.method.variance`. It refuses the
+# library's functions themselves, but a function of yours that only calls them would pass: it
+# would teach you nothing, so write the formulas out.
 
 # %%
 # %matplotlib inline
@@ -43,6 +47,11 @@ np.set_printoptions(precision=4, suppress=True)
 # ## 1a. The kernel (eq. 7)
 #
 # $$k_i(m) = \sigma_k^2 \exp\left(-\frac{(m - c_i)^2}{2 l_k^2}\right)$$
+#
+# One kernel sits on each centre $c_i$, $i = 1 \dots N_k$ ($N_k$ is the number of kernels).
+# $\sigma_k^2$ is the kernel's height (its value at its centre) and $l_k$ its length scale (how
+# far from the centre it falls off); the subscript $k$ is the paper's, for *kernel*. In 1b both
+# come from the trajectory.
 #
 # Write `kernel(m, centers, sigma2, length)` that evaluates **every** input against **every**
 # centre: for `m` of shape `(N,)` and `centers` of shape `(N_k,)` it returns the `(N, N_k)` array
@@ -74,13 +83,16 @@ grade_kernel(answer)
 # %% [markdown]
 # ## 1b. The posterior variance (eqs. 8–13)
 #
-# For a path of $N_r$ samples through $N_\lambda$ waypoints (`waypoint_samples[j]` is the sample
-# index of waypoint $j + 1$, the first 0 and the last $N_r - 1$), for each DoF $k$:
+# The path is `path`, an `(N_r, D)` array: $N_r$ samples in time of $D$ DoF (degrees of freedom:
+# here the hand's x, y, z). It goes through $N_\lambda$ waypoints, numbered $j = 1 \dots
+# N_\lambda$ as in the paper; Python counts from 0, so `waypoint_samples[j - 1]` is the sample
+# index of waypoint $j$ (the first is 0, the last $N_r - 1$). One kernel sits on each waypoint
+# ($N_k = N_\lambda$). For each DoF $d$:
 #
-# 1. the kernel centres are the waypoint indices, $c_j = j$ for $j = 1 \dots N_\lambda$;
+# 1. the kernel centres are the waypoint numbers, $c_j = j$: `centers = np.arange(1, N_λ + 1)`;
 # 2. each sample $i$ gets an input $m_i \in [1, N_\lambda]$, **piecewise linearly** so that the
 #    sample of waypoint $j$ maps to $m = j$: `np.interp(np.arange(N_r), waypoint_samples, centers)`;
-# 3. $\sigma_k^2$ is the sample variance of the path's positions of that DoF, with the $N_r - 1$
+# 3. $\sigma_k^2$ is the sample variance of the path's positions of DoF $d$, with the $N_r - 1$
 #    denominator (eq. 12), and $l_k = N_\lambda / \alpha_l$ with $\alpha_l = 10$ (eq. 13);
 # 4. $\mathrm{var}(m^*) = K_{**} - K_* K^{-1} K_*^T$ (eq. 8), with $K_{ij} = k_j(c_i)$ (eq. 9),
 #    $K_* = [k_1(m^*) \dots k_{N_\lambda}(m^*)]$ (eq. 10) and $K_{**} = \sigma_k^2$ (eq. 11).
@@ -125,13 +137,17 @@ variance_feedback
 # %% [markdown]
 # ## What it looks like
 #
-# Once 1b passes, the cell below draws your variance along the Fig. 1 trajectory (four waypoints,
-# 2 s apart): zero at each waypoint, close to $0.6\,\sigma_k^2$ half-way between them.
+# Once 1b passes, the cell below draws your variance along a trajectory shaped like the one of
+# the paper's Fig. 1: four waypoints, 2 s apart (Fig. 1 gives no numbers: these waypoints are
+# made up, and printed). Under the figure it prints, for each segment between two waypoints, the
+# largest variance as a share of $\sigma_k^2$ and when it comes.
 
 # %%
 trajectory = WaypointTrajectory(
     np.array([[0.0, 0.0, 0.0], [0.1, 0.25, 0.1], [0.3, 0.15, 0.25], [0.45, 0.35, 0.05]]),
     np.array([0.0, 2.0, 4.0, 6.0]))
+print("waypoints (x, y, z in m):", trajectory.waypoints.tolist(), "at t =",
+      trajectory.times.tolist(), "s")
 if variance_feedback.passed:
     V = answer(trajectory.path, trajectory.waypoint_samples)
     fig, ax = plt.subplots(figsize=(7, 3))
@@ -141,12 +157,45 @@ if variance_feedback.passed:
     ax.set(xlabel="t [s]", ylabel="variance [m²]", title="Your GP variance")
     ax.legend()
     plt.show()
-    print("largest variance / σ_k² per DoF:",
-          np.round(V.max(axis=0) / np.var(trajectory.path, axis=0, ddof=1), 3))
+    share = V / np.var(trajectory.path, axis=0, ddof=1)    # the variance as a share of σ_k²
+    print("at the waypoints, largest share:", np.abs(share[trajectory.waypoint_samples]).max())
+    for start, end in zip(trajectory.waypoint_samples[:-1], trajectory.waypoint_samples[1:],
+                          strict=True):
+        peak = start + int(np.argmax(share[start:end, 0]))
+        print(f"between t = {trajectory.sample_times[start]:.0f} s and "
+              f"{trajectory.sample_times[end]:.0f} s: largest share {share[peak].round(3)} "
+              f"(x, y, z) at t = {trajectory.sample_times[peak]:.2f} s")
 else:
     print("Solve 1b above to see your variance here.")
 
 # %% [markdown]
-# **To think about.** Add waypoints (say 10, evenly spread along the same path) and recompute:
-# $l_k = N_\lambda / 10$ grows past the spacing of the centres (1), the kernels overlap, and the
-# variance between waypoints collapses. The method as published suits few waypoints.
+# **Why zero at the waypoints.** At a waypoint the input is a centre, $m^* = c_j$, so $K_*$ is
+# row $j$ of $K$ and $K_* K^{-1} K_*^T = K_{jj} = \sigma_k^2 = K_{**}$: eq. 8 subtracts the whole
+# prior. The cell below checks both steps with your kernel at waypoint 2 (unit height).
+
+# %%
+if variance_feedback.passed:
+    centers = np.arange(1.0, 5.0)
+    length = len(centers) / 10.0
+    gram = kernel(centers, centers, 1.0, length)
+    k_star = kernel(np.array([2.0]), centers, 1.0, length)
+    print("K_* at m* = c_2 is row 2 of K:", np.allclose(k_star[0], gram[1]))
+    print("K_* K⁻¹ K_*ᵀ =", (k_star @ np.linalg.solve(gram, k_star.T)).item(), "= K** = 1")
+else:
+    print("Solve 1b above to see why.")
+
+# %% [markdown]
+# **To think about.** $l_k = N_\lambda / \alpha_l$ grows with the number of waypoints, while the
+# centres stay 1 apart. What happens to the variance between waypoints when there are many? The
+# cell below counts more waypoints, evenly spread along the same path, and prints $l_k$ and the
+# largest share of $\sigma_k^2$ your variance reaches.
+
+# %%
+if variance_feedback.passed:
+    for n_lambda in (4, 6, 10, 20):
+        samples = np.linspace(0, len(trajectory.path) - 1, n_lambda).round().astype(int)
+        V_many = answer(trajectory.path, samples)
+        largest = (V_many / np.var(trajectory.path, axis=0, ddof=1)).max()
+        print(f"{n_lambda:2d} waypoints: l_k = {n_lambda / 10:.1f}, largest share {largest:.3g}")
+else:
+    print("Solve 1b above to see it.")

@@ -19,7 +19,10 @@
 # *§II-C, eqs. 5–6. Lessons: `notebooks/01_gaussian_process_variance` §5,
 # `notebooks/02_variance_to_weights`.*
 #
-# The variance $V_\Upsilon$ of a task's trajectory becomes the diagonal of its weight matrix:
+# $\Upsilon$ is the paper's name for a task's trajectory; $V_\Upsilon$ is its variance (Exercise
+# 1), one value per sample and DoF, and $\bar V_\Upsilon$ that variance scaled into $[0, 0.99]$
+# by eq. 5 ($\bar\sigma^2_{\Upsilon_x}$ is its x entry). The scaled variance becomes the diagonal
+# of the task's weight matrix:
 #
 # $$\bar V_\Upsilon = \min\left(\frac{V_\Upsilon}{\max(V_\Upsilon)},\ 0.99\right) \quad (5),
 # \qquad W_i = \mathrm{diag}\left(\frac{1 - \bar\sigma^2_{\Upsilon_x}}{\beta},
@@ -32,13 +35,17 @@
 #   maximum per DoF);
 # - the scaled variance is clamped at `max_scaled_variance` (0.99 in the paper), so no weight
 #   reaches zero;
-# - $\beta$ **divides** (the sentence after eq. 6 says the opposite; the formula, the balance
-#   scenario and the authors' code agree on dividing — see
+# - $\beta$ **divides** (the sentence after eq. 6 says the opposite; the formula and the balance
+#   scenario agree on dividing, and the package follows them — see
 #   [the conventions](../../docs/conventions.md#beta-divides)).
 #
 # And one trap: a trajectory that never varies has $\max(V_\Upsilon) = 0$. Nothing is uncertain
 # then, so $\bar V = 0$: every weight is $1/\beta$, in the same shape as the variance (test for
 # it, do not divide by zero).
+#
+# The grader compares your weights with the library's `vmwbc.method.weights.variance_to_weights`.
+# It refuses that function itself, but a function of yours that only calls it would pass: it
+# would teach you nothing, so write eqs. 5–6 out.
 
 # %%
 # %matplotlib inline
@@ -87,9 +94,11 @@ weights_feedback
 # %% [markdown]
 # ## What it looks like
 #
-# On the Fig. 1 trajectory, with β = 1: every DoF at 1 at the waypoints, dipping between them.
-# The x DoF, which varies most, dips to $1 - 0.99 = 0.01$; y and z, scaled by the same maximum,
-# dip less.
+# On Exercise 1's trajectory (shaped like Fig. 1's, its waypoints made up), with β = 1. The
+# variance given to your function is the library's, `trajectory.variance_profile`: the same as
+# your Exercise 1 computes. The cell prints each DoF's largest variance and smallest weight. Eq. 5
+# scales every DoF by the one largest variance, so only the DoF that holds it reaches the clamp,
+# a weight of $1 - 0.99 = 0.01$; the others, scaled by the same maximum, dip less.
 
 # %%
 trajectory = WaypointTrajectory(
@@ -103,6 +112,8 @@ if weights_feedback.passed:
     ax.set(xlabel="t [s]", ylabel="weight", ylim=(0, 1.05), title="Your weights, β = 1")
     ax.legend()
     plt.show()
-    print("smallest weight per DoF:", np.round(W.min(axis=0), 4))
+    print("largest variance per DoF (x, y, z):", trajectory.variance_profile.max(axis=0).round(5),
+          "m²")
+    print("smallest weight per DoF (x, y, z):", np.round(W.min(axis=0), 4))
 else:
     print("Solve the exercise above to see your weights here.")
