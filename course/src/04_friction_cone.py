@@ -30,6 +30,10 @@
 # judges your rows by what they do, on a set of test wrenches: accept those well inside the cone,
 # whatever their moment, and reject those that pull, press too lightly (even just below
 # $f_{min}$: the bound is $f_{min}$ itself) or slide. Row order and scale are yours.
+#
+# The library builds these rows too (`vmwbc.wbc.constraints.friction_cones`). The grader refuses
+# that function itself, but a function of yours that only calls it would pass: it would teach
+# you nothing, so write the rows out.
 
 # %%
 # %matplotlib inline
@@ -75,17 +79,18 @@ friction_feedback
 #
 # `vmwbc.wbc.constraints.friction_cones(n_soles, mu, f_min)` gives the rows the QP uses, for all soles
 # at once: one block of five rows per sole, on that sole's 6 wrench entries (`np.kron` puts the
-# blocks on the diagonal). Once your rows pass, the cell below compares them with the library's on
-# many random wrenches. They need not accept the same ones: a pyramid narrower than the library's
-# (the inscribed one below) is allowed, and it refuses some wrenches that the library's accepts.
+# blocks on the diagonal). Once your rows pass, the cell below shows the library's (μ = 0.5,
+# f_min = 5 N) and counts, on many random wrenches, those that one set of rows accepts and the
+# other refuses. Rows that describe the same pyramid as the library's, in another order or
+# scale, give 0 and 0. They need not: a pyramid narrower than the library's (the inscribed one
+# below) is allowed, and it refuses some wrenches that the library's accepts.
 
 # %%
-library = constraints.friction_cones(1, 0.5, 5.0)
-print("library G:")
-print(library.blocks["wrench"])
-print("library h:", library.bound)
-
 if friction_feedback.passed:
+    library = constraints.friction_cones(1, 0.5, 5.0)
+    print("library G:")
+    print(library.blocks["wrench"])
+    print("library h:", library.bound)
     g, h = answer(0.5, 5.0)
     rng = np.random.default_rng(0)
     wrenches = rng.normal(size=(2000, 6)) * [40.0, 40.0, 60.0, 5.0, 5.0, 5.0] + [0, 0, 50, 0, 0, 0]
@@ -96,26 +101,33 @@ if friction_feedback.passed:
           f"yours refuses, yours accepts {np.sum(yours & ~theirs)} that the library's refuses")
     print("(your rows passed the grader: a narrower pyramid than the library's, such as the "
           "inscribed one, only refuses more)")
+else:
+    print("Solve the exercise above to compare your rows with the library's.")
 
 # %% [markdown]
 # ## Pyramid or cone?
 #
-# The library's pyramid touches the cone along the x and y axes, so it lets through a little more
-# than the cone, diagonally: up to $\sqrt 2\,\mu f_z$. A pyramid *inscribed* in the cone ($\mu$
-# replaced by $\mu/\sqrt 2$) is safe but lets through less. The grader accepts both, and any
-# pyramid between them; it refuses one that reaches beyond the cone along a face, or that stops
-# the tangential force short of $\mu f_z/\sqrt 2$ in some direction (narrower than the inscribed
-# one). Seen from above at $f_z = 1$:
+# The library's pyramid is **circumscribed** about the cone: each of its faces touches the cone,
+# along the x and y axes, and the cone lies inside it. Diagonally it lets through more than the
+# cone; the cell below prints how much. A pyramid **inscribed** in the cone (its corners on the
+# cone: $\mu$ replaced by $\mu/\sqrt 2$) lies inside the cone, safe but letting through less.
+#
+# The grader accepts both, and any pyramid whose faces touch the cone or cut into it, as long as
+# it is nowhere narrower than the inscribed one. It refuses one with a face outside the cone, and
+# one narrower than the inscribed pyramid in some direction. Seen from above at $f_z = 1$:
 
 # %%
 mu = 0.5
 angle = np.linspace(0.0, 2.0 * np.pi, 200)
-fig, ax = plt.subplots(figsize=(4, 4))
+fig, ax = plt.subplots(figsize=(6.5, 4))
 ax.plot(mu * np.cos(angle), mu * np.sin(angle), label="cone  ‖f_xy‖ ≤ μ f_z")
-ax.plot([mu, -mu, -mu, mu, mu], [mu, mu, -mu, -mu, mu], label="pyramid (the library's)")
+ax.plot([mu, -mu, -mu, mu, mu], [mu, mu, -mu, -mu, mu], label="circumscribed pyramid (the library's)")
 inner = mu / np.sqrt(2.0)
 ax.plot([inner, -inner, -inner, inner, inner], [inner, inner, -inner, -inner, inner], "--",
         label="inscribed pyramid")
 ax.set(xlabel="f_x / f_z", ylabel="f_y / f_z", aspect="equal", title="μ = 0.5")
-ax.legend(fontsize=8, loc="upper right")
+ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))   # off the corners
 plt.show()
+print(f"along the diagonal the circumscribed pyramid reaches {np.hypot(mu, mu) / mu:.3f} μ f_z, "
+      f"{100 * (np.hypot(mu, mu) / mu - 1):.0f} % beyond the cone; the inscribed one reaches "
+      f"{inner / mu:.3f} μ f_z along the axes")

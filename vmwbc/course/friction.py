@@ -186,8 +186,8 @@ def _check_rows(friction_rows: Any) -> str:
             raise
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
             "pulling, too light (even just below f_min) and sliding ones, for "
-            f"{len(CASES)} pairs of μ and f_min; every face of your pyramid lies between the "
-            "inscribed pyramid and the circumscribed one (none outside the cone)")
+            f"{len(CASES)} pairs of μ and f_min; no face of your pyramid lies outside the cone, and "
+            "in no direction is it narrower than the inscribed pyramid")
 
 
 def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
