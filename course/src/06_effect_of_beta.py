@@ -16,12 +16,16 @@
 # %% [markdown]
 # # Exercise 6 — The effect of β
 #
-# *§II-C, eq. 6; §III-C ("ZMP balancing 10× more important"). Lesson:
-# `notebooks/02_variance_to_weights`.*
+# *§II-C, eq. 6; §III-C (the balance perturbation, β = 10.0) and §IV-C ("the ZMP balancing being
+# 10x more important than the right hand task"). Lesson: `notebooks/02_variance_to_weights`.*
 #
-# β, the *maximum weight factor*, scales a task's whole weight profile: $W = (1 - \bar V)/\beta$.
-# Here you find what it does, first to the weights, then to the compromise between two tasks that
-# disagree.
+# β, the *maximum weight factor*, scales a task's whole weight profile: $W = (1 - \bar V)/\beta$,
+# with $\bar V$ the scaled variance of eq. 5 (Exercise 2). Here you find what it does, first to
+# the weights, then to the compromise between two tasks that disagree.
+#
+# The graders check your functions against the library's own formulas. They refuse those
+# functions themselves, but a function of yours that only calls them would pass and teach you
+# nothing.
 
 # %%
 # %matplotlib inline
@@ -105,8 +109,13 @@ trade_off_feedback
 # ## 6c. Analysis
 #
 # The hand's **share** of the conflict is how far it gets from balance's target toward its own:
-# $s = (x^* - b)/(a - b)$. Once 6b passes, the cell below tabulates it for the balance scenario's
-# numbers ($w_b = 1$) and draws it against β.
+# $s = (x^* - b)/(a - b)$. Once 6b passes, the cell below tabulates it with the numbers of the
+# paper's balance perturbation (§III-C, the scenario `data/scenarios/balance_perturbation.toml`):
+# the hand's β varies, balance's weight is $w_b = 1$ (the weight the package gives its CoP
+# balancing task: the paper gives none, see
+# [the conventions](../../docs/conventions.md#balance)). It also tabulates the share when the
+# hand's variance is at its highest, its weight at the floor $(1 - 0.99)/\beta$, and draws the
+# share at a waypoint against β.
 
 # %%
 betas = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0])
@@ -120,9 +129,12 @@ def hand_share(beta):
 
 if trade_off_feedback.passed:
     shares = np.array([hand_share(b) for b in betas])
-    for beta, share in zip(betas, shares, strict=True):
-        print(f"β = {beta:6.1f}: hand weight {1 / beta:7.3f}, the hand gets {share:.3f} "
-              "of the conflict")
+    # a hand weight (1 − 0.99)/β is the weight 1/β' of β' = β/(1 − 0.99)
+    floor_shares = np.array([hand_share(b / (1.0 - 0.99)) for b in betas])
+    print("     β   at a waypoint: weight  share   at the variance's peak: weight  share")
+    for beta, share, floor_share in zip(betas, shares, floor_shares, strict=True):
+        print(f"{beta:6.1f}   {1 / beta:22.3f}  {share:.3f}   {(1 - 0.99) / beta:31.5f}  "
+              f"{floor_share:.4f}")
     fig, ax = plt.subplots(figsize=(6, 3))
     grid = np.geomspace(0.05, 200.0, 100)
     ax.semilogx(grid, [hand_share(b) for b in grid])
@@ -134,10 +146,11 @@ else:
 
 # %% [markdown]
 # **What it says.** The share is $1/(1 + \beta w_b)$: at β = 1 the two tasks split the conflict
-# evenly; at β = 10, the balance scenario's value, the hand gets only 1/11 of it, and balance is
-# held ten times more firmly. β *divides*: the larger it is, the less the task matters. Variable
-# weights then act on top of this: where the variance is high the hand's weight falls a further
-# factor of up to 100 (the clamp 0.99), to $0.01/\beta$, and its share with it.
+# evenly (0.500); at β = 10, the balance perturbation's value, balance's weight is ten times the
+# hand's (1 against 0.100) and the hand gets only 1/11 of the conflict (0.091). β *divides*: the
+# larger it is, the less the task matters. Variable weights then act on top of this: where the
+# variance is high the hand's weight falls a further factor of up to 100 (the clamp 0.99), to
+# $0.01/\beta$, and its share with it (the table's last column).
 #
 # **To think about.** The sentence after eq. 6 says "β < 1 means the variable weight task is less
 # important". Which of your results contradicts it?
