@@ -23,8 +23,10 @@
 # (`run_scenario(..., weight_map=weights, hand_term=term)`) and drive the simulated iCub through
 # the balance perturbation of §III-C: a wide sweep of the right hand beside a CoP balancing task
 # ten times more important (β = 10), with variable weights. The grader runs it twice, once with the
-# library's code and once with yours, and compares the runs: a correct pair gives the same run.
-# Then you watch your run in the viewer.
+# library's code and once with yours, and compares four numbers of the two runs: how the run
+# ended (`completed`, or `fell`), when the hand reached its goal (to 10 ms), its closest approach
+# to the goal (to 1 mm) and the largest foot tilt (to 0.1°). A correct pair gives the same
+# numbers; the ✔ message prints those of your run. Then you watch your run in the viewer.
 
 # %%
 import numpy as np
@@ -39,7 +41,8 @@ np.set_printoptions(precision=4, suppress=True)
 # ## Your two functions
 #
 # Paste your `weights` from exercise 2 and your `term` from exercise 3, then set
-# `answer = (weights, term)`. The run takes about as long as it simulates (9.6 s), twice.
+# `answer = (weights, term)`, in that order. The run takes about as long as it simulates (9.6 s),
+# twice.
 
 # %% tags=["solution"]
 def weights(variance, beta, max_scaled_variance=0.99):
@@ -61,8 +64,8 @@ def term(task, state, t):
     xi_star = desired.acceleration + task.kp * error + task.kd * error_rate   # eq. 3
     jacobian = frame.jacobian_world[:3]                              # A = J_p: the linear rows
     target = xi_star - frame.drift_world[:3]                         # b = ξ* − J̇q̇ (eq. 2)
-    weights = task.weights(t)                                        # the diagonal of W, once
-    return jacobian, target, weights
+    diagonal = task.weights(t)                                       # the diagonal of W, once
+    return jacobian, target, diagonal
 
 
 
@@ -89,9 +92,9 @@ loop_feedback
 # ## Watch your run
 #
 # Once the grader says ✔, the viewer below plays back the run your code drove: the right hand's
-# sweep, its weights falling to $(1 - 0.99)/\beta$ at the apex where the variance is highest, the
-# CoP held inside the feet. Outside Jupyter, the recording is `results/closed_loop_yours.rrd`
-# beside this notebook: `rerun results/closed_loop_yours.rrd` from a terminal in this folder.
+# sweep and its three weights (x, y, z) over time. Which of them falls, how far (compare with
+# $(1 - 0.99)/\beta$) and when? The recording is `results/closed_loop_yours.rrd` beside this
+# notebook; under the viewer, the cell prints the command that replays it outside Jupyter.
 
 # %%
 if loop_feedback.passed:
