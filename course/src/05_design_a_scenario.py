@@ -26,23 +26,60 @@
 #
 # A scenario is a TOML file, the format of `data/scenarios/*.toml`. The template below is a plain
 # reach: the right hand goes to a point in front of the chest in 2 s, beside a CoP balancing task
-# ten times more important ($\beta = 10$). It is too easy: both weightings succeed.
+# ten times more important ($\beta = 10$). Grade it as it is first, to see what both runs do.
 #
-# **Hints.** The variance is zero at the waypoints and high between them, so the conflict must
-# happen *between* waypoints, and the waypoints themselves (the goal above all) must stay easy. A
-# hand segment can be bent into a sweep by a control point, `via = [[x, y, z]]`, one per segment:
-# the path bulges toward it without passing through it, and its apex is not a waypoint. With
-# `cop_limits = false` the robot can really topple. Keep each goal at least 10 cm from where its
-# hand starts: a goal nearer is reached before the hand has moved, and the grader refuses it. Keep
-# the run short: the grader refuses a scenario longer than 8 s (its longest `times` plus
-# `extra_time`), and each run costs about as much wall time as it simulates.
+# Positions are in **world axes**, fixed to the ground, in metres: +x forward, +y to the robot's
+# left (so −y is its right), +z up. The cell below prints where the right hand starts.
 
 # %%
+import numpy as np
+
+from vmwbc import load_posture, load_robot
 from vmwbc.course import grade_scenario
-from vmwbc.course.scenario_design import MAX_DURATION, TEMPLATE
+from vmwbc.course.scenario_design import MAX_DURATION, MIN_REACH, TEMPLATE
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
 
 print(TEMPLATE)
-print(f"the grader runs scenarios of at most {MAX_DURATION:g} s")
+robot = load_robot()
+start = robot.frame_position(robot.standing_configuration(load_posture()), "right_hand")
+print("the right hand starts at (x, y, z) =", start.round(3), "m")
+print(f"the grader runs scenarios of at most {MAX_DURATION:g} s, with each goal at least "
+      f"{100 * MIN_REACH:.0f} cm from where its hand starts")
+print(f"a run stops as a fall when a foot tilts more than {MAX_FOOT_TILT_DEG:g}° or the waist "
+      f"drops more than {100 * MAX_WAIST_DROP_M:.0f} cm")
+print(f"2√40 = {2 * np.sqrt(40.0):.2f}")
+
+# %% [markdown]
+# **The keys.** A hand's trajectory starts where the hand is, at time 0: `times` lists the
+# waypoints' times, 0 first, and `waypoints` the positions after the start, the last one the goal.
+# A **segment** is the stretch between two consecutive waypoints. Each hand task has its β of
+# eq. 6 and its gains `kp`, `kd` of eq. 3: the paper gives no gains, the package's come from
+# [the conventions](../../docs/conventions.md#authors-numbers); 12.6 is close to $2\sqrt{40}$
+# (printed below), the damping that stops a unit mass on a spring $K_p = 40$ fastest without
+# overshoot. Optional per hand: `alpha_l`,
+# the α_l of eq. 13 (10 by default); `profile`, how the path goes through middle waypoints,
+# `"stop"` (it pauses at each, the default) or `"through"`; `via`, see the hints.
+#
+# The other keys: `deactivate_at_goal` sets a hand's weight to 0 once it is within the goal
+# margin; `shared_normalizer` makes eq. 5 divide every hand by one largest variance, over all the
+# hands (with one hand it changes nothing). In `[balance]`: `waist_height_weight` and
+# `cop_weight` are the weights of the tasks that hold the waist's height and the CoP (the centre
+# of pressure of the feet on the ground); `cop_limits = true` would make the CoP's staying inside
+# the soles a hard constraint of the QP; `posture_kp` is the gain of a weak task that pulls the
+# joints back toward the standing posture. Where these differ from the paper, see
+# [the conventions](../../docs/conventions.md#balance).
+#
+# **Hints.**
+#
+# - The variance is zero at the waypoints and high between them: the conflict must happen
+#   *between* waypoints, and the waypoints themselves (the goal above all) must stay easy.
+# - A segment can be bent into a sweep by a control point, `via = [[x, y, z]]`, one per segment:
+#   the path bulges toward it without passing through it, and its apex is not a waypoint.
+# - With `cop_limits = false` the robot can really topple.
+# - Keep each goal at least 10 cm from where its hand starts: a goal nearer is reached before the
+#   hand has moved, and the grader refuses it.
+# - Keep the run short: the grader refuses a scenario longer than 8 s (its longest `times` plus
+#   `extra_time`), and each run costs about as much wall time as it simulates.
 
 # %% [markdown]
 # ## Your scenario
@@ -85,17 +122,7 @@ answer = None
 # %%
 grade_scenario(answer)
 
-# %% [markdown] tags=["solution"]
-# **Why it works** (the solution's design). The sweep's control point is 1.2 m to the right: the
-# path's apex, half-way through, is out of the right arm's reach while its end is not. With
-# static weights the hand keeps its weight $1/\beta = 0.1$ all along, its error grows as the
-# reference leaves the workspace, and its PD term asks for lateral accelerations only the whole
-# body can give: the body leans, a sole rolls onto its edge, and the robot falls. With variable
-# weights the y variance peaks at the apex, the y weight falls to $(1 - 0.99)/\beta = 0.001$, and
-# the hand lags the unreachable apex instead of dragging the body; as the variance returns to zero
-# at the goal the weight recovers and the hand gets there.
-
-# %% [markdown] tags=["exercise"]
+# %% [markdown]
 # **After each try**, the grader's verdict is followed by one line per run, static then variable,
 # whatever the verdict: for each hand, whether it reached its goal and when, its closest approach
 # to the goal and when it came, and its peak task error $\lVert\varepsilon\rVert$ (the reference
@@ -108,3 +135,36 @@ grade_scenario(answer)
 # *between* the waypoints, where variable weights let the hand give way, while both weightings
 # can still reach the goal itself: compare when the static run goes wrong with when the task
 # error is at its peak.
+
+# %% [markdown] tags=["solution"]
+# **Why it works** (the solution's design). The sweep's control point is at y = −1.20 m, 1.18 m
+# to the robot's right of the goal (y = −0.02 m): the path's apex, half-way through, is out of the
+# right arm's reach while its end is not. With static weights the hand keeps its weight
+# $1/\beta = 0.1$ all along and its PD term keeps pulling toward the apex: the grader's line for
+# the static run gives its peak task error and says whether and when the robot fell. With
+# variable weights the y variance is high
+# mid-sweep and the y weight falls to the floor $(1 - 0.99)/\beta$ (the cell below prints each
+# weight's smallest value and when), so the hand lags the unreachable apex instead of dragging the
+# body; as the variance returns to zero at the goal the weight recovers and the hand gets there.
+#
+# The CoP margin in the figure is that of the one CoP the QP commands for both feet together
+# (docs/conventions.md, [metrics](../../docs/conventions.md#reached)); it says nothing of one sole
+# alone, and this notebook does not show each sole's CoP: a foot can tilt while that margin stays
+# positive.
+
+# %% tags=["solution"]
+import tempfile
+from pathlib import Path
+
+from vmwbc.runs.runner import hand_tasks
+from vmwbc.runs.scenario import load_scenario
+
+with tempfile.TemporaryDirectory() as folder:
+    (Path(folder) / "short_sweep.toml").write_text(answer)
+    design = load_scenario(str(Path(folder) / "short_sweep.toml"))
+(hand,) = hand_tasks(design, robot, robot.standing_configuration(load_posture()), "variable")
+times = np.arange(0.0, 4.0, 0.01)
+w = np.array([hand.weights(t) for t in times])
+for k, name in enumerate("xyz"):
+    print(f"variable weights, {name}: smallest {w[:, k].min():.4f} at t = "
+          f"{times[w[:, k].argmin()]:.2f} s")
