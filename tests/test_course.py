@@ -211,4 +211,5 @@ def test_the_beta_analysis_takes_every_answer_its_grader_accepts(shape):
         exec(source, namespace)
     namespace["plt"].close("all")
     assert namespace["trade_off_feedback"].passed
-    assert any("β =   10.0" in line and "the hand gets 0.091" in line for line in out), out
+    # β, then the hand's weight and share at a waypoint, then at the variance's peak
+    assert ["10.0", "0.100", "0.091", "0.00100", "0.0010"] in [line.split() for line in out], out

@@ -120,7 +120,8 @@ kd = 12.6
 answer = None
 
 # %%
-grade_scenario(answer)
+scenario_feedback = grade_scenario(answer)
+scenario_feedback
 
 # %% [markdown]
 # **After each try**, the grader's verdict is followed by one line per run, static then variable,
@@ -152,19 +153,31 @@ grade_scenario(answer)
 # alone, and this notebook does not show each sole's CoP: a foot can tilt while that margin stays
 # positive.
 
-# %% tags=["solution"]
+# %% [markdown] tags=["exercise"]
+# **Once your design passes**, ask why it works: where in the run does the static one go wrong,
+# and what do the variable weights do there? The cell below prints, for your design's variable
+# run, each weight's smallest value and when it comes; compare with the grader's lines above.
+
+# %%
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
+from vmwbc import load_posture, load_robot
 from vmwbc.runs.runner import hand_tasks
 from vmwbc.runs.scenario import load_scenario
 
-with tempfile.TemporaryDirectory() as folder:
-    (Path(folder) / "short_sweep.toml").write_text(answer)
-    design = load_scenario(str(Path(folder) / "short_sweep.toml"))
-(hand,) = hand_tasks(design, robot, robot.standing_configuration(load_posture()), "variable")
-times = np.arange(0.0, 4.0, 0.01)
-w = np.array([hand.weights(t) for t in times])
-for k, name in enumerate("xyz"):
-    print(f"variable weights, {name}: smallest {w[:, k].min():.4f} at t = "
-          f"{times[w[:, k].argmin()]:.2f} s")
+if scenario_feedback.passed:
+    with tempfile.TemporaryDirectory() as folder:
+        (Path(folder) / "design.toml").write_text(answer)
+        design = load_scenario(str(Path(folder) / "design.toml"))
+    icub = load_robot()
+    for hand in hand_tasks(design, icub, icub.standing_configuration(load_posture()), "variable"):
+        times = np.arange(0.0, design.duration, 0.01)
+        w = np.array([hand.weights(t) for t in times])
+        for k, name in enumerate("xyz"):
+            print(f"{hand.name}, variable weights, {name}: smallest {w[:, k].min():.4f} at "
+                  f"t = {times[w[:, k].argmin()]:.2f} s")
+else:
+    print("Make your design pass the grader above to see its weights here.")
