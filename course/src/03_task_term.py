@@ -162,7 +162,8 @@ if term_feedback.passed:
              "− drift": -hand.drift_world[:3]}
     for name, part in parts.items():
         print(f"  {name:12s} {np.round(part, 4) + 0.0}")
-    print("largest part of b:", max(parts, key=lambda name: np.linalg.norm(parts[name])))
+    print("b is the PD alone (feedforward and drift zero):",
+          np.allclose(parts["feedforward"], 0.0) and np.allclose(parts["− drift"], 0.0))
     scaled = np.minimum(reach.variance(0.5) / left.weighting.normalizer, 0.99)
     print("scaled variance V̄ at t = 0.5 s (x, y, z):", np.round(scaled, 4) + 0.0)
 else:
@@ -172,7 +173,7 @@ else:
 # **Reading the split.** The robot stands still ($\dot q = 0$, the `np.zeros(robot.nv)` above), so
 # the drift $\dot J_p \dot q$ is zero and $\dot\epsilon$ is the reference's velocity itself. At
 # $t = 0.5$ s, the middle of the first 1-s segment, a minimum-jerk segment's acceleration passes
-# through zero: the feedforward printed is zero. Whatever the printed "largest part" is, the
-# target here is the PD alone. The weights are $w = (1 - \bar V)/\beta$ with $\beta = 1$: the DoF
+# through zero: the feedforward printed is zero, and the last line checks that $b$ is then the PD
+# alone. The weights are $w = (1 - \bar V)/\beta$ with $\beta = 1$: the DoF
 # whose $\bar V$ sits at the clamp 0.99 gets the floor 0.01, and z, whose offsets are all 0, never
 # varies ($\bar V = 0$, $w = 1$).
