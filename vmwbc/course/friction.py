@@ -185,9 +185,9 @@ def _check_rows(friction_rows: Any) -> str:
                 raise Failed(f"{failed}{_integer_cast(result)}") from None
             raise
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
-            "pulling, too light (even just below f_min) and sliding ones, for "
-            f"{len(CASES)} pairs of μ and f_min; no face of your pyramid lies outside the cone, and "
-            "in no direction is it narrower than the inscribed pyramid")
+            f"pulling, too light (even just below f_min) and sliding ones, for {len(CASES)} pairs "
+            "of μ and f_min; no face of your pyramid lies outside the cone, and in no direction "
+            "is it narrower than the inscribed pyramid")
 
 
 def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
