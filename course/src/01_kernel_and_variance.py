@@ -77,7 +77,8 @@ def kernel(m, centers, sigma2, length):
 answer = None  # when your function is ready: answer = kernel
 
 # %%
-grade_kernel(answer)
+kernel_feedback = grade_kernel(answer)
+kernel_feedback
 
 
 # %% [markdown]
@@ -171,18 +172,18 @@ else:
 # %% [markdown]
 # **Why zero at the waypoints.** At a waypoint the input is a centre, $m^* = c_j$, so $K_*$ is
 # row $j$ of $K$ and $K_* K^{-1} K_*^T = K_{jj} = \sigma_k^2 = K_{**}$: eq. 8 subtracts the whole
-# prior. The cell below checks both steps with your kernel at waypoint 2 (unit height).
+# prior. The cell below checks both steps with your kernel of 1a at waypoint 2 (unit height).
 
 # %%
-if variance_feedback.passed:
+if kernel_feedback.passed:
     centers = np.arange(1.0, 5.0)
     length = len(centers) / 10.0
     gram = kernel(centers, centers, 1.0, length)
     k_star = kernel(np.array([2.0]), centers, 1.0, length)
     print("K_* at m* = c_2 is row 2 of K:", np.allclose(k_star[0], gram[1]))
-    print("K_* K⁻¹ K_*ᵀ =", (k_star @ np.linalg.solve(gram, k_star.T)).item(), "= K** = 1")
+    print(f"K_* K⁻¹ K_*ᵀ = {(k_star @ np.linalg.solve(gram, k_star.T)).item():.6f} = K** = 1")
 else:
-    print("Solve 1b above to see why.")
+    print("Solve 1a above to see why.")
 
 # %% [markdown]
 # **To think about.** $l_k = N_\lambda / \alpha_l$ grows with the number of waypoints, while the

@@ -53,12 +53,12 @@ print(f"2√40 = {2 * np.sqrt(40.0):.2f}")
 # **The keys.** A hand's trajectory starts where the hand is, at time 0: `times` lists the
 # waypoints' times, 0 first, and `waypoints` the positions after the start, the last one the goal.
 # A **segment** is the stretch between two consecutive waypoints. Each hand task has its β of
-# eq. 6 and its gains `kp`, `kd` of eq. 3: the paper gives no gains, the package's come from
-# [the conventions](../../docs/conventions.md#authors-numbers); 12.6 is close to $2\sqrt{40}$
-# (printed below), the damping that stops a unit mass on a spring $K_p = 40$ fastest without
-# overshoot. Optional per hand: `alpha_l`,
-# the α_l of eq. 13 (10 by default); `profile`, how the path goes through middle waypoints,
-# `"stop"` (it pauses at each, the default) or `"through"`; `via`, see the hints.
+# eq. 6 and its gains `kp`, `kd` of eq. 3. The paper gives no gains; where the package's come
+# from is in [the conventions](../../docs/conventions.md#authors-numbers). 12.6 is close to
+# $2\sqrt{40}$ (printed above), the critical damping for $K_p = 40$: the error returns to zero
+# without overshoot. Optional per hand: `alpha_l`, the α_l of eq. 13 (10 by default); `profile`,
+# how the path goes through middle waypoints, `"stop"` (it pauses at each, the default) or
+# `"through"`; `via`, see the hints.
 #
 # The other keys: `deactivate_at_goal` sets a hand's weight to 0 once it is within the goal
 # margin; `shared_normalizer` makes eq. 5 divide every hand by one largest variance, over all the
