@@ -107,16 +107,16 @@ def grade_kernel(answer: Any) -> Feedback:
 def variance_cases() -> list[tuple[str, np.ndarray, np.ndarray]]:
     """(name, path, waypoint_samples) on which the variance is checked.
 
-    The Fig. 1 trajectory (4 waypoints, equal segments), and a 2-D one through 3 waypoints
-    with segments of 1 s and 3 s, so that the map from samples to waypoint indices is not
-    uniform.
+    A trajectory like Fig. 1's (4 made-up waypoints, equal segments), and a 2-D one through 3
+    waypoints with segments of 1 s and 3 s, so that the map from samples to waypoint indices is
+    not uniform.
     """
     fig1 = WaypointTrajectory(
         np.array([[0.0, 0.0, 0.0], [0.1, 0.25, 0.1], [0.3, 0.15, 0.25], [0.45, 0.35, 0.05]]),
         np.array([0.0, 2.0, 4.0, 6.0]), sample_period=0.05)
     uneven = WaypointTrajectory(np.array([[0.0, 0.0], [0.2, 0.1], [0.3, -0.2]]),
                                 np.array([0.0, 1.0, 4.0]), sample_period=0.05)
-    return [("the Fig. 1 trajectory", fig1.path, fig1.waypoint_samples),
+    return [("the Fig. 1-like trajectory", fig1.path, fig1.waypoint_samples),
             ("a 2-D trajectory with uneven segments", uneven.path, uneven.waypoint_samples)]
 
 

@@ -46,11 +46,11 @@ def weight_cases() -> list[WeightCase]:
     fig1_variance = waypoint_variance(fig1, fig1_samples)
     uneven_variance = waypoint_variance(uneven, uneven_samples)
     return [
-        WeightCase("the Fig. 1 variance, β = 1, clamp 0.99", fig1_variance, 1.0, 0.99),
-        WeightCase("the Fig. 1 variance, β = 10, clamp 0.99", fig1_variance, 10.0, 0.99),
+        WeightCase("the Fig. 1-like variance, β = 1, clamp 0.99", fig1_variance, 1.0, 0.99),
+        WeightCase("the Fig. 1-like variance, β = 10, clamp 0.99", fig1_variance, 10.0, 0.99),
         WeightCase("a 2-D variance with uneven segments, β = 0.5, clamp 0.8", uneven_variance,
                    0.5, 0.8),
-        WeightCase("the Fig. 1 variance, β = 2, clamp 0.5", fig1_variance, 2.0, 0.5),
+        WeightCase("the Fig. 1-like variance, β = 2, clamp 0.5", fig1_variance, 2.0, 0.5),
         WeightCase("a variance that is zero everywhere, β = 2, clamp 0.99", np.zeros((5, 3)),
                    2.0, 0.99),
     ]
