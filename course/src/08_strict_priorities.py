@@ -97,6 +97,10 @@ plt.show()
 # only along $N_1$. Hint for cvxpy: $A_1 x - b_1 = r_1^*$ is the same as $A_1 x = A_1 x_1$, and
 # that form stays consistent when $A_1$ is rank-deficient and $x_1$ is a solver's answer, exact
 # only to the solver's tolerance.
+#
+# The library has a reference, `vmwbc.course.priorities.reference_cascade`: the grader refuses
+# that function itself, but a function of yours that only calls it would pass and would teach
+# you nothing, so write the two solves out.
 
 # %% tags=["solution"]
 def cascade(A1, b1, A2, b2, w2, C, d):

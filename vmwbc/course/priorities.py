@@ -287,4 +287,5 @@ def _check(cascade: Any) -> str:
 
 def grade_cascade(answer: Any) -> Feedback:
     """Exercise 8a: ``answer(A1, b1, A2, b2, w2, C, d)`` returns the cascade's x."""
-    return grade(EXERCISE, answer, "a function cascade(A1, b1, A2, b2, w2, C, d)", _check)
+    return grade(EXERCISE, answer, "a function cascade(A1, b1, A2, b2, w2, C, d)", _check,
+                 library=(reference_cascade,))
