@@ -164,8 +164,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vmwbc import load_posture, load_robot
-from vmwbc.runs.runner import hand_tasks
+from vmwbc import hand_tasks, load_posture, load_robot
 from vmwbc.runs.scenario import load_scenario
 
 if scenario_feedback.passed:
