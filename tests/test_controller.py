@@ -11,9 +11,9 @@ from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.method.weights import VarianceWeights
 from vmwbc.model.robot import load_posture, load_robot
 from vmwbc.runs.control_loop import run_controller
+from vmwbc.runs.demos import run_demo
 from vmwbc.runs.stack import balance_tasks
 from vmwbc.sim.world import World
-from vmwbc.studies.demos import run_demo
 from vmwbc.wbc import dense_qp
 from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP, check_control_rate
 from vmwbc.wbc.tasks import HandPositionTask, PostureTask, WaistHeightTask

@@ -319,7 +319,7 @@ def bench(args: argparse.Namespace) -> None:
 def demo(args: argparse.Namespace) -> None:
     """Run a controller demo and print (and optionally save) its measurements."""
     from vmwbc.files import save_json
-    from vmwbc.studies.demos import run_demo
+    from vmwbc.runs.demos import run_demo
 
     target = writable_file(args.json, "--json") if args.json else None
     if args.duration is not None:
