@@ -417,6 +417,19 @@ assert V_demo[ws].max() < 0.01 * peaks.max()             # "nearly zero": below 
 # Both are zero or nearly at the waypoints (printed above) and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same $0.05^2$ m² for every DoF and segment; the peaks printed above estimate it from 8 demonstrations, and scatter on both sides of it — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
 
 # %% [markdown]
+# A scenario file can take this route too: a hand's table may name a file of time-aligned demonstrations (`demonstrations = "FILE.csv"`, [Conventions](../docs/conventions.md#demonstrations)), and that hand's weights then come from their variance instead of the GP's; the hand still follows its waypoints. One shipped scenario does so; the cell lists, for each of its hands, the demonstrations its file holds.
+
+# %%
+from vmwbc import known_scenarios, load_scenario
+
+for name in known_scenarios():
+    for hand in load_scenario(name).hands:
+        if hand.demonstrations is not None:
+            n_demos, n_rows, _ = hand.demonstrations.paths.shape
+            print(f"{name}: {hand.name}, {n_demos} demonstrations of {n_rows} instants each, "
+                  f"{hand.demonstrations.times[0]:g} to {hand.demonstrations.times[-1]:g} s")
+
+# %% [markdown]
 # ## Explore: Fig. 1 under sliders
 #
 # Move the sliders: the number of waypoints $N_\lambda$ along one curve (2 s apart), $\alpha_l$ of eq. 13, $\beta$ and the clamp of eqs. 5–6. Each move rebuilds the trajectory, its variance and its weights and redraws Fig. 1 (nothing simulated: the time is matplotlib drawing the picture, printed under the cell). Watch the variance between waypoints collapse as $N_\lambda$ grows at $\alpha_l = 10$, and come back when $\alpha_l$ grows with it: $l_k = N_\lambda/\alpha_l$. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
