@@ -84,13 +84,20 @@ def test_the_variants_are_the_product_of_the_axes(tmp_path):
     assert len({v.key for v in study.variants}) == len(study.variants)
 
 
-def test_the_claim_maps_are_9_by_9_grids_over_4_cm():
+def test_the_claim_maps_are_9_by_9_grids_over_4_cm_each_with_a_strict_layer_on_its_cells():
     maps = [name for name in known_studies() if name.startswith("map_")]
-    assert len(maps) == 5
+    layers = [name for name in maps if name.endswith("_strict")]
+    assert len(layers) == 5 and {name.removesuffix("_strict") for name in layers} == set(
+        maps) - set(layers)
     for name in maps:
-        offsets = [v.values["goal_offset"] for v in load_study(name).variants]
+        study = load_study(name)
+        offsets = [v.values["goal_offset"] for v in study.variants]
         assert len(offsets) == 81
         assert max(max(abs(c) for c in offset) for offset in offsets) == pytest.approx(0.04)
+        assert study.weightings == (("strict",) if name in layers else ("static", "variable"))
+        if name in layers:
+            soft = load_study(name.removesuffix("_strict"))
+            assert [v.values for v in study.variants] == [v.values for v in soft.variants]
 
 
 @pytest.mark.parametrize(("change", "expected"), [

@@ -198,9 +198,12 @@ def print_and_save(args: argparse.Namespace, compute: Callable[[], Any],
 
 
 def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
-                  target: Path | None = None, figure: Path | None = None) -> int:
+                  target: Path | None = None, figure: Path | None = None,
+                  compare_with: Path | None = None) -> int:
     """Run a study into ``out`` (resuming), print its summary, write its collated JSON and
-    summary there, and also to ``target`` and its claim map to ``figure`` if asked.
+    summary there, and also to ``target`` and its claim map to ``figure`` if asked; with
+    ``compare_with`` (a stored claim map of the same grid), its strict runs against that map's
+    variable ones: the strict layer's tables, and the figure is the layer's.
 
     Returns the exit code: 0, :data:`EXIT_STUDY_INTERRUPTED` when a worker process died, or
     :data:`EXIT_CLUSTER_UNREACHABLE` when the Dask scheduler did not answer.
@@ -223,6 +226,12 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
     if figure is not None and not axes:
         raise VmwbcInputError(f"--figure: got {str(figure)!r} for a study that is not a claim "
                               "map, expected a study whose goals move on a grid of two axes")
+    soft = None if compare_with is None else counterpart(study, compare_with)
+    if figure is not None and soft is None and not {"static", "variable"} <= set(
+            study.weightings):
+        raise VmwbcInputError(f"--figure: got {str(figure)!r} for a study without static and "
+                              "variable runs (no claims), expected --compare-with a claim map "
+                              "to draw the strict layer")
     writable_directory(out)
     try:
         run = run_study(study, out, jobs=args.jobs, cluster=args.cluster)
@@ -232,6 +241,11 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
                 else EXIT_CLUSTER_UNREACHABLE)
     collated = collate(study, run.results)
     text = summary(collated)
+    if soft is not None:
+        from vmwbc.studies.strict_layer import compare, layer_summary
+
+        cells = compare(run.results, soft, str(compare_with))
+        text += "\n" + layer_summary(cells)
     print(text)
     executor = f"Dask cluster {args.cluster}" if args.cluster else f"{args.jobs} local processes"
     print(f"{study.name}: {len(study.variants)} variants, {run.ran} run now and {run.reused} "
@@ -244,20 +258,41 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
         print(f"Written: {target}")
     if figure is not None:
         from vmwbc.files import write_atomically
-        from vmwbc.views.claim_maps import claim_map_figure
 
-        drawn = claim_map_figure(study.title, run.results, axes)
+        if soft is None:
+            from vmwbc.views.claim_maps import claim_map_figure
+
+            drawn = claim_map_figure(study.title, run.results, axes)
+        else:
+            from vmwbc.studies.strict_layer import layer_figure
+
+            drawn = layer_figure(study.title, cells, axes)
         write_atomically(figure, lambda path: drawn.savefig(path, dpi=90))
         print(f"Written: {figure}")
     return 0
 
 
+def counterpart(study: Any, path: Path) -> list[dict[str, Any]]:
+    """``--compare-with``: the stored results a study's strict runs are compared with, checked
+    to hold a variable run on each of its variants, before any run."""
+    from vmwbc.studies.strict_layer import read_counterpart
+
+    if "strict" not in study.weightings:
+        raise VmwbcInputError(f"--compare-with: got {str(path)!r} for a study without strict "
+                              "runs, expected a study whose weightings include strict")
+    try:
+        return read_counterpart(path, [variant.values for variant in study.variants])
+    except VmwbcInputError as error:
+        raise VmwbcInputError(f"--compare-with: {error}") from None
+
+
 def study(args: argparse.Namespace) -> int:
     """Run a study file's variants, each with the study's weightings, and print where the claims
-    hold."""
+    hold (and, with ``--compare-with``, its strict runs against a claim map's variable ones)."""
     target = writable_file(Path(args.json), "--json") if args.json else None
     figure = writable_file(Path(args.figure), "--figure") if args.figure else None
-    return run_one_study(args.file, Path(args.out), args, target, figure)
+    compare_with = Path(args.compare_with) if args.compare_with else None
+    return run_one_study(args.file, Path(args.out), args, target, figure, compare_with)
 
 
 #: The short commands for the shipped studies of ``data/studies/`` they run.
@@ -393,7 +428,12 @@ def build_parser() -> argparse.ArgumentParser:
     command.add_argument("--out", required=True,
                          help="output folder: one JSON per finished variant (a study resumes)")
     command.add_argument("--json", help="also write the collated results to this JSON file")
-    command.add_argument("--figure", help="also draw a goal grid's claim map into this PNG")
+    command.add_argument("--figure", help="also draw a goal grid's claim map into this PNG "
+                         "(with --compare-with, its strict layer)")
+    command.add_argument("--compare-with", metavar="JSON",
+                         help="a stored claim map of the same goal grid (data/claim_maps/"
+                              "map_NAME.json): compare the study's strict runs with its "
+                              "variable ones, cell by cell")
     add_executor_arguments(command)
     command.set_defaults(handler=study)
     for name, (what, names) in SHORT_STUDIES.items():

@@ -40,6 +40,20 @@ def balanced(run: Metrics) -> bool:
     return not run["balance"]["lost"] and not run["balance"]["cop_outside_support"]
 
 
+def outcome(run: Metrics) -> str:
+    """How a run went, in a few words: fell; or balanced (or the CoP left the support), and
+    reached or which hands missed."""
+    if run["balance"]["lost"]:
+        return "fell"
+    balance = "CoP left support" if run["balance"]["cop_outside_support"] else "balanced"
+    missed = [hand.split("_")[0] for hand, task in run["tasks"].items()
+              if not task["goal_reached"]]
+    if not missed:
+        return f"{balance}, reached"
+    return f"{balance}, missed " + (" and ".join(missed) if len(missed) < len(run["tasks"])
+                                    else "all" if len(missed) > 1 else missed[0])
+
+
 def joints_at_limit(run: Metrics) -> list[str]:
     """The watched joints within :data:`AT_LIMIT_DEG` of a limit at the end of the run."""
     return [name for name, joint in run["joints"].items()

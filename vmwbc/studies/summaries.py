@@ -47,13 +47,22 @@ def goal_grid_axes(results: Sequence[Result]) -> list[int]:
     return axes if len(axes) == 2 and len(results) == cells * len(scenarios) else []
 
 
+def in_zone(result: Result, zone: float) -> bool:
+    """The variant's goals are moved by at most ``zone`` (m) on each axis."""
+    return bool(np.abs(result["variant"]["goal_offset"]).max() <= zone + 1e-9)
+
+
+def share(count: int, total: int) -> str:
+    """``count`` of ``total`` cells, and as a percentage."""
+    return f"{count}/{total} ({100 * count / total:.0f} %)"
+
+
 def zone_shares(results: Sequence[Result], zones: Sequence[float] = ZONES_M
                 ) -> dict[str, dict[float, tuple[int, int]]]:
     """For each claim: ``{zone: (cells where it holds, cells)}`` over goals moved ≤ zone."""
     shares: dict[str, dict[float, tuple[int, int]]] = {}
     for zone in zones:
-        cells = [r for r in results
-                 if np.abs(r["variant"]["goal_offset"]).max() <= zone + 1e-9]
+        cells = [r for r in results if in_zone(r, zone)]
         for claim in cells[0]["claims"] if cells else []:
             held = sum(c["holds"] for r in cells for c in r["claims"] if c["claim"] == claim[
                 "claim"])
@@ -68,8 +77,7 @@ def zone_table(scenario: str, shares: dict[str, dict[float, tuple[int, int]]]) -
         f"Holds within ±{zone * 100:g} cm" for zone in zones) + " |",
         "|---|---|" + "---|" * len(zones)]
     for claim, by_zone in shares.items():
-        cells = " | ".join(f"{held}/{total} ({100 * held / total:.0f} %)"
-                           for held, total in (by_zone[zone] for zone in zones))
+        cells = " | ".join(share(*by_zone[zone]) for zone in zones)
         lines.append(f"| {scenario} | {claim} | {cells} |")
     return "\n".join(lines) + "\n"
 
@@ -151,8 +159,9 @@ def summary(collated: dict[str, Any]) -> str:
     """The tables that fit the study: claim counts; shares by zone for a goal grid of several
     cells; the largest pushes for a push axis; every run for a small study."""
     results = collated["variants"]
-    parts = [counts_table(claim_counts(results))]
-    if goal_grid_axes(results):
+    claimed = any(result["claims"] for result in results)  # none without static and variable
+    parts = [counts_table(claim_counts(results))] if claimed else []
+    if claimed and goal_grid_axes(results):
         by_scenario: dict[str, list[Result]] = {}
         for result in results:
             by_scenario.setdefault(result["variant"]["scenario"], []).append(result)

@@ -3,7 +3,9 @@
 Each cell of a map is one variant of a goal-grid study (its goals moved by the cell's offset);
 it is green where the claim holds, and where it does not, its colour says which weighting's run
 made it fail and how (``static: reached`` for a claim that static weights miss a goal,
-``variable: fell``, ``variable: missed right``…).
+``variable: fell``, ``variable: missed right``…). A category map draws the same grid with
+one label per cell from a fixed colour table (a claim map's strict layer,
+:mod:`vmwbc.studies.strict_layer`).
 """
 
 from __future__ import annotations
@@ -16,24 +18,13 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch, Rectangle
 
-from vmwbc.runs.claims import joints_at_limit
+from vmwbc.runs.claims import joints_at_limit, outcome
 
 HOLDS = "holds"
 AXIS_NAMES = "xyz"
-
-
-def outcome(run: dict[str, Any]) -> str:
-    """How a run went, in a few words: fell; or balanced (or the CoP left the support), and
-    reached or which hands missed."""
-    if run["balance"]["lost"]:
-        return "fell"
-    balance = "CoP left support" if run["balance"]["cop_outside_support"] else "balanced"
-    missed = [hand.split("_")[0] for hand, task in run["tasks"].items()
-              if not task["goal_reached"]]
-    if not missed:
-        return f"{balance}, reached"
-    return f"{balance}, missed " + (" and ".join(missed) if len(missed) < len(run["tasks"])
-                                    else "all" if len(missed) > 1 else missed[0])
+#: The colours of a claim map's labels, green (:data:`HOLDS`) first.
+COLOURS = ("#4daf4a", "#e41a1c", "#377eb8", "#984ea3", "#ff7f00", "#a65628", "#f781bf",
+           "#999999", "#ffff33")
 
 
 def failure(claim: str, runs: dict[str, dict[str, Any]]) -> str:
@@ -61,32 +52,56 @@ def cell_labels(results: Sequence[dict[str, Any]]) -> dict[str, list[str]]:
 def claim_map_figure(title: str, results: Sequence[dict[str, Any]],
                      axes: Sequence[int]) -> Figure:
     """One heat map per claim over the goal offsets along ``axes`` (two of 0 x, 1 y, 2 z)."""
-    offsets = np.array([result["variant"]["goal_offset"] for result in results]) * 100.0
-    columns, rows = (np.unique(offsets[:, axis]) for axis in axes)
     labels = cell_labels(results)
     kinds = [HOLDS, *sorted({label for claim in labels.values() for label in claim} - {HOLDS})]
-    colours = ["#4daf4a", "#e41a1c", "#377eb8", "#984ea3", "#ff7f00", "#a65628", "#f781bf",
-               "#999999", "#ffff33"]
-    colour_map = ListedColormap(colours[:len(kinds)])
+    colour_map = ListedColormap(COLOURS[:len(kinds)])
     figure = Figure(figsize=(4.2 * len(labels), 5.4), layout="constrained")
     for ax, (claim, claim_labels) in zip(figure.subplots(1, len(labels), squeeze=False)[0],
                                          labels.items(), strict=True):
-        grid = np.full((len(rows), len(columns)), np.nan)
-        for offset, label in zip(offsets, claim_labels, strict=True):
-            grid[np.searchsorted(rows, offset[axes[1]]),
-                 np.searchsorted(columns, offset[axes[0]])] = kinds.index(label)
-        step = (columns[1] - columns[0]) / 2 if len(columns) > 1 else 0.5
-        ax.imshow(grid, origin="lower", cmap=colour_map, vmin=-0.5, vmax=len(kinds) - 0.5,
-                  extent=(columns[0] - step, columns[-1] + step, rows[0] - step, rows[-1] + step))
-        ax.add_patch(_square(2.0, step))
+        _heat_map(ax, results, [kinds.index(label) for label in claim_labels], axes, colour_map)
         held = claim_labels.count(HOLDS)
-        ax.set(xlabel=f"goal moved in {AXIS_NAMES[axes[0]]} (cm)",
-               ylabel=f"goal moved in {AXIS_NAMES[axes[1]]} (cm)")
         ax.set_title(f"{_wrapped(claim)}\nholds in {held}/{len(claim_labels)}", fontsize=8)
+    _legend_and_title(figure, title, kinds, colour_map)
+    return figure
+
+
+def category_map_figure(title: str, cells: Sequence[dict[str, Any]], axes: Sequence[int],
+                        colours: dict[str, str], caption: str) -> Figure:
+    """One heat map over the goal offsets along ``axes``, each cell (a ``variant`` and its
+    ``category``) coloured by ``colours``: a fixed table of every category, in the legend's
+    order, so that two maps' colours mean the same."""
+    kinds = list(colours)
+    colour_map = ListedColormap(list(colours.values()))
+    figure = Figure(figsize=(5.6, 5.6), layout="constrained")
+    ax = figure.subplots()
+    _heat_map(ax, cells, [kinds.index(cell["category"]) for cell in cells], axes, colour_map)
+    ax.set_title(_wrapped(caption), fontsize=8)
+    _legend_and_title(figure, title, kinds, colour_map)
+    return figure
+
+
+def _heat_map(ax: Any, results: Sequence[dict[str, Any]], kinds: Sequence[int],
+              axes: Sequence[int], colour_map: ListedColormap) -> None:
+    """Each variant's cell at its goal offset (cm) along ``axes``, coloured ``kinds``' entry."""
+    offsets = np.array([result["variant"]["goal_offset"] for result in results]) * 100.0
+    columns, rows = (np.unique(offsets[:, axis]) for axis in axes)
+    grid = np.full((len(rows), len(columns)), np.nan)
+    for offset, kind in zip(offsets, kinds, strict=True):
+        grid[np.searchsorted(rows, offset[axes[1]]),
+             np.searchsorted(columns, offset[axes[0]])] = kind
+    step = (columns[1] - columns[0]) / 2 if len(columns) > 1 else 0.5
+    ax.imshow(grid, origin="lower", cmap=colour_map, vmin=-0.5, vmax=colour_map.N - 0.5,
+              extent=(columns[0] - step, columns[-1] + step, rows[0] - step, rows[-1] + step))
+    ax.add_patch(_square(2.0, step))
+    ax.set(xlabel=f"goal moved in {AXIS_NAMES[axes[0]]} (cm)",
+           ylabel=f"goal moved in {AXIS_NAMES[axes[1]]} (cm)")
+
+
+def _legend_and_title(figure: Figure, title: str, kinds: Sequence[str],
+                      colour_map: ListedColormap) -> None:
     figure.legend(handles=[Patch(color=colour_map(i), label=kind) for i, kind in enumerate(kinds)],
                   loc="outside lower center", ncols=min(len(kinds), 4), fontsize=8)
     figure.suptitle(f"{title} (dashed: ±2 cm)", fontsize=10)
-    return figure
 
 
 def _square(half: float, step: float) -> Rectangle:
