@@ -11,16 +11,20 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
+from matplotlib.colors import to_hex
 from stored_studies import rerun, stored
 
 from vmwbc.cli import main
 from vmwbc.errors import VmwbcInputError
 from vmwbc.studies.strict_layer import (
     CATEGORIES,
+    CATEGORY_COLOURS,
     category_shares,
     compare,
     failures,
+    layer_figure,
     layer_summary,
 )
 from vmwbc.studies.study import load_study
@@ -125,15 +129,26 @@ points = [[0.0, 0.0, 0.0]]
 def test_a_strict_study_compared_with_a_claim_map_prints_and_draws_its_layer(tmp_path, capsys):
     study = tmp_path / "small.toml"
     study.write_text(SMALL_STRICT)
-    figure = tmp_path / "layer.png"
     assert main(["study", str(study), "--out", str(tmp_path / "out"), "--compare-with",
-                 str(ROOT / "data" / "claim_maps" / "map_balance_perturbation_xy.json"),
-                 "--figure", str(figure)]) == 0
+                 str(ROOT / "data" / "claim_maps" / "map_balance_perturbation_xy.json")]) == 0
     printed = capsys.readouterr().out
     # 0.2 s is too short for the hand to reach: strict misses, the stored variable run does not.
     assert "| balance_perturbation | only variable | 1/1 (100 %) | 1/1 (100 %) |" in printed
     assert "| strict | balanced, missed right | 1 | 1 |" in printed
-    assert figure.stat().st_size > 0
+
+
+def test_the_layer_s_figure_colours_each_cell_by_its_category_from_the_fixed_table():
+    cells = tiny_cells()[1:]  # no cell where both meet the goal: its colour stays the same
+    (ax,) = layer_figure("tiny", cells, [0, 1]).axes
+    (image,) = ax.get_images()
+    shown = image.get_array()
+    columns, rows = np.unique([0.0, 1.0, 3.0]), np.unique([0.0, 2.0])  # cm, the cells' x and y
+    for cell in cells:
+        x, y, _ = np.array(cell["variant"]["goal_offset"]) * 100.0
+        kind = int(shown[np.searchsorted(rows, y), np.searchsorted(columns, x)])
+        assert CATEGORIES[kind] == cell["category"]
+        assert to_hex(image.cmap(kind)) == CATEGORY_COLOURS[cell["category"]]
+    assert [text.get_text() for text in ax.figure.legends[0].get_texts()] == list(CATEGORIES)
 
 
 @pytest.mark.parametrize(("study", "compare_with", "expected"), [
