@@ -73,11 +73,16 @@ def test_each_category_is_reached_and_each_failure_told_with_its_distance():
                       "neither": {0.02: (0, 3), 0.04: (1, 4)}}
     rows = {(row["weights"], row["outcome"]): (row["cells"], row["closest_m"])
             for row in failures(cells)}
-    assert rows == {("strict", "balanced, missed right"): ({0.02: 1, 0.04: 1}, (0.04, 0.04)),
-                    ("strict", "CoP left support, reached"): ({0.02: 0, 0.04: 1}, None),
-                    ("variable", "fell"): ({0.02: 1, 0.04: 1}, None),
-                    ("variable", "balanced, missed all"): ({0.02: 0, 0.04: 1}, (0.04, 0.04))}
-    assert "| s | only strict | 1/3 (33 %) | 1/4 (25 %) |" in layer_summary(cells)
+    assert rows == {
+        ("strict", "balanced, missed right"): ({0.02: 1, 0.04: 1}, {"right_hand": (0.04, 0.04)}),
+        ("strict", "CoP left support, reached"): ({0.02: 0, 0.04: 1}, {}),
+        ("variable", "fell"): ({0.02: 1, 0.04: 1}, {}),
+        ("variable", "balanced, missed all"): ({0.02: 0, 0.04: 1}, {
+            "left_hand": (0.04, 0.04), "right_hand": (0.04, 0.04)})}
+    tables = layer_summary(cells)
+    assert "| s | only strict | 1/3 (33 %) | 1/4 (25 %) |" in tables
+    assert "| variable | balanced, missed all | 0 | 1 | left 4.0, right 4.0 |" in tables
+    assert "| strict | CoP left support, reached | 0 | 1 | — |" in tables
 
 
 def test_a_cell_without_its_variable_counterpart_is_refused():

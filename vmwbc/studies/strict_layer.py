@@ -116,8 +116,8 @@ def category_shares(cells: Sequence[Cell], zones: Sequence[float] = ZONES_M
 
 def failures(cells: Sequence[Cell], zones: Sequence[float] = ZONES_M) -> list[dict[str, Any]]:
     """Why each weighting missed the goal: one row per weighting and :func:`outcome`, with its
-    cells per zone and the missing hands' closest approach to their goals (m, least and most;
-    None when every hand reached)."""
+    cells per zone and each missing hand's closest approach to its goal (m, least and most over
+    the cells; none when every hand reached)."""
     groups: dict[tuple[str, str], list[Cell]] = {}
     for cell in cells:
         for weights in COMPARED:
@@ -127,12 +127,16 @@ def failures(cells: Sequence[Cell], zones: Sequence[float] = ZONES_M) -> list[di
     rows = []
     for (weights, how), failed in sorted(groups.items(), key=lambda item: (
             COMPARED.index(item[0][0]), -len(item[1]), item[0][1])):
-        closest = [task["min_goal_distance_m"] for cell in failed
-                   for task in cell["runs"][weights]["tasks"].values() if not task["goal_reached"]]
+        closest: dict[str, list[float]] = {}
+        for cell in failed:
+            for hand, task in cell["runs"][weights]["tasks"].items():
+                if not task["goal_reached"]:
+                    closest.setdefault(hand, []).append(task["min_goal_distance_m"])
         rows.append({"weights": weights, "outcome": how,
                      "cells": {zone: sum(in_zone(cell, zone) for cell in failed)
                                for zone in zones},
-                     "closest_m": (min(closest), max(closest)) if closest else None})
+                     "closest_m": {hand: (min(distances), max(distances))
+                                   for hand, distances in sorted(closest.items())}})
     return rows
 
 
@@ -152,13 +156,19 @@ def failure_table(rows: Sequence[dict[str, Any]]) -> str:
     zones = sorted({zone for row in rows for zone in row["cells"]})
     lines = ["| Weights | How the run went | " + " | ".join(
         f"Cells within ±{zone * 100:g} cm" for zone in zones)
-        + " | Missing hands' closest approach, cm |", "|---|---|" + "---|" * (len(zones) + 1)]
+        + " | Missing hand's closest approach to its goal, cm |",
+        "|---|---|" + "---|" * (len(zones) + 1)]
     for row in rows:
-        closest = row["closest_m"]
-        shown = "—" if closest is None else f"{closest[0] * 100:.1f} to {closest[1] * 100:.1f}"
+        shown = ", ".join(f"{hand.split('_')[0]} {_range_cm(*closest)}"
+                          for hand, closest in row["closest_m"].items()) or "—"
         lines.append(f"| {row['weights']} | {row['outcome']} | "
                      + " | ".join(str(row["cells"][zone]) for zone in zones) + f" | {shown} |")
     return "\n".join(lines) + "\n"
+
+
+def _range_cm(least: float, most: float) -> str:
+    low, high = f"{least * 100:.1f}", f"{most * 100:.1f}"
+    return low if low == high else f"{low} to {high}"
 
 
 def layer_summary(cells: Sequence[Cell]) -> str:
