@@ -72,11 +72,11 @@ def category_map_figure(title: str, cells: Sequence[dict[str, Any]], axes: Seque
     order, so that two maps' colours mean the same."""
     kinds = list(colours)
     colour_map = ListedColormap(list(colours.values()))
-    figure = Figure(figsize=(5.6, 5.6), layout="constrained")
+    figure = Figure(figsize=(6.0, 6.2), layout="constrained")
     ax = figure.subplots()
     _heat_map(ax, cells, [kinds.index(cell["category"]) for cell in cells], axes, colour_map)
-    ax.set_title(_wrapped(caption), fontsize=8)
-    _legend_and_title(figure, title, kinds, colour_map)
+    ax.set_title(_wrapped(caption, 70), fontsize=8)
+    _legend_and_title(figure, _wrapped(title, 70), kinds, colour_map)
     return figure
 
 
