@@ -112,10 +112,13 @@ def test_the_readme_gives_the_five_layers_totals():
     assert f"of their {len(cells)} cells: {counts}" in (ROOT / "README.md").read_text()
 
 
-def test_a_strict_map_cell_re_run_gives_the_stored_result(tmp_path):
-    name = "map_balance_perturbation_xy_strict"
+@pytest.mark.parametrize(("name", "offset"), [
+    ("map_constrained_configuration_xy_strict", [0.0, 0.0, 0.0]),  # only variable meets it
+    ("map_balance_perturbation_xy_strict", [0.04, 0.04, 0.0]),  # a corner of the map
+])
+def test_a_strict_map_cell_re_run_gives_the_stored_result(tmp_path, name, offset):
     (index,) = [r["index"] for r in stored(name)["variants"]
-                if r["variant"]["goal_offset"] == [0.04, 0.04, 0.0]]
+                if r["variant"]["goal_offset"] == offset]
     rerun(name, [index], tmp_path)
 
 
