@@ -1,7 +1,8 @@
 """A claim map's strict layer: each cell's strict run against the variable run on the same goals.
 
 The paper makes no claim about strict priorities (balance ≻ hands and posture, solved level by
-level, :mod:`vmwbc.wbc.hierarchy`), so a strict run is judged by what every run of a scenario
+level, :mod:`vmwbc.wbc.hierarchy`; the hands keep their static weights W = I/β within their
+level), so a strict run is judged by what every run of a scenario
 is asked for: *the scenario's goal met*, every hand reaches its goal
 (:func:`~vmwbc.runs.claims.reached`) with balance kept (:func:`~vmwbc.runs.claims.balanced`).
 Each cell of a goal grid falls in one of :data:`CATEGORIES`, by which of the strict and the
@@ -30,6 +31,7 @@ from vmwbc.views.claim_maps import category_map_figure
 #: every map's layer (fixed, so that a colour means the same in every figure).
 CATEGORY_COLOURS = {"both meet it": "#4daf4a", "only strict": "#377eb8",
                     "only variable": "#ff7f00", "neither": "#e41a1c"}
+#: The categories alone, in that order (the tables' and the legend's).
 CATEGORIES = tuple(CATEGORY_COLOURS)
 #: The two runs a cell compares.
 COMPARED = ("strict", "variable")
