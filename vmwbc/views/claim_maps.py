@@ -76,7 +76,7 @@ def category_map_figure(title: str, cells: Sequence[dict[str, Any]], axes: Seque
     ax = figure.subplots()
     _heat_map(ax, cells, [kinds.index(cell["category"]) for cell in cells], axes, colour_map)
     ax.set_title(_wrapped(caption, 70), fontsize=8)
-    _legend_and_title(figure, _wrapped(title, 70), kinds, colour_map)
+    _legend_and_title(figure, title, kinds, colour_map, width=60)
     return figure
 
 
@@ -98,10 +98,12 @@ def _heat_map(ax: Any, results: Sequence[dict[str, Any]], kinds: Sequence[int],
 
 
 def _legend_and_title(figure: Figure, title: str, kinds: Sequence[str],
-                      colour_map: ListedColormap) -> None:
+                      colour_map: ListedColormap, width: int | None = None) -> None:
+    """The legend of ``kinds`` below, the title above (wrapped at ``width`` characters)."""
     figure.legend(handles=[Patch(color=colour_map(i), label=kind) for i, kind in enumerate(kinds)],
                   loc="outside lower center", ncols=min(len(kinds), 4), fontsize=8)
-    figure.suptitle(f"{title} (dashed: ±2 cm)", fontsize=10)
+    title = f"{title} (dashed: ±2 cm)"
+    figure.suptitle(_wrapped(title, width) if width else title, fontsize=10)
 
 
 def _square(half: float, step: float) -> Rectangle:
