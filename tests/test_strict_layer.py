@@ -83,6 +83,7 @@ def test_each_category_is_reached_and_each_failure_told_with_its_distance():
     assert "| s | only strict | 1/3 (33 %) | 1/4 (25 %) |" in tables
     assert "| variable | balanced, missed all | 0 | 1 | left 4.0, right 4.0 |" in tables
     assert "| strict | CoP left support, reached | 0 | 1 | — |" in tables
+    assert layer_summary(cells[:1]).endswith("\nBoth weightings meet the goal in every cell.\n")
 
 
 def test_a_cell_without_its_variable_counterpart_is_refused():

@@ -153,9 +153,8 @@ def category_table(scenario: str, shares: dict[str, dict[float, tuple[int, int]]
     return "\n".join(lines) + "\n"
 
 
-def failure_table(rows: Sequence[dict[str, Any]]) -> str:
+def failure_table(rows: Sequence[dict[str, Any]], zones: Sequence[float] = ZONES_M) -> str:
     """:func:`failures` as Markdown."""
-    zones = sorted({zone for row in rows for zone in row["cells"]})
     lines = ["| Weights | How the run went | " + " | ".join(
         f"Cells within ±{zone * 100:g} cm" for zone in zones)
         + " | Missing hand's closest approach to its goal, cm |",
@@ -176,8 +175,9 @@ def _range_cm(least: float, most: float) -> str:
 def layer_summary(cells: Sequence[Cell]) -> str:
     """The two tables of a strict layer: the categories by zone, and why runs missed the goal."""
     scenario = cells[0]["variant"]["scenario"] if cells else ""
-    return category_table(scenario, category_shares(cells)) + "\n" + failure_table(
-        failures(cells))
+    rows = failures(cells)
+    return category_table(scenario, category_shares(cells)) + "\n" + (
+        failure_table(rows) if rows else "Both weightings meet the goal in every cell.\n")
 
 
 def layer_figure(title: str, cells: Sequence[Cell], axes: Sequence[int]) -> Figure:
