@@ -110,7 +110,8 @@ def test_the_readme_gives_the_five_layers_totals():
                                                        stored(name)["variants"])]
     counts = ", ".join(f"{name} {sum(c['category'] == name for c in cells)}"
                        for name in CATEGORIES)
-    assert f"of their {len(cells)} cells: {counts}" in (ROOT / "README.md").read_text()
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert f"of their {len(cells)} cells: {counts}." in readme
 
 
 @pytest.mark.parametrize(("name", "offset"), [
