@@ -17,11 +17,14 @@ import tempfile
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn, TextIO
+from typing import TYPE_CHECKING, Any, NoReturn, TextIO
 
 from vmwbc.errors import VmwbcInputError, check_duration
 from vmwbc.files import OutputError, destination, in_place, is_stdout
 from vmwbc.runs.scenario import known_scenarios
+
+if TYPE_CHECKING:
+    from vmwbc.studies.study import Study
 
 EXIT_BAD_INPUT = 2
 EXIT_OUTPUT_FAILED = 3
@@ -272,7 +275,7 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
     return 0
 
 
-def counterpart(study: Any, path: Path) -> list[dict[str, Any]]:
+def counterpart(study: Study, path: Path) -> list[dict[str, Any]]:
     """``--compare-with``: the stored results a study's strict runs are compared with, checked
     to hold a variable run on each of its variants, before any run."""
     from vmwbc.studies.strict_layer import read_counterpart
