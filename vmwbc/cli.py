@@ -224,16 +224,15 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
     Returns the exit code: 0, :data:`EXIT_STUDY_INTERRUPTED` when a worker process died, or
     :data:`EXIT_CLUSTER_UNREACHABLE` when the Dask scheduler did not answer.
     """
-    from vmwbc.files import save_json, save_text
     from vmwbc.studies.engine import (
         ClusterUnreachableError,
         StudyInterruptedError,
         check_cluster,
-        collate,
         run_study,
     )
+    from vmwbc.studies.report import save_report, study_report
     from vmwbc.studies.study import load_study
-    from vmwbc.studies.summaries import goal_grid_axes, summary
+    from vmwbc.studies.summaries import goal_grid_axes
 
     study = load_study(name_or_path)
     if args.cluster:
@@ -255,36 +254,15 @@ def run_one_study(name_or_path: str, out: Path, args: argparse.Namespace,
         print(f"vmwbc: error: {error}", file=sys.stderr)
         return (EXIT_STUDY_INTERRUPTED if isinstance(error, StudyInterruptedError)
                 else EXIT_CLUSTER_UNREACHABLE)
-    collated = collate(study, run.results)
-    text = summary(collated)
-    if soft is not None:
-        from vmwbc.studies.strict_layer import compare, layer_summary
-
-        cells = compare(run.results, soft, str(compare_with))
-        text += "\n" + layer_summary(cells)
-    print(text)
+    report = study_report(study, run.results, axes, soft, str(compare_with),
+                          draw=figure is not None)
+    print(report.text)
     executor = f"Dask cluster {args.cluster}" if args.cluster else f"{args.jobs} local processes"
     print(f"{study.name}: {len(study.variants)} variants, {run.ran} run now and {run.reused} "
           f"found in {out}, in {run.wall_time_s:.0f} s on {executor}"
           + (f" ({run.runs_per_minute:.1f} runs per minute)" if run.ran else ""))
-    save_json(out / "study.json", collated)
-    save_text(out / "summary.md", text)
-    if target is not None:
-        save_json(target, collated)
-        print(f"Written: {target}")
-    if figure is not None:
-        from vmwbc.files import write_atomically
-
-        if soft is None:
-            from vmwbc.views.claim_maps import claim_map_figure
-
-            drawn = claim_map_figure(study.title, run.results, axes)
-        else:
-            from vmwbc.studies.strict_layer import layer_figure
-
-            drawn = layer_figure(study.title, cells, axes)
-        write_atomically(figure, lambda path: drawn.savefig(path, dpi=90))
-        print(f"Written: {figure}")
+    for path in save_report(report, out, target, figure):
+        print(f"Written: {path}")
     return 0
 
 
