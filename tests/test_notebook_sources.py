@@ -45,7 +45,8 @@ def test_a_stored_prediction_gives_nothing_of_the_outcome_away():
                  and cell.source.startswith("prediction = None")]
         assert all(not cell.outputs for cell in asked), notebook.name
     assert {stem for stem, _ in graded} >= {"04_constrained_configuration",
-                                            "05_workspace_violation", "06_balance_perturbation"}
+                                            "05_workspace_violation", "06_balance_perturbation",
+                                            "08_strict_or_soft"}
     for where, text in graded.items():
         assert "make your prediction, then run the cells below" in text, where
         for outcome in ("the runs say", "Why", "you predicted"):

@@ -10,6 +10,7 @@ import pytest
 from qp_checks import assert_satisfies_the_constraints
 
 from vmwbc.cli import EXIT_BAD_INPUT, main
+from vmwbc.runs.level_errors import weighted_residual
 from vmwbc.runs.runner import run_scenario, task_names
 from vmwbc.runs.scenario import ScenarioError, known_scenarios, load_scenario, scenario_path
 from vmwbc.studies.reproduce import REPRODUCED
@@ -26,13 +27,6 @@ STRICT_TOLERANCE = 1e-5
 LEXICOGRAPHIC_TOLERANCE = 1e-6
 #: Every this many control steps (10 Hz at 200 Hz) a state is checked: the soft QP solved beside.
 EVERY = 20
-
-
-def weighted_residuals(costs, indices, solution):
-    """The weighted residuals √w (A x − b) of the cost terms ``indices`` at ``solution``."""
-    blocks = {"qdd": solution.qdd, "wrench": solution.wrench, "tau": solution.tau}
-    return [np.sqrt(costs[k].weights) * (costs[k].matrix @ blocks[costs[k].block]
-                                         - costs[k].target) for k in indices]
 
 
 class CheckStates:
@@ -56,7 +50,7 @@ class CheckStates:
         first = self.strict.plan.levels[0]
         self.checked.append({
             "strict": step.solution.levels[0].error,
-            "soft": level_error(weighted_residuals(costs, first.costs, soft)),
+            "soft": level_error([weighted_residual(costs[k], soft) for k in first.costs]),
             "soft_success": soft.success})
 
     def event(self, event):

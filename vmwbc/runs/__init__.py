@@ -3,7 +3,8 @@
 A scenario file (:mod:`~vmwbc.runs.scenario`) → a run with static or variable weights
 (:mod:`~vmwbc.runs.runner`, stepping :mod:`~vmwbc.runs.control_loop`) → its metrics at every step
 (:mod:`~vmwbc.runs.monitor`) → the claims of §IV checked on a static and a variable run
-(:mod:`~vmwbc.runs.claims`).
+(:mod:`~vmwbc.runs.claims`); strict and weighted runs compared level by level
+(:mod:`~vmwbc.runs.level_errors`).
 """
 
 from vmwbc.exports import lazy_exports

@@ -1,0 +1,341 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 08 — Strict or soft: a hierarchy of levels against eq. 4's weights
+#
+# *Lober, Padois, Sigaud (2015), abstract and §I (strict and soft hierarchies), §II-A (eq. 4 and its footnote 1), the scenarios of §III.*
+#
+# §I names the two ways a whole-body controller can rank its tasks:
+#
+# > Typically, priorities are used to ensure that safety-critical tasks, such as balancing, remain unperturbed by incompatibilities with uncritical tasks like reaching. These priorities may be strict [4] or soft [3] hierarchies.
+#
+# The paper's method is a soft one: eq. 4 weighs every task's error, and the variance sets the hands' weights (lessons 01–06). Its abstract says what it holds against the strict kind:
+#
+# > Prioritization techniques can prevent tasks from perturbing one another but often to the detriment of the lower precedence tasks.
+#
+# The paper runs no strict hierarchy. vmwbc has one beside the two weightings, `run_scenario(scenario, "strict")` (`vmwbc run NAME --weights strict` on the command line), and this lesson runs the three scenarios of §III with all three, to see on this robot what each kind of priority keeps and what it gives up.
+#
+# In this notebook you will:
+#
+# 1. see what a strict hierarchy is, and print the package's default levels;
+# 2. run the three scenarios with static weights, variable weights and strict priorities, and
+#    read hands, balance and each level's error in one table;
+# 3. check the two sentences above against that table;
+# 4. draw the workspace violation's three runs and watch them side by side;
+# 5. predict, then measure, what a hierarchy with one hand strictly above the other does.
+
+# %%
+# %matplotlib inline
+from dataclasses import replace
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vmwbc import load_scenario, run_scenario, scenario_figure, show_recordings
+from vmwbc.course import grade_prediction
+from vmwbc.runs.claims import balanced, reached
+from vmwbc.runs.level_errors import LevelErrors
+from vmwbc.runs.runner import ALL_WEIGHTINGS, task_names
+from vmwbc.views.recording import Recorder, file_recording
+from vmwbc.views.verdicts import Reasons, Verdicts
+from vmwbc.wbc.hierarchy import DEFAULT_LEVELS, SOFTENABLE, Hierarchy
+from vmwbc.wbc.tasks.posture import PostureTask
+
+np.set_printoptions(precision=3, suppress=True)
+OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
+OUT.mkdir(parents=True, exist_ok=True)
+verdicts = Verdicts()   # each sentence's verdict, said under its cell from the runs
+reasons = Reasons()     # each explanation, shown only if the runs bear it out
+
+# %% [markdown]
+# ## 1. What a strict hierarchy is
+#
+# **Soft.** Eq. 4 minimises one sum, $\frac{1}{2}\sum_i w_i T_i + w_0 T_0$, under the hard constraints (the equations of motion, the contacts, the limits: lesson [03a](03a_floating_base_and_contacts.ipynb)). A weight is a price: the QP accepts more error on one task if that buys a larger weighted decrease on another. However large the balance task's weight, a hand can still buy a little of its error down with some of balance's.
+#
+# **Strict.** The tasks are put in **levels**, highest first, and solved one level after the other. Level 1 minimises its own tasks' weighted error under the hard constraints. Level 2 minimises its own under the same constraints *and* with level 1's weighted residual kept at the optimum level 1 reached, as one more constraint; level 3 keeps both; and so on. No level can buy anything from a level above: no weight would be large enough to price that trade. Inside a level the tasks are weighted as in eq. 4, so a hierarchy of one level holding every task *is* eq. 4.
+#
+# The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade, as in the paper's ref. [4], which also handles inequalities level by level), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
+#
+# The package's default levels, printed from `vmwbc/wbc/hierarchy.py` (level 0 is always the hard constraints):
+
+# %%
+print("level 0: the hard constraints (equations of motion, contacts, friction, torque and joint"
+      " limits, the sole CoP limits where a scenario has them)")
+for k, (name, kinds) in enumerate(DEFAULT_LEVELS, start=1):
+    print(f"level {k}, {name!r}: the tasks of type " + ", ".join(kind.__name__ for kind in kinds))
+print("constraints a level may hold instead of level 0:", ", ".join(SOFTENABLE))
+print(f"the posture task's weight: {PostureTask.weight:g}")
+
+# %% [markdown]
+# Two of these choices are the package's, not the paper's (which runs no hierarchy):
+#
+# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that, and every strict run of the three scenarios fell ([Conventions](../docs/conventions.md#strict-priorities) gives the measurements). Section 5 meets this again.
+# - **The hands keep their static weights**, $W = I/\beta$, inside their level: a strict run is eq. 4's static run with balance lifted strictly above the rest.
+#
+# ## 2. Three scenarios, three kinds of priority
+#
+# Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three).
+#
+# The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs take about a minute.
+
+# %%
+SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
+RECORDED = "workspace_violation"
+scenarios = {name: load_scenario(name) for name in SCENARIOS}
+runs, levels = {}, {}   # by (scenario, weights)
+for name, scenario in scenarios.items():
+    for weights in ALL_WEIGHTINGS:
+        observers = [LevelErrors()]
+        if name == RECORDED:
+            observers.append(Recorder(file_recording(OUT / f"{name}_{weights}.rrd",
+                                                     recording_name=f"{name}_{weights}")))
+        runs[name, weights] = run_scenario(scenario, weights, observers=observers)
+        levels[name, weights] = observers[0]
+strict = runs[RECORDED, "strict"].metrics["hierarchy"]["levels"]
+print(f"{RECORDED}'s tasks, {task_names(scenarios[RECORDED])}, in the strict run's levels:")
+for name, level in strict.items():
+    print(f"  {name!r}: {level['tasks']}")
+
+# %% [markdown]
+# The table: how each run ended, each hand's closest approach to its goal (**reached**: within the 3.0 cm goal margin at some instant, then the time), whether balance was kept (`claims.balanced`: no fall, a foot tilted more than 5° or the waist dropped more than 5 cm, and the CoP the QP commands never left the polygon of support), and each level's error, mean (largest) over the measured steps. A run that fell stopped there, so its means are over a shorter run.
+
+# %%
+def hands_column(metrics):
+    # each hand: closest approach, cm, and when it was reached
+    return "; ".join(f"{hand.split('_')[0]} {task['min_goal_distance_m'] * 100:.1f}"
+                     + (f" @{task['reached_at_s']:.2f} s" if task["goal_reached"] else "")
+                     for hand, task in metrics["tasks"].items())
+
+
+LEVEL_NAMES = [name for name, _ in DEFAULT_LEVELS]
+print(f"{'scenario':26s} {'weights':9s} {'status':10s} {'closest to goal, cm':30s} balanced  "
+      + "  ".join(f"{name + ' error':>24s}" for name in LEVEL_NAMES))
+for (name, weights), run in runs.items():
+    summary = levels[name, weights].summary()
+    print(f"{name:26s} {weights:9s} {run.metrics['status']:10s} {hands_column(run.metrics):30s}"
+          f" {balanced(run.metrics)!s:9s} " + "  ".join(
+              f"{summary[level]['mean_error']:11.2e} ({summary[level]['max_error']:9.2e})"
+              for level in LEVEL_NAMES))
+for name in SCENARIOS:   # the observer measures what the strict run reports, to DAQP's tolerance
+    reported = runs[name, "strict"].metrics["hierarchy"]["levels"]
+    assert abs(levels[name, "strict"].summary()["balance"]["max_error"]
+               - reported["balance"]["max_error"]) <= 1e-5 + 1e-3 * reported["balance"]["max_error"]
+
+# %% [markdown]
+# ## 3. The two sentences, checked
+#
+# **S1**, §I: "Typically, priorities are used to ensure that safety-critical tasks, such as balancing, remain unperturbed by incompatibilities with uncritical tasks like reaching."
+#
+# Read on the strict runs: in every scenario the strict run keeps its balance, and its balance level's mean error is below the static run's (the same balance weights, the hands' static weights, only the strictness differs). Where the static run fell, both means are taken over the static run's time only.
+
+# %%
+balance_error = {}   # by scenario: (static, strict) mean balance error over the common time
+for name in SCENARIOS:
+    common = min(runs[name, w].metrics["sim_time_s"] for w in ("static", "strict"))
+    balance_error[name] = tuple(levels[name, w].summary(until=common)["balance"]["mean_error"]
+                                for w in ("static", "strict"))
+    print(f"{name}: over the first {common:.2f} s, mean balance error static"
+          f" {balance_error[name][0]:.2e}, strict {balance_error[name][1]:.2e}"
+          f" ({balance_error[name][0] / balance_error[name][1]:.0f}× smaller strictly);"
+          f" strict run balanced: {balanced(runs[name, 'strict'].metrics)}")
+holds = all(balanced(runs[name, "strict"].metrics) and strict_e < static_e
+            for name, (static_e, strict_e) in balance_error.items())
+verdicts.say("S1", holds, instead="a strict run loses its balance, or its balance level's error "
+             "is not below the static run's.")
+
+# %% [markdown]
+# In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
+
+# %%
+name = "balance_perturbation"
+fall = runs[name, "static"].metrics["sim_time_s"]
+peaks = {w: float(levels[name, w].until(fall)[:, 0].max()) for w in ("static", "strict")}
+print(f"{name}: static run {runs[name, 'static'].metrics['status']} at {fall:.2f} s; largest"
+      f" balance error until then: static {peaks['static']:.2e}, strict {peaks['strict']:.2e}")
+reasons.say("stands", f"Under static weights the hand's sweep buys its error down with some of "
+            f"balance's: the balance level's error rises to {peaks['static']:.2e} before the fall "
+            f"at {fall:.2f} s. Strictly, the hand's level must keep the balance level at its own "
+            f"optimum, and over the same time that error stays below {peaks['strict']:.2e}. That "
+            "this difference, and not something else of the two runs, is what keeps the strict "
+            "robot up is not separated here.",
+            holds=runs[name, "static"].metrics["status"] == "fell"
+            and balanced(runs[name, "strict"].metrics) and peaks["static"] > 10 * peaks["strict"])
+
+# %% [markdown]
+# **S2**, abstract: "Prioritization techniques can prevent tasks from perturbing one another but often to the detriment of the lower precedence tasks."
+#
+# The first half is S1. The second is read against the paper's own method: a scenario shows the detriment if the strict run reaches fewer goals than the variable run; "often" is read as in at least two of the three scenarios.
+
+# %%
+goals = {}   # by scenario: goals reached, (variable, strict)
+for name in SCENARIOS:
+    goals[name] = tuple(sum(reached(runs[name, w].metrics, hand)
+                            for hand in runs[name, w].metrics["tasks"])
+                        for w in ("variable", "strict"))
+    print(f"{name}: goals reached, variable {goals[name][0]}, strict {goals[name][1]}, of"
+          f" {len(runs[name, 'strict'].metrics['tasks'])}")
+fewer = [name for name, (soft, hard) in goals.items() if hard < soft]
+verdicts.say("S2", len(fewer) >= 2, instead="the strict runs reach as many goals as the variable "
+             "ones in more than one scenario.")
+
+# %% [markdown]
+# Where the strict runs miss: how close their hands come, against the balance level's error.
+
+# %%
+for name in fewer:
+    metrics = runs[name, "strict"].metrics
+    summary = levels[name, "strict"].summary()
+    worst = max(task["min_goal_distance_m"] for task in metrics["tasks"].values())
+    reasons.say(f"detriment, {name.replace('_', ' ')}",
+                f"Strictly, the hands come within {hands_column(metrics)} cm of their goals at "
+                f"the closest, {worst * 100:.1f} cm for the farther, more than the "
+                f"{scenarios[name].goal_margin * 100:.1f} cm goal margin, while the balance "
+                f"level above is met to a mean error of {summary['balance']['mean_error']:.2e}. "
+                "Which of the balance level's demands holds the hands back is not separated "
+                "here.", holds=worst > scenarios[name].goal_margin)
+
+# %% [markdown]
+# **The workspace violation, strictly and statically.** Its two hands sit in one level with the same static weight, so inside that level they trade their errors as in eq. 4's static run. Compare the closest approaches:
+
+# %%
+name = RECORDED
+for weights in ("static", "variable", "strict"):
+    print(f"{name}, {weights}: {hands_column(runs[name, weights].metrics)}")
+weights_alike = len({spec.beta for spec in scenarios[name].hands}) == 1
+both_miss = all(not reached(runs[name, w].metrics, hand)
+                for w in ("static", "strict") for hand in runs[name, w].metrics["tasks"])
+reasons.say("one level", "In the workspace violation the strict hierarchy does what the static "
+            f"weights do: both hands have β = {scenarios[name].hands[0].beta:g}, so within "
+            "their shared level neither is favoured, and neither reaches under either "
+            "(printed). Under variable weights, which change each hand's weight over the run "
+            "(lesson 05 reads which hand they favour when), both reach.",
+            holds=weights_alike and both_miss and goals[name][0] == 2)
+
+# %% [markdown]
+# ## 4. The workspace violation's three runs
+#
+# The figure of lesson 05 (Fig. 4(c) of the paper), now with a third column: the hand tasks' weights per direction x, y, z (eq. 6), their errors, their distances to goal against the goal margin (a circle where a hand is deactivated). Left hand solid, right hand dashed.
+
+# %%
+fig = scenario_figure(scenarios[RECORDED].title,
+                      {w: runs[RECORDED, w].samples for w in ALL_WEIGHTINGS},
+                      scenarios[RECORDED].goal_margin)
+plt.show()
+
+# %% [markdown]
+# The three recordings side by side, static, variable and strict, each in a live Rerun viewer (a viewer of recorded runs: the robot in 3D above, the time series below, pick one in the tabs; drag the time cursor to replay). A strict recording also plots each level's error. Under the viewers, a picture of the same recordings that stays when the notebook is saved.
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+show_recordings({w: OUT / f"{RECORDED}_{w}.rrd" for w in ALL_WEIGHTINGS})
+
+# %% [markdown]
+# ## 5. One hand strictly above the other
+#
+# A strict hierarchy needs its order decided before the run. Here is one the paper's workspace violation suggests: the left hand strictly above the right, below balance. The posture shares the upper hand's level (section 1 says why it must share a hand's level). Built from the scenario with the hierarchy API:
+
+# %%
+violation = scenarios[RECORDED]
+left_first = Hierarchy.of([("balance", ["cop", "waist_height"]),
+                           ("left hand", ["left_hand", "posture"]),
+                           ("right hand", ["right_hand"])])
+ordered = replace(violation, hierarchy=tuple((level.name, level.tasks)
+                                             for level in left_first.levels))
+for k, level in enumerate(left_first.levels, start=1):
+    print(f"level {k}, {level.name!r}: {list(level.tasks)}")
+
+# %% [markdown]
+# **Predict, then run.** With the left hand strictly above the right in the workspace violation, what happens? Choose one: the left hand reaches its goal and the right does not (`"left"`), both reach (`"both"`), neither reaches (`"neither"`), the right reaches and the left does not (`"right"`). Write your answer before running the next cells.
+
+# %%
+prediction = None   # "left", "both", "neither" or "right"
+
+# %% [markdown]
+# The run (it takes a few seconds). The cell prints only how the run ended.
+
+# %%
+ordered_run = run_scenario(ordered, "strict")
+print(f"left hand above the right: {ordered_run.metrics['status']} after"
+      f" {ordered_run.metrics['sim_time_s']:.2f} s")
+
+# %%
+outcome = {(True, True): "both", (True, False): "left", (False, True): "right",
+           (False, False): "neither"}[reached(ordered_run.metrics, "left_hand"),
+                                      reached(ordered_run.metrics, "right_hand")]
+grade_prediction(
+    prediction,
+    {"left": "the left hand reaches, the right does not", "both": "both hands reach",
+     "neither": "neither hand reaches", "right": "the right hand reaches, the left does not"},
+    outcome=outcome,
+    why=f"the hands come within {hands_column(ordered_run.metrics)} cm of their goals at the "
+        "closest. The cells below compare that with the other runs.")
+
+# %% [markdown]
+# What the order did, beside the other runs of the workspace violation, and each level's error from the run's own metrics:
+
+# %%
+for weights in ALL_WEIGHTINGS:
+    print(f"{weights:27s}: {hands_column(runs[RECORDED, weights].metrics)}")
+print(f"{'strict, left above right':27s}: {hands_column(ordered_run.metrics)}")
+for name, level in ordered_run.metrics["hierarchy"]["levels"].items():
+    print(f"  level {name!r} {level['tasks']}: mean error {level['mean_error']:.2e},"
+          f" largest {level['max_error']:.0e}")
+left, right = (ordered_run.metrics["tasks"][hand] for hand in ("left_hand", "right_hand"))
+shared = runs[RECORDED, "strict"].metrics["tasks"]
+verdicts.say("the upper hand wins outright", reached(ordered_run.metrics, "left_hand")
+             and not reached(ordered_run.metrics, "right_hand"),
+             instead=(f"the left hand, with nothing of the right hand's task above or beside it, "
+                      f"comes no closer than {left['min_goal_distance_m'] * 100:.1f} cm (with the "
+                      f"hands in one level: {shared['left_hand']['min_goal_distance_m'] * 100:.1f}"
+                      f" cm), the right hand {right['min_goal_distance_m'] * 100:.1f} cm."))
+start = float(ordered_run.hand_series("right_hand", "distance_to_goal")[0])
+print(f"the right hand starts {start * 100:.1f} cm from its goal, comes within"
+      f" {right['min_goal_distance_m'] * 100:.1f} cm and ends {right['final_goal_distance_m'] * 100:.1f} cm"
+      " from it")
+
+# %% [markdown]
+# Strict priority protects the upper hand from the lower one; it does not make the upper hand's goal reachable. What else holds the left hand back (the balance level above it, the posture beside it, the hard constraints) is not separated here.
+#
+# **The posture with the lower hand instead.** The same order with the posture moved to the right hand's level leaves the left hand's level with nothing to bound its least-squares optimum along the joints that barely move the hand (section 1):
+
+# %%
+posture_below = Hierarchy.of([("balance", ["cop", "waist_height"]),
+                              ("left hand", ["left_hand"]),
+                              ("right hand", ["right_hand", "posture"])])
+below_run = run_scenario(replace(violation, hierarchy=tuple(
+    (level.name, level.tasks) for level in posture_below.levels)), "strict")
+print(f"posture with the right hand: {below_run.metrics['status']} after"
+      f" {below_run.metrics['sim_time_s']:.2f} s; {hands_column(below_run.metrics)} cm at the"
+      " closest")
+upper = {label: run.metrics["hierarchy"]["levels"]["left hand"]["max_error"]
+         for label, run in (("posture beside it", ordered_run), ("alone", below_run))}
+print("the left hand's level, largest error: " + ", ".join(
+    f"{label} {error:.0e}" for label, error in upper.items()))
+verdicts.say("the posture must share a hand's level", below_run.metrics["status"] == "fell"
+             and ordered_run.metrics["status"] == "completed",
+             instead="both orders run to the end, or the one with the posture beside the left "
+                     "hand falls.")
+
+# %% [markdown]
+# ## Summary
+#
+# - A strict hierarchy solves its levels one after the other, each keeping the levels above at their optimum; a weighting (eq. 4) trades every task against every other by price. One level holding every task is eq. 4.
+# - The verdicts and explanations above, each computed from the runs of this notebook:
+
+# %%
+print(verdicts.summary())
+print(reasons.summary())
