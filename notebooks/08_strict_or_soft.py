@@ -35,21 +35,27 @@
 #    read hands, balance and each level's error in one table;
 # 3. check the two sentences above against that table;
 # 4. draw the workspace violation's three runs and watch them side by side;
-# 5. predict, then measure, what a hierarchy with one hand strictly above the other does.
+# 5. predict, then measure, what a hierarchy with one hand strictly above the other does;
+# 6. read, from stored runs, where each kind of priority wins over many goals.
 
 # %%
 # %matplotlib inline
+import json
 from dataclasses import replace
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
 
 from vmwbc import load_scenario, run_scenario, scenario_figure, show_recordings
 from vmwbc.course import grade_prediction
+from vmwbc.package_data import data_file
 from vmwbc.runs.claims import balanced, reached
 from vmwbc.runs.level_errors import LevelErrors
 from vmwbc.runs.runner import ALL_WEIGHTINGS, task_names
+from vmwbc.studies.strict_layer import COMPARED, category_shares, compare, layer_figure
+from vmwbc.studies.summaries import ZONES_M, share
 from vmwbc.views.recording import Recorder, file_recording
 from vmwbc.views.verdicts import Reasons, Verdicts
 from vmwbc.wbc.hierarchy import DEFAULT_LEVELS, SOFTENABLE, Hierarchy
@@ -329,6 +335,65 @@ verdicts.say("the posture must share a hand's level", below_run.metrics["status"
              and ordered_run.metrics["status"] == "completed",
              instead="both orders run to the end, or the one with the posture beside the left "
                      "hand falls.")
+
+# %% [markdown]
+# ## 6. Over many goals: the claim maps' strict layer
+#
+# Three runs per scenario could be lucky. Lesson 07 reads the **claim maps**: 9 × 9 grids of goals, each moved by up to ±4 cm in a plane (x–y: forward and sideways), every cell run with static and with variable weights (`data/claim_maps/map_NAME.json`). Their **strict layer** runs the same cells with strict priorities, the default levels (`map_NAME_strict.json`, 81 stored runs per map: far too many to run here). Each cell falls in one of four categories by which of its strict and variable runs met the **scenario's goal**: every hand reaches its goal and balance is kept (`vmwbc.studies.strict_layer`). Balance alone is counted beside: a run may keep its balance and miss a goal.
+
+# %%
+layers = {}   # by claim map: each cell's strict and variable runs, and its category
+for entry in sorted(data_file("claim_maps").iterdir(), key=lambda entry: entry.name):
+    if entry.name.endswith("_strict.json"):
+        name = entry.name.removesuffix("_strict.json")
+        soft = json.loads(data_file("claim_maps", f"{name}.json").read_text())["variants"]
+        layers[name] = compare(json.loads(entry.read_text())["variants"], soft)
+print("strict layers stored:", ", ".join(layers))
+kept_only = {weights: 0 for weights in COMPARED}   # cells whose balance only that run kept
+for name, cells in layers.items():
+    print(f"\n{name}, {len(cells)} cells:")
+    for category, by_zone in category_shares(cells).items():
+        print(f"  {category:14s} " + ", ".join(f"goals moved ≤ {zone * 100:g} cm {share(*by_zone[zone])}"
+                                             for zone in ZONES_M))
+    for weights, other in (COMPARED, COMPARED[::-1]):
+        only = sum(balanced(cell["runs"][weights]) and not balanced(cell["runs"][other])
+                   for cell in cells)
+        kept_only[weights] += only
+        print(f"  balance kept by the {weights} run only: {only}")
+    (centre,) = [cell for cell in cells if not any(cell["variant"]["goal_offset"])]
+    scenario_name = centre["variant"]["scenario"]
+    print(f"  the centre (goals not moved), strict: {hands_column(centre['runs']['strict'])}"
+          f" (section 2: {hands_column(runs[scenario_name, 'strict'].metrics)})")
+
+# %%
+for name, cells in layers.items():
+    axes = {"xy": (0, 1), "xz": (0, 2)}[name.rsplit("_", 1)[1]]
+    display(layer_figure(f"{name}: strict layer", cells, axes))
+
+# %% [markdown]
+# Where each kind of priority wins, over the maps stored (counted from the cells above):
+
+# %%
+met_only = {weights: sum(cell["category"] == f"only {weights}" for cells in layers.values()
+                         for cell in cells) for weights in COMPARED}
+cells_read = sum(len(cells) for cells in layers.values())
+print(f"{cells_read} cells: the scenario's goal met by the strict run only in {met_only['strict']},"
+      f" by the variable run only in {met_only['variable']}; balance kept by the strict run only"
+      f" in {kept_only['strict']}, by the variable run only in {kept_only['variable']}")
+display(Markdown(
+    f"Over these {cells_read} cells, "
+    + ("variable weights meet the scenario's goal in more cells where strict priorities do not "
+       "than the reverse" if met_only["variable"] > met_only["strict"] else
+       "strict priorities meet the scenario's goal in at least as many cells where variable "
+       "weights do not as the reverse")
+    + ", and "
+    + ("strict priorities keep the balance in more cells where variable weights lose it than "
+       "the reverse" if kept_only["strict"] > kept_only["variable"] else
+       "variable weights keep the balance in at least as many cells where strict priorities "
+       "lose it as the reverse")
+    + " (the counts printed)."
+    + (" These are S2's two halves, over many goals." if met_only["variable"] > met_only["strict"]
+       and kept_only["strict"] > kept_only["variable"] else "")))
 
 # %% [markdown]
 # ## Summary
