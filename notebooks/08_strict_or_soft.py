@@ -70,11 +70,11 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # %% [markdown]
 # ## 1. What a strict hierarchy is
 #
-# **Soft.** Eq. 4 minimises one sum, $\frac{1}{2}\sum_i w_i T_i + w_0 T_0$, under the hard constraints (the equations of motion, the contacts, the limits: lesson [03a](03a_floating_base_and_contacts.ipynb)). A weight is a price: the QP accepts more error on one task if that buys a larger weighted decrease on another. However large the balance task's weight, a hand can still buy a little of its error down with some of balance's.
+# **Soft.** Eq. 4 minimises one sum, $\frac{1}{2}\sum_i w_i T_i + w_0 T_0$, under the hard constraints (the equations of motion, the contacts, the limits: lesson [03a](03a_floating_base_and_contacts.ipynb)). A weight is a price: the QP accepts more error on one task if that buys a larger weighted decrease on another. When a hand and balance conflict, however large the balance task's weight, the hand can still buy a little of its error down with some of balance's.
 #
 # **Strict.** The tasks are put in **levels**, highest first, and solved one level after the other. Level 1 minimises its own tasks' weighted error under the hard constraints. Level 2 minimises its own under the same constraints *and* with level 1's weighted residual kept at the optimum level 1 reached, as one more constraint; level 3 keeps both; and so on. No level can buy anything from a level above: no weight would be large enough to price that trade. Inside a level the tasks are weighted as in eq. 4, so a hierarchy of one level holding every task *is* eq. 4.
 #
-# The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade, as in the paper's ref. [4], which also handles inequalities level by level), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
+# The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade; the paper's ref. [4], hierarchical quadratic programming, also works level by level), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
 #
 # The package's default levels, printed from `vmwbc/wbc/hierarchy.py` (level 0 is always the hard constraints):
 
@@ -89,14 +89,14 @@ print(f"the posture task's weight: {PostureTask.weight:g}")
 # %% [markdown]
 # Two of these choices are the package's, not the paper's (which runs no hierarchy):
 #
-# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that, and every strict run of the three scenarios fell ([Conventions](../docs/conventions.md#strict-priorities) gives the measurements). Section 5 meets this again.
+# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements every strict run of the three scenarios then fell ([Conventions](../docs/conventions.md#strict-priorities) gives them). Section 5 runs one such case.
 # - **The hands keep their static weights**, $W = I/\beta$, inside their level: a strict run is eq. 4's static run with balance lifted strictly above the rest.
 #
 # ## 2. Three scenarios, three kinds of priority
 #
 # Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three).
 #
-# The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs take about a minute.
+# The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs are full simulations and take a while.
 
 # %%
 SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
@@ -117,7 +117,9 @@ for name, level in strict.items():
     print(f"  {name!r}: {level['tasks']}")
 
 # %% [markdown]
-# The table: how each run ended, each hand's closest approach to its goal (**reached**: within the 3.0 cm goal margin at some instant, then the time), whether balance was kept (`claims.balanced`: no fall, a foot tilted more than 5° or the waist dropped more than 5 cm, and the CoP the QP commands never left the polygon of support), and each level's error, mean (largest) over the measured steps. A run that fell stopped there, so its means are over a shorter run.
+# The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is **deactivated**: its weight is set to 0 (§III-B), as in lesson 05.
+#
+# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the **CoP** (centre of pressure, the point of the soles through which the ground pushes back) that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run.
 
 # %%
 def hands_column(metrics):
@@ -224,10 +226,9 @@ for weights in ("static", "variable", "strict"):
 weights_alike = len({spec.beta for spec in scenarios[name].hands}) == 1
 both_miss = all(not reached(runs[name, w].metrics, hand)
                 for w in ("static", "strict") for hand in runs[name, w].metrics["tasks"])
-reasons.say("one level", "In the workspace violation the strict hierarchy does what the static "
-            f"weights do: both hands have β = {scenarios[name].hands[0].beta:g}, so within "
-            "their shared level neither is favoured, and neither reaches under either "
-            "(printed). Under variable weights, which change each hand's weight over the run "
+reasons.say("one level", "In the workspace violation the strict hierarchy ends as the static "
+            f"weights do, neither hand reaching: both hands have β = {scenarios[name].hands[0].beta:g}, so within "
+            "their shared level neither is favoured (the closest approaches printed). Under variable weights, which change each hand's weight over the run "
             "(lesson 05 reads which hand they favour when), both reach.",
             holds=weights_alike and both_miss and goals[name][0] == 2)
 
@@ -252,7 +253,7 @@ show_recordings({w: OUT / f"{RECORDED}_{w}.rrd" for w in ALL_WEIGHTINGS})
 # %% [markdown]
 # ## 5. One hand strictly above the other
 #
-# A strict hierarchy needs its order decided before the run. Here is one the paper's workspace violation suggests: the left hand strictly above the right, below balance. The posture shares the upper hand's level (section 1 says why it must share a hand's level). Built from the scenario with the hierarchy API:
+# A strict hierarchy needs its order decided before the run. Here is one for the workspace violation: the left hand strictly above the right, both below balance. The posture shares the upper hand's level (section 1 says why it must share a hand's level). Built from the scenario with the hierarchy API:
 
 # %%
 violation = scenarios[RECORDED]
@@ -308,15 +309,18 @@ verdicts.say("the upper hand wins outright", reached(ordered_run.metrics, "left_
                       f"comes no closer than {left['min_goal_distance_m'] * 100:.1f} cm (with the "
                       f"hands in one level: {shared['left_hand']['min_goal_distance_m'] * 100:.1f}"
                       f" cm), the right hand {right['min_goal_distance_m'] * 100:.1f} cm."))
+if not reached(ordered_run.metrics, "left_hand"):
+    display(Markdown("Strict priority keeps the lower hand from perturbing the upper one; here it "
+                     "does not bring the upper hand to its goal. What else holds the left hand "
+                     "back (the balance level above it, the posture beside it, the hard "
+                     "constraints) is not separated here."))
 start = float(ordered_run.hand_series("right_hand", "distance_to_goal")[0])
 print(f"the right hand starts {start * 100:.1f} cm from its goal, comes within"
       f" {right['min_goal_distance_m'] * 100:.1f} cm and ends {right['final_goal_distance_m'] * 100:.1f} cm"
       " from it")
 
 # %% [markdown]
-# Strict priority protects the upper hand from the lower one; it does not make the upper hand's goal reachable. What else holds the left hand back (the balance level above it, the posture beside it, the hard constraints) is not separated here.
-#
-# **The posture with the lower hand instead.** The same order with the posture moved to the right hand's level leaves the left hand's level with nothing to bound its least-squares optimum along the joints that barely move the hand (section 1):
+# **The posture with the lower hand instead.** The same order, the posture moved to the right hand's level: the left hand's level then holds the left hand alone. In the package's measurements ([Conventions](../docs/conventions.md#strict-priorities)) such a level asks joint accelerations of about 1000 rad/s²; this cell shows only whether the robot stands, and the level's largest error:
 
 # %%
 posture_below = Hierarchy.of([("balance", ["cop", "waist_height"]),
@@ -339,7 +343,7 @@ verdicts.say("the posture must share a hand's level", below_run.metrics["status"
 # %% [markdown]
 # ## 6. Over many goals: the claim maps' strict layer
 #
-# Three runs per scenario could be lucky. Lesson 07 reads the **claim maps**: 9 × 9 grids of goals, each moved by up to ±4 cm in a plane (x–y: forward and sideways), every cell run with static and with variable weights (`data/claim_maps/map_NAME.json`). Their **strict layer** runs the same cells with strict priorities, the default levels (`map_NAME_strict.json`, 81 stored runs per map: far too many to run here). Each cell falls in one of four categories by which of its strict and variable runs met the **scenario's goal**: every hand reaches its goal and balance is kept (`vmwbc.studies.strict_layer`). Balance alone is counted beside: a run may keep its balance and miss a goal.
+# Three runs per scenario could be lucky. Lesson 07 reads the **claim maps**: 9 × 9 grids of goals, each moved by up to ±4 cm in a plane (x–y: forward and sideways), every cell run with static and with variable weights (`data/claim_maps/map_NAME.json`). Their **strict layer** runs the same cells with strict priorities, the default levels (`map_NAME_strict.json`, 81 stored runs per map: far too many to run here). Each cell falls in one of four categories by which of its strict and variable runs met the **scenario's goal**: every hand reaches its goal and balance is kept (`vmwbc.studies.strict_layer`). The maps whose strict layer is stored are printed first. Balance alone is counted beside: a run may keep its balance and miss a goal.
 
 # %%
 layers = {}   # by claim map: each cell's strict and variable runs, and its category
