@@ -397,7 +397,9 @@ display(Markdown(
        "lose it as the reverse")
     + " (the counts printed)."
     + (" These are S2's two halves, over many goals." if met_only["variable"] > met_only["strict"]
-       and kept_only["strict"] > kept_only["variable"] else "")))
+       and kept_only["strict"] > kept_only["variable"] else "")
+    + "".join(f" In {name}, both meet the scenario's goal in every cell." for name, cells
+              in layers.items() if all(cell["category"] == "both meet it" for cell in cells))))
 
 # %% [markdown]
 # ## Summary
