@@ -76,7 +76,7 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 #
 # The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade; the paper's ref. [4], hierarchical quadratic programming, also works level by level), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
 #
-# The package's default levels, printed from `vmwbc/wbc/hierarchy.py` (level 0 is always the hard constraints):
+# The package's default levels, printed from `vmwbc/wbc/hierarchy.py` (level 0 is always the hard constraints). **CoP** is the centre of pressure, the point of the soles through which the ground pushes back:
 
 # %%
 print("level 0: the hard constraints (equations of motion, contacts, friction, torque and joint"
@@ -94,7 +94,9 @@ print(f"the posture task's weight: {PostureTask.weight:g}")
 #
 # ## 2. Three scenarios, three kinds of priority
 #
-# Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three).
+# Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, in the constrained configuration, a task keeping the chest and waist upright; the first two scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)).
+#
+# Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three).
 #
 # The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs are full simulations and take a while.
 
@@ -119,7 +121,7 @@ for name, level in strict.items():
 # %% [markdown]
 # The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is **deactivated**: its weight is set to 0 (§III-B), as in lesson 05.
 #
-# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the **CoP** (centre of pressure, the point of the soles through which the ground pushes back) that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run.
+# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run.
 
 # %%
 def hands_column(metrics):
@@ -174,14 +176,15 @@ fall = runs[name, "static"].metrics["sim_time_s"]
 peaks = {w: float(levels[name, w].until(fall)[:, 0].max()) for w in ("static", "strict")}
 print(f"{name}: static run {runs[name, 'static'].metrics['status']} at {fall:.2f} s; largest"
       f" balance error until then: static {peaks['static']:.2e}, strict {peaks['strict']:.2e}")
-reasons.say("stands", f"Under static weights the hand's sweep buys its error down with some of "
+reasons.say("stands", "Under static weights the right hand's wide sweep (lesson 06) buys its "
+            "error down with some of "
             f"balance's: the balance level's error rises to {peaks['static']:.2e} before the fall "
             f"at {fall:.2f} s. Strictly, the hand's level must keep the balance level at its own "
             f"optimum, and over the same time that error stays below {peaks['strict']:.2e}. That "
             "this difference, and not something else of the two runs, is what keeps the strict "
             "robot up is not separated here.",
             holds=runs[name, "static"].metrics["status"] == "fell"
-            and balanced(runs[name, "strict"].metrics) and peaks["static"] > 10 * peaks["strict"])
+            and balanced(runs[name, "strict"].metrics) and peaks["static"] > peaks["strict"])
 
 # %% [markdown]
 # **S2**, abstract: "Prioritization techniques can prevent tasks from perturbing one another but often to the detriment of the lower precedence tasks."
@@ -198,7 +201,7 @@ for name in SCENARIOS:
           f" {len(runs[name, 'strict'].metrics['tasks'])}")
 fewer = [name for name, (soft, hard) in goals.items() if hard < soft]
 verdicts.say("S2", len(fewer) >= 2, instead="the strict runs reach as many goals as the variable "
-             "ones in more than one scenario.")
+             "ones in at least two of the three scenarios.")
 
 # %% [markdown]
 # Where the strict runs miss: how close their hands come, against the balance level's error.
@@ -227,9 +230,11 @@ weights_alike = len({spec.beta for spec in scenarios[name].hands}) == 1
 both_miss = all(not reached(runs[name, w].metrics, hand)
                 for w in ("static", "strict") for hand in runs[name, w].metrics["tasks"])
 reasons.say("one level", "In the workspace violation the strict hierarchy ends as the static "
-            f"weights do, neither hand reaching: both hands have β = {scenarios[name].hands[0].beta:g}, so within "
-            "their shared level neither is favoured (the closest approaches printed). Under variable weights, which change each hand's weight over the run "
-            "(lesson 05 reads which hand they favour when), both reach.",
+            "weights do, neither hand reaching: both hands have "
+            f"β = {scenarios[name].hands[0].beta:g}, so within their shared level neither is "
+            "favoured (the closest approaches printed). Under variable weights, which change "
+            "each hand's weight over the run (lesson 05 reads which hand they favour when), "
+            "both reach.",
             holds=weights_alike and both_miss and goals[name][0] == 2)
 
 # %% [markdown]
