@@ -50,7 +50,7 @@ class LevelErrors:
         self.errors: list[list[float]] = []
 
     def start(self, setup: RunSetup) -> None:
-        """Place the run's tasks in the levels."""
+        """Place the run's tasks in the levels; forget what an earlier run measured."""
         tasks = {task.name: task for task in setup.controller.tasks}
         self.hierarchy = self.hierarchy or default_hierarchy(list(tasks.values()))
         for level in self.hierarchy.levels:
@@ -59,7 +59,7 @@ class LevelErrors:
                     raise VmwbcInputError(f"level {level.name!r}: got {name!r}, expected one of "
                                           f"the run's tasks ({', '.join(tasks)})")
         self._tasks = [[tasks[name] for name in level.tasks] for level in self.hierarchy.levels]
-        self._steps = 0
+        self._steps, self.times, self.errors = 0, [], []
 
     def step(self, sample: StepSample, step: ControlStep) -> None:
         """Measure every level at this step's solution, if this step is one to measure."""
