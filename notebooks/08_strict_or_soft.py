@@ -96,7 +96,7 @@ print(f"the posture task's weight: {PostureTask.weight:g}")
 #
 # Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, in the constrained configuration, a task keeping the chest and waist upright; the first two scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)).
 #
-# Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three).
+# Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three). The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
 #
 # The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs are full simulations and take a while.
 
@@ -121,7 +121,7 @@ for name, level in strict.items():
 # %% [markdown]
 # The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is **deactivated**: its weight is set to 0 (§III-B), as in lesson 05.
 #
-# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run.
+# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that the observer's largest balance error is the one the run reports itself.
 
 # %%
 def hands_column(metrics):
@@ -132,11 +132,11 @@ def hands_column(metrics):
 
 
 LEVEL_NAMES = [name for name, _ in DEFAULT_LEVELS]
-print(f"{'scenario':26s} {'weights':9s} {'status':10s} {'closest to goal, cm':30s} balanced  "
+print(f"{'scenario':26s} {'weights':9s} {'status':10s} {'closest to goal, cm':36s} balanced  "
       + "  ".join(f"{name + ' error':>24s}" for name in LEVEL_NAMES))
 for (name, weights), run in runs.items():
     summary = levels[name, weights].summary()
-    print(f"{name:26s} {weights:9s} {run.metrics['status']:10s} {hands_column(run.metrics):30s}"
+    print(f"{name:26s} {weights:9s} {run.metrics['status']:10s} {hands_column(run.metrics):36s}"
           f" {balanced(run.metrics)!s:9s} " + "  ".join(
               f"{summary[level]['mean_error']:11.2e} ({summary[level]['max_error']:9.2e})"
               for level in LEVEL_NAMES))
@@ -159,8 +159,7 @@ for name in SCENARIOS:
     balance_error[name] = tuple(levels[name, w].summary(until=common)["balance"]["mean_error"]
                                 for w in ("static", "strict"))
     print(f"{name}: over the first {common:.2f} s, mean balance error static"
-          f" {balance_error[name][0]:.2e}, strict {balance_error[name][1]:.2e}"
-          f" ({balance_error[name][0] / balance_error[name][1]:.0f}× smaller strictly);"
+          f" {balance_error[name][0]:.2e}, strict {balance_error[name][1]:.2e};"
           f" strict run balanced: {balanced(runs[name, 'strict'].metrics)}")
 holds = all(balanced(runs[name, "strict"].metrics) and strict_e < static_e
             for name, (static_e, strict_e) in balance_error.items())
