@@ -121,7 +121,7 @@ for name, level in strict.items():
 # %% [markdown]
 # The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is **deactivated**: its weight is set to 0 (§III-B), as in lesson 05.
 #
-# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that the observer's largest balance error is the one the run reports itself.
+# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that at every step it measured the observer finds the errors the run's levels reported.
 
 # %%
 def hands_column(metrics):
@@ -140,10 +140,12 @@ for (name, weights), run in runs.items():
           f" {balanced(run.metrics)!s:9s} " + "  ".join(
               f"{summary[level]['mean_error']:11.2e} ({summary[level]['max_error']:9.2e})"
               for level in LEVEL_NAMES))
-for name in SCENARIOS:   # the observer measures what the strict run reports, to DAQP's tolerance
-    reported = runs[name, "strict"].metrics["hierarchy"]["levels"]
-    assert abs(levels[name, "strict"].summary()["balance"]["max_error"]
-               - reported["balance"]["max_error"]) <= 1e-5 + 1e-3 * reported["balance"]["max_error"]
+for name in SCENARIOS:   # on a strict run the observer measures what each level reported
+    reported = {sample.t: [level.error for level in sample.levels]
+                for sample in runs[name, "strict"].samples}
+    measured = levels[name, "strict"]
+    np.testing.assert_allclose(measured.errors, [reported[t] for t in measured.times],
+                               rtol=1e-9, atol=1e-12)
 
 # %% [markdown]
 # ## 3. The two sentences, checked

@@ -10,9 +10,11 @@ from vmwbc.runs.scenario import load_scenario
 from vmwbc.wbc.hierarchy import Hierarchy
 
 #: How far the error measured at the final solution may differ from the one a strict level
-#: reports at its own optimum. The levels below keep a level's weighted residual as equality rows,
-#: which DAQP meets to its primal tolerance, 1e-6 (docs/conventions.md: strict priorities).
-KEPT_TOLERANCE = 1e-5
+#: reports at its own optimum. The levels below keep a level's weighted residual as equality rows;
+#: measured on these states the two differ by at most 6e-15 (round-off), against a balance error
+#: of about 5e-6: 1e-12 (and 1e-9 of the larger, hands-level errors) leaves room for round-off
+#: and is far below the errors compared.
+KEPT_TOLERANCE = 1e-12
 SHORT = 0.5  # s: the first control steps of the workspace violation, both hands active
 
 
@@ -29,7 +31,7 @@ def test_at_a_strict_solution_each_level_is_measured_as_its_level_reported_it(st
     reported = {sample.t: [level.error for level in sample.levels] for sample in run.samples}
     assert len(levels.times) == len(run.samples[::5]) >= 20
     for t, measured in zip(levels.times, levels.errors, strict=True):
-        np.testing.assert_allclose(measured, reported[t], atol=KEPT_TOLERANCE)
+        np.testing.assert_allclose(measured, reported[t], rtol=1e-9, atol=KEPT_TOLERANCE)
     summary = levels.summary()
     assert list(summary) == list(run.metrics["hierarchy"]["levels"])
     for values in summary.values():
