@@ -50,7 +50,10 @@ from IPython.display import Markdown, display
 
 from vmwbc import (
     Recorder,
+    build_stack,
     file_recording,
+    load_posture,
+    load_robot,
     load_scenario,
     run_scenario,
     scenario_figure,
@@ -64,6 +67,7 @@ from vmwbc.runs.stack import ALL_WEIGHTINGS, task_names
 from vmwbc.studies.strict_layer import COMPARED, category_shares, compare, layer_figure
 from vmwbc.studies.summaries import ZONES_M, share
 from vmwbc.views.verdicts import Reasons, Verdicts
+from vmwbc.wbc.cascade import StrictWholeBodyQP
 from vmwbc.wbc.hierarchy import DEFAULT_LEVELS, SOFTENABLE, Hierarchy
 from vmwbc.wbc.tasks.posture import PostureTask
 
@@ -93,16 +97,34 @@ print("constraints a level may hold instead of level 0:", ", ".join(SOFTENABLE))
 print(f"the posture task's weight: {PostureTask.weight:g}")
 
 # %% [markdown]
+# A level may also take one of the printed inequality constraints out of level 0: its rows' violation is then minimised in that level instead of forbidden. None of the default levels does.
+#
+# "One level holding every task is eq. 4": the cell below builds the workspace violation's tasks as a run does (`build_stack`, static weights), solves eq. 4 and a strict hierarchy of one level holding every task at the robot's standing state, and compares the torques.
+
+# %%
+robot = load_robot()
+q0 = robot.standing_configuration(load_posture())
+stack = build_stack(load_scenario("workspace_violation"), "static", robot, q0)
+soft_qp = stack.controller()
+one_level = StrictWholeBodyQP(robot, stack.tasks, stack.settings, hierarchy=Hierarchy.of(
+    [("every task", [task.name for task in stack.tasks])]))
+standing = soft_qp.dynamics(q0, np.zeros(robot.nv))
+tau_soft, tau_one = (qp.solve(standing, 1.0).tau for qp in (soft_qp, one_level))
+gap = np.linalg.norm(tau_one - tau_soft) / np.linalg.norm(tau_soft)
+print(f"‖τ(one level) − τ(eq. 4)‖ / ‖τ(eq. 4)‖ = {gap:.1e}")
+assert gap < 1e-6
+
+# %% [markdown]
 # Two of these choices are the package's, not the paper's (which runs no hierarchy):
 #
-# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements every strict run of the three scenarios then fell ([Conventions](../docs/conventions.md#strict-priorities) gives them). Section 5 runs one such case.
+# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own fell (a foot tilted more than 5° or the waist dropped more than 5 cm; [Conventions](../docs/conventions.md#strict-priorities) gives the runs). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
 # - **The hands keep their static weights**, $W = I/\beta$, inside their level: a strict run is eq. 4's static run with balance lifted strictly above the rest.
 #
 # ## 2. Three scenarios, three kinds of priority
 #
-# Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, in the constrained configuration, a task keeping the chest and waist upright; the first two scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)).
+# Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, where a scenario asks for it, tasks keeping the chest and the waist **upright** (their axis vertical); some scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)); the cell prints which scenario has which, and the balance tasks' weights.
 #
-# Every run gets a `LevelErrors` observer: every 10th control step, it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W^{1/2}(A\mathbb{X} - b)\rVert$, stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it, so the three runs are compared on one yardstick. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights, by $I/\beta$ otherwise (the balance tasks' weights are the same in all three). The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
+# Every run gets a `LevelErrors` observer: at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$ (eq. 2's terms), stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a deactivated hand), by $I/\beta$ otherwise, while the balance tasks' weights are the same in all three runs (printed). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
 #
 # The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs are full simulations and take a while.
 
@@ -110,6 +132,12 @@ print(f"the posture task's weight: {PostureTask.weight:g}")
 SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
 RECORDED = "workspace_violation"
 scenarios = {name: load_scenario(name) for name in SCENARIOS}
+for name, scenario in scenarios.items():
+    spec = scenario.balance
+    print(f"{name}: sole CoP limits in level 0 {spec.cop_limits}; upright tasks "
+          f"{spec.torso_weight > 0}; weights: waist height {spec.waist_height_weight:g}, CoP "
+          f"{spec.cop_weight:g}" + (f", upright {spec.torso_weight:g}" if spec.torso_weight else ""))
+print(f"level errors measured every {LevelErrors().every}th control step")
 runs, levels = {}, {}   # by (scenario, weights)
 for name, scenario in scenarios.items():
     for weights in ALL_WEIGHTINGS:
@@ -127,7 +155,7 @@ for name, level in strict.items():
 # %% [markdown]
 # The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is **deactivated**: its weight is set to 0 (§III-B), as in lesson 05.
 #
-# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that at every step it measured the observer finds the errors the run's levels reported.
+# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that at every step it measured the observer finds the errors the run's levels reported, and prints the largest difference.
 
 # %%
 def hands_column(metrics):
@@ -146,12 +174,16 @@ for (name, weights), run in runs.items():
           f" {balanced(run.metrics)!s:9s} " + "  ".join(
               f"{summary[level]['mean_error']:11.2e} ({summary[level]['max_error']:9.2e})"
               for level in LEVEL_NAMES))
+gaps = []
 for name in SCENARIOS:   # on a strict run the observer measures what each level reported
     reported = {sample.t: [level.error for level in sample.levels]
                 for sample in runs[name, "strict"].samples}
     measured = levels[name, "strict"]
     np.testing.assert_allclose(measured.errors, [reported[t] for t in measured.times],
                                rtol=1e-9, atol=1e-12)
+    gaps.append(np.abs(np.subtract(measured.errors, [reported[t] for t in measured.times])).max())
+print(f"strict runs: the observer against the levels' own errors, largest difference "
+      f"{max(gaps):.0e}")
 
 # %% [markdown]
 # ## 3. The two sentences, checked
@@ -168,14 +200,16 @@ for name in SCENARIOS:
                                 for w in ("static", "strict"))
     print(f"{name}: over the first {common:.2f} s, mean balance error static"
           f" {balance_error[name][0]:.2e}, strict {balance_error[name][1]:.2e};"
-          f" strict run balanced: {balanced(runs[name, 'strict'].metrics)}")
+          f" strict run balanced: {balanced(runs[name, 'strict'].metrics)}, variable run"
+          f" balanced: {balanced(runs[name, 'variable'].metrics)}")
+assert all(balanced(runs[name, "variable"].metrics) for name in SCENARIOS)   # the text below
 holds = all(balanced(runs[name, "strict"].metrics) and strict_e < static_e
             for name, (static_e, strict_e) in balance_error.items())
 verdicts.say("S1", holds, instead="a strict run loses its balance, or its balance level's error "
              "is not below the static run's.")
 
 # %% [markdown]
-# In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
+# The variable runs keep their balance in these three scenarios too (the table above): here strictness is not what keeps the robot up against variable weights; section 6 counts where it is. In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
 
 # %%
 name = "balance_perturbation"
@@ -187,7 +221,7 @@ reasons.say("stands", "Under static weights the right hand's wide sweep (lesson 
             "error down with some of "
             f"balance's: the balance level's error rises to {peaks['static']:.2e} before the fall "
             f"at {fall:.2f} s. Strictly, the hand's level must keep the balance level at its own "
-            f"optimum, and over the same time that error stays below {peaks['strict']:.2e}. That "
+            f"optimum, and over the same time that error peaks at {peaks['strict']:.2e}. That "
             "this difference, and not something else of the two runs, is what keeps the strict "
             "robot up is not separated here.",
             holds=runs[name, "static"].metrics["status"] == "fell"
@@ -218,7 +252,7 @@ for name in fewer:
     metrics = runs[name, "strict"].metrics
     summary = levels[name, "strict"].summary()
     worst = max(task["min_goal_distance_m"] for task in metrics["tasks"].values())
-    reasons.say(f"detriment, {name.replace('_', ' ')}",
+    reasons.say(f"detriment in the {name.replace('_', ' ')}",
                 f"Strictly, the hands come within {hands_column(metrics)} cm of their goals at "
                 f"the closest, {worst * 100:.1f} cm for the farther, more than the "
                 f"{scenarios[name].goal_margin * 100:.1f} cm goal margin, while the balance "
@@ -227,7 +261,7 @@ for name in fewer:
                 "here.", holds=worst > scenarios[name].goal_margin)
 
 # %% [markdown]
-# **The workspace violation, strictly and statically.** Its two hands sit in one level with the same static weight, so inside that level they trade their errors as in eq. 4's static run. Compare the closest approaches:
+# **The workspace violation, strictly and statically.** Its two hands sit in one level with the same static weight, as in eq. 4's static run, but below balance. Compare the closest approaches:
 
 # %%
 name = RECORDED
@@ -236,10 +270,11 @@ for weights in ("static", "variable", "strict"):
 weights_alike = len({spec.beta for spec in scenarios[name].hands}) == 1
 both_miss = all(not reached(runs[name, w].metrics, hand)
                 for w in ("static", "strict") for hand in runs[name, w].metrics["tasks"])
-reasons.say("one level", "In the workspace violation the strict hierarchy ends as the static "
-            "weights do, neither hand reaching: both hands have "
-            f"β = {scenarios[name].hands[0].beta:g}, so within their shared level neither is "
-            "favoured (the closest approaches printed). Under variable weights, which change "
+reasons.say("one level", "In the workspace violation the strict hierarchy, like the static "
+            "weights, brings neither hand to its goal: its two hands share one level with the "
+            f"same static weight (β = {scenarios[name].hands[0].beta:g}), so, as under static "
+            "weights, neither hand's task is raised above the other's; how close each comes "
+            "still differs between the two runs (printed). Under variable weights, which change "
             "each hand's weight over the run (lesson 05 reads which hand they favour when), "
             "both reach.",
             holds=weights_alike and both_miss and goals[name][0] == 2)
@@ -265,7 +300,7 @@ show_recordings({w: OUT / f"{RECORDED}_{w}.rrd" for w in ALL_WEIGHTINGS})
 # %% [markdown]
 # ## 5. One hand strictly above the other
 #
-# A strict hierarchy needs its order decided before the run. Here is one for the workspace violation: the left hand strictly above the right, both below balance. The posture shares the upper hand's level (section 1 says why it must share a hand's level). Built from the scenario with the hierarchy API:
+# A strict hierarchy needs its order decided before the run. Here is one for the workspace violation: the left hand strictly above the right, both below balance. The posture shares the upper hand's level, the first below balance: section 1's reason for putting it beside the hands applies to that level, and the last cell of this section moves it to the lower hand's level instead. Built from the scenario with the hierarchy API:
 
 # %%
 violation = scenarios[RECORDED]
@@ -284,7 +319,7 @@ for k, level in enumerate(left_first.levels, start=1):
 prediction = None   # "left", "both", "neither" or "right"
 
 # %% [markdown]
-# The run (it takes a few seconds). The cell prints only how the run ended.
+# The run. The cell prints only how the run ended.
 
 # %%
 ordered_run = run_scenario(ordered, "strict")
@@ -332,7 +367,7 @@ print(f"the right hand starts {start * 100:.1f} cm from its goal, comes within"
       " from it")
 
 # %% [markdown]
-# **The posture with the lower hand instead.** The same order, the posture moved to the right hand's level: the left hand's level then holds the left hand alone. In the package's measurements ([Conventions](../docs/conventions.md#strict-priorities)) such a level asks joint accelerations of about 1000 rad/s²; this cell shows only whether the robot stands, and the level's largest error:
+# **The posture with the lower hand instead.** The same order, the posture moved to the right hand's level: the left hand's level then holds the left hand alone. In the package's measurements ([Conventions](../docs/conventions.md#strict-priorities)), a hands' level without the posture asked joint accelerations far beyond what the hands ask with it (the numbers are there, for other hierarchies); this cell shows only whether the robot stands, and the level's largest error (a weighted acceleration error, as in section 2):
 
 # %%
 posture_below = Hierarchy.of([("balance", ["cop", "waist_height"]),
@@ -347,7 +382,7 @@ upper = {label: run.metrics["hierarchy"]["levels"]["left hand"]["max_error"]
          for label, run in (("posture beside it", ordered_run), ("alone", below_run))}
 print("the left hand's level, largest error: " + ", ".join(
     f"{label} {error:.0e}" for label, error in upper.items()))
-verdicts.say("the posture must share a hand's level", below_run.metrics["status"] == "fell"
+verdicts.say("the posture must share the upper hand's level", below_run.metrics["status"] == "fell"
              and ordered_run.metrics["status"] == "completed",
              instead="both orders run to the end, or the one with the posture beside the left "
                      "hand falls.")
@@ -369,7 +404,7 @@ kept_only = {weights: 0 for weights in COMPARED}   # cells whose balance only th
 for name, cells in layers.items():
     print(f"\n{name}, {len(cells)} cells:")
     for category, by_zone in category_shares(cells).items():
-        print(f"  {category:14s} " + ", ".join(f"goals moved ≤ {zone * 100:g} cm {share(*by_zone[zone])}"
+        print(f"  {category:14s} " + ", ".join(f"goals moved ≤ {zone * 100:g} cm on each axis {share(*by_zone[zone])}"
                                              for zone in ZONES_M))
     for weights, other in (COMPARED, COMPARED[::-1]):
         only = sum(balanced(cell["runs"][weights]) and not balanced(cell["runs"][other])
