@@ -22,7 +22,7 @@ PACKAGE = ROOT / "vmwbc"
 #: within a layer of several subpackages only from its own subpackage.
 LAYERS = [
     {"vmwbc.errors", "vmwbc.frames", "vmwbc.files", "vmwbc.package_data", "vmwbc.exports",
-     "vmwbc.numerics", "vmwbc.checked_toml"},
+     "vmwbc.numerics", "vmwbc.checked_toml", "vmwbc.notebook_assets"},
     {"vmwbc.method"},
     {"vmwbc.model"},
     {"vmwbc.sim", "vmwbc.wbc"},
@@ -99,7 +99,7 @@ def test_imports_point_down_the_layers_only() -> None:
         module = _module_name(path)
         level, unit = _layer(module)
         for target in _imports(path):
-            if module == "vmwbc" or target == "vmwbc":
+            if module == "vmwbc":
                 continue  # the top-level package exports every layer's names
             target_level, target_unit = _layer(target)
             if target_level > level or (target_level == level and target_unit != unit

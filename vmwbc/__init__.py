@@ -17,19 +17,11 @@ Every public name of the subpackages is also a name of this package (``from vmwb
 run_scenario, load_scenario``), imported when first used.
 """
 
-import os
+from vmwbc.notebook_assets import NOTEBOOK_ASSET_VARIABLE as NOTEBOOK_ASSET_VARIABLE
+from vmwbc.notebook_assets import SERVED_VIEWER_VARIABLE as SERVED_VIEWER_VARIABLE
+from vmwbc.notebook_assets import choose_notebook_assets
 
-#: The variable ``rerun_notebook`` reads, once, when it is first imported, to know where the
-#: notebook viewer's files come from. ``import vmwbc`` sets it (unless it is set already) to the
-#: installed files, nothing from the network: served by the Jupyter server that started this
-#: kernel if it says so in :data:`SERVED_VIEWER_VARIABLE`, else (``serve-local``) from localhost
-#: (see :mod:`vmwbc.views.notebook`).
-NOTEBOOK_ASSET_VARIABLE = "RERUN_NOTEBOOK_ASSET"
-#: Set by vmwbc's Jupyter server extension (``vmwbc_jupyter``) for the kernels it starts: the
-#: address of the viewer's ``widget.js`` on that server.
-SERVED_VIEWER_VARIABLE = "VMWBC_JUPYTER_VIEWER_URL"
-os.environ.setdefault(NOTEBOOK_ASSET_VARIABLE,
-                      os.environ.get(SERVED_VIEWER_VARIABLE, "serve-local"))
+choose_notebook_assets()  # before anything imports rerun_notebook
 
 from vmwbc.numerics import pin_numerics  # noqa: E402
 

@@ -3,12 +3,14 @@
 **Where the viewer comes from.** ``rerun_notebook`` loads its widget (``widget.js``, 0.5 MB) and
 the viewer itself (``re_viewer_bg.wasm``, 67 MB) from Rerun's web site unless the environment
 variable ``RERUN_NOTEBOOK_ASSET`` says otherwise when ``rerun_notebook`` is first imported.
-``import vmwbc`` sets it, if it is not set already (:data:`vmwbc.NOTEBOOK_ASSET_VARIABLE`), to
+``import vmwbc`` sets it, if it is not set already
+(:data:`vmwbc.notebook_assets.NOTEBOOK_ASSET_VARIABLE`), to
 the files installed with it (``rerun_notebook/static/``), served from one of two places:
 
 - by the Jupyter server that started the kernel, if vmwbc's server extension
   (``vmwbc_jupyter``) runs there: it serves them under the server's base URL and login, and
-  gives their address in :data:`vmwbc.SERVED_VIEWER_VARIABLE`. The widget then imports them
+  gives their address in :data:`vmwbc.notebook_assets.SERVED_VIEWER_VARIABLE`. The widget then
+  imports them
   from that path on the notebook page's own address (:func:`_served_viewer_class`), so a
   browser on another machine (a JupyterHub) gets them from where it gets the notebook;
 - otherwise (``serve-local``) by a small HTTP server on ``localhost``, started in the kernel,
@@ -42,8 +44,8 @@ import rerun.blueprint as rrb
 import rerun.chunk
 from IPython.display import Image, Markdown, display
 
-from vmwbc import NOTEBOOK_ASSET_VARIABLE, SERVED_VIEWER_VARIABLE
 from vmwbc.errors import VmwbcInputError
+from vmwbc.notebook_assets import NOTEBOOK_ASSET_VARIABLE, SERVED_VIEWER_VARIABLE
 from vmwbc.views.snapshot import recording_figure
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
