@@ -80,11 +80,11 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 # %% [markdown]
 # ## 1. What a strict hierarchy is
 #
-# **Soft.** Eq. 4 minimises one sum, $\frac{1}{2}\sum_i w_i T_i + w_0 T_0$, under the hard constraints (the equations of motion, the contacts, the limits: lesson [03a](03a_floating_base_and_contacts.ipynb)). A weight is a price: the QP accepts more error on one task if that buys a larger weighted decrease on another. When a hand and balance conflict, however large the balance task's weight, the hand can still buy a little of its error down with some of balance's.
+# **Soft.** Eq. 4 minimises one sum, $\frac{1}{2}\sum_i w_i T_i + w_0 T_0$ ($T_0$: the small regularisation term that makes the solution unique, lesson 03b; it is in every level's cost too), under the hard constraints (the equations of motion, the contacts, the limits: lesson [03a](03a_floating_base_and_contacts.ipynb)). A weight is a price: the QP accepts more error on one task if that buys a larger weighted decrease on another. When a hand and balance conflict, however large the balance task's weight, the minimiser of a weighted sum still gives up a little of balance to bring the hand's error down (a property of any finite weights, not a measurement).
 #
-# **Strict.** The tasks are put in **levels**, highest first, and solved one level after the other. Level 1 minimises its own tasks' weighted error under the hard constraints. Level 2 minimises its own under the same constraints *and* with level 1's weighted residual kept at the optimum level 1 reached, as one more constraint; level 3 keeps both; and so on. No level can buy anything from a level above: no weight would be large enough to price that trade. Inside a level the tasks are weighted as in eq. 4, so a hierarchy of one level holding every task *is* eq. 4.
+# **Strict.** The tasks are put in **levels**, highest first, and solved one level after the other. Level 1 minimises its own tasks' weighted error under the hard constraints. Level 2 minimises its own under the same constraints *and* with the residual vector of each of level 1's tasks kept at the optimum level 1 reached, as more constraints; level 3 keeps both; and so on. No level can buy anything from a level above: no weight would be large enough to price that trade. Inside a level the tasks are weighted as in eq. 4, so a hierarchy of one level holding every task *is* eq. 4.
 #
-# The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade; the paper's ref. [4], hierarchical quadratic programming, also works level by level), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
+# The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade; the paper's ref. [4] is titled "Hierarchical quadratic programming"), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
 #
 # The package's default levels, printed from `vmwbc/wbc/hierarchy.py` (level 0 is always the hard constraints). **CoP** is the centre of pressure, the point of the soles through which the ground pushes back:
 
@@ -93,11 +93,13 @@ print("level 0: the hard constraints (equations of motion, contacts, friction, t
       " limits, the sole CoP limits where a scenario has them)")
 for k, (name, kinds) in enumerate(DEFAULT_LEVELS, start=1):
     print(f"level {k}, {name!r}: the tasks of type " + ", ".join(kind.__name__ for kind in kinds))
-print("constraints a level may hold instead of level 0:", ", ".join(SOFTENABLE))
+softened = [kind for _, kinds in DEFAULT_LEVELS for kind in kinds if isinstance(kind, str)]
+print(f"constraints a level may hold instead of level 0: {', '.join(SOFTENABLE)}; held by a"
+      f" default level: {', '.join(softened) or 'none'}")
 print(f"the posture task's weight: {PostureTask.weight:g}")
 
 # %% [markdown]
-# A level may also take one of the printed inequality constraints out of level 0: its rows' violation is then minimised in that level instead of forbidden. None of the default levels does.
+# A level may also take one of the printed inequality constraints out of level 0: its rows' violation is then minimised in that level instead of forbidden. None of the default levels does (printed). **Sole CoP limits**, where a scenario has them, are hard rows keeping each sole's CoP inside that sole (lesson 03a); the polygon of support, below, is the hull of both soles.
 #
 # "One level holding every task is eq. 4": the cell below builds the workspace violation's tasks as a run does (`build_stack`, static weights), solves eq. 4 and a strict hierarchy of one level holding every task at the robot's standing state, and compares the torques.
 
@@ -117,16 +119,16 @@ assert gap < 1e-6
 # %% [markdown]
 # Two of these choices are the package's, not the paper's (which runs no hierarchy):
 #
-# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own fell (a foot tilted more than 5° or the waist dropped more than 5 cm; [Conventions](../docs/conventions.md#strict-priorities) gives the runs). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
+# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own fell (a foot tilted more than 5° or the waist dropped more than 5 cm; [Results](../docs/results.md#strict-priorities) gives the runs). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
 # - **The hands keep their static weights**, $W = I/\beta$, inside their level: a strict run is eq. 4's static run with balance lifted strictly above the rest.
 #
 # ## 2. Three scenarios, three kinds of priority
 #
 # Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, where a scenario asks for it, tasks keeping the chest and the waist **upright** (their axis vertical); some scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)); the cell prints which scenario has which, and the balance tasks' weights.
 #
-# Every run gets a `LevelErrors` observer: at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$ (eq. 2's terms), stacked. A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a deactivated hand), by $I/\beta$ otherwise, while the balance tasks' weights are the same in all three runs (printed). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
+# Every run gets a `LevelErrors` **observer** (an object the run calls after every control step, 5 ms at 200 Hz): at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$, stacked, where $A_i$, $b_i$ and $W_i$ are task $i$'s matrix, target and weights in its term of eq. 2 (not the $A\mathbb{X} = \mathbf{b}$ of the equations of motion). A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a hand **deactivated** once it reached its goal, §III-B, as in lesson 05), by $I/\beta$ otherwise, while the balance tasks' weights are the same in all three runs (printed). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
 #
-# The workspace violation's three runs are also recorded for Rerun (section 4). The nine runs are full simulations and take a while.
+# The workspace violation's three runs are also recorded for the Rerun viewer (section 4; lesson 00 introduced it). The nine runs are full simulations and take a while.
 
 # %%
 SCENARIOS = ("constrained_configuration", "workspace_violation", "balance_perturbation")
@@ -153,7 +155,7 @@ for name, level in strict.items():
     print(f"  {name!r}: {level['tasks']}")
 
 # %% [markdown]
-# The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is **deactivated**: its weight is set to 0 (§III-B), as in lesson 05.
+# The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is deactivated, as said above.
 #
 # Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that at every step it measured the observer finds the errors the run's levels reported, and prints the largest difference.
 
@@ -230,7 +232,7 @@ reasons.say("stands", "Under static weights the right hand's wide sweep (lesson 
 # %% [markdown]
 # **S2**, abstract: "Prioritization techniques can prevent tasks from perturbing one another but often to the detriment of the lower precedence tasks."
 #
-# The first half is S1. The second is read against the paper's own method: a scenario shows the detriment if the strict run reaches fewer goals than the variable run; "often" is read as in at least two of the three scenarios.
+# The first half is S1. The second is read against the paper's own method: a scenario shows the detriment if the strict run reaches fewer goals than the variable run; "often" is read as in at least two of the three scenarios. The cell also counts against static weights, the comparison S1 used: the detriment S2 names is measured against the paper's variable weights, and the two counts need not agree.
 
 # %%
 goals = {}   # by scenario: goals reached, (variable, strict)
@@ -243,6 +245,13 @@ for name in SCENARIOS:
 fewer = [name for name, (soft, hard) in goals.items() if hard < soft]
 verdicts.say("S2", len(fewer) >= 2, instead="the strict runs reach as many goals as the variable "
              "ones in at least two of the three scenarios.")
+static_goals = {name: sum(reached(runs[name, "static"].metrics, hand)
+                          for hand in runs[name, "static"].metrics["tasks"]) for name in SCENARIOS}
+fewer_than_static = [name for name in SCENARIOS if goals[name][1] < static_goals[name]]
+print(f"against static weights instead: the strict run reaches fewer goals in "
+      f"{len(fewer_than_static)} of {len(SCENARIOS)} scenarios ("
+      + ", ".join(f"{name} static {static_goals[name]}, strict {goals[name][1]}"
+                  for name in SCENARIOS) + ")")
 
 # %% [markdown]
 # Where the strict runs miss: how close their hands come, against the balance level's error.
@@ -291,7 +300,7 @@ fig = scenario_figure(scenarios[RECORDED].title,
 plt.show()
 
 # %% [markdown]
-# The three recordings side by side, static, variable and strict, each in a live Rerun viewer (a viewer of recorded runs: the robot in 3D above, the time series below, pick one in the tabs; drag the time cursor to replay). A strict recording also plots each level's error. Under the viewers, a picture of the same recordings that stays when the notebook is saved.
+# The three recordings side by side, static, variable and strict, each in a live Rerun viewer (a viewer of recorded runs: the robot in 3D above, the time series below, pick one in the tabs; drag the time cursor to replay). In the viewer, a strict recording also has a "Level errors" view (not in the picture below). Under the viewers, a picture of the same recordings that stays when the notebook is saved.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
@@ -357,8 +366,8 @@ verdicts.say("the upper hand wins outright", reached(ordered_run.metrics, "left_
                       f"hands in one level: {shared['left_hand']['min_goal_distance_m'] * 100:.1f}"
                       f" cm), the right hand {right['min_goal_distance_m'] * 100:.1f} cm."))
 if not reached(ordered_run.metrics, "left_hand"):
-    display(Markdown("Strict priority keeps the lower hand from perturbing the upper one; here it "
-                     "does not bring the upper hand to its goal. What else holds the left hand "
+    display(Markdown("By construction the right hand's level cannot raise the left hand's error; "
+                     "that does not bring the upper hand to its goal here. What else holds the left hand "
                      "back (the balance level above it, the posture beside it, the hard "
                      "constraints) is not separated here."))
 start = float(ordered_run.hand_series("right_hand", "distance_to_goal")[0])
@@ -367,7 +376,7 @@ print(f"the right hand starts {start * 100:.1f} cm from its goal, comes within"
       " from it")
 
 # %% [markdown]
-# **The posture with the lower hand instead.** The same order, the posture moved to the right hand's level: the left hand's level then holds the left hand alone. In the package's measurements ([Conventions](../docs/conventions.md#strict-priorities)), a hands' level without the posture asked joint accelerations far beyond what the hands ask with it (the numbers are there, for other hierarchies); this cell shows only whether the robot stands, and the level's largest error (a weighted acceleration error, as in section 2):
+# **The posture with the lower hand instead.** The same order, the posture moved to the right hand's level: the left hand's level then holds the left hand alone. This cell shows whether the robot stands, and the left hand's level's largest error (a weighted acceleration error, as in section 2) in both orders. One pair of runs, and the posture changes two levels at once (it leaves the left hand's and joins the right hand's): what the verdict says is only what this pair shows.
 
 # %%
 posture_below = Hierarchy.of([("balance", ["cop", "waist_height"]),
@@ -382,7 +391,8 @@ upper = {label: run.metrics["hierarchy"]["levels"]["left hand"]["max_error"]
          for label, run in (("posture beside it", ordered_run), ("alone", below_run))}
 print("the left hand's level, largest error: " + ", ".join(
     f"{label} {error:.0e}" for label, error in upper.items()))
-verdicts.say("the posture must share the upper hand's level", below_run.metrics["status"] == "fell"
+verdicts.say("the posture moved from the upper hand's level to the lower's, the robot falls",
+             below_run.metrics["status"] == "fell"
              and ordered_run.metrics["status"] == "completed",
              instead="both orders run to the end, or the one with the posture beside the left "
                      "hand falls.")
@@ -390,7 +400,7 @@ verdicts.say("the posture must share the upper hand's level", below_run.metrics[
 # %% [markdown]
 # ## 6. Over many goals: the claim maps' strict layer
 #
-# Three runs per scenario could be lucky. Lesson 07 reads the **claim maps**: 9 × 9 grids of goals, each moved by up to ±4 cm in a plane (x–y: forward and sideways; x–z: forward and up), every cell run with static and with variable weights (`data/claim_maps/map_NAME.json`). Their **strict layer** runs the same cells with strict priorities, the default levels (`map_NAME_strict.json`, 81 stored runs per map: far too many to run here). Each cell falls in one of four categories by which of its strict and variable runs met the **scenario's goal**: every hand reaches its goal and balance is kept (`vmwbc.studies.strict_layer`). The maps whose strict layer is stored are printed first; [Studies](../docs/studies.md#strict-priorities-on-the-claim-maps) has their tables. Balance alone is counted beside: a run may keep its balance and miss a goal.
+# Three runs per scenario could be lucky. Lesson 07 reads the **claim maps**: 9 × 9 grids of goals, each moved by up to ±4 cm in a plane (x–y: forward and sideways; x–z: forward and up), every cell run with static and with variable weights (`data/claim_maps/map_NAME.json`; this section reads the variable runs). Their **strict layer** runs the same cells with strict priorities, the default levels (`map_NAME_strict.json`, 81 stored runs per map: far too many to run here). Each cell falls in one of four categories by which of its strict and variable runs met the **scenario's goal**: every hand reaches its goal and balance is kept (`vmwbc.studies.strict_layer`). The maps whose strict layer is stored are printed first; [Studies](../docs/studies.md#strict-priorities-on-the-claim-maps) has their tables. Balance alone is counted beside: a run may keep its balance and miss a goal.
 
 # %%
 layers = {}   # by claim map: each cell's strict and variable runs, and its category
@@ -428,6 +438,10 @@ for name, cells in layers.items():
 met_only = {weights: sum(cell["category"] == f"only {weights}" for cells in layers.values()
                          for cell in cells) for weights in COMPARED}
 cells_read = sum(len(cells) for cells in layers.values())
+distinct = len({(cell["variant"]["scenario"], tuple(cell["variant"]["goal_offset"]))
+                for cells in layers.values() for cell in cells})
+print(f"{cells_read} cells, {distinct} distinct goals: a goal moved along x alone is a cell of"
+      " both its scenario's x-y and x-z maps, and is counted in both")
 print(f"{cells_read} cells: the scenario's goal met by the strict run only in {met_only['strict']},"
       f" by the variable run only in {met_only['variable']}; balance kept by the strict run only"
       f" in {kept_only['strict']}, by the variable run only in {kept_only['variable']}")
