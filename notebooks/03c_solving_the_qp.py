@@ -39,6 +39,7 @@
 # %%
 # %matplotlib inline
 import copy
+from dataclasses import replace
 from itertools import pairwise
 from pathlib import Path
 
@@ -46,7 +47,7 @@ import numpy as np
 import pinocchio as pin
 from IPython.display import Markdown, display
 
-from vmwbc import ControllerSettings, Scenario, WholeBodyQP, build_stack, load_posture, load_robot
+from vmwbc import ControllerSettings, Scenario, build_stack, load_posture, load_robot
 from vmwbc.frames import GRAVITY
 from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
 from vmwbc.views.verdicts import Reasons
@@ -149,7 +150,7 @@ by_part = {part: sum(J_com_z[6 + j] * solution.qdd[6 + j] for j, name in enumera
            for part, words in (("arms", ("shoulder", "elbow", "wrist")), ("torso", ("torso",)))}
 by_part["legs and base"] = com_acceleration[2] - by_part["arms"] - by_part["torso"]
 waist_error = robot.frame_position(q0, "waist")[2] - waist_task.height
-no_hands = WholeBodyQP(robot, tasks[2:], settings).solve(state, t)    # the same QP, hands removed
+no_hands = stack.controller(tasks=tasks[2:]).solve(state, t)    # the same QP, hands removed
 no_hands_lift = pin.jacobianCenterOfMass(robot.model, robot.data, q0)[2] @ no_hands.qdd
 print("share of c̈_z:", ", ".join(f"{part} {value:+.3f}" for part, value in by_part.items()),
       f"m/s²; waist height error at q0: {waist_error:.1e} m")
@@ -231,7 +232,7 @@ assert any(name.startswith("sole_cop") for name in active)
 # %%
 def toe_rows_without(dropped):
     # the toe rows active at the swaying state when the tasks named in `dropped` are left out
-    fewer = WholeBodyQP(robot, [task for task in tasks if task.name not in dropped], settings)
+    fewer = stack.controller(tasks=[task for task in tasks if task.name not in dropped])
     return [name for name in active_rows(fewer, sway, t, fewer.solve(sway, t)) if "(toe)" in name]
 
 hands = ("left_hand", "right_hand")
@@ -286,7 +287,7 @@ def stacked(solution):
 ahead = toe_x(sway, robot, "left_sole") - toe_x(sway, robot, "right_sole")
 behind = copy.deepcopy(robot)                           # the same robot, its left sole moved back
 behind.sole_corners["left_sole"][:, 0] -= 2 * ahead
-moved = WholeBodyQP(behind, tasks, settings)
+moved = stack.controller(robot=behind)
 mirrored = moved.solve(moved.dynamics(q0, v_sway), t)
 mirrored_load = mirrored.wrench.reshape(2, 6)[:, 2]
 shift = stacked(sway_solution) - stacked(mirrored)
@@ -315,7 +316,7 @@ reasons.say(
 # The solution presses the soles' CoPs against the edges the cell lists: along x the CoP task and the hands want more than the feet can give (the cells above), and the constraint wins — a hard constraint always beats a task. Without these rows (`cop_limits=False`) the same QP places the CoP beyond the toes, which real feet cannot produce: a CoP lies inside the polygon of support (the hull of the soles' corners, lesson 03a's primer). We check it, and then what pushes the free CoP past the task's own reference:
 
 # %%
-free = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=False))
+free = stack.controller(settings=ControllerSettings(cop_limits=False))
 free_solution = free.solve(sway, t)
 assert free_solution.success
 free_cop = cop_task.cop(sole_wrench_to_world(sway, soles) @ free_solution.wrench)
@@ -325,7 +326,8 @@ assert free_cop[0] > toe
 cop_without = {}
 for name in ("posture", "left_hand", "right_hand"):
     kept = [task for task in tasks if task.name != name]
-    fewer = WholeBodyQP(robot, kept, ControllerSettings(cop_limits=False)).solve(sway, t)
+    fewer = stack.controller(tasks=kept, settings=ControllerSettings(cop_limits=False)).solve(
+        sway, t)
     cop_without[name] = cop_task.cop(sole_wrench_to_world(sway, soles) @ fewer.wrench)[0]
 asks = {"at rest": posture_task.term(state, t).target, "swaying": posture_task.term(sway, t).target}
 x_ask = cop_task.cop_reference(sway)[0]
@@ -481,8 +483,7 @@ assert np.linalg.eigvalsh(problem.hessian).min() > 0.0                   # DAQP 
 # The cvxpy problem has all of 𝕏 and all the equality rows; the fast path has 32 unknowns and 32 equality rows fewer, the same inequalities. On both states, we compare the torques. (How much faster the fast path is, `vmwbc bench` measures on your machine: this lesson does not time anything.)
 
 # %%
-reference = WholeBodyQP(robot, tasks, ControllerSettings(cop_limits=scenario.balance.cop_limits,
-                                                         qp="cvxpy"))
+reference = stack.controller(settings=replace(settings, qp="cvxpy"))
 sizes = reference.problem.size_metrics
 print("cvxpy problem:", sizes.num_scalar_variables, "variables,",
       sizes.num_scalar_eq_constr, "equality and", sizes.num_scalar_leq_constr,

@@ -8,32 +8,40 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
 from vmwbc.errors import VmwbcInputError
 from vmwbc.frames import SOLES, WAIST
-from vmwbc.method.trajectory import WaypointTrajectory
-from vmwbc.method.weights import VarianceWeights
 from vmwbc.model.robot import Robot, load_robot
 from vmwbc.runs.control_loop import ControlStep, run_controller
 from vmwbc.runs.monitor import foot_tilt_deg
-from vmwbc.runs.stack import balance_tasks
+from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec, Scenario
+from vmwbc.runs.stack import build_stack
 from vmwbc.sim.world import World
-from vmwbc.wbc.controller import ControllerSettings, WholeBodyQP
-from vmwbc.wbc.tasks import HandPositionTask
 
 DEMOS = ("standing", "reaching")
 
 
-def reaching_task(
-    robot: Robot, q: np.ndarray, offset: tuple[float, float, float] = (0.15, 0.0, 0.10),
-    duration: float = 3.0, hand: str = "left_hand",
-) -> HandPositionTask:
-    """A hand task from the hand's position to ``offset`` away from it in ``duration`` s."""
-    start = robot.frame_position(q, hand)
-    trajectory = WaypointTrajectory([start, start + np.asarray(offset)], [0.0, duration])
-    return HandPositionTask(hand, hand, trajectory, VarianceWeights(trajectory))
+def demo_scenario(demo: str, robot: Robot, q0: np.ndarray,
+                  offset: tuple[float, float, float] = (0.15, 0.0, 0.10),
+                  duration: float = 3.0, hand: str = "left_hand") -> Scenario:
+    """A demo as a scenario, for :func:`~vmwbc.runs.stack.build_stack`: balance alone (waist
+    height, CoP balancing, posture) for 'standing'; for 'reaching', also a hand task from the
+    hand's position at ``q0`` to ``offset`` away from it in ``duration`` s (variable weights,
+    β = 1)."""
+    hands = ()
+    if demo == "reaching":
+        goal = robot.frame_position(q0, hand) + np.asarray(offset)
+        hands = (HandTaskSpec(hand, times=np.array([0.0, duration]), waypoints=goal[None, :],
+                              via=None, beta=1.0, kp=40.0, kd=12.6),)
+    return Scenario(
+        name=f"demo_{demo}", title=f"vmwbc demo {demo}", claims="", path=Path(__file__),
+        hands=hands, balance=BalanceSpec(waist_height_weight=1.0, cop_weight=1.0,
+                                         cop_limits=True, posture_kp=10.0),
+        control_rate=1000.0, goal_margin=0.03, max_scaled_variance=0.99,
+        deactivate_at_goal=False, shared_normalizer=False, extra_time=0.5)
 
 
 @dataclass(frozen=True)
@@ -63,13 +71,12 @@ def run_demo(
     """Run ``demo`` ('standing', 10 s by default, or 'reaching', 3.5 s) and measure it."""
     if demo not in DEMOS:
         raise VmwbcInputError(f"demo: got {demo!r}, expected one of {', '.join(DEMOS)}")
-    settings = ControllerSettings(qp=qp)
     robot = load_robot()
     with World(robot) as world:
         q0, _ = world.state()
-        tasks = balance_tasks(robot, q0)
-        hand = reaching_task(robot, q0) if demo == "reaching" else None
-        controller = WholeBodyQP(robot, [hand, *tasks] if hand else tasks, settings)
+        stack = build_stack(demo_scenario(demo, robot, q0), "variable", robot, q0, qp=qp)
+        hand = stack.hands[0] if stack.hands else None
+        controller = stack.controller()
         steps: list[ControlStep] = []
         start = time.perf_counter()
         run_controller(world, controller, duration or (3.5 if hand else 10.0), control_rate,

@@ -11,6 +11,7 @@ term), not threaded through the layers.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import NamedTuple
@@ -30,6 +31,7 @@ from vmwbc.wbc.tasks import (
     CoPTask,
     HandPositionTask,
     PostureTask,
+    Task,
     UprightTask,
     WaistHeightTask,
 )
@@ -80,17 +82,26 @@ class ControllerStack:
     hierarchy: Hierarchy | None
 
     @property
-    def tasks(self) -> list:
+    def tasks(self) -> list[Task]:
         """Every task, in the controller's order: the hands, balance, the upright torso."""
         return [*self.hands, *self.balance, *self.stance]
 
-    def controller(self) -> WholeBodyQP:
+    def controller(self, tasks: Sequence[Task] | None = None,
+                   settings: ControllerSettings | None = None,
+                   robot: Robot | None = None) -> WholeBodyQP:
         """A new controller of these tasks: eq. 4's weighted QP, or for strict priorities the
-        cascade of the levels (the scenario's ``[[hierarchy]]`` or the default)."""
+        cascade of the levels (the scenario's ``[[hierarchy]]`` or the default).
+
+        ``tasks``, ``settings`` or ``robot``, if given, replace the stack's own, for an
+        experiment on one controller (some tasks left out, the sole CoP limits off, a robot
+        whose soles are moved) that is otherwise this stack's.
+        """
+        tasks = self.tasks if tasks is None else list(tasks)
+        settings = settings or self.settings
+        robot = robot or self.robot
         if self.weighting is Weighting.STRICT:
-            return StrictWholeBodyQP(self.robot, self.tasks, self.settings,
-                                     hierarchy=self.hierarchy)
-        return WholeBodyQP(self.robot, self.tasks, self.settings)
+            return StrictWholeBodyQP(robot, tasks, settings, hierarchy=self.hierarchy)
+        return WholeBodyQP(robot, tasks, settings)
 
 
 def build_stack(scenario: Scenario, weighting: str, robot: Robot, q0: np.ndarray, *,
