@@ -513,9 +513,13 @@ def cascade(a1, b1, a2, b2, w2, c, d, keep="equality", hard=True, weights=np.sqr
     """Two cvxpy problems, as the solution; ``keep``, ``hard`` and ``weights`` make the slips."""
     x = cp.Variable(2)
     limits = [c @ x <= d] if hard else []
-    cp.Problem(cp.Minimize(cp.sum_squares(a1 @ x - b1)), limits).solve()
+    level_1 = cp.Problem(cp.Minimize(cp.sum_squares(a1 @ x - b1)), limits)
+    level_1.solve()
+    r1 = a1 @ x.value - b1
     kept = {"equality": [a1 @ x == a1 @ x.value], "inequality": [a1 @ x <= a1 @ x.value],
-            "nothing": []}[keep]
+            "nothing": [], "residual's sign flipped": [a1 @ x - b1 == -r1],
+            "b1's sign flipped": [a1 @ x + b1 == r1],
+            "squared error bounded": [cp.sum_squares(a1 @ x - b1) <= level_1.value + 1e-9]}[keep]
     cost = cp.sum_squares(cp.multiply(weights(np.asarray(w2, dtype=float)), a2 @ x - b2))
     cp.Problem(cp.Minimize(cost), [*limits, *kept]).solve()
     return x.value
@@ -538,6 +542,13 @@ def _null_space_cascade(a1, b1, a2, b2, w2, c, d, null_of="a1"):
 
     x = solve(np.zeros((0, 2)), np.zeros(0))
     return x if np.all(c @ x <= d + 1e-12) else solve(c, d)
+
+
+def _clipped_cascade(a1, b1, a2, b2, w2, c, d):
+    """numpy: the null-space projection without C x ≤ d, then the arm clipped to its limit."""
+    x = _null_space_cascade(a1, b1, a2, b2, w2, np.zeros((1, 2)), np.ones(1))
+    broken = c @ x > d
+    return x - np.linalg.pinv(c[broken]) @ (c[broken] @ x - d[broken]) if broken.any() else x
 
 
 def _weighted_sum(a1, b1, a2, b2, w2, c, d):
@@ -586,6 +597,16 @@ CASCADE_WRONG = {
         a1, b1, a2, b2, np.array([1.0, 0.01]), c, d), "use the w2 argument"),
     "the toy's limit hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
         a1, b1, a2, b2, w2, c, np.array([0.4])), "use the d argument"),
+    "b1 ignored": (lambda a1, b1, a2, b2, w2, c, d: cascade(a1, np.zeros_like(b1), a2, b2, w2, c,
+                                                           d), "use the b1 argument"),
+    "the kept residual's sign flipped": (lambda *a: cascade(*a, keep="residual's sign flipped"),
+                                         "returned None", "reported level 2 infeasible",
+                                         "its sign first", "A₁x − b₁ = −r₁*"),
+    "b1's sign flipped in the kept equation": (
+        lambda *a: cascade(*a, keep="b1's sign flipped"), "b₁'s sign is flipped"),
+    "projected, then clipped onto the limit": (_clipped_cascade, "then moved onto C x = d"),
+    "kept as ‖A1x − b1‖² ≤ optimum + 1e-9": (
+        lambda *a: cascade(*a, keep="squared error bounded"), "they differ by up to"),
     "a column": (lambda *a: cascade(*a)[:, None], "wrong shape", "(2, 1), expected (2,)"),
     "the inequality ignored": (lambda *a: cascade(*a, hard=False), "breaks the hard constraint",
                                "the inequality C x ≤ d is ignored"),
@@ -607,7 +628,8 @@ def test_the_cascade_reference_is_two_cvxpy_problems_and_the_tolerance_has_room(
         off = []
         for case in CASES:
             try:
-                off.append(np.abs(slip(case) - reference_cascade(case)).max())
+                x = slip(case)  # None: no x meets the slipped equations (a solver: infeasible)
+                off.append(np.inf if x is None else np.abs(x - reference_cascade(case)).max())
             except ValueError:  # an argument of the toy's shape that does not fit this case
                 off.append(np.inf)
         assert max(off) >= 6e-3 > 1e3 * TOLERANCE, hint
@@ -633,6 +655,20 @@ def test_the_cascade_cases_hold_every_kind_of_solution():
                             "level 1 unmet", "binds at level 1", "binds at level 2", "inactive"}
     for name in ("A1", "b1", "A2", "b2", "w2", "C", "d"):
         assert len({getattr(case, name).tobytes() for case in CASES}) >= 3, name
+
+
+def test_a_cascade_case_shows_a_sign_slip_in_the_kept_equation_as_a_different_x():
+    """b1 ≠ 0 and r1* ≠ 0 on some case where A1 x + b1 = r1* still has a solution, so that slip
+    changes x instead of only making level 2 infeasible (A1 x − b1 = −r1* never has one where
+    r1* ≠ 0: 2b1 − A1x1 is b1 mirrored away from the set that level 1 can reach)."""
+    flipped = SLIPS[next(hint for hint in SLIPS if hint.startswith("b₁'s sign"))]
+    shown = []
+    for case in CASES:
+        r1 = case.A1 @ reference_cascade(case) - case.b1
+        x = flipped(case)
+        if case.b1.any() and np.abs(r1).max() > 1e-3 and x is not None:
+            shown.append(np.abs(x - reference_cascade(case)).max())
+    assert shown and max(shown) > 1e3 * TOLERANCE, shown
 
 
 def test_a_cascade_slip_is_named_with_the_case_that_shows_it():

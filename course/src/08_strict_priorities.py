@@ -16,17 +16,22 @@
 # %% [markdown]
 # # Exercise 8 — Strict priorities: the two-level cascade
 #
-# *§II-A, footnote 1 (strict hierarchies, ref. [4]: Escande, Mansard, Wieber, "Hierarchical
-# quadratic programming", IJRR 2014). Lesson: `notebooks/07_beyond_the_paper` §4; the package's
-# strict priorities in `docs/conventions.md` ("Strict priorities") and `vmwbc/wbc/cascade.py`.*
+# *The paper's §II-A, footnote 1, which cites its ref. [4] for strict hierarchies (Escande,
+# Mansard, Wieber, "Hierarchical quadratic programming", IJRR 2014). Read first: the lesson
+# `notebooks/07_beyond_the_paper` §4; the package's strict priorities are described in
+# `docs/conventions.md` ("Strict priorities") and written in `vmwbc/wbc/cascade.py`.*
 #
-# Eq. 4 *weights* its tasks: a hand with a large enough weight can always buy a little of the
-# balance off. A **strict hierarchy** solves the tasks level by level instead: the first level
-# (balance) does the best it can, and every level below (the hands) does its best *among the
-# solutions that keep the first level at its optimum*. No weight below can move the level above.
-# The package's strict controller (`vmwbc run SCENARIO --weights strict`) is such a cascade, one
-# QP per level, with balance above the hands. Here you write a cascade of two levels on a toy
-# with two degrees of freedom.
+# The paper's eq. 4 *weights* its tasks: it solves one quadratic program (QP: a least-squares
+# cost under linear equalities and inequalities) whose cost is the sum of every task's error
+# times the task's weight $w_i$. A task with a larger weight can buy some of another task's
+# error off; 8b shows how much of the balance a hand buys on a toy.
+#
+# A **strict hierarchy** solves the tasks level by level instead: the first level (balance) does
+# the best it can, and every level below (the hands) does its best *among the solutions that keep
+# the first level at its optimum*, so no weight below can move the level above. The package's
+# strict controller (`vmwbc run SCENARIO --weights strict`, not run here: lesson 08
+# `notebooks/08_strict_or_soft` runs it) solves such a cascade, one QP per level. Here you write
+# a cascade of two levels on a toy with two degrees of freedom (DoF).
 
 # %%
 # %matplotlib inline
@@ -34,8 +39,8 @@ import cvxpy as cp
 import matplotlib.pyplot as plt
 import numpy as np
 
-from vmwbc.course import grade_cascade, grade_prediction
-from vmwbc.course.priorities import TOY
+from vmwbc.course import grade_cascade, grade_posture_prediction
+from vmwbc.course.priorities import RAISED_W2, TOY
 
 np.set_printoptions(precision=4, suppress=True)
 
@@ -44,13 +49,15 @@ np.set_printoptions(precision=4, suppress=True)
 #
 # A body stands on one foot. Its two DoF are $x = (s, a)$: $s$ the torso's forward shift and
 # $a$ the arm's extension, both in metres. The arm carries some of the mass, so the centre of
-# mass (CoM) is at $c = s + 0.3\,a$; the hand is at $h = s + a$. In the package's words:
+# mass (CoM) is at $c = s + 0.3\,a$; the hand is at $h = s + a$. The problem has three parts:
 #
-# - **level 0, the hard constraints:** the arm's joint limit, $C x \le d$;
+# - **the hard constraint**, the arm's joint limit $C x \le d$: not a level that is solved, a
+#   condition that every solve below must meet (the package calls it level 0);
 # - **level 1, balance:** the CoM over the centre of the foot, $A_1 x = b_1$;
 # - **level 2, the hand and the posture:** the hand at its goal and the arm at home ($a = 0$),
-#   $A_2 x = b_2$, each row with its weight $w_2$ (the posture's is small, as in eq. 4, and
-#   shares the hand's level as in the package's default hierarchy).
+#   $A_2 x = b_2$, each row with its weight $w_2$ (the posture's is the smaller). Putting the
+#   posture in the hand's level is this toy's choice; the package's strict runs do the same
+#   (`docs/conventions.md`, "Strict priorities"; not shown here).
 #
 # The cell below prints the toy's matrices and draws it at $x = 0$.
 
@@ -61,20 +68,28 @@ FOOT = 0.1   # the foot's half-length (m): a CoM farther than this from its cent
 
 
 def draw(ax, x, title):
-    """The toy at x = (s, a): the foot, the body, the arm, the CoM and the hand's goal."""
+    """The toy at x = (s, a): the foot, the body, the arm, the CoM, the hand and its goal."""
     s, a = x
-    ax.plot([-FOOT, FOOT], [0.0, 0.0], "k", lw=6)                          # the foot
+    ax.plot([-FOOT, FOOT], [0.0, 0.0], "k", lw=6, label="the foot")
     ax.plot([0.0, s, s], [0.0, 0.8, 1.4], "C0", lw=4)                      # leg and torso
-    ax.plot([s, s + a], [1.2, 1.2], "C1", lw=3, marker="o", markevery=[1])  # the arm, the hand
+    ax.plot([s, s + a], [1.2, 1.2], "C1", lw=3)                            # the arm
+    ax.plot(TOY.b2[0], 1.2, "g*", ms=18, mfc="none", mew=1.5, label="the hand's goal")
+    ax.plot(s + a, 1.2, "C1o", ms=7, zorder=3, label="the hand")
     ax.plot(TOY.A1[0] @ x, 0.9, "kX", ms=10, label="CoM")
-    ax.plot(TOY.b2[0], 1.2, "g*", ms=14, label="the hand's goal")
     ax.axvline(0.0, color="0.7", lw=0.8)
     ax.set(title=title, xlim=(-0.5, 0.8), ylim=(-0.1, 1.6), aspect="equal", xlabel="m")
 
 
-fig, ax = plt.subplots(figsize=(4, 4))
+def legend_below(fig):
+    """One legend under the axes, where it hides nothing."""
+    fig.legend(*fig.axes[0].get_legend_handles_labels(), loc="lower center", ncol=4,
+               fontsize=8, frameon=False)
+    fig.subplots_adjust(bottom=0.2)
+
+
+fig, ax = plt.subplots(figsize=(4, 4.4))
 draw(ax, np.zeros(2), "x = 0")
-ax.legend(loc="lower right", fontsize=8)
+legend_below(fig)
 plt.show()
 
 # %% [markdown]
@@ -89,14 +104,29 @@ plt.show()
 #    its optimum as an *equality*.
 #
 # The inequality is a hard constraint: it holds at both levels. The weights enter once, as in
-# exercise 6b: as least squares, level 2's rows are scaled by $\sqrt{w_2}$.
+# exercise 6b (`course/exercises/06_effect_of_beta`): as least squares, level 2's rows are
+# scaled by $\sqrt{w_2}$.
 #
-# Two ways: two cvxpy problems (`cp.Variable(2)`, `cp.Minimize(cp.sum_squares(...))`, the
-# constraints in a list), or numpy. Without the inequality the numpy way is the null-space
-# projection of lesson 07: $x_1 = A_1^+ b_1$, $N_1 = I - A_1^+ A_1$, then level 2 moves $x_1$
-# only along $N_1$. Hint for cvxpy: $A_1 x - b_1 = r_1^*$ is the same as $A_1 x = A_1 x_1$, and
-# that form stays consistent when $A_1$ is rank-deficient and $x_1$ is a solver's answer, exact
-# only to the solver's tolerance.
+# **With cvxpy:** two problems (`cp.Variable(2)`, `cp.Minimize(cp.sum_squares(...))`, the
+# constraints in a list). $A_1 x - b_1 = r_1^*$ is the same equation as $A_1 x = A_1 x_1$; either
+# form works, and $x = x_1$ always meets it, so level 2 can only be infeasible if the equation
+# is written wrong.
+#
+# **With numpy**, without the inequality, the way of `notebooks/07_beyond_the_paper` §4: level 2
+# moves $x_1$ only along the **null space** of $A_1$ (the directions $z$ with $A_1 z = 0$, which
+# leave level 1's error unchanged). With $A_1^+$ the pseudo-inverse (`np.linalg.pinv`: the
+# least-squares inverse of any matrix), $x_1 = A_1^+ b_1$ and $N_1 = I - A_1^+ A_1$ projects onto
+# that null space.
+#
+# Two traps there. $A_1$ may be **rank-deficient**: rows that are multiples of each other, fewer
+# independent equations than rows, so $(A_1^T A_1)^{-1}$ does not exist (`pinv`, not `inv`). And
+# the null space may be empty (level 1 fixes $x$): then $N_1$, and so $A_2 N_1$, hold only
+# rounding errors, and `pinv(A2 @ N1)`, whose cut-off is relative to that matrix's own largest
+# singular value, inverts them and moves $x$ off level 1's optimum. An orthonormal basis $Z$ of
+# the null space, from the SVD, has neither trap (`scipy.linalg.null_space(A1)`: its cut-off is
+# relative to $A_1$'s singular values, and it has zero columns when the null space is empty):
+# move $x = x_1 + Z y$. The inequality needs one more step (C has one row in every problem the
+# grader checks): if $x$ breaks it, solve both levels again on $C x = d$.
 #
 # The library has a reference, `vmwbc.course.priorities.reference_cascade`: the grader refuses
 # that function itself, but a function of yours that only calls it would pass and would teach
@@ -105,7 +135,7 @@ plt.show()
 # %% tags=["solution"]
 def cascade(A1, b1, A2, b2, w2, C, d):
     x = cp.Variable(2)
-    hard = [C @ x <= d]                                   # level 0: at every level
+    hard = [C @ x <= d]                                   # the hard constraint: at every level
     cp.Problem(cp.Minimize(cp.sum_squares(A1 @ x - b1)), hard).solve()
     kept = A1 @ x == A1 @ x.value                         # level 1's optimum: A1 x − b1 = r1*
     root = np.sqrt(w2)                                    # W2 = diag(w2), entering once
@@ -133,7 +163,9 @@ cascade_feedback
 #
 # Once 8a passes, the cell below solves the toy with your cascade and draws it. It then compares
 # the cascade with eq. 4's weighting of the same tasks, one QP whose cost is the balance error
-# (weight 1) plus the hand's and the posture's, the hand's weight growing: where is the CoM?
+# (weight 1) plus the hand's and the posture's, the hand's weight growing: where is the CoM? It
+# also finds, by bisection, the smallest hand weight at which eq. 4 puts the CoM past the foot's
+# end, $\pm$`FOOT` = 0.1 m, which tips the body.
 
 # %%
 def weighted_sum(hand_weight):
@@ -156,63 +188,56 @@ def toy_cascade(w2):
                              TOY.d), dtype=float)
 
 
+def tipping_weight(low=0.0, high=100.0, steps=30):
+    """The smallest hand weight at which eq. 4's CoM passes the foot's end (bisection)."""
+    for _ in range(steps):
+        middle = (low + high) / 2
+        low, high = (low, middle) if abs(com(weighted_sum(middle))) > FOOT else (middle, high)
+    return high
+
+
 if cascade_feedback.passed:
     x_star = toy_cascade(TOY.w2)
-    print(f"cascade: x = {x_star}, CoM {com(x_star):+.4f} m, hand {x_star.sum():.4f} m "
-          f"(goal {TOY.b2[0]} m), arm {x_star[1]:.4f} m (limit {TOY.d[0]} m)")
-    for hand_weight in (1.0, 10.0, 100.0):
+    print(f"cascade: x = {x_star}, CoM {com(x_star):+.4f} m, hand {x_star.sum():.4f} m: "
+          f"{TOY.b2[0] - x_star.sum():.4f} m short of its goal {TOY.b2[0]} m")
+    coms = {}
+    for hand_weight in (0.1, 1.0, 10.0, 100.0):
         strict, weighted = toy_cascade([hand_weight, TOY.w2[1]]), weighted_sum(hand_weight)
-        print(f"hand weight {hand_weight:5.0f}: CoM {com(strict):+.4f} m under the "
+        coms[hand_weight] = com(strict)
+        print(f"hand weight {hand_weight:5g}: CoM {com(strict):+.4f} m under the "
               f"cascade, {com(weighted):+.4f} m under eq. 4 (the foot ends at ±{FOOT} m)")
-    fig, axes = plt.subplots(1, 2, figsize=(8, 4))
+    print(f"under the cascade the CoM moves by {np.ptp(list(coms.values())):.4f} m over these "
+          f"hand weights; under eq. 4 it passes the foot's end from hand weight "
+          f"{tipping_weight():.3f} on")
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4.4))
     draw(axes[0], x_star, "the cascade")
     draw(axes[1], weighted_sum(100.0), "eq. 4, hand weight 100")
-    axes[1].legend(loc="lower right", fontsize=8)
+    legend_below(fig)
     plt.show()
 else:
     print("Solve 8a above to see the toy solved.")
 
 # %% [markdown]
-# Under the cascade the CoM stays over the centre of the foot whatever the hand's weight: the
-# weight only trades the hand against the posture, *inside* level 2. Under eq. 4 the hand buys
-# balance off, and with a large enough weight it tips the body (the CoM past the foot's end).
-# The hand does not reach its goal under the cascade: the arm is at its limit, and the only other
-# way forward, the torso, would move the CoM.
+# Under the cascade the hand's weight does not move the CoM (the printed spread): level 1 is
+# solved first and kept. Under eq. 4 the hand buys balance off, and from the printed weight on
+# it tips the body.
 #
 # ## 8c. Predict, then check
 #
 # Raise the posture's weight tenfold: $w_2 = (1, 0.1)$ instead of $(1, 0.01)$. Under the cascade,
 # where does the hand end? Write your prediction, `"closer"` (to its goal), `"farther"` or
-# `"same"`, before you run the cells below.
+# `"same"`, in the cell below, then run the grader's cell under it: it solves the toy with your
+# cascade at both weights and explains the outcome.
 
 # %%
-RAISED = np.array([TOY.w2[0], 10 * TOY.w2[1]])
-print(f"w2 = {TOY.w2.tolist()} → {RAISED.tolist()}")
+print(f"w2 = {TOY.w2.tolist()} → {RAISED_W2.tolist()}")
 prediction = None   # "closer", "farther" or "same"
 
 # %%
-CHOICES = {"closer": "the hand ends closer to its goal", "farther": "the hand ends farther "
-           "from its goal", "same": "the hand ends at the same place"}
-if cascade_feedback.passed:
-    weights = (TOY.w2, RAISED)
-    hands = [toy_cascade(w2).sum() for w2 in weights]
-    free = [answer(TOY.A1, TOY.b1, TOY.A2, TOY.b2, w2, TOY.C, np.array([10.0]))[1]
-            for w2 in weights]                                  # the arm without its limit
-    change = abs(hands[1] - TOY.b2[0]) - abs(hands[0] - TOY.b2[0])
-    outcome = "same" if abs(change) < 1e-6 else ("closer" if change < 0 else "farther")
-    why = (f"the hand ends at {hands[0]:.4f} m with the posture's weight {TOY.w2[1]:g} and at "
-           f"{hands[1]:.4f} m with {RAISED[1]:g}. Without the joint limit level 2 would extend "
-           f"the arm to {free[0]:.4f} m and {free[1]:.4f} m: both beyond the limit {TOY.d[0]} m, "
-           "so in both the arm ends at its limit, and the torso cannot help without moving the "
-           "CoM, which level 1 forbids. A weight moves the solution only within the room the "
-           "levels above and the hard constraints leave.")
-
-# %%
-(grade_prediction(prediction, CHOICES, outcome, why) if cascade_feedback.passed
+(grade_posture_prediction(prediction, answer) if cascade_feedback.passed
  else cascade_feedback)
 
 # %% [markdown]
-# **To think about.** Which posture weight would first bring the arm off its limit? Try a few
-# with `toy_cascade([1.0, w])`. And in the package's strict runs the posture shares the hands'
-# level instead of a level of its own below them (`docs/conventions.md`, "Strict priorities"):
-# on this toy, what would a third level holding the posture alone do to the arm?
+# **To think about.** How does the hand's end depend on the posture's weight, from 0.001 to 10?
+# Try a few with `toy_cascade([1.0, w])`. And on this toy, what would a third level holding the
+# posture alone, below the hand, do to the arm?

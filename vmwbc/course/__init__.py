@@ -12,7 +12,7 @@ from vmwbc.course.feedback import NOT_SOLVED, Feedback
 from vmwbc.course.friction import grade_friction_rows
 from vmwbc.course.gp import grade_kernel, grade_variance
 from vmwbc.course.predictions import grade_prediction
-from vmwbc.course.priorities import grade_cascade
+from vmwbc.course.priorities import grade_cascade, grade_posture_prediction
 from vmwbc.course.scenario_design import grade_scenario
 from vmwbc.course.task_term import grade_task_term
 from vmwbc.course.weights import grade_weights
@@ -24,6 +24,7 @@ __all__ = [
     "grade_closed_loop",
     "grade_friction_rows",
     "grade_kernel",
+    "grade_posture_prediction",
     "grade_prediction",
     "grade_scenario",
     "grade_task_term",

@@ -161,13 +161,18 @@ def named_slip(got: Sequence[Any], cases: Sequence[Case],
 
     A slip is a typical wrong formula, ``slip(case)`` its value on one checked case. It is named
     only when it gives the student's value on *every* case (``got[k]`` for ``cases[k]``), so that
-    two slips that agree on one case are told apart by the others.
+    two slips that agree on one case are told apart by the others; a None (no answer) matches
+    only a None.
     """
+    def same(value: Any, expected: Any) -> bool:
+        if value is None or expected is None:  # a slip with no answer on a case: None, as a
+            return value is expected           # solver that finds the problem infeasible
+        return bool(np.shape(value) == np.shape(expected)
+                    and np.allclose(value, expected, rtol=rtol, atol=atol))
+
     for hint, slip in slips.items():
         try:
-            if all(np.shape(value) == np.shape(expected := slip(case))
-                   and np.allclose(value, expected, rtol=rtol, atol=atol)
-                   for value, case in zip(got, cases, strict=True)):
+            if all(same(value, slip(case)) for value, case in zip(got, cases, strict=True)):
                 return f" — {hint}"
         except (TypeError, ValueError, ZeroDivisionError, FloatingPointError):
             continue

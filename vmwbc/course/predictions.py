@@ -24,8 +24,14 @@ def _choices(choices: Mapping[str, str]) -> str:
     return ", ".join(f'"{choice}" ({meaning})' for choice, meaning in choices.items())
 
 
+#: What an unanswered prediction says after "make your prediction", in a scenario notebook.
+AFTER_THE_RUNS = ("then run the cells below: set `prediction` to one of {choices}. If the runs "
+                  "are made already, run the prediction's cell and this one again: the runs stay "
+                  "in the kernel, nothing is simulated again.")
+
+
 def grade_prediction(prediction: Any, choices: Mapping[str, str], outcome: str,
-                     why: str) -> Feedback:
+                     why: str, unanswered: str = AFTER_THE_RUNS) -> Feedback:
     """Grade ``prediction`` against the ``outcome`` of the runs.
 
     Args:
@@ -34,16 +40,16 @@ def grade_prediction(prediction: Any, choices: Mapping[str, str], outcome: str,
         choices: each answer the student may write, and what it means in words.
         outcome: the choice that the runs bore out, computed from them.
         why: the explanation of the outcome, shown with every verdict.
+        unanswered: what to do next, shown after "make your prediction, " while ``prediction``
+            is None; ``{choices}`` in it lists the choices.
     """
     if outcome not in choices:
         raise VmwbcInputError(f"grade_prediction: got the outcome {outcome!r}, expected one of "
                          f"{', '.join(map(repr, choices))}")
     happened = f"the runs say: {choices[outcome]}. Why: {why}"
     if prediction is None:
-        return Feedback(False, "make your prediction, then run the cells below: set `prediction` "
-                               f"to one of {_choices(choices)}. If the runs are made already, run "
-                               "the prediction's cell and this one again: the runs stay in the "
-                               "kernel, nothing is simulated again.", PREDICTION)
+        return Feedback(False, "make your prediction, "
+                        + unanswered.format(choices=_choices(choices)), PREDICTION)
     if not isinstance(prediction, str):
         return not_yet(PREDICTION, f"`prediction` is {describe_type(prediction)}, expected one "
                                    f"of {_choices(choices)}")

@@ -37,6 +37,7 @@ import numpy as np
 from scipy.linalg import null_space
 
 from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
+from vmwbc.course.predictions import grade_prediction
 from vmwbc.errors import VmwbcInputError
 
 EXERCISE = "Exercise 8a"
@@ -49,6 +50,10 @@ EXACT = 1e-10
 #: (Clarabel, cvxpy's default here, at its default tolerances) land within 2.4e-8 of it on every
 #: case, and each slip moves x by 6e-3 or more on some case (tests/test_graders.py checks both).
 TOLERANCE = 1e-6
+#: The relative tolerance with which a slip is named, on top of TOLERANCE: a slip can take x far
+#: from the toy's scale (b1 at zero puts generated problem 12's x 15 m away), where a solver's
+#: accuracy is relative (cvxpy lands 1e-5 off there); slips differ by 6e-3 or more.
+SLIP_RTOL = 1e-5
 
 
 class CascadeCase(NamedTuple):
@@ -208,8 +213,37 @@ def level_errors(case: CascadeCase, x: np.ndarray) -> tuple[float, float]:
 
 
 def _with_toy(name: str) -> Callable[[CascadeCase], np.ndarray]:
-    """The slip of an argument fixed at the toy's value."""
-    return lambda case: reference_cascade(case._replace(**{name: getattr(TOY, name)}))
+    """The slip of an argument fixed at the toy's value (zeros of the case's shape when the
+    toy's value is zero: b1 ignored)."""
+    def slip(case: CascadeCase) -> np.ndarray:
+        toy = getattr(TOY, name)
+        value = toy if toy.any() else np.zeros_like(getattr(case, name))
+        return reference_cascade(case._replace(**{name: value}))
+    return slip
+
+
+def _fixed_at(name: str) -> str:
+    toy = getattr(TOY, name)
+    return f"the toy's value {fmt(toy)}" if toy.any() else "zero (the toy's value)"
+
+
+def _kept_at(case: CascadeCase, target: Callable[[np.ndarray], np.ndarray]) -> np.ndarray | None:
+    """Level 2 solved with A₁x = target(A₁x₁) kept instead of A₁x = A₁x₁ (a sign slip), None
+    when no x meets it and C x ≤ d (a solver then reports the problem infeasible)."""
+    none = np.zeros((0, 2))
+    x1 = _solve_level(case.A1, case.b1, none, np.zeros(0), case.C, case.d)
+    try:
+        return _solve_level(*_weighted(case), case.A1, target(case.A1 @ x1), case.C, case.d)
+    except VmwbcInputError:
+        return None
+
+
+def _clipped(case: CascadeCase) -> np.ndarray:
+    """The cascade without C x ≤ d, then moved onto the boundary of the rows it breaks."""
+    x = lexicographic([(case.A1, case.b1), _weighted(case)])
+    broken = case.C @ x > case.d
+    rows = case.C[broken]
+    return x - np.linalg.pinv(rows) @ (rows @ x - case.d[broken]) if broken.any() else x
 
 
 def _weighted_sum(case: CascadeCase, inequality: bool) -> np.ndarray:
@@ -244,8 +278,17 @@ SLIPS: dict[str, Callable[[CascadeCase], np.ndarray]] = {
     "level 2 moved nothing: x is level 1's minimum-norm solution. Level 2 is solved in level 1's "
     "null space, N₁ = I − A₁⁺A₁ (from A1: I − A₂⁺A₂ is level 2's own, and A₂N₂ = 0 leaves it no "
     "room)": lambda c: lexicographic([(c.A1, c.b1)], c.C, c.d),
-    **{f"use the {name} argument: your x is the cascade's with {name} fixed at the toy's value "
-       f"{fmt(getattr(TOY, name))}": _with_toy(name) for name in ARGUMENTS},
+    "level 1's residual is kept with its sign flipped, A₁x − b₁ = −r₁* (that is A₁x = 2b₁ − "
+    "A₁x₁): where level 1 is unmet no x meets it. Keep A₁x − b₁ = r₁*, with r₁* = A₁x₁ − b₁ "
+    "(x = x₁ always meets it)": lambda c: _kept_at(c, lambda a1x1: 2 * c.b1 - a1x1),
+    "b₁'s sign is flipped in the kept equation, A₁x + b₁ = r₁* (that is A₁x = A₁x₁ − 2b₁): "
+    "keep A₁x − b₁ = r₁*, with r₁* = A₁x₁ − b₁ (x = x₁ always meets it)":
+        lambda c: _kept_at(c, lambda a1x1: a1x1 - 2 * c.b1),
+    "C x ≤ d is not in the solves: x is the cascade without it, then moved onto C x = d. That "
+    "moves level 1 off its optimum; put C x ≤ d into both solves (with it, level 1's optimum "
+    "is found among the x that meet it)": _clipped,
+    **{f"use the {name} argument: your x is the cascade's with {name} fixed at "
+       f"{_fixed_at(name)}": _with_toy(name) for name in ARGUMENTS},
 }
 
 
@@ -268,19 +311,49 @@ def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     if error_2 > best_2 + TOLERANCE:
         return (f"level 1 is at its optimum, but level 2's weighted error is {fmt(error_2)}, "
                 f"its best on level 1's optima {fmt(best_2)}")
-    return "both levels' errors are right but x is not the cascade's"
+    return ("both levels' errors are right to within 1e-6 but x is not the cascade's: a level "
+            "kept loosely, such as ‖A₁x − b₁‖² ≤ its optimum + ε, lets x move by about √ε; keep "
+            "level 1 as the equality A₁x − b₁ = r₁*")
+
+
+def _infeasible(case: CascadeCase) -> str:
+    """Why a solver may have reported level 2 infeasible on ``case``: the kept equation."""
+    none = np.zeros((0, 2))
+    r1 = case.A1 @ _solve_level(case.A1, case.b1, none, np.zeros(0), case.C, case.d) - case.b1
+    return ("if your solver reported level 2 infeasible (cvxpy then leaves x.value at None), "
+            "check the equation that keeps level 1's optimum, its sign first: it is A₁x − b₁ = "
+            f"r₁*, with r₁* = A₁x₁ − b₁ (here {fmt(r1)}), and x = x₁ always meets it. Else, did "
+            "you forget a `return`?")
+
+
+def _digits(x: np.ndarray) -> str:
+    return "[" + ", ".join(f"{value:.10g}" for value in x) + "]"
+
+
+def _versus(x: np.ndarray, expected: np.ndarray) -> str:
+    """"x = …, expected …", with ten digits and the difference when rounding hides it."""
+    if fmt(x) != fmt(expected):
+        return f"x = {fmt(x)}, expected {fmt(expected)}"
+    return (f"x = {_digits(x)}, expected {_digits(expected)} (they differ by up to "
+            f"{fmt(np.abs(x - expected).max(), 2)})")
 
 
 def _check(cascade: Any) -> str:
-    got = [as_array(call(cascade, _call(case), *case[1:]), f"the result of {_call(case)}",
-                    (2,), "x, one entry per DoF: (s, a)") for case in CASES]
+    raw = [call(cascade, _call(case), *case[1:]) for case in CASES]
+    got = [None if x is None else as_array(x, f"the result of {_call(case)}", (2,),
+                                           "x, one entry per DoF: (s, a)")
+           for case, x in zip(CASES, raw, strict=True)]
     for k, (case, x) in enumerate(zip(CASES, got, strict=True)):
+        where = f"on {case.name} (vmwbc.course.priorities.CASES[{k}]), {_call(case)} returned"
         expected = reference_cascade(case)
-        if not np.allclose(x, expected, rtol=0.0, atol=TOLERANCE):
-            raise Failed(f"on {case.name} (vmwbc.course.priorities.CASES[{k}]), {_call(case)} "
-                         f"returned x = {fmt(x)}, expected {fmt(expected)}: "
-                         f"{_diagnosis(case, x)}"
-                         + named_slip(got, CASES, SLIPS, rtol=0.0, atol=TOLERANCE))
+        if x is None:
+            what = f"None: {_infeasible(case)}"
+        elif not np.allclose(x, expected, rtol=0.0, atol=TOLERANCE):
+            what = f"{_versus(x, expected)}: {_diagnosis(case, x)}"
+        else:
+            continue
+        raise Failed(f"{where} {what}"
+                     + named_slip(got, CASES, SLIPS, rtol=SLIP_RTOL, atol=TOLERANCE))
     return (f"on {len(CASES)} problems level 1 keeps its optimum, level 2 does its best on level "
             "1's optima, and C x ≤ d holds at both")
 
@@ -289,3 +362,46 @@ def grade_cascade(answer: Any) -> Feedback:
     """Exercise 8a: ``answer(A1, b1, A2, b2, w2, C, d)`` returns the cascade's x."""
     return grade(EXERCISE, answer, "a function cascade(A1, b1, A2, b2, w2, C, d)", _check,
                  library=(reference_cascade,))
+
+
+#: Exercise 8c's question: the posture's weight raised tenfold, where does the hand end?
+RAISED_W2 = np.array([TOY.w2[0], 10.0 * TOY.w2[1]])
+#: The answers to 8c, and what each means.
+HAND_CHOICES = {"closer": "the hand ends closer to its goal",
+                "farther": "the hand ends farther from its goal",
+                "same": "the hand ends at the same place"}
+#: 8c's advice before a prediction: the grader's cell itself solves the toy, nothing else runs.
+PREDICT_FIRST = ("then run this cell again: set `prediction` in the cell above to one of "
+                 "{choices}. This cell then solves the toy with your cascade at both weights.")
+
+
+def grade_posture_prediction(prediction: Any, cascade: Callable[..., Any]) -> Feedback:
+    """Exercise 8c: the prediction against what the student's ``cascade`` does on the toy when
+    the posture's weight grows from ``TOY.w2`` to :data:`RAISED_W2`.
+
+    The outcome and its explanation are computed here, from the student's cascade, so that no
+    cell above the question shows them: the hand's end at both weights, the arm the cascade
+    would choose without the joint limit (d = 10 m), and the CoM, which level 1 holds.
+    """
+    def solve(w2: np.ndarray, d: np.ndarray) -> np.ndarray:
+        return np.asarray(cascade(TOY.A1, TOY.b1, TOY.A2, TOY.b2, w2, TOY.C, d), dtype=float)
+
+    weights = (TOY.w2, RAISED_W2)
+    held = [solve(w2, TOY.d) for w2 in weights]
+    free = [solve(w2, np.array([10.0]))[1] for w2 in weights]   # the arm without its limit
+    hands = [x.sum() for x in held]
+    change = abs(hands[1] - TOY.b2[0]) - abs(hands[0] - TOY.b2[0])
+    outcome = "same" if abs(change) < 1e-6 else ("closer" if change < 0 else "farther")
+    at_limit = all(abs(x[1] - TOY.d[0]) < 1e-6 for x in held)
+    arm = (f"Without the joint limit level 2 would extend the arm to {free[0]:.4f} m and "
+           f"{free[1]:.4f} m; with it the arm ends at {held[0][1]:.4f} m and {held[1][1]:.4f} m "
+           f"(limit {TOY.d[0]} m)")
+    why = (f"the hand ends at {hands[0]:.4f} m with the posture's weight {TOY.w2[1]:g} and at "
+           f"{hands[1]:.4f} m with {RAISED_W2[1]:g} (goal {TOY.b2[0]} m). {arm}. "
+           + (f"The arm is held at its limit both times, and the torso cannot help: level 1 "
+              f"keeps the CoM s + 0.3 a at {TOY.A1[0] @ held[1]:+.4f} m, so s = −0.3 a = "
+              f"{held[1][0]:+.4f} m. A weight moves the solution only within the room the levels "
+              "above and the hard constraints leave." if at_limit else
+              "The arm leaves its limit, so level 2's weights trade the hand against the "
+              "posture along level 1's line of optima."))
+    return grade_prediction(prediction, HAND_CHOICES, outcome, why, unanswered=PREDICT_FIRST)
