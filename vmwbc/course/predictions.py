@@ -31,7 +31,8 @@ AFTER_THE_RUNS = ("then run the cells below: set `prediction` to one of {choices
 
 
 def grade_prediction(prediction: Any, choices: Mapping[str, str], outcome: str,
-                     why: str, unanswered: str = AFTER_THE_RUNS) -> Feedback:
+                     why: str, unanswered: str = AFTER_THE_RUNS,
+                     told_by: str = "the runs say") -> Feedback:
     """Grade ``prediction`` against the ``outcome`` of the runs.
 
     Args:
@@ -42,11 +43,12 @@ def grade_prediction(prediction: Any, choices: Mapping[str, str], outcome: str,
         why: the explanation of the outcome, shown with every verdict.
         unanswered: what to do next, shown after "make your prediction, " while ``prediction``
             is None; ``{choices}`` in it lists the choices.
+        told_by: what computed the outcome, before it in the verdict.
     """
     if outcome not in choices:
         raise VmwbcInputError(f"grade_prediction: got the outcome {outcome!r}, expected one of "
                          f"{', '.join(map(repr, choices))}")
-    happened = f"the runs say: {choices[outcome]}. Why: {why}"
+    happened = f"{told_by}: {choices[outcome]}. Why: {why}"
     if prediction is None:
         return Feedback(False, "make your prediction, "
                         + unanswered.format(choices=_choices(choices)), PREDICTION)

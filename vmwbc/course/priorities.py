@@ -227,11 +227,15 @@ def _fixed_at(name: str) -> str:
     return f"the toy's value {fmt(toy)}" if toy.any() else "zero (the toy's value)"
 
 
+def _level_1(case: CascadeCase) -> np.ndarray:
+    """x₁, level 1's solution under C x ≤ d."""
+    return _solve_level(case.A1, case.b1, np.zeros((0, 2)), np.zeros(0), case.C, case.d)
+
+
 def _kept_at(case: CascadeCase, target: Callable[[np.ndarray], np.ndarray]) -> np.ndarray | None:
     """Level 2 solved with A₁x = target(A₁x₁) kept instead of A₁x = A₁x₁ (a sign slip), None
     when no x meets it and C x ≤ d (a solver then reports the problem infeasible)."""
-    none = np.zeros((0, 2))
-    x1 = _solve_level(case.A1, case.b1, none, np.zeros(0), case.C, case.d)
+    x1 = _level_1(case)
     try:
         return _solve_level(*_weighted(case), case.A1, target(case.A1 @ x1), case.C, case.d)
     except VmwbcInputError:
@@ -318,8 +322,7 @@ def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
 
 def _infeasible(case: CascadeCase) -> str:
     """Why a solver may have reported level 2 infeasible on ``case``: the kept equation."""
-    none = np.zeros((0, 2))
-    r1 = case.A1 @ _solve_level(case.A1, case.b1, none, np.zeros(0), case.C, case.d) - case.b1
+    r1 = case.A1 @ _level_1(case) - case.b1
     return ("if your solver reported level 2 infeasible (cvxpy then leaves x.value at None), "
             "check the equation that keeps level 1's optimum, its sign first: it is A₁x − b₁ = "
             f"r₁*, with r₁* = A₁x₁ − b₁ (here {fmt(r1)}), and x = x₁ always meets it. Else, did "
@@ -392,6 +395,7 @@ def grade_posture_prediction(prediction: Any, cascade: Callable[..., Any]) -> Fe
     hands = [x.sum() for x in held]
     change = abs(hands[1] - TOY.b2[0]) - abs(hands[0] - TOY.b2[0])
     outcome = "same" if abs(change) < 1e-6 else ("closer" if change < 0 else "farther")
+    com = np.round(TOY.A1[0] @ held[1], 6) + 0.0   # rounded so that −1e-17 prints as 0
     at_limit = all(abs(x[1] - TOY.d[0]) < 1e-6 for x in held)
     arm = (f"Without the joint limit level 2 would extend the arm to {free[0]:.4f} m and "
            f"{free[1]:.4f} m; with it the arm ends at {held[0][1]:.4f} m and {held[1][1]:.4f} m "
@@ -399,9 +403,10 @@ def grade_posture_prediction(prediction: Any, cascade: Callable[..., Any]) -> Fe
     why = (f"the hand ends at {hands[0]:.4f} m with the posture's weight {TOY.w2[1]:g} and at "
            f"{hands[1]:.4f} m with {RAISED_W2[1]:g} (goal {TOY.b2[0]} m). {arm}. "
            + (f"The arm is held at its limit both times, and the torso cannot help: level 1 "
-              f"keeps the CoM s + 0.3 a at {TOY.A1[0] @ held[1]:+.4f} m, so s = −0.3 a = "
+              f"keeps the CoM s + 0.3 a at {com:+.4f} m, so s = −0.3 a = "
               f"{held[1][0]:+.4f} m. A weight moves the solution only within the room the levels "
               "above and the hard constraints leave." if at_limit else
               "The arm leaves its limit, so level 2's weights trade the hand against the "
               "posture along level 1's line of optima."))
-    return grade_prediction(prediction, HAND_CHOICES, outcome, why, unanswered=PREDICT_FIRST)
+    return grade_prediction(prediction, HAND_CHOICES, outcome, why, unanswered=PREDICT_FIRST,
+                            told_by="your cascade says")
