@@ -206,9 +206,10 @@ if cascade_feedback.passed:
         coms[hand_weight] = com(strict)
         print(f"hand weight {hand_weight:5g}: CoM {com(strict):+.4f} m under the "
               f"cascade, {com(weighted):+.4f} m under eq. 4 (the foot ends at ±{FOOT} m)")
+    tipping = tipping_weight()
     print(f"under the cascade the CoM moves by {np.ptp(list(coms.values())):.4f} m over these "
-          f"hand weights; under eq. 4 it passes the foot's end from hand weight "
-          f"{tipping_weight():.3f} on")
+          f"hand weights; under eq. 4 it passes the foot's end from hand weight {tipping:.3f} on")
+    assert np.ptp(list(coms.values())) < 1e-6 and tipping < 100.0   # what the text below says
     fig, axes = plt.subplots(1, 2, figsize=(8, 4.4))
     draw(axes[0], x_star, "the cascade")
     draw(axes[1], weighted_sum(100.0), "eq. 4, hand weight 100")
