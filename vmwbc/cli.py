@@ -5,6 +5,11 @@ simulated; 3 an output could not be written (one line on stderr per output, nami
 OS error; every other output is kept); 4 the controller failed (the QP failed on more than half
 of a run's steps); 1 a study's worker process died; 5 a study's Dask scheduler did not answer
 (nothing was run); 130 interrupted (Ctrl-C). When several apply, the first of 130, 3, 4 wins.
+
+The module holds every command's flags, their checks (a bad flag is one line naming it, exit 2,
+before any work) and its printout, and nothing the library does: about 500 lines, one short
+function per command, kept in one file so that the command line's words and its exit codes are
+read in one place.
 """
 
 from __future__ import annotations

@@ -4,6 +4,10 @@ A :class:`Recorder` is a :class:`~vmwbc.runs.runner.RunObserver` that writes a r
 ``rerun.RecordingStream`` made by :mod:`vmwbc.views.sinks` (a file, a spawned viewer or a served
 web viewer), with the layout of :func:`vmwbc.views.blueprint.blueprint`.
 
+The module is one idea, a run into Rerun, and about 400 lines because the entity table below is
+written once in the :class:`Recorder` (its static scene, its per-step buffers and their columns)
+and the helpers that make its columns fast (:class:`RevoluteJointColumns`) sit beside it.
+
 What is logged where (entity paths)::
 
     /robot                                 the iCub: URDF visual meshes (rr.urdf), static
