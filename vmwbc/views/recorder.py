@@ -43,42 +43,6 @@ index). Steps are not logged one ``rr.log`` call at a time: :meth:`Recorder.step
 step's numbers into numpy buffers, and every ``chunk_steps`` steps (and in
 :meth:`Recorder.finish`) the buffers go out as columns (``send_columns``), which keeps the cost of
 recording small beside the control loop's.
-
-What is logged where (entity paths)::
-
-    /robot                                 the iCub: URDF visual meshes (rr.urdf), static
-    /robot/tf_static                       the URDF's fixed transforms, static
-    /robot/base                            the waist (URDF root) pose, from q[:7], per step
-    /robot/joints/{joint}                  each joint's transform, per step
-    /world/ground                          the ground plane, static
-    /world/support_polygon                 the feet's polygon of support at q0, static
-    /world/cop                             the measured CoP (point on the ground), per step
-    /world/contacts/{sole}                 each sole's contact force (arrow at its CoP), per step
-    /tasks/{hand}/waypoints                the waypoints (spheres), static
-    /tasks/{hand}/goal                     the goal: a translucent 3 cm sphere, static
-    /tasks/{hand}/path                     the desired path, coloured by variance, static
-    /tasks/{hand}/variance_tube            ellipsoids of radii σ per DoF along the path (Fig. 1)
-    /tasks/{hand}/position, /reference     the hand and its current reference, per step
-    /plots/weights/{hand}/{x,y,z}          the task's per-DoF weights (diagonal of W), per step
-    /plots/errors/{hand}/{x,y,z}           the position error r_des − p, m, per step
-    /plots/distance_to_goal/{hand}         distance from the hand to its goal, m, per step
-    /plots/joints/{joint}[/lower|/upper]   the left arm's joints and their limits, rad, per step
-    /plots/cop/{measured,commanded}/{x,y}  the CoP, m, per step
-    /plots/qp/solve_time_ms, /plots/qp/status   solve time and 1 = solved / 0 = fallback
-    /plots/levels/{level}                  a strict run's level errors (NaN where a step failed
-                                           above the level), per step; {level} is the level's
-                                           name with _ for spaces (posture_and_regularisation)
-    /events                                TextLog: task deactivated, QP fallback, fall, end
-
-The URDF's links are named transform frames (``root_link``, ``l_upper_arm``…); the base pose
-parents ``root_link`` to :data:`WORLD_FRAME`, the frame of everything under ``/world`` and
-``/tasks``. The commanded CoP is NaN at a step where the QP commands no normal force.
-
-Per-step data go on two timelines: ``sim_time`` (a duration, s) and ``step`` (the control step
-index). Steps are not logged one ``rr.log`` call at a time: :meth:`Recorder.step` copies the
-step's numbers into numpy buffers, and every ``chunk_steps`` steps (and in
-:meth:`Recorder.finish`) the buffers go out as columns (``send_columns``), which keeps the cost of
-recording small beside the control loop's.
 """
 
 from __future__ import annotations
