@@ -225,13 +225,15 @@ def test_the_cascade_prediction_is_what_the_solved_toy_does(prediction, passed):
     its limit both times, the numbers in the explanation read off the student's cascade."""
     made = MAKE.notebook(MAKE.SOURCES / "08_strict_priorities.py", solution=True)
     cells = [cell.source for cell in made.cells if cell.cell_type == "code"]
+    grader = next(k for k, source in enumerate(cells) if "grade_posture_prediction(" in source
+                  and "import" not in source)
     namespace = {}
-    for source in cells[:-1]:
+    for source in cells[:grader]:
         exec("\n".join(line for line in source.splitlines() if not line.startswith("%")),
              namespace)
     namespace["plt"].close("all")
     namespace["prediction"] = prediction
-    feedback = eval(cells[-1], namespace)
+    feedback = eval(cells[grader], namespace)
     assert feedback.passed == passed, feedback
     assert "the hand ends at 0.2800 m with the posture's weight 0.01 and at 0.2800 m with 0.1" in (
         feedback.message), feedback

@@ -17,6 +17,7 @@ from vmwbc.course import (
     grade_cascade,
     grade_friction_rows,
     grade_kernel,
+    grade_posture_prediction,
     grade_scenario,
     grade_task_term,
     grade_trade_off,
@@ -510,16 +511,20 @@ TRADE_WRONG = {
 
 
 def cascade(a1, b1, a2, b2, w2, c, d, keep="equality", hard=True, weights=np.sqrt):
-    """Two cvxpy problems, as the solution; ``keep``, ``hard`` and ``weights`` make the slips."""
+    """Two cvxpy problems, as the solution; ``keep``, ``hard`` and ``weights`` make the slips
+    (``hard="level 2"``: C x ≤ d in level 2's solve only)."""
     x = cp.Variable(2)
     limits = [c @ x <= d] if hard else []
-    level_1 = cp.Problem(cp.Minimize(cp.sum_squares(a1 @ x - b1)), limits)
+    level_1 = cp.Problem(cp.Minimize(cp.sum_squares(a1 @ x - b1)),
+                         [] if hard == "level 2" else limits)
     level_1.solve()
     r1 = a1 @ x.value - b1
     kept = {"equality": [a1 @ x == a1 @ x.value], "inequality": [a1 @ x <= a1 @ x.value],
             "nothing": [], "residual's sign flipped": [a1 @ x - b1 == -r1],
             "b1's sign flipped": [a1 @ x + b1 == r1],
-            "squared error bounded": [cp.sum_squares(a1 @ x - b1) <= level_1.value + 1e-9]}[keep]
+            "squared error bounded": [cp.sum_squares(a1 @ x - b1) <= level_1.value + 1e-9],
+            "loosely bounded": [cp.sum_squares(a1 @ x - b1) <= level_1.value + 1e-3],
+            "b1 exactly": [a1 @ x == b1]}[keep]
     cost = cp.sum_squares(cp.multiply(weights(np.asarray(w2, dtype=float)), a2 @ x - b2))
     cp.Problem(cp.Minimize(cost), [*limits, *kept]).solve()
     return x.value
@@ -556,6 +561,30 @@ def _weighted_sum(a1, b1, a2, b2, w2, c, d):
     cost = cp.sum_squares(a1 @ x - b1) + cp.sum_squares(cp.multiply(np.sqrt(w2), a2 @ x - b2))
     cp.Problem(cp.Minimize(cost), [c @ x <= d]).solve()
     return x.value
+
+
+def _heavy_level_1(a1, b1, a2, b2, w2, c, d):
+    """One QP, level 1 weighted 1e4: a soft hierarchy, not a strict one."""
+    x = cp.Variable(2)
+    cost = 1e4 * cp.sum_squares(a1 @ x - b1) + cp.sum_squares(
+        cp.multiply(np.sqrt(w2), a2 @ x - b2))
+    cp.Problem(cp.Minimize(cost), [c @ x <= d]).solve()
+    return x.value
+
+
+def _in_place(a1, b1, a2, b2, w2, c, d):
+    """The right cascade, but w2 scaled in place (w2 **= 0.5) and then used as the roots."""
+    w2 **= 0.5
+    return cascade(a1, b1, a2, b2, w2, c, d, weights=lambda w: w)
+
+
+def _pinv_of_a2_n1(a1, b1, a2, b2, w2, c, d):
+    """numpy with N1 = I − A1⁺A1 and pinv(A2 @ N1), which inverts N1's rounding errors where
+    level 1 fixes x; the inequality handled as _null_space_cascade does."""
+    root = np.sqrt(w2)
+    x1, n1 = np.linalg.pinv(a1) @ b1, np.eye(2) - np.linalg.pinv(a1) @ a1
+    x = x1 + n1 @ np.linalg.pinv(root[:, None] * a2 @ n1) @ (root * (b2 - a2 @ x1))
+    return x if np.all(c @ x <= d + 1e-12) else _null_space_cascade(a1, b1, a2, b2, w2, c, d)
 
 
 def _swapped(a1, b1, a2, b2, w2, c, d):
@@ -612,6 +641,19 @@ CASCADE_WRONG = {
                                "the inequality C x ≤ d is ignored"),
     "x off by 1e-4": (lambda *a: cascade(*a) + 1e-4, "breaks the hard constraint C x ≤ d by "
                       "0.0001"),
+    "C x ≤ d in level 2 only": (lambda *a: cascade(*a, hard="level 2"), "returned None",
+                                "which x₁ meets only if level 1 was solved under it",
+                                "C x ≤ d is left out of level 1", "The kept equation is right"),
+    "A1 x = b1 kept exactly": (lambda *a: cascade(*a, keep="b1 exactly"), "returned None",
+                               "kept as A₁x = b₁", "Solve level 1 first"),
+    "one QP, level 1 weighted 1e4": (_heavy_level_1, "held only nearly",
+                                     "a weighted sum with a large weight is not a strict level"),
+    "kept as ‖A1x − b1‖² ≤ optimum + 1e-3": (
+        lambda *a: cascade(*a, keep="loosely bounded"), "level 1's error", "is 0.001 there",
+        "A bound such as ‖A₁x − b₁‖² ≤ its optimum + ε"),
+    "numpy, pinv(A2 @ N1)": (_pinv_of_a2_n1, "CASES[3]", "level 1 fixes x: its null space is "
+                             "empty", "pinv(A2 @ N1)"),
+    "w2 changed in place": (_in_place, "changes its arguments in place", "w2 differ"),
 }
 
 
@@ -669,6 +711,30 @@ def test_a_cascade_case_shows_a_sign_slip_in_the_kept_equation_as_a_different_x(
         if case.b1.any() and np.abs(r1).max() > 1e-3 and x is not None:
             shown.append(np.abs(x - reference_cascade(case)).max())
     assert shown and max(shown) > 1e3 * TOLERANCE, shown
+
+
+def test_a_cascade_that_changes_its_arguments_is_called_on_copies_and_told_so():
+    """w2 **= 0.5 inside the function: named as such, not as a wrong scaling, and neither the
+    checked cases nor the toy that the notebook's later cells use are changed."""
+    before = [case.w2.copy() for case in CASES]
+    feedback = grade_cascade(_in_place)
+    assert "changes its arguments in place" in feedback.message, feedback
+    assert "√w2" not in feedback.message, feedback
+    assert all(np.array_equal(case.w2, w2) for case, w2 in zip(CASES, before, strict=True))
+    assert TOY.w2.tolist() == [1.0, 0.01] and not TOY.w2.flags.writeable
+    assert grade_cascade(cascade).passed   # the next grading sees the cases unchanged
+
+
+def test_the_cascade_prediction_is_explained_only_from_a_cascade_that_passes_8a():
+    """A cascade that fails 8a (one that ignores C x ≤ d at level 1, a hard-coded x) gets no
+    outcome and no explanation of 8c, only the advice to solve 8a first."""
+    for wrong in (lambda *a: cascade(*a, hard="level 2"),
+                  lambda *a: np.array([-0.12, 0.4])):
+        feedback = grade_posture_prediction("same", wrong)
+        assert not feedback.passed and "does not pass 8a yet" in feedback.message, feedback
+        assert "Why:" not in feedback.message and "Without the joint limit" not in (
+            feedback.message), feedback
+    assert grade_posture_prediction("same", cascade).passed
 
 
 def test_a_cascade_slip_is_named_with_the_case_that_shows_it():

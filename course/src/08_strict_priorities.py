@@ -28,7 +28,9 @@
 #
 # A **strict hierarchy** solves the tasks level by level instead: the first level (balance) does
 # the best it can, and every level below (the hands) does its best *among the solutions that keep
-# the first level at its optimum*, so no weight below can move the level above. The package's
+# the first level at its optimum*, so no weight below can move the level above. Such an order is
+# called **lexicographic**, as in a dictionary: the first level decides, and a later level only
+# breaks the ties left by the ones above. The package's
 # strict controller (`vmwbc run SCENARIO --weights strict`, not run here: lesson 08
 # `notebooks/08_strict_or_soft` runs it) solves such a cascade, one QP per level. Here you write
 # a cascade of two levels on a toy with two degrees of freedom (DoF).
@@ -38,6 +40,7 @@
 import cvxpy as cp
 import matplotlib.pyplot as plt
 import numpy as np
+from scipy.linalg import null_space
 
 from vmwbc.course import grade_cascade, grade_posture_prediction
 from vmwbc.course.priorities import RAISED_W2, TOY
@@ -52,7 +55,8 @@ np.set_printoptions(precision=4, suppress=True)
 # mass (CoM) is at $c = s + 0.3\,a$; the hand is at $h = s + a$. The problem has three parts:
 #
 # - **the hard constraint**, the arm's joint limit $C x \le d$: not a level that is solved, a
-#   condition that every solve below must meet (the package calls it level 0);
+#   condition that every solve below must meet (the package calls it level 0, the level above
+#   every task);
 # - **level 1, balance:** the CoM over the centre of the foot, $A_1 x = b_1$;
 # - **level 2, the hand and the posture:** the hand at its goal and the arm at home ($a = 0$),
 #   $A_2 x = b_2$, each row with its weight $w_2$ (the posture's is the smaller). Putting the
@@ -77,6 +81,8 @@ def draw(ax, x, title):
     ax.plot(s + a, 1.2, "C1o", ms=7, zorder=3, label="the hand")
     ax.plot(TOY.A1[0] @ x, 0.9, "kX", ms=10, label="CoM")
     ax.axvline(0.0, color="0.7", lw=0.8)
+    limit = TOY.d[0] / TOY.C[0, 1]                                         # C x ≤ d is a ≤ 0.4
+    ax.plot([s + limit] * 2, [1.1, 1.3], "r--", lw=1.5, label="the arm's joint limit")
     ax.set(title=title, xlim=(-0.5, 0.8), ylim=(-0.1, 1.6), aspect="equal", xlabel="m")
 
 
@@ -97,8 +103,9 @@ plt.show()
 #
 # Write `cascade(A1, b1, A2, b2, w2, C, d)` that returns $x^*$ (shape `(2,)`), in two solves:
 #
-# 1. **Level 1:** $x_1 = \arg\min_x \lVert A_1 x - b_1\rVert^2$ subject to $C x \le d$. Its
-#    optimum is its residual $r_1^* = A_1 x_1 - b_1$ (zero when balance can be met).
+# 1. **Level 1:** $x_1 = \arg\min_x \lVert A_1 x - b_1\rVert^2$ subject to $C x \le d$. What
+#    level 2 must keep is its residual at that minimiser, $r_1^* = A_1 x_1 - b_1$ (zero when
+#    balance can be met).
 # 2. **Level 2:** $x^* = \arg\min_x (A_2 x - b_2)^T W_2 (A_2 x - b_2)$, $W_2 =
 #    \mathrm{diag}(w_2)$, subject to $C x \le d$ **and** $A_1 x - b_1 = r_1^*$: level 1 kept at
 #    its optimum as an *equality*.
@@ -109,8 +116,9 @@ plt.show()
 #
 # **With cvxpy:** two problems (`cp.Variable(2)`, `cp.Minimize(cp.sum_squares(...))`, the
 # constraints in a list). $A_1 x - b_1 = r_1^*$ is the same equation as $A_1 x = A_1 x_1$; either
-# form works, and $x = x_1$ always meets it, so level 2 can only be infeasible if the equation
-# is written wrong.
+# form works. $x = x_1$ meets it, and meets $C x \le d$ because level 1 was solved under it, so
+# level 2 has a solution: if your solver reports it infeasible, check the kept equation *and*
+# that level 1 was solved under $C x \le d$.
 #
 # **With numpy**, without the inequality, the way of `notebooks/07_beyond_the_paper` §4: level 2
 # moves $x_1$ only along the **null space** of $A_1$ (the directions $z$ with $A_1 z = 0$, which
@@ -118,15 +126,27 @@ plt.show()
 # least-squares inverse of any matrix), $x_1 = A_1^+ b_1$ and $N_1 = I - A_1^+ A_1$ projects onto
 # that null space.
 #
-# Two traps there. $A_1$ may be **rank-deficient**: rows that are multiples of each other, fewer
-# independent equations than rows, so $(A_1^T A_1)^{-1}$ does not exist (`pinv`, not `inv`). And
-# the null space may be empty (level 1 fixes $x$): then $N_1$, and so $A_2 N_1$, hold only
-# rounding errors, and `pinv(A2 @ N1)`, whose cut-off is relative to that matrix's own largest
-# singular value, inverts them and moves $x$ off level 1's optimum. An orthonormal basis $Z$ of
-# the null space, from the SVD, has neither trap (`scipy.linalg.null_space(A1)`: its cut-off is
-# relative to $A_1$'s singular values, and it has zero columns when the null space is empty):
-# move $x = x_1 + Z y$. The inequality needs one more step (C has one row in every problem the
-# grader checks): if $x$ breaks it, solve both levels again on $C x = d$.
+# **First trap:** $A_1$ may be **rank-deficient**: rows that are multiples of each other, fewer
+# independent equations than rows, so $(A_1^T A_1)^{-1}$ does not exist (`pinv`, not `inv`).
+#
+# **Second trap:** the null space may be empty (level 1 fixes $x$). Then $N_1$, and so $A_2 N_1$,
+# hold only rounding errors. `pinv` inverts a matrix's singular values (the SVD, *singular value
+# decomposition*, writes any matrix as rotation × diagonal of singular values ≥ 0 × rotation)
+# and treats those below a **cut-off** as zero; for `pinv(A2 @ N1)` the cut-off is relative to
+# that matrix's own largest singular value, itself a rounding error, so it inverts the rounding
+# errors and can move $x$ off level 1's optimum.
+#
+# An orthonormal basis $Z$ of the null space has neither trap: `scipy.linalg.null_space(A1)`,
+# from $A_1$'s SVD, with a cut-off relative to $A_1$'s singular values, and zero columns when the
+# null space is empty. Move $x = x_1 + Z y$, with $y$ the least-squares solution of
+# $\sqrt{W_2} A_2 Z\, y = \sqrt{W_2}(b_2 - A_2 x_1)$.
+#
+# **The inequality** needs one more step (C has one row in every problem the grader checks, as
+# `vmwbc.course.priorities.CASES` shows): if $x$ breaks it, the answer lies on its boundary, so
+# solve both levels again on $C x = d$. On an equality $C x = d$ a level is solved as above,
+# starting from $x_0 = C^+ d$ and moving along $Z_C$, the null space of $C$: level 1's least
+# squares $A_1 Z_C\, y_1 = b_1 - A_1 x_0$ gives $x_1 = x_0 + Z_C y_1$, and level 2 then moves
+# along the null space of $A_1 Z_C$ inside it.
 #
 # The library has a reference, `vmwbc.course.priorities.reference_cascade`: the grader refuses
 # that function itself, but a function of yours that only calls it would pass and would teach
@@ -232,6 +252,11 @@ else:
 
 # %%
 print(f"w2 = {TOY.w2.tolist()} → {RAISED_W2.tolist()}")
+
+# %% tags=["solution"]
+prediction = "same"   # the teacher's copy: the prediction graded below
+
+# %% tags=["exercise"]
 prediction = None   # "closer", "farther" or "same"
 
 # %%
@@ -242,3 +267,32 @@ prediction = None   # "closer", "farther" or "same"
 # **To think about.** How does the hand's end depend on the posture's weight, from 0.001 to 10?
 # Try a few with `toy_cascade([1.0, w])`. And on this toy, what would a third level holding the
 # posture alone, below the hand, do to the arm?
+
+# %% [markdown] tags=["solution"]
+# **To think about, answered from the run.** The cell below solves the toy with the cascade for
+# posture weights from 0.001 to 10, then with a third level that holds the posture alone, below
+# the hand (`vmwbc.course.priorities.lexicographic`, the grader's reference, with three levels).
+
+# %% tags=["solution"]
+from vmwbc.course.priorities import lexicographic
+
+if cascade_feedback.passed:
+    ends = {weight: toy_cascade([1.0, weight]) for weight in (0.001, 0.01, 0.1, 1.0, 10.0)}
+    held = [weight for weight, x in ends.items() if abs(x[1] - TOY.d[0]) < 1e-6]
+    for weight, x in ends.items():
+        where = "at its limit" if weight in held else "inside its limit"
+        print(f"posture weight {weight:6g}: hand {x.sum():.4f} m, arm {x[1]:.4f} m ({where})")
+    freed = [ends[weight].sum() for weight in ends if weight not in held]
+    assert held and np.ptp([ends[weight].sum() for weight in held]) < 1e-6 and all(
+        hand < ends[held[-1]].sum() - 1e-6 for hand in freed)   # what the line below says
+    print(f"up to posture weight {held[-1]:g} the arm is held at its limit and the hand ends at "
+          f"{ends[held[-1]].sum():.4f} m whatever the weight; from weight "
+          f"{min(set(ends) - set(held)):g} the posture pulls the arm inside its limit and the "
+          "hand ends farther from its goal")
+    three = lexicographic([(TOY.A1, TOY.b1), (TOY.A2[:1], TOY.b2[:1]), (TOY.A2[1:], TOY.b2[1:])],
+                          TOY.C, TOY.d)
+    room = null_space(np.vstack([TOY.A1, TOY.A2[:1]])).shape[1]
+    print(f"three levels (balance, hand, posture): x = {three}; balance and the hand leave the "
+          f"posture {room} direction(s) to move in, so the third level "
+          + ("changes nothing: the arm stays at its limit, the hand at "
+             f"{three.sum():.4f} m" if room == 0 else "moves x"))

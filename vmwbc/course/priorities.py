@@ -36,8 +36,17 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.linalg import null_space
 
-from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
-from vmwbc.course.predictions import grade_prediction
+from vmwbc.course.feedback import (
+    Failed,
+    Feedback,
+    as_array,
+    call,
+    fmt,
+    grade,
+    named_slip,
+    not_yet,
+)
+from vmwbc.course.predictions import PREDICTION, grade_prediction
 from vmwbc.errors import VmwbcInputError
 
 EXERCISE = "Exercise 8a"
@@ -69,15 +78,22 @@ class CascadeCase(NamedTuple):
     d: np.ndarray
 
 
+def _frozen(value: Any) -> np.ndarray:
+    """``value`` as a float array that cannot be written to: a student's function that changes
+    its arguments in place must not change a case, nor the toy that the notebook's cells use."""
+    array = np.array(value, dtype=float)
+    array.flags.writeable = False
+    return array
+
+
 def _case(name: str, a1: Any, b1: Any, a2: Any, b2: Any, w2: Any, c: Any, d: Any) -> CascadeCase:
-    values = (a1, b1, a2, b2, w2, c, d)
-    return CascadeCase(name, *(np.array(value, dtype=float) for value in values))
+    return CascadeCase(name, *(_frozen(value) for value in (a1, b1, a2, b2, w2, c, d)))
 
 
 #: The toy of the notebook: x = (s, a), the torso's forward shift and the arm's extension (m).
 #: Level 1, balance: the CoM c = s + 0.3 a over the foot, c = 0. Level 2: the hand h = s + a at
 #: its goal 0.5 m (weight 1) and the arm at home, a = 0 (weight 0.01). The joint limit a ≤ 0.4.
-TOY = _case("the toy: the hand's goal 0.5 m ahead, the arm held at its limit",
+TOY = _case("the toy: the hand's goal 0.5 m ahead",
             [[1.0, 0.3]], [0.0], [[1.0, 1.0], [0.0, 1.0]], [0.5, 0.0], [1.0, 0.01],
             [[0.0, 1.0]], [0.4])
 
@@ -85,8 +101,7 @@ TOY = _case("the toy: the hand's goal 0.5 m ahead, the arm held at its limit",
 #: appears; the first that differs is the one a message names, so they come first.
 HANDMADE = (
     TOY,
-    TOY._replace(name="the toy with the goal 0.2 m ahead: the limit does not bind",
-                 b2=np.array([0.2, 0.0])),
+    TOY._replace(name="the toy with the goal 0.2 m ahead", b2=_frozen([0.2, 0.0])),
     _case("the goal 0.3 m behind, other weights, a torso limit s ≥ −0.05 that binds",
           [[1.0, 0.3]], [0.02], [[1.0, 1.0], [0.0, 1.0]], [-0.3, 0.0], [2.0, 0.5],
           [[-1.0, 0.0]], [0.05]),
@@ -198,7 +213,7 @@ def generated_cases(count: int = 12, seed: int = 8) -> tuple[CascadeCase, ...]:
         free = reference_cascade(case._replace(d=np.array([1e3])))
         if np.abs(free).max() > 2.0:
             continue                           # far from the toy's scale (m): draw again
-        cases.append(case._replace(d=case.C @ free + rng.uniform(-0.2, 0.2)))
+        cases.append(case._replace(d=_frozen(case.C @ free + rng.uniform(-0.2, 0.2))))
     return tuple(cases)
 
 
@@ -232,10 +247,12 @@ def _level_1(case: CascadeCase) -> np.ndarray:
     return _solve_level(case.A1, case.b1, np.zeros((0, 2)), np.zeros(0), case.C, case.d)
 
 
-def _kept_at(case: CascadeCase, target: Callable[[np.ndarray], np.ndarray]) -> np.ndarray | None:
+def _kept_at(case: CascadeCase, target: Callable[[np.ndarray], np.ndarray],
+             x1: np.ndarray | None = None) -> np.ndarray | None:
     """Level 2 solved with A₁x = target(A₁x₁) kept instead of A₁x = A₁x₁ (a sign slip), None
-    when no x meets it and C x ≤ d (a solver then reports the problem infeasible)."""
-    x1 = _level_1(case)
+    when no x meets it and C x ≤ d (a solver then reports the problem infeasible). ``x1`` is
+    level 1's solution, under C x ≤ d unless given."""
+    x1 = _level_1(case) if x1 is None else x1
     try:
         return _solve_level(*_weighted(case), case.A1, target(case.A1 @ x1), case.C, case.d)
     except VmwbcInputError:
@@ -282,12 +299,18 @@ SLIPS: dict[str, Callable[[CascadeCase], np.ndarray]] = {
     "level 2 moved nothing: x is level 1's minimum-norm solution. Level 2 is solved in level 1's "
     "null space, N₁ = I − A₁⁺A₁ (from A1: I − A₂⁺A₂ is level 2's own, and A₂N₂ = 0 leaves it no "
     "room)": lambda c: lexicographic([(c.A1, c.b1)], c.C, c.d),
-    "level 1's residual is kept with its sign flipped, A₁x − b₁ = −r₁* (that is A₁x = 2b₁ − "
-    "A₁x₁): where level 1 is unmet no x meets it. Keep A₁x − b₁ = r₁*, with r₁* = A₁x₁ − b₁ "
-    "(x = x₁ always meets it)": lambda c: _kept_at(c, lambda a1x1: 2 * c.b1 - a1x1),
+    "level 1's optimum is kept as A₁x = b₁ (as if level 1 were always met; this also happens "
+    "when level 1 is skipped), or with its residual's sign flipped, A₁x − b₁ = −r₁* (that is "
+    "A₁x = 2b₁ − A₁x₁): where level 1 is unmet no x meets either, and both give the same x "
+    "elsewhere. Solve level 1 first and keep A₁x − b₁ = r₁*, with r₁* = A₁x₁ − b₁ (x = x₁ "
+    "always meets it)": lambda c: _kept_at(c, lambda a1x1: 2 * c.b1 - a1x1),
     "b₁'s sign is flipped in the kept equation, A₁x + b₁ = r₁* (that is A₁x = A₁x₁ − 2b₁): "
     "keep A₁x − b₁ = r₁*, with r₁* = A₁x₁ − b₁ (x = x₁ always meets it)":
         lambda c: _kept_at(c, lambda a1x1: a1x1 - 2 * c.b1),
+    "C x ≤ d is left out of level 1 (it is only in level 2): level 1's x₁ may then break it, "
+    "and where it does no x meets both C x ≤ d and the kept A₁x = A₁x₁ (a solver reports level "
+    "2 infeasible). The kept equation is right; put C x ≤ d into level 1's solve too":
+        lambda c: _kept_at(c, lambda a1x1: a1x1, x1=lexicographic([(c.A1, c.b1)])),
     "C x ≤ d is not in the solves: x is the cascade without it, then moved onto C x = d. That "
     "moves level 1 off its optimum; put C x ≤ d into both solves (with it, level 1's optimum "
     "is found among the x that meet it)": _clipped,
@@ -301,6 +324,22 @@ def _call(case: CascadeCase) -> str:
                                   for name in ARGUMENTS) + ")"
 
 
+#: Two ways of holding level 1 only nearly, which a level's error alone does not tell apart.
+LOOSE = ("A bound such as ‖A₁x − b₁‖² ≤ its optimum + ε lets x move by about √ε, and one QP "
+         "with a large weight on level 1 still trades some of it for level 2: a weighted sum "
+         "with a large weight is not a strict level.")
+
+
+def _fixed(case: CascadeCase) -> str:
+    """The numpy trap where level 1 fixes x, if it does on ``case``."""
+    if null_space(case.A1).shape[1]:
+        return ""
+    return (" Here level 1 fixes x: its null space is empty, N₁ = I − A₁⁺A₁ holds only "
+            "rounding errors, and pinv(A2 @ N1), whose cut-off is relative to that matrix's "
+            "own largest singular value, inverts them; move along Z = "
+            "scipy.linalg.null_space(A1), which has no column here.")
+
+
 def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     """Which level the student's x gets wrong, in words."""
     excess = case.C @ x - case.d
@@ -311,22 +350,23 @@ def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     best_1, best_2 = level_errors(case, reference_cascade(case))
     if error_1 > best_1 + TOLERANCE:
         return (f"level 1's error ‖A₁x − b₁‖² is {fmt(error_1)} there, its optimum "
-                f"{fmt(best_1)}: level 1 must keep its optimum whatever level 2 asks")
+                f"{fmt(best_1)}: level 1 must keep its optimum whatever level 2 asks, as the "
+                f"equality A₁x − b₁ = r₁*. {LOOSE}{_fixed(case)}")
     if error_2 > best_2 + TOLERANCE:
         return (f"level 1 is at its optimum, but level 2's weighted error is {fmt(error_2)}, "
                 f"its best on level 1's optima {fmt(best_2)}")
-    return ("both levels' errors are right to within 1e-6 but x is not the cascade's: a level "
-            "kept loosely, such as ‖A₁x − b₁‖² ≤ its optimum + ε, lets x move by about √ε; keep "
-            "level 1 as the equality A₁x − b₁ = r₁*")
+    return ("both levels' errors are right to within 1e-6 but x is not the cascade's: level 1 "
+            f"is held only nearly. {LOOSE}")
 
 
 def _infeasible(case: CascadeCase) -> str:
     """Why a solver may have reported level 2 infeasible on ``case``: the kept equation."""
     r1 = case.A1 @ _level_1(case) - case.b1
     return ("if your solver reported level 2 infeasible (cvxpy then leaves x.value at None), "
-            "check the equation that keeps level 1's optimum, its sign first: it is A₁x − b₁ = "
-            f"r₁*, with r₁* = A₁x₁ − b₁ (here {fmt(r1)}), and x = x₁ always meets it. Else, did "
-            "you forget a `return`?")
+            "check the two things that x = x₁ must meet there: the equation that keeps level "
+            f"1's optimum, A₁x − b₁ = r₁* with r₁* = A₁x₁ − b₁ (here {fmt(r1)}), its sign first; "
+            "and C x ≤ d, which x₁ meets only if level 1 was solved under it. Else, did you "
+            "forget a `return`?")
 
 
 def _digits(x: np.ndarray) -> str:
@@ -341,8 +381,22 @@ def _versus(x: np.ndarray, expected: np.ndarray) -> str:
             f"{fmt(np.abs(x - expected).max(), 2)})")
 
 
+def _on_copies(cascade: Any, case: CascadeCase) -> Any:
+    """The student's function called on copies of the case's arguments; a :class:`Failed` if it
+    changed any of them (the next call, or the notebook's next cell, would see the change)."""
+    copies = [value.copy() for value in case[1:]]
+    x = call(cascade, _call(case), *copies)
+    changed = [name for name, value, copy in zip(ARGUMENTS, case[1:], copies, strict=True)
+               if copy.shape != value.shape or not np.array_equal(copy, value)]
+    if changed:
+        raise Failed(f"on {case.name}, {_call(case)} changes its arguments in place: "
+                     f"{', '.join(changed)} differ after the call. Compute new arrays "
+                     "(w2 = np.sqrt(w2) or root = np.sqrt(w2), not w2 **= 0.5 or w2[:] = …)")
+    return x
+
+
 def _check(cascade: Any) -> str:
-    raw = [call(cascade, _call(case), *case[1:]) for case in CASES]
+    raw = [_on_copies(cascade, case) for case in CASES]
     got = [None if x is None else as_array(x, f"the result of {_call(case)}", (2,),
                                            "x, one entry per DoF: (s, a)")
            for case, x in zip(CASES, raw, strict=True)]
@@ -368,7 +422,7 @@ def grade_cascade(answer: Any) -> Feedback:
 
 
 #: Exercise 8c's question: the posture's weight raised tenfold, where does the hand end?
-RAISED_W2 = np.array([TOY.w2[0], 10.0 * TOY.w2[1]])
+RAISED_W2 = _frozen([TOY.w2[0], 10.0 * TOY.w2[1]])
 #: The answers to 8c, and what each means.
 HAND_CHOICES = {"closer": "the hand ends closer to its goal",
                 "farther": "the hand ends farther from its goal",
@@ -384,14 +438,24 @@ def grade_posture_prediction(prediction: Any, cascade: Callable[..., Any]) -> Fe
 
     The outcome and its explanation are computed here, from the student's cascade, so that no
     cell above the question shows them: the hand's end at both weights, the arm the cascade
-    would choose without the joint limit (d = 10 m), and the CoM, which level 1 holds.
+    would choose without the joint limit (d = 10 m), and the CoM, which level 1 holds. Only a
+    cascade that passes 8a is asked: a wrong one would explain a wrong outcome.
     """
+    checked = grade_cascade(cascade)
+    if not checked.passed:
+        return not_yet(PREDICTION, "the outcome and its explanation are computed from your "
+                                   "cascade, and it does not pass 8a yet: solve 8a first ("
+                                   f"{checked.message})")
+
     def solve(w2: np.ndarray, d: np.ndarray) -> np.ndarray:
-        return np.asarray(cascade(TOY.A1, TOY.b1, TOY.A2, TOY.b2, w2, TOY.C, d), dtype=float)
+        return np.asarray(_on_copies(cascade, TOY._replace(w2=w2, d=d)), dtype=float)
 
     weights = (TOY.w2, RAISED_W2)
-    held = [solve(w2, TOY.d) for w2 in weights]
-    free = [solve(w2, np.array([10.0]))[1] for w2 in weights]   # the arm without its limit
+    try:
+        held = [solve(w2, TOY.d) for w2 in weights]
+        free = [solve(w2, _frozen([10.0]))[1] for w2 in weights]   # the arm without its limit
+    except Failed as failure:
+        return not_yet(PREDICTION, str(failure))
     hands = [x.sum() for x in held]
     change = abs(hands[1] - TOY.b2[0]) - abs(hands[0] - TOY.b2[0])
     outcome = "same" if abs(change) < 1e-6 else ("closer" if change < 0 else "farther")
