@@ -168,9 +168,9 @@ def test_the_notebooks_are_what_their_sources_make():
                 (c.cell_type, c.source) for c in made.cells], (
                 f"{folder}/{source.stem}.ipynb is stale: run "
                 f".venv/bin/python course/make_notebooks.py {source.stem[:2]}")
-        stubs = _tagged(source, "exercise")
-        assert stubs and len(stubs) == len(_tagged(source, "solution"))
-        assert all(cell.source.splitlines()[-1].startswith("answer = None")
+        stubs = _tagged(source, "exercise")   # a solution may hold more: a teacher's answers
+        assert stubs and len(stubs) <= len(_tagged(source, "solution"))
+        assert all(cell.source.splitlines()[-1].startswith(("answer = None", "prediction = None"))
                    for cell in stubs if cell.cell_type == "code")
 
 
@@ -237,3 +237,18 @@ def test_the_cascade_prediction_is_what_the_solved_toy_does(prediction, passed):
     assert feedback.passed == passed, feedback
     assert "the hand ends at 0.2800 m with the posture's weight 0.01 and at 0.2800 m with 0.1" in (
         feedback.message), feedback
+
+
+def test_the_cascade_solution_stores_8c_graded_and_answers_what_to_think_about():
+    """The teacher's copy of exercise 8 sets a prediction and stores its grading, and answers
+    the questions to think about from a run; the exercise keeps prediction = None."""
+    stored = nbformat.read(COURSE / "solutions" / "08_strict_priorities.ipynb", as_version=4)
+    text = "\n".join(str(output.get("text", "")) + str(output.get("data", {}).get(
+        "text/markdown", "")) for cell in stored.cells if cell.cell_type == "code"
+        for output in cell.outputs)
+    assert "**Prediction** ✔ correct: you predicted it" in text, text
+    assert "the hand ends farther from its goal" in text and "the third level changes nothing" in (
+        text), text
+    exercise = MAKE.notebook(MAKE.SOURCES / "08_strict_priorities.py", solution=False)
+    assert any(cell.source.startswith("prediction = None") for cell in exercise.cells)
+    assert not any("prediction = \"" in cell.source for cell in exercise.cells)

@@ -572,7 +572,7 @@ def _heavy_level_1(a1, b1, a2, b2, w2, c, d):
     return x.value
 
 
-def _in_place(a1, b1, a2, b2, w2, c, d):
+def _w2_in_place(a1, b1, a2, b2, w2, c, d):
     """The right cascade, but w2 scaled in place (w2 **= 0.5) and then used as the roots."""
     w2 **= 0.5
     return cascade(a1, b1, a2, b2, w2, c, d, weights=lambda w: w)
@@ -653,7 +653,7 @@ CASCADE_WRONG = {
         "A bound such as ‖A₁x − b₁‖² ≤ its optimum + ε"),
     "numpy, pinv(A2 @ N1)": (_pinv_of_a2_n1, "CASES[3]", "level 1 fixes x: its null space is "
                              "empty", "pinv(A2 @ N1)"),
-    "w2 changed in place": (_in_place, "changes its arguments in place", "w2 differ"),
+    "w2 changed in place": (_w2_in_place, "changes its arguments in place", "w2 differ"),
 }
 
 
@@ -717,7 +717,7 @@ def test_a_cascade_that_changes_its_arguments_is_called_on_copies_and_told_so():
     """w2 **= 0.5 inside the function: named as such, not as a wrong scaling, and neither the
     checked cases nor the toy that the notebook's later cells use are changed."""
     before = [case.w2.copy() for case in CASES]
-    feedback = grade_cascade(_in_place)
+    feedback = grade_cascade(_w2_in_place)
     assert "changes its arguments in place" in feedback.message, feedback
     assert "√w2" not in feedback.message, feedback
     assert all(np.array_equal(case.w2, w2) for case, w2 in zip(CASES, before, strict=True))

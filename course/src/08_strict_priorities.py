@@ -40,7 +40,6 @@
 import cvxpy as cp
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy.linalg import null_space
 
 from vmwbc.course import grade_cascade, grade_posture_prediction
 from vmwbc.course.priorities import RAISED_W2, TOY
@@ -274,25 +273,27 @@ prediction = None   # "closer", "farther" or "same"
 # the hand (`vmwbc.course.priorities.lexicographic`, the grader's reference, with three levels).
 
 # %% tags=["solution"]
-from vmwbc.course.priorities import lexicographic
+from scipy.linalg import null_space
 
-if cascade_feedback.passed:
-    ends = {weight: toy_cascade([1.0, weight]) for weight in (0.001, 0.01, 0.1, 1.0, 10.0)}
-    held = [weight for weight, x in ends.items() if abs(x[1] - TOY.d[0]) < 1e-6]
-    for weight, x in ends.items():
-        where = "at its limit" if weight in held else "inside its limit"
-        print(f"posture weight {weight:6g}: hand {x.sum():.4f} m, arm {x[1]:.4f} m ({where})")
-    freed = [ends[weight].sum() for weight in ends if weight not in held]
-    assert held and np.ptp([ends[weight].sum() for weight in held]) < 1e-6 and all(
-        hand < ends[held[-1]].sum() - 1e-6 for hand in freed)   # what the line below says
-    print(f"up to posture weight {held[-1]:g} the arm is held at its limit and the hand ends at "
-          f"{ends[held[-1]].sum():.4f} m whatever the weight; from weight "
-          f"{min(set(ends) - set(held)):g} the posture pulls the arm inside its limit and the "
-          "hand ends farther from its goal")
-    three = lexicographic([(TOY.A1, TOY.b1), (TOY.A2[:1], TOY.b2[:1]), (TOY.A2[1:], TOY.b2[1:])],
-                          TOY.C, TOY.d)
-    room = null_space(np.vstack([TOY.A1, TOY.A2[:1]])).shape[1]
-    print(f"three levels (balance, hand, posture): x = {three}; balance and the hand leave the "
-          f"posture {room} direction(s) to move in, so the third level "
-          + ("changes nothing: the arm stays at its limit, the hand at "
-             f"{three.sum():.4f} m" if room == 0 else "moves x"))
+from vmwbc.course.priorities import TOY, lexicographic
+
+ends = {weight: np.asarray(answer(TOY.A1, TOY.b1, TOY.A2, TOY.b2, np.array([1.0, weight]),
+                                  TOY.C, TOY.d)) for weight in (0.001, 0.01, 0.1, 1.0, 10.0)}
+held = [weight for weight, x in ends.items() if abs(x[1] - TOY.d[0]) < 1e-6]
+for weight, x in ends.items():
+    where = "at its limit" if weight in held else "inside its limit"
+    print(f"posture weight {weight:6g}: hand {x.sum():.4f} m, arm {x[1]:.4f} m ({where})")
+freed = [ends[weight].sum() for weight in ends if weight not in held]
+assert held and np.ptp([ends[weight].sum() for weight in held]) < 1e-6 and all(
+    hand < ends[held[-1]].sum() - 1e-6 for hand in freed)   # what the line below says
+print(f"up to posture weight {held[-1]:g} the arm is held at its limit and the hand ends at "
+      f"{ends[held[-1]].sum():.4f} m whatever the weight; from weight "
+      f"{min(set(ends) - set(held)):g} the posture pulls the arm inside its limit and the "
+      "hand ends farther from its goal")
+three = lexicographic([(TOY.A1, TOY.b1), (TOY.A2[:1], TOY.b2[:1]), (TOY.A2[1:], TOY.b2[1:])],
+                      TOY.C, TOY.d)
+room = null_space(np.vstack([TOY.A1, TOY.A2[:1]])).shape[1]
+print(f"three levels (balance, hand, posture): x = {three}; balance and the hand leave the "
+      f"posture {room} direction(s) to move in, so the third level "
+      + ("changes nothing: the arm stays at its limit, the hand at "
+         f"{three.sum():.4f} m" if room == 0 else "moves x"))
