@@ -130,22 +130,22 @@ plt.show()
 #
 # **Second trap:** the null space may be empty (level 1 fixes $x$). Then $N_1$, and so $A_2 N_1$,
 # hold only rounding errors. `pinv` inverts a matrix's singular values (the SVD, *singular value
-# decomposition*, writes any matrix as rotation × diagonal of singular values ≥ 0 × rotation)
-# and treats those below a **cut-off** as zero; for `pinv(A2 @ N1)` the cut-off is relative to
-# that matrix's own largest singular value, itself a rounding error, so it inverts the rounding
-# errors and can move $x$ off level 1's optimum.
+# decomposition*, writes any matrix as $U \Sigma V^T$, $U$ and $V$ orthogonal, $\Sigma$ a
+# diagonal of singular values ≥ 0) and treats those below a **cut-off** as zero; for
+# `pinv(A2 @ N1)` the cut-off is relative to that matrix's own largest singular value, itself a
+# rounding error, so it inverts the rounding errors and can move $x$ off level 1's optimum.
 #
 # An orthonormal basis $Z$ of the null space has neither trap: `scipy.linalg.null_space(A1)`,
 # from $A_1$'s SVD, with a cut-off relative to $A_1$'s singular values, and zero columns when the
 # null space is empty. Move $x = x_1 + Z y$, with $y$ the least-squares solution of
 # $\sqrt{W_2} A_2 Z\, y = \sqrt{W_2}(b_2 - A_2 x_1)$.
 #
-# **The inequality** needs one more step (C has one row in every problem the grader checks, as
-# `vmwbc.course.priorities.CASES` shows): if $x$ breaks it, the answer lies on its boundary, so
-# solve both levels again on $C x = d$. On an equality $C x = d$ a level is solved as above,
-# starting from $x_0 = C^+ d$ and moving along $Z_C$, the null space of $C$: level 1's least
-# squares $A_1 Z_C\, y_1 = b_1 - A_1 x_0$ gives $x_1 = x_0 + Z_C y_1$, and level 2 then moves
-# along the null space of $A_1 Z_C$ inside it.
+# **The inequality** needs one more step (C has one row in every problem the grader checks,
+# `vmwbc.course.priorities.CASES`; not shown here): if $x$ breaks it, the answer lies on its
+# boundary, so solve both levels again on $C x = d$. On that equality a level is solved as
+# above, starting from $x_0 = C^+ d$ and moving along $Z_C$, a basis of the null space of $C$:
+# level 1's least squares $A_1 Z_C\, y_1 = b_1 - A_1 x_0$ gives $x_1 = x_0 + Z_C y_1$, and level
+# 2 then moves $x_1$ along the null space of $A_1 Z_C$, mapped back by $Z_C$.
 #
 # The library has a reference, `vmwbc.course.priorities.reference_cascade`: the grader refuses
 # that function itself, but a function of yours that only calls it would pass and would teach

@@ -36,16 +36,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.linalg import null_space
 
-from vmwbc.course.feedback import (
-    Failed,
-    Feedback,
-    as_array,
-    call,
-    fmt,
-    grade,
-    named_slip,
-    not_yet,
-)
+from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip, not_yet
 from vmwbc.course.predictions import PREDICTION, grade_prediction
 from vmwbc.errors import VmwbcInputError
 
@@ -249,9 +240,9 @@ def _level_1(case: CascadeCase) -> np.ndarray:
 
 def _kept_at(case: CascadeCase, target: Callable[[np.ndarray], np.ndarray],
              x1: np.ndarray | None = None) -> np.ndarray | None:
-    """Level 2 solved with A₁x = target(A₁x₁) kept instead of A₁x = A₁x₁ (a sign slip), None
-    when no x meets it and C x ≤ d (a solver then reports the problem infeasible). ``x1`` is
-    level 1's solution, under C x ≤ d unless given."""
+    """Level 2 solved with A₁x = target(A₁x₁) kept (a sign slip if target is not the identity),
+    None when no x meets it and C x ≤ d (a solver then reports the problem infeasible). ``x1``
+    is level 1's solution, under C x ≤ d unless given (a slip that leaves C x ≤ d out)."""
     x1 = _level_1(case) if x1 is None else x1
     try:
         return _solve_level(*_weighted(case), case.A1, target(case.A1 @ x1), case.C, case.d)
