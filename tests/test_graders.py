@@ -53,6 +53,8 @@ KERNEL_RIGHT = {
 }
 KERNEL_WRONG = {
     "/l²": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / ell**2), "2 l_k², not l_k²"),
+    "/2*l² (precedence)": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / 2 * ell**2),
+                           "operator precedence", "/ (2 * l**2)"),
     "/(2l)": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / (2 * ell)), "(l_k squared)"),
     "/(2l)²": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / (2 * ell) ** 2), "not (2 l_k)²"),
     "/l": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / ell), "2 l_k², not l_k"),
@@ -125,6 +127,8 @@ VARIANCE_WRONG = {
     "N_r denominator": (lambda p, s, a=10.0: variance(p, s, a, ddof=0), "N_r − 1 denominator"),
     "l = α/N": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: a / n),
                 "l_k = N_λ / α_l"),
+    "l = N_r/α": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, al: len(p) / al),
+                  "l_k = N_λ / α_l", "not N_r the number of path samples"),
     "l = (N − 1)/α": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: (n - 1) / a),
                       "not N_λ − 1"),
     "one σ² for every DoF": (lambda p, s, a=10.0: variance(p, s, a, unit=True)
@@ -404,6 +408,15 @@ FRICTION_RIGHT = {
     "lists": lambda mu, f: tuple(np.asarray(x).tolist() for x in friction_rows(mu, f)),
     "a circumscribed octagon": lambda mu, f: _octagon(mu, f),
 }
+def _constant_friction(mu, f_min):
+    # |f_x|, |f_y| ≤ μ f_min: the side rows' bound a number, with no f_z column
+    g, h = friction_rows(mu, f_min)
+    side = np.any(g[:, :2] != 0.0, axis=1)
+    g, h = g.copy(), h.astype(float).copy()
+    g[side, 2], h[side] = 0.0, mu * f_min
+    return g, h
+
+
 FRICTION_WRONG = {
     "signs flipped": (lambda mu, f: tuple(-x for x in friction_rows(mu, f)), "check the signs"),
     "no y rows": (lambda mu, f: (friction_rows(mu, f)[0][:3], friction_rows(mu, f)[1][:3]),
@@ -436,6 +449,8 @@ FRICTION_WRONG = {
                                                     "too narrow", "0.6 μ f_z", "0.7071 μ f_z"),
     "μ's sign flipped in the side rows": (lambda mu, f: _mu_sign_flipped(friction_rows(mu, f)),
                                           "inside the cone", "the sign of the μ f_z entries"),
+    "bounded by μ f_min": (lambda mu, f: _constant_friction(mu, f), "by a constant, not by μ f_z",
+                           "not the bound μ f_min"),
     "integer G and h": (lambda mu, f: tuple(x.astype(int) for x in friction_rows(mu, f)),
                         "integer array", "truncates"),
 }
@@ -472,6 +487,8 @@ BOUNDS_WRONG = {
     "a (2, 1) array": (lambda b, c=0.99: np.array([[(1 - c) / b], [1 / b]]), "shape (2, 1)",
                        "a pair of shape (2,)"),
     "largest = 1": (lambda b, c=0.99: ((1 - c) / b, 1.0), "the largest weight too"),
+    "1 − clamp/β": (lambda b, c=0.99: (1 - c / b, 1 / b), "divides the clamp alone by β"),
+    "1/β − clamp": (lambda b, c=0.99: (1 / b - c, 1 / b), "subtracts the clamp from the largest"),
 }
 TRADE_RIGHT = {
     "the formula": trade_off,
@@ -494,6 +511,8 @@ TRADE_WRONG = {
     "weights swapped": (lambda beta, a, b, w: (w * a + b / beta) / (1 / beta + w),
                         "its own task's weight"),
     "two numbers": (lambda beta, a, b, w: np.array([1.0, 2.0]), "expected one number"),
+    "denominator 1 + w_b": (lambda beta, a, b, w: (a / beta + w * b) / (1 + w),
+                            "the hand's weight is 1/β, not 1"),
     "a sign flipped": (lambda beta, a, b, w: (a / beta - w * b) / (1 / beta + w),
                        "check the signs"),
     "a tiny ridge": (lambda beta, a, b, w: (a / beta + w * b) / (1 / beta + w + 1e-6),

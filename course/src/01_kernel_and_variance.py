@@ -25,6 +25,10 @@
 # - **1a** the squared-exponential kernel of eq. 7;
 # - **1b** the posterior variance of every path sample (eqs. 8–13).
 #
+# In a Gaussian process the **prior** variance is what is uncertain before anything is known:
+# here the kernel's height $\sigma_k^2$, the same everywhere. The **posterior** variance is what
+# is left once the waypoints are known (eq. 8): it is what the weights follow.
+#
 # Each answer cell ends with `answer = None`. Write your function, set `answer = your_function`,
 # and run the grader cell below it: it says what is right, or the first thing that is wrong.
 #
@@ -87,14 +91,18 @@ kernel_feedback
 # The path is `path`, an `(N_r, D)` array: $N_r$ samples in time of $D$ DoF (degrees of freedom:
 # here the hand's x, y, z). It goes through $N_\lambda$ waypoints, numbered $j = 1 \dots
 # N_\lambda$ as in the paper; Python counts from 0, so `waypoint_samples[j - 1]` is the sample
-# index of waypoint $j$ (the first is 0, the last $N_r - 1$). One kernel sits on each waypoint
+# index of waypoint $j$ (on the trajectory drawn below, whose `waypoint_samples` are printed,
+# the first is 0 and the last $N_r - 1$). One kernel sits on each waypoint
 # ($N_k = N_\lambda$). For each DoF $d$:
 #
 # 1. the kernel centres are the waypoint numbers, $c_j = j$: `centers = np.arange(1, N_λ + 1)`;
 # 2. each sample $i$ gets an input $m_i \in [1, N_\lambda]$, **piecewise linearly** so that the
 #    sample of waypoint $j$ maps to $m = j$: `np.interp(np.arange(N_r), waypoint_samples, centers)`;
 # 3. $\sigma_k^2$ is the sample variance of the path's positions of DoF $d$, with the $N_r - 1$
-#    denominator (eq. 12), and $l_k = N_\lambda / \alpha_l$ with $\alpha_l = 10$ (eq. 13);
+#    denominator (eq. 12), and $l_k = N_\lambda / \alpha_l$ with $\alpha_l = 10$ (eq. 13):
+#    $\alpha_l$ is the paper's length-scale factor, the larger it is the narrower each kernel.
+#    $l_k$ is counted in waypoint numbers, so it grows with $N_\lambda$ (the last cell shows
+#    what that does);
 # 4. $\mathrm{var}(m^*) = K_{**} - K_* K^{-1} K_*^T$ (eq. 8), with $K_{ij} = k_j(c_i)$ (eq. 9),
 #    $K_* = [k_1(m^*) \dots k_{N_\lambda}(m^*)]$ (eq. 10) and $K_{**} = \sigma_k^2$ (eq. 11).
 #
@@ -149,6 +157,8 @@ trajectory = WaypointTrajectory(
     np.array([0.0, 2.0, 4.0, 6.0]))
 print("waypoints (x, y, z in m):", trajectory.waypoints.tolist(), "at t =",
       trajectory.times.tolist(), "s")
+print("waypoint_samples:", trajectory.waypoint_samples.tolist(), "of N_r =",
+      len(trajectory.path), "samples")
 if variance_feedback.passed:
     V = answer(trajectory.path, trajectory.waypoint_samples)
     fig, ax = plt.subplots(figsize=(7, 3))
@@ -169,12 +179,12 @@ if variance_feedback.passed:
 else:
     print("Solve 1b above to see your variance here.")
 
-# %% [markdown]
+# %% [markdown] tags=["solution"]
 # **Why zero at the waypoints.** At a waypoint the input is a centre, $m^* = c_j$, so $K_*$ is
 # row $j$ of $K$ and $K_* K^{-1} K_*^T = K_{jj} = \sigma_k^2 = K_{**}$: eq. 8 subtracts the whole
 # prior. The cell below checks both steps with your kernel of 1a at waypoint 2 (unit height).
 
-# %%
+# %% tags=["solution"]
 if kernel_feedback.passed:
     centers = np.arange(1.0, 5.0)
     length = len(centers) / 10.0

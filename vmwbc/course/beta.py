@@ -90,6 +90,12 @@ BOUND_SLIPS = {
         lambda c: ((c[1] - 1.0) / c[0], 1.0 / c[0]),
     "β divides the largest weight too (the weight where the variance is zero)":
         lambda c: ((1.0 - c[1]) / c[0], 1.0),
+    "the clamp bounds the scaled variance, before β divides: subtract the clamp from 1 first, "
+    "then divide that difference by β (your smallest weight divides the clamp alone by β)":
+        lambda c: (1.0 - c[1] / c[0], 1.0 / c[0]),
+    "the clamp bounds the scaled variance, before β divides: subtract the clamp from 1 first, "
+    "then divide that difference by β (your smallest weight subtracts the clamp from the "
+    "largest weight)": lambda c: (1.0 / c[0] - c[1], 1.0 / c[0]),
 }
 
 
@@ -146,6 +152,8 @@ TRADE_SLIPS = {
     "1/β too": lambda c: (c[1] / c[0] + c[3] * c[2]) / c[3],
     "x* is a weighted mean of the two targets: divide by the sum of both weights, the "
     "balance's w_b too": lambda c: (c[1] / c[0] + c[3] * c[2]) * c[0],
+    "x* is a weighted mean of the two targets: divide by the sum of both weights, where the "
+    "hand's weight is 1/β, not 1": lambda c: (c[1] / c[0] + c[3] * c[2]) / (1.0 + c[3]),
 }
 
 

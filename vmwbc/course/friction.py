@@ -140,6 +140,10 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
         return (" — check the sign of the normal-force row: f_z ≥ f_min reads −f_z ≤ −f_min, "
                 "a row [0, 0, −1, 0, 0, 0] with bound −f_min")
     side = np.any(g[:, :2] != 0.0, axis=1)
+    if side.any() and np.all(g[side, 2] == 0.0):
+        return (" — your rows bound f_x and f_y by a constant, not by μ f_z: friction grows with "
+                "the normal force, so each side row needs −μ in the f_z column, with bound 0 "
+                "(|f_x| ≤ μ f_z reads f_x − μ f_z ≤ 0), not the bound μ f_min")
     flipped_mu = g.copy()
     flipped_mu[side, 2] *= -1.0
     if side.any() and all(_accepts(flipped_mu, h, inside) for inside in insides):

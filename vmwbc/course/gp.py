@@ -42,6 +42,9 @@ def _squared_distance(case: KernelCase) -> np.ndarray:
 
 #: The usual slips, each as the kernel it gives on a case.
 KERNEL_SLIPS = {
+    "operator precedence: `/ 2 * l**2` divides by 2 and then multiplies by l_k²; the "
+    "denominator 2 l_k² needs parentheses, `/ (2 * l**2)`":
+        lambda c: c.sigma2 * np.exp(-_squared_distance(c) / 2.0 * c.length**2),
     "the exponent's denominator must be 2 l_k², not l_k²":
         lambda c: c.sigma2 * np.exp(-_squared_distance(c) / c.length**2),
     "the exponent's denominator must be 2 l_k² (l_k squared), not 2 l_k":
@@ -158,6 +161,9 @@ VARIANCE_SLIPS = {
     "l_k = N_λ / α_l (eq. 13) with N_λ the number of waypoints, len(waypoint_samples), not "
     "N_λ − 1": lambda c: waypoint_variance(
         c.path, c.samples, alpha_l=c.alpha_l * c.samples.size / (c.samples.size - 1)),
+    "l_k = N_λ / α_l (eq. 13) with N_λ the number of waypoints, len(waypoint_samples), not "
+    "N_r the number of path samples": lambda c: waypoint_variance(
+        c.path, c.samples, alpha_l=c.alpha_l * c.samples.size / len(c.path)),
     "each DoF has its own σ_k², the variance of its own column of the path (eq. 12: "
     "np.var(path, axis=0, ddof=1)), not one σ² over every DoF":
         lambda c: _unit_variance(c) * np.var(c.path, ddof=1),

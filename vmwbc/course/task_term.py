@@ -218,8 +218,9 @@ def _check_term(term: Any) -> str:
         if not np.allclose(b, reference.target, rtol=b_rtol, atol=1e-9):
             raise Failed(f"at t = {t:g} s the target b is {fmt(b)}, expected "
                          f"{fmt(reference.target)}" + _target_diagnosis(b, task, state, t))
-    return ("A = J_p, b = ξ* − J̇q̇ with ξ* = r̈_des + K_p ε + K_d ε̇, w = task.weights(t): "
-            f"the same term as HandPositionTask.term on {len(CASES)} states of "
+    return ("A = J_p, b = ξ* − J̇q̇ with ξ* = r̈_des + K_p ε + K_d ε̇, w = task.weights(t), "
+            "reference and weights taken at the control instant t itself: the same "
+            f"term as HandPositionTask.term on {len(CASES)} states of "
             f"{len({parameters for parameters, _, _ in CASES})} tasks")
 
 
