@@ -95,8 +95,8 @@ weights_feedback
 # ## What it looks like
 #
 # On Exercise 1's trajectory (shaped like Fig. 1's, its waypoints made up), with β = 1. The
-# variance given to your function is the library's, `trajectory.variance_profile`: the same as
-# your Exercise 1 computes. The cell prints each DoF's largest variance and smallest weight. Eq. 5
+# variance given to your function is the library's, `trajectory.variance_profile`: the GP
+# variance of eqs. 8–13 that Exercise 1 asks you to write. The cell prints each DoF's largest variance and smallest weight. Eq. 5
 # scales every DoF by the one largest variance, so only the DoF that holds it reaches the clamp,
 # a weight of $1 - 0.99 = 0.01$; the others, scaled by the same maximum, dip less.
 

@@ -38,9 +38,11 @@
 # **once**.
 #
 # Everything is taken at the control instant $t$ itself: the reference $r_{des}(t)$, its
-# derivatives and the weights at $t$. The paper's eq. 3 writes the feedforward as
-# $\xi_{des}(t + \delta t)$, a step ahead; evaluating it at $t$ is the package's choice, and the
-# grader checks it.
+# derivatives and the weights at $t$. The **feedforward** is the part of $\xi^*$ that needs no
+# error, the desired acceleration $\ddot r_{des}$; the paper's eq. 3 writes it as
+# $\xi_{des}(t + \delta t)$ ($\xi_{des}$: the desired acceleration), a step ahead. Evaluating it at
+# $t$ is the package's choice, and the grader checks it: a term taken a step ahead or behind is
+# refused with that named, and the ✔ message says the instant it checked.
 #
 # The paper's eq. 2 writes $J\dot q$ where it means $J\ddot q$: a motion task constrains the
 # acceleration ([the conventions](../../docs/conventions.md#weights-once)).
@@ -128,6 +130,8 @@ term_feedback
 # the left), at $t = 0.5$ s, and compares it with the library's. It then splits $b$ into its four
 # parts, the feedforward $\ddot r_{des}$, $K_p\epsilon$, $K_d\dot\epsilon$ and the drift, and
 # prints the scaled variance $\bar V$ of eq. 5 beside the weights $w = 1 - \bar V$ (β = 1).
+# $\bar V$ is computed as eq. 5 does, with the task's `weighting.normalizer`: the largest
+# variance $\max(V_\Upsilon)$ that eq. 5 divides by, kept by the task's `VarianceWeights`.
 
 # %%
 from vmwbc import (
@@ -173,7 +177,10 @@ else:
 # **Reading the split.** The robot stands still ($\dot q = 0$, the `np.zeros(robot.nv)` above), so
 # the drift $\dot J_p \dot q$ is zero and $\dot\epsilon$ is the reference's velocity itself. At
 # $t = 0.5$ s, the middle of the first 1-s segment, a minimum-jerk segment's acceleration passes
-# through zero: the feedforward printed is zero, and the last line checks that $b$ is then the PD
-# alone. The weights are $w = (1 - \bar V)/\beta$ with $\beta = 1$: the DoF
-# whose $\bar V$ sits at the clamp 0.99 gets the floor 0.01, and z, whose offsets are all 0, never
-# varies ($\bar V = 0$, $w = 1$).
+# through zero (a **minimum-jerk** segment is the polynomial path between two waypoints that
+# starts and stops at rest with the least squared jerk, the third derivative of position): the
+# feedforward printed is zero, and the last line checks that $b$ is then the PD alone (the
+# proportional-derivative part $K_p\epsilon + K_d\dot\epsilon$). The weights are
+# $w = (1 - \bar V)/\beta$ with $\beta = 1$: the DoF whose $\bar V$ sits at the clamp 0.99 gets
+# the floor 0.01 (the smallest weight eq. 6 allows, $(1 - 0.99)/\beta$), and z, whose offsets
+# are all 0, never varies ($\bar V = 0$, $w = 1$).

@@ -82,8 +82,9 @@ friction_feedback
 # blocks on the diagonal). Once your rows pass, the cell below shows the library's (μ = 0.5,
 # f_min = 5 N) and counts, on many random wrenches, those that one set of rows accepts and the
 # other refuses. Rows that describe the same pyramid as the library's, in another order or
-# scale, give 0 and 0. They need not: a pyramid narrower than the library's (the inscribed one
-# below) is allowed, and it refuses some wrenches that the library's accepts.
+# scale, give 0 and 0. They need not: the grader also accepts a pyramid narrower than the
+# library's, such as the *inscribed* one of the next section (its corners on the cone, μ
+# replaced by $\mu/\sqrt 2$); the cell counts its wrenches the same way.
 
 # %%
 if friction_feedback.passed:
@@ -99,8 +100,11 @@ if friction_feedback.passed:
     print(f"of {len(wrenches)} random wrenches, {theirs.sum()} are inside the library's pyramid "
           f"and {yours.sum()} inside yours: the library's accepts {np.sum(theirs & ~yours)} that "
           f"yours refuses, yours accepts {np.sum(yours & ~theirs)} that the library's refuses")
-    print("(your rows passed the grader: a narrower pyramid than the library's, such as the "
-          "inscribed one, only refuses more)")
+    narrow = constraints.friction_cones(1, 0.5 / np.sqrt(2.0), 5.0)
+    inscribed = np.all(wrenches @ narrow.blocks["wrench"].T <= narrow.bound + 1e-9, axis=1)
+    print(f"the inscribed pyramid (μ/√2) holds {inscribed.sum()}: the library's accepts "
+          f"{np.sum(theirs & ~inscribed)} that it refuses, it accepts "
+          f"{np.sum(inscribed & ~theirs)} that the library's refuses")
 else:
     print("Solve the exercise above to compare your rows with the library's.")
 

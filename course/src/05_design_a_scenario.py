@@ -26,7 +26,10 @@
 #
 # A scenario is a TOML file, the format of `data/scenarios/*.toml`. The template below is a plain
 # reach: the right hand goes to a point in front of the chest in 2 s, beside a CoP balancing task
-# ten times more important ($\beta = 10$). Grade it as it is first, to see what both runs do.
+# ten times more important ($\beta = 10$). The CoP, centre of pressure, is the point of the ground
+# where the feet's net normal force acts; the template's comment calls it the ZMP (zero-moment
+# point), which on flat ground is the same point. Grade the template as it is first, to see what
+# both runs do.
 #
 # Positions are in **world axes**, fixed to the ground, in metres: +x forward, +y to the robot's
 # left (so −y is its right), +z up. The cell below prints where the right hand starts.
@@ -74,7 +77,9 @@ print(f"2√40 = {2 * np.sqrt(40.0):.2f}")
 # - The variance is zero at the waypoints and high between them: the conflict must happen
 #   *between* waypoints, and the waypoints themselves (the goal above all) must stay easy.
 # - A segment can be bent into a sweep by a control point, `via = [[x, y, z]]`, one per segment:
-#   the path bulges toward it without passing through it, and its apex is not a waypoint.
+#   the segment becomes a quadratic Bézier curve (`vmwbc.method.trajectory.WaypointTrajectory`),
+#   which bulges toward the control point without passing through it; its apex is not a
+#   waypoint.
 # - With `cop_limits = false` the robot can really topple.
 # - Keep each goal at least 10 cm from where its hand starts: a goal nearer is reached before the
 #   hand has moved, and the grader refuses it.
@@ -87,7 +92,7 @@ print(f"2√40 = {2 * np.sqrt(40.0):.2f}")
 # Set `answer` to the text of your scenario: edit a copy of `TEMPLATE` (for instance with
 # `TEMPLATE.replace(...)`) or write your own. The grader reads it with
 # `vmwbc.runs.scenario.load_scenario`, which names any bad key or value, then runs it twice, with
-# static and with variable weights (a few seconds each), and says what both runs did.
+# static and with variable weights, and says what both runs did.
 
 # %% tags=["solution"]
 answer = '''
@@ -129,13 +134,16 @@ scenario_feedback
 # to the goal and when it came, and its peak task error $\lVert\varepsilon\rVert$ (the reference
 # minus the hand's position) and when; then the balance: kept, or lost because the robot fell
 # (and when) or because the commanded CoP left the polygon of support, with the largest foot tilt
-# and the smallest CoP margin. Below it, a figure draws the two runs on shared time axes, static
-# solid and variable dashed: each hand's distance to its goal against the goal margin, its task
-# error, the CoP margin against the edge of the support, and the foot tilt against the tilt at
-# which balance is lost. A design that works has static weights lose a goal or the balance
-# *between* the waypoints, where variable weights let the hand give way, while both weightings
-# can still reach the goal itself: compare when the static run goes wrong with when the task
-# error is at its peak.
+# and the smallest CoP margin. The **polygon of support** is the outline, on the ground, of the
+# soles in contact (with two feet down, the convex hull of both); the **CoP margin** is how far
+# inside it the commanded CoP lies, negative outside. The goal margin is the 3 cm within which a
+# goal counts as reached. Below the lines, a figure draws the two runs on shared time axes,
+# static solid and variable dashed: each hand's distance to its goal against the goal margin,
+# its task error, the CoP margin against the polygon's edge, and the foot tilt against the tilt
+# at which balance is lost. A design that works has static weights lose a goal or the balance
+# *between* the waypoints, where variable weights let the hand give way, while the goal itself
+# stays within the variable run's reach: compare when the static run goes wrong with when the
+# task error is at its peak.
 
 # %% [markdown] tags=["solution"]
 # **Why it works** (the solution's design). The sweep's control point is at y = −1.20 m, 1.18 m
@@ -144,9 +152,9 @@ scenario_feedback
 # $1/\beta = 0.1$ all along and its PD term keeps pulling toward the apex: the grader's line for
 # the static run gives its peak task error and says whether and when the robot fell. With
 # variable weights the y variance is high
-# mid-sweep and the y weight falls to the floor $(1 - 0.99)/\beta$ (the cell below prints each
-# weight's smallest value and when), so the hand lags the unreachable apex instead of dragging the
-# body; as the variance returns to zero at the goal the weight recovers and the hand gets there.
+# between the start and the goal, and the y weight falls to its floor $(1 - 0.99)/\beta$ (the
+# cell below prints each weight's smallest value and when), so the hand lags the unreachable
+# apex instead of dragging the body; as the variance returns to zero at the goal the weight recovers and the hand gets there.
 #
 # The CoP margin in the figure is that of the one CoP the QP commands for both feet together
 # (docs/conventions.md, [metrics](../../docs/conventions.md#reached)); it says nothing of one sole

@@ -19,9 +19,13 @@
 # *§II-C, eq. 6; §III-C (the balance perturbation, β = 10.0) and §IV-C ("the ZMP balancing being
 # 10x more important than the right hand task"). Lesson: `notebooks/02_variance_to_weights`.*
 #
-# β, the *maximum weight factor*, scales a task's whole weight profile: $W = (1 - \bar V)/\beta$,
-# with $\bar V$ the scaled variance of eq. 5 (Exercise 2). Here you find what it does, first to
-# the weights, then to the compromise between two tasks that disagree.
+# (The ZMP, zero-moment point, is the point of the ground about which the contact forces have no
+# tipping moment; on flat ground it is the CoP, the centre of pressure: where the soles' net
+# normal force acts. Balancing keeps it inside the soles' outline.)
+#
+# β, the *maximum weight factor*, enters a task's whole weight profile through eq. 6, which you
+# wrote in Exercise 2 from the scaled variance $\bar V$ of eq. 5. Here you find what it does,
+# first to the weights, then to the compromise between two tasks that disagree.
 #
 # The graders check your functions against the library's own formulas. They refuse those
 # functions themselves, but a function of yours that only calls them would pass and teach you
@@ -33,6 +37,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from vmwbc.course import grade_trade_off, grade_weight_bounds
+from vmwbc.runs.scenario import load_scenario
 
 np.set_printoptions(precision=4, suppress=True)
 
@@ -79,6 +84,9 @@ grade_weight_bounds(answer)
 # $A = [1; 1]$, $t = [a; b]$, scale each row by the **square root** of its weight (so that the
 # squared residuals are weighted by $w$ once), and solve it, for example with `np.linalg.lstsq`
 # (a closed form is fine too).
+#
+# The grader also speaks of the hand's **share** of the conflict: how far $x^*$ gets from
+# balance's target toward the hand's, $s = (x^* - b)/(a - b)$ (0: balance wins, 1: the hand wins).
 
 # %% tags=["solution"]
 def trade_off(beta, hand_target, balance_target, balance_weight=1.0):
@@ -108,23 +116,24 @@ trade_off_feedback
 # %% [markdown]
 # ## 6c. Analysis
 #
-# The hand's **share** of the conflict is how far it gets from balance's target toward its own:
-# $s = (x^* - b)/(a - b)$. Once 6b passes, the cell below tabulates it with the numbers of the
+# Once 6b passes, the cell below tabulates the hand's share with the numbers of the
 # paper's balance perturbation (§III-C, the scenario `data/scenarios/balance_perturbation.toml`):
-# the hand's β varies, balance's weight is $w_b = 1$ (the weight the package gives its CoP
-# balancing task: the paper gives none, see
+# the hand's β varies, balance's weight $w_b$ is the weight the package gives its CoP
+# balancing task in that scenario, printed first (the paper gives none, see
 # [the conventions](../../docs/conventions.md#balance)). It also tabulates the share when the
-# hand's variance is at its highest, its weight at the floor $(1 - 0.99)/\beta$, and draws the
+# hand's variance is at its highest, its weight at the floor you found in 6a, and draws the
 # share at a waypoint against β.
 
 # %%
 betas = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0])
+cop_weight = load_scenario("balance_perturbation").balance.cop_weight
+print("w_b, the CoP balancing weight of balance_perturbation.toml:", cop_weight)
 
 
 def hand_share(beta):
     """The hand's share s for a = 1, b = 0 (there x* is s), as a plain number: `.item()` also
     unwraps a 1-element array such as `np.linalg.lstsq(...)[0]`."""
-    return np.asarray(answer(beta, 1.0, 0.0, 1.0), dtype=float).item()
+    return np.asarray(answer(beta, 1.0, 0.0, cop_weight), dtype=float).item()
 
 
 if trade_off_feedback.passed:
@@ -144,13 +153,15 @@ if trade_off_feedback.passed:
 else:
     print("Solve 6b above to see the analysis.")
 
-# %% [markdown]
+# %% [markdown] tags=["solution"]
 # **What it says.** The share is $1/(1 + \beta w_b)$: at β = 1 the two tasks split the conflict
 # evenly (0.500); at β = 10, the balance perturbation's value, balance's weight is ten times the
 # hand's (1 against 0.100) and the hand gets only 1/11 of the conflict (0.091). β *divides*: the
 # larger it is, the less the task matters. Variable weights then act on top of this: where the
 # variance is high the hand's weight falls a further factor of up to 100 (the clamp 0.99), to
 # $0.01/\beta$, and its share with it (the table's last column).
-#
+
+# %% [markdown]
 # **To think about.** The sentence after eq. 6 says "β < 1 means the variable weight task is less
-# important". Which of your results contradicts it?
+# important"; Exercise 2 told you the package follows the formula instead. Which rows of your
+# table show which reading is right, and by how much does the hand's share change between them?

@@ -26,23 +26,28 @@
 # library's code and once with yours, and compares four numbers of the two runs: how the run
 # ended (`completed`, or `fell`), when the hand reached its goal (to 10 ms), its closest approach
 # to the goal (to 1 mm) and the largest foot tilt (to 0.1°). A correct pair gives the same
-# numbers; the ✔ message prints those of your run. Then you watch your run in the viewer.
+# numbers; the ✔ message prints those of your run. Then you watch your run in the viewer: Rerun,
+# an open-source viewer of time series and 3-D scenes, which the grader's run records into a
+# `.rrd` file (Rerun's recording format).
 
 # %%
 import numpy as np
 
-from vmwbc import show_recordings
+from vmwbc import hand_tasks, load_posture, load_robot, show_recordings
 from vmwbc.course import grade_closed_loop
+from vmwbc.runs.scenario import load_scenario
 
 np.set_printoptions(precision=4, suppress=True)
+perturbation = load_scenario("balance_perturbation")
+print(f"the balance perturbation simulates {perturbation.duration:g} s")
 
 
 # %% [markdown]
 # ## Your two functions
 #
 # Paste your `weights` from exercise 2 and your `term` from exercise 3, then set
-# `answer = (weights, term)`, in that order. The run takes about as long as it simulates (9.6 s),
-# twice.
+# `answer = (weights, term)`, in that order. Each of the two runs takes about as long in wall
+# time as it simulates (printed above).
 
 # %% tags=["solution"]
 def weights(variance, beta, max_scaled_variance=0.99):
@@ -94,10 +99,21 @@ loop_feedback
 # Once the grader says ✔, the viewer below plays back the run your code drove: the right hand's
 # sweep and its three weights (x, y, z) over time. Which of them falls, how far (compare with
 # $(1 - 0.99)/\beta$) and when? The recording is `results/closed_loop_yours.rrd` beside this
-# notebook; under the viewer, the cell prints the command that replays it outside Jupyter.
+# notebook; under the viewer, the cell prints the command that replays it outside Jupyter, and
+# then each weight's range and when it is at its smallest, to check what you read off the picture.
 
 # %%
 if loop_feedback.passed:
     show_recordings(recording)
+    icub = load_robot()
+    standing = icub.standing_configuration(load_posture())
+    times = np.arange(0.0, perturbation.duration, 0.01)
+    for hand in hand_tasks(perturbation, icub, standing, "variable"):
+        w = np.array([hand.weights(t) for t in times])
+        for k, name in enumerate("xyz"):
+            lowest = times[w[:, k] <= w[:, k].min() + 1e-9]
+            print(f"{hand.name} {name}: weight from {w[:, k].max():.4f} down to "
+                  f"{w[:, k].min():.4f}, there first at t = {lowest[0]:.2f} s and last at "
+                  f"t = {lowest[-1]:.2f} s")
 else:
     print("Solve the cell above to watch your run.")
