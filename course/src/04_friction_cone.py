@@ -20,10 +20,15 @@
 #
 # A sole in contact exerts a wrench $w = [f_x, f_y, f_z, m_x, m_y, m_z]$ on the robot, in the
 # sole's own frame ($z$ is the normal). The ground can only **push** ($f_z \ge f_{min}$, with
-# $f_{min} \ge 0$) and friction holds only inside the cone $\lVert (f_x, f_y) \rVert \le \mu f_z$.
-# A QP takes linear inequalities only, so the cone is replaced by a **pyramid**:
+# $f_{min} \ge 0$) and friction holds only inside the cone $\lVert (f_x, f_y) \rVert \le \mu f_z$,
+# with $\mu$ the friction coefficient. A QP takes linear inequalities only, so the cone is
+# replaced by a **pyramid**:
 #
 # $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z.$$
+#
+# This pyramid's faces touch the cone; the grader also accepts narrower pyramids, down to the
+# **inscribed** one, whose corners lie on the cone ($\mu$ replaced by $\mu/\sqrt 2$). Both are
+# drawn at the end.
 #
 # Write these as rows $G w \le h$: every row reads *(something linear in $w$) ≤ (a number)*, so
 # $f_z \ge f_{min}$ becomes $-f_z \le -f_{min}$, and $|f_x| \le \mu f_z$ is two rows. The grader
