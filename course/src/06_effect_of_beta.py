@@ -37,6 +37,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from vmwbc.course import grade_trade_off, grade_weight_bounds
+from vmwbc.method.weights import variance_to_weights
 from vmwbc.runs.scenario import load_scenario
 
 np.set_printoptions(precision=4, suppress=True)
@@ -136,13 +137,19 @@ def hand_share(beta):
     return np.asarray(answer(beta, 1.0, 0.0, cop_weight), dtype=float).item()
 
 
+def peak_weight(beta):
+    """The hand's weight where its variance peaks, from the library's eq. 6 (of the variances
+    [1, 0] the first is the largest)."""
+    return float(variance_to_weights(np.array([1.0, 0.0]), beta)[0])
+
+
 if trade_off_feedback.passed:
     shares = np.array([hand_share(b) for b in betas])
-    # a hand weight (1 − 0.99)/β is the weight 1/β' of β' = β/(1 − 0.99)
-    floor_shares = np.array([hand_share(b / (1.0 - 0.99)) for b in betas])
+    # a hand weight w is the weight 1/β' of β' = 1/w
+    floor_shares = np.array([hand_share(1.0 / peak_weight(b)) for b in betas])
     print("     β   at a waypoint: weight  share   at the variance's peak: weight  share")
     for beta, share, floor_share in zip(betas, shares, floor_shares, strict=True):
-        print(f"{beta:6.1f}   {1 / beta:22.3f}  {share:.3f}   {(1 - 0.99) / beta:31.5f}  "
+        print(f"{beta:6.1f}   {1 / beta:22.3f}  {share:.3f}   {peak_weight(beta):31.5f}  "
               f"{floor_share:.4f}")
     fig, ax = plt.subplots(figsize=(6, 3))
     grid = np.geomspace(0.05, 200.0, 100)
