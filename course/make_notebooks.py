@@ -2,7 +2,9 @@
 
 Each source is a notebook in Jupytext's percent format (lint it with ruff, read it in a diff). An
 answer is two cells: one tagged ``solution`` (the worked answer) and one tagged ``exercise`` (the
-stub ending in ``answer = None``); a Markdown cell may be tagged the same way. From a source this
+stub ending in ``answer = None``); a Markdown cell may be tagged the same way, and a cell tagged
+``solution`` with no ``exercise`` twin (the reason a "to think about" asks for) is the solution's
+alone. From a source this
 writes ``exercises/NN_name.ipynb`` (the ``solution`` cells left out, no outputs) and
 ``solutions/NN_name.ipynb`` (the ``exercise`` cells left out), executed, whose stored outputs
 nbval then checks. Run from the repository's root::

@@ -49,13 +49,19 @@ def _tagged(source, tag):
     return [cell for cell in jupytext.read(source).cells if tag in cell.metadata.get("tags", [])]
 
 
+def _answers(source):
+    """The solution's answer cells: those that set `answer` (a solution may also hold cells of
+    its own, such as the reason an exercise asks the student to give)."""
+    return [cell for cell in _tagged(source, "solution") if cell.cell_type == "code"
+            and any(line.startswith("answer = ") for line in cell.source.splitlines())]
+
+
 def _solutions():
     """The solution functions and answers, executed from the notebooks' sources."""
     namespace = {"np": np, "cp": cp}
     for source in SOURCES:
-        for cell in _tagged(source, "solution"):
-            if cell.cell_type == "code":
-                exec(cell.source, namespace)
+        for cell in _answers(source):
+            exec(cell.source, namespace)
         namespace[source.stem] = namespace.pop("answer")
     return namespace
 
@@ -168,10 +174,9 @@ def test_the_notebooks_are_what_their_sources_make():
                 (c.cell_type, c.source) for c in made.cells], (
                 f"{folder}/{source.stem}.ipynb is stale: run "
                 f".venv/bin/python course/make_notebooks.py {source.stem[:2]}")
-        stubs = _tagged(source, "exercise")
-        assert stubs and len(stubs) == len(_tagged(source, "solution"))
-        assert all(cell.source.splitlines()[-1].startswith("answer = None")
-                   for cell in stubs if cell.cell_type == "code")
+        stubs = [cell for cell in _tagged(source, "exercise") if cell.cell_type == "code"]
+        assert stubs and len(stubs) == len(_answers(source))
+        assert all(cell.source.splitlines()[-1].startswith("answer = None") for cell in stubs)
 
 
 def _text(output):

@@ -179,6 +179,11 @@ if variance_feedback.passed:
 else:
     print("Solve 1b above to see your variance here.")
 
+# %% [markdown] tags=["exercise"]
+# **To think about.** Your variance is zero at every waypoint. Why? Start from eq. 8 at a waypoint,
+# where the input $m^*$ is a kernel centre $c_j$: what is $K_*$ then, compared with $K$? The
+# solution notebook works it out, with a check on your kernel.
+
 # %% [markdown] tags=["solution"]
 # **Why zero at the waypoints.** At a waypoint the input is a centre, $m^* = c_j$, so $K_*$ is
 # row $j$ of $K$ and $K_* K^{-1} K_*^T = K_{jj} = \sigma_k^2 = K_{**}$: eq. 8 subtracts the whole

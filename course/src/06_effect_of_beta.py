@@ -128,7 +128,7 @@ trade_off_feedback
 # %%
 betas = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0])
 cop_weight = load_scenario("balance_perturbation").balance.cop_weight
-print("w_b, the CoP balancing weight of balance_perturbation.toml:", cop_weight)
+print(f"w_b, the CoP balancing weight of balance_perturbation.toml: {cop_weight:g}")
 
 
 def hand_share(beta):
