@@ -63,6 +63,7 @@ from vmwbc.course import grade_prediction
 from vmwbc.package_data import data_file
 from vmwbc.runs.claims import balanced, reached
 from vmwbc.runs.level_errors import LevelErrors
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
 from vmwbc.runs.stack import ALL_WEIGHTINGS, task_names
 from vmwbc.studies.strict_layer import COMPARED, category_shares, compare, layer_figure
 from vmwbc.studies.summaries import ZONES_M, share
@@ -82,7 +83,7 @@ reasons = Reasons()     # each explanation, shown only if the runs bear it out
 #
 # **Soft.** Eq. 4 minimises one sum, $\frac{1}{2}\sum_i w_i T_i + w_0 T_0$ ($T_0$: the small regularisation term that makes the solution unique, lesson 03b; it is in every level's cost too), under the hard constraints (the equations of motion, the contacts, the limits: lesson [03a](03a_floating_base_and_contacts.ipynb)). A weight is a price: the QP accepts more error on one task if that buys a larger weighted decrease on another. When a hand and balance conflict, however large the balance task's weight, the minimiser of a weighted sum still gives up a little of balance to bring the hand's error down (a property of any finite weights, not a measurement).
 #
-# **Strict.** The tasks are put in **levels**, highest first, and solved one level after the other. Level 1 minimises its own tasks' weighted error under the hard constraints. Level 2 minimises its own under the same constraints *and* with the residual vector of each of level 1's tasks kept at the optimum level 1 reached, as more constraints; level 3 keeps both; and so on. No level can buy anything from a level above: no weight would be large enough to price that trade. Inside a level the tasks are weighted as in eq. 4, so a hierarchy of one level holding every task *is* eq. 4.
+# **Strict.** The tasks are put in **levels**, highest first, and solved one level after the other. Level 1 minimises its own tasks' weighted error under the hard constraints. Level 2 minimises its own under the same constraints *and* with the residual vector of each of level 1's tasks kept at the optimum level 1 reached, as more constraints; level 3 keeps both; and so on. No level can buy anything from a level above: no weight would be large enough to price that trade. Inside a level the tasks are weighted as in eq. 4, so a hierarchy of one level holding every task *is* eq. 4: the same cost under the same constraints, by construction (a cell below checks it at one state).
 #
 # The paper's footnote 1 (§II-A) describes the classic way: "It is also common to resolve this optimization hierarchically in order of task priority, projecting the lower priority tasks into the null space of the higher priority tasks. [4]." vmwbc solves one QP per level instead (a cascade; the paper's ref. [4] is titled "Hierarchical quadratic programming"), so the hard constraints are kept at every level; lesson [07](07_beyond_the_paper.ipynb) compares the projection and the weighting on a small least-squares example. The details: [Conventions](../docs/conventions.md#strict-priorities).
 #
@@ -119,14 +120,14 @@ assert gap < 1e-6
 # %% [markdown]
 # Two of these choices are the package's, not the paper's (which runs no hierarchy):
 #
-# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own fell (a foot tilted more than 5° or the waist dropped more than 5 cm; [Conventions](../docs/conventions.md#strict-priorities) says so). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
+# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own did not end well ([Conventions](../docs/conventions.md#strict-priorities) says how). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
 # - **The hands keep their static weights**, $W = I/\beta$, inside their level: a strict run is eq. 4's static run with balance lifted strictly above the rest.
 #
 # ## 2. Three scenarios, three kinds of priority
 #
 # Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, where a scenario asks for it, tasks keeping the chest and the waist **upright** (their axis vertical); some scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)); the cell prints which scenario has which, and the balance tasks' weights.
 #
-# Every run gets a `LevelErrors` **observer** (an object the run calls after every control step, 5 ms at 200 Hz): at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$, stacked, where $A_i$, $b_i$ and $W_i$ are task $i$'s matrix, target and weights in its term of eq. 2 (not the $A\mathbb{X} = \mathbf{b}$ of the equations of motion). A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a hand **deactivated** once it reached its goal, §III-B, as in lesson 05), by $I/\beta$ otherwise, while the balance tasks' weights are the same in all three runs (printed). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
+# Every run gets a `LevelErrors` **observer** (an object the run calls after every control step, 5 ms at 200 Hz): at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$, stacked, where $A_i$, $b_i$ and $W_i$ are task $i$'s matrix, target and weights in its term of eq. 2 (not the $A\mathbb{X} = \mathbf{b}$ of the equations of motion). A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a hand **deactivated** once it reached its goal, §III-B, as in lesson 05), by $I/\beta$ otherwise, while the balance tasks' weights are the scenario's, whatever the weighting (printed once per scenario). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
 #
 # The workspace violation's three runs are also recorded for the Rerun viewer (section 4; lesson 00 introduced it). The nine runs are full simulations and take a while.
 
@@ -139,7 +140,9 @@ for name, scenario in scenarios.items():
     print(f"{name}: sole CoP limits in level 0 {spec.cop_limits}; upright tasks "
           f"{spec.torso_weight > 0}; weights: waist height {spec.waist_height_weight:g}, CoP "
           f"{spec.cop_weight:g}" + (f", upright {spec.torso_weight:g}" if spec.torso_weight else ""))
-print(f"level errors measured every {LevelErrors().every}th control step")
+print(f"level errors measured every {LevelErrors().every}th control step; control rate"
+      f" {scenarios[RECORDED].control_rate:g} Hz; a fall: a foot tilted more than"
+      f" {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than {MAX_WAIST_DROP_M * 100:g} cm")
 runs, levels = {}, {}   # by (scenario, weights)
 for name, scenario in scenarios.items():
     for weights in ALL_WEIGHTINGS:
@@ -211,7 +214,7 @@ verdicts.say("S1", holds, instead="a strict run loses its balance, or its balanc
              "is not below the static run's.")
 
 # %% [markdown]
-# The variable runs keep their balance in these three scenarios too (the table above): here strictness is not what keeps the robot up against variable weights; section 6 counts where it is. In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
+# The variable runs keep their balance in these three scenarios too (the table above): here strictness is not what keeps the robot up against variable weights; section 6 counts the cells where one weighting keeps its balance (no fall, commanded CoP inside the support) and the other does not. In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
 
 # %%
 name = "balance_perturbation"
@@ -219,10 +222,9 @@ fall = runs[name, "static"].metrics["sim_time_s"]
 peaks = {w: float(levels[name, w].until(fall)[:, 0].max()) for w in ("static", "strict")}
 print(f"{name}: static run {runs[name, 'static'].metrics['status']} at {fall:.2f} s; largest"
       f" balance error until then: static {peaks['static']:.2e}, strict {peaks['strict']:.2e}")
-reasons.say("stands", "Under static weights the right hand's wide sweep (lesson 06) buys its "
-            "error down with some of "
-            f"balance's: the balance level's error rises to {peaks['static']:.2e} before the fall "
-            f"at {fall:.2f} s. Strictly, the hand's level must keep the balance level at its own "
+reasons.say("stands", "Under static weights the balance level gives way to the right hand's "
+            f"wide sweep (lesson 06): its error rises to {peaks['static']:.2e} before the fall "
+            f"at {fall:.2f} s (the hand's own error is not shown here). Strictly, the hand's level must keep the balance level at its own "
             f"optimum, and over the same time that error peaks at {peaks['strict']:.2e}. That "
             "this difference, and not something else of the two runs, is what keeps the strict "
             "robot up is not separated here.",
@@ -280,10 +282,11 @@ weights_alike = len({spec.beta for spec in scenarios[name].hands}) == 1
 both_miss = all(not reached(runs[name, w].metrics, hand)
                 for w in ("static", "strict") for hand in runs[name, w].metrics["tasks"])
 reasons.say("one level", "In the workspace violation the strict hierarchy, like the static "
-            "weights, brings neither hand to its goal: its two hands share one level with the "
-            f"same static weight (β = {scenarios[name].hands[0].beta:g}), so, as under static "
-            "weights, neither hand's task is raised above the other's; how close each comes "
-            "still differs between the two runs (printed). Under variable weights, which change "
+            "weights, brings neither hand to its goal. Its two hands share one level with the "
+            f"same static weight (β = {scenarios[name].hands[0].beta:g}), as under static "
+            "weights, so neither hand's task is raised above the other's; whether that, or the "
+            "balance level above, is why they miss is not separated here (section 5 raises one "
+            "hand above the other). How close each comes differs between the two runs (printed). Under variable weights, which change "
             "each hand's weight over the run (lesson 05 reads which hand they favour when), "
             "both reach.",
             holds=weights_alike and both_miss and goals[name][0] == 2)
