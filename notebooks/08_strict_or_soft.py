@@ -160,7 +160,7 @@ for name, level in strict.items():
 # %% [markdown]
 # The table: how each run ended, each hand's closest approach to its goal (**reached**: within the **goal margin**, 3.0 cm, at some instant, then the time), whether balance was kept, and each level's error, mean (largest) over the measured steps. Under variable weights a hand that reaches is deactivated, as said above.
 #
-# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that at every step it measured the observer finds the errors the run's levels reported, and prints the largest difference.
+# Balance kept is `claims.balanced`: no fall (a fall is a foot tilted more than 5° or the waist dropped more than 5 cm), and the CoP that the QP commands never left the **polygon of support** (the convex hull of the soles' corners). A run that fell stopped there, so its means are over a shorter run. The cell also checks, on each strict run, that at every step it measured the observer finds the errors the run's levels reported, and prints whether the largest difference is below 1e-12.
 
 # %%
 def hands_column(metrics):
@@ -187,8 +187,9 @@ for name in SCENARIOS:   # on a strict run the observer measures what each level
     np.testing.assert_allclose(measured.errors, [reported[t] for t in measured.times],
                                rtol=1e-9, atol=1e-12)
     gaps.append(np.abs(np.subtract(measured.errors, [reported[t] for t in measured.times])).max())
+# the difference is rounding, its last digits differ from one execution to the next: a bound
 print(f"strict runs: the observer against the levels' own errors, largest difference "
-      f"{max(gaps):.0e}")
+      f"{'below' if max(gaps) < 1e-12 else 'NOT below'} 1e-12")
 
 # %% [markdown]
 # ## 3. The two sentences, checked
