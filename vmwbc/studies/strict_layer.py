@@ -24,7 +24,7 @@ from matplotlib.figure import Figure
 
 from vmwbc.errors import VmwbcInputError
 from vmwbc.runs.claims import Metrics, balanced, outcome, reached
-from vmwbc.studies.summaries import ZONES_M, Result, in_zone, share
+from vmwbc.studies.summaries import ZONES_M, Result, in_zone, zone_table
 from vmwbc.views.claim_maps import category_map_figure
 
 #: A cell's category: which of the two weightings met the scenario's goal, and its colour in
@@ -142,17 +142,6 @@ def failures(cells: Sequence[Cell], zones: Sequence[float] = ZONES_M) -> list[di
     return rows
 
 
-def category_table(scenario: str, shares: dict[str, dict[float, tuple[int, int]]]) -> str:
-    """:func:`category_shares` as Markdown, one line per category."""
-    zones = sorted({zone for by_zone in shares.values() for zone in by_zone})
-    lines = ["| Scenario | Every hand reaches, balance kept | " + " | ".join(
-        f"Within ±{zone * 100:g} cm" for zone in zones) + " |", "|---|---|" + "---|" * len(zones)]
-    lines += [f"| {scenario} | {name} | "
-              + " | ".join(share(*by_zone[zone]) for zone in zones) + " |"
-              for name, by_zone in shares.items()]
-    return "\n".join(lines) + "\n"
-
-
 def failure_table(rows: Sequence[dict[str, Any]], zones: Sequence[float] = ZONES_M) -> str:
     """:func:`failures` as Markdown."""
     lines = ["| Weights | How the run went | " + " | ".join(
@@ -176,7 +165,8 @@ def layer_summary(cells: Sequence[Cell]) -> str:
     """The two tables of a strict layer: the categories by zone, and why runs missed the goal."""
     scenario = cells[0]["variant"]["scenario"] if cells else ""
     rows = failures(cells)
-    return category_table(scenario, category_shares(cells)) + "\n" + (
+    return zone_table(scenario, category_shares(cells), "Every hand reaches, balance kept",
+                      "Within") + "\n" + (
         failure_table(rows) if rows else "Both weightings meet the goal in every cell.\n")
 
 

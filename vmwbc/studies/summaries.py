@@ -70,15 +70,18 @@ def zone_shares(results: Sequence[Result], zones: Sequence[float] = ZONES_M
     return shares
 
 
-def zone_table(scenario: str, shares: dict[str, dict[float, tuple[int, int]]]) -> str:
-    """The shares of :func:`zone_shares` as Markdown, one line per claim."""
+def zone_table(scenario: str, shares: dict[str, dict[float, tuple[int, int]]],
+               row: str = "Claim (§IV)", within: str = "Holds within") -> str:
+    """Shares by zone as Markdown, one line per entry of ``shares`` (a claim of
+    :func:`zone_shares`, or any ``{name: {zone: (count, cells)}}``): ``row`` heads the names'
+    column, ``within`` each zone's."""
     zones = sorted({zone for by_zone in shares.values() for zone in by_zone})
-    lines = ["| Scenario | Claim (§IV) | " + " | ".join(
-        f"Holds within ±{zone * 100:g} cm" for zone in zones) + " |",
+    lines = [f"| Scenario | {row} | " + " | ".join(
+        f"{within} ±{zone * 100:g} cm" for zone in zones) + " |",
         "|---|---|" + "---|" * len(zones)]
-    for claim, by_zone in shares.items():
+    for name, by_zone in shares.items():
         cells = " | ".join(share(*by_zone[zone]) for zone in zones)
-        lines.append(f"| {scenario} | {claim} | {cells} |")
+        lines.append(f"| {scenario} | {name} | {cells} |")
     return "\n".join(lines) + "\n"
 
 
