@@ -127,6 +127,18 @@ def call(function: Any, what: str, *args: Any, **kwargs: Any) -> Any:
                      f"— when called as {what}") from None
 
 
+def call_on_copies(function: Any, what: str, arguments: dict[str, Any]) -> tuple[Any, list[str]]:
+    """:func:`call` on copies of the array ``arguments`` (by name, in order), and the names of
+    those the function changed in place: the grader's own arrays stay as they are, and the
+    grader can say which input the student's code wrote into."""
+    copies = {name: value.copy() if isinstance(value, np.ndarray) else value
+              for name, value in arguments.items()}
+    result = call(function, what, *copies.values())
+    changed = [name for name, value in arguments.items() if isinstance(value, np.ndarray)
+               and (copies[name].shape != value.shape or not np.array_equal(copies[name], value))]
+    return result, changed
+
+
 def as_array(value: Any, what: str, shape: tuple[int, ...], rows: str = "") -> np.ndarray:
     """``value`` as a finite float array of ``shape``, or a :class:`Failed` saying why not.
 

@@ -25,6 +25,10 @@ set of active inequality rows. The grader checks the student's x on :data:`CASES
 then problems generated with a fixed seed. On the first that differs it says which level is off
 (the inequality broken, level 1 above its optimum, level 2 above its best on level 1's optima) and
 names the slip that explains every case.
+
+One idea, exercise 8's grader, in about 470 lines: the exact reference, the cases, the catalogue
+of slips a message can name and the prediction of 8c all read the same cases, so they stay
+together.
 """
 
 from __future__ import annotations
@@ -36,7 +40,16 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.linalg import null_space
 
-from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip, not_yet
+from vmwbc.course.feedback import (
+    Failed,
+    Feedback,
+    as_array,
+    call_on_copies,
+    fmt,
+    grade,
+    named_slip,
+    not_yet,
+)
 from vmwbc.course.predictions import PREDICTION, grade_prediction
 from vmwbc.errors import VmwbcInputError
 
@@ -375,10 +388,7 @@ def _versus(x: np.ndarray, expected: np.ndarray) -> str:
 def _on_copies(cascade: Any, case: CascadeCase) -> Any:
     """The student's function called on copies of the case's arguments; a :class:`Failed` if it
     changed any of them (the next call, or the notebook's next cell, would see the change)."""
-    copies = [value.copy() for value in case[1:]]
-    x = call(cascade, _call(case), *copies)
-    changed = [name for name, value, copy in zip(ARGUMENTS, case[1:], copies, strict=True)
-               if copy.shape != value.shape or not np.array_equal(copy, value)]
+    x, changed = call_on_copies(cascade, _call(case), dict(zip(ARGUMENTS, case[1:], strict=True)))
     if changed:
         raise Failed(f"on {case.name}, {_call(case)} changes its arguments in place: "
                      f"{', '.join(changed)} differ after the call. Compute new arrays "

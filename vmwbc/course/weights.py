@@ -18,7 +18,7 @@ from vmwbc.course.feedback import (
     Failed,
     Feedback,
     as_array,
-    call,
+    call_on_copies,
     fmt,
     grade,
     named_slip,
@@ -114,9 +114,9 @@ def _weights_of(weights: Any, case: WeightCase) -> np.ndarray:
     """The student's weights on one case, checked for shape and finiteness."""
     what = f"weights(variance, beta={case.beta:g}, max_scaled_variance={case.clamp:g}) on " \
            f"{case.name}"
-    given = case.variance.copy()
-    raw = call(weights, what, given, case.beta, case.clamp)
-    if not np.array_equal(given, case.variance):
+    raw, changed = call_on_copies(weights, what, {"variance": case.variance, "beta": case.beta,
+                                                  "max_scaled_variance": case.clamp})
+    if changed:
         raise Failed(f"on {case.name} your function changed the variance it was given: it must "
                      "leave its input as it is — `variance /= ...` or `np.minimum(v, c, out=v)` "
                      "on `v = np.asarray(variance)` writes into the caller's array; compute a new "
