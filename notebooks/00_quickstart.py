@@ -52,7 +52,7 @@ from vmwbc import (
     run_scenario,
     show_recordings,
 )
-from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
 from vmwbc.views.verdicts import Reasons
 
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -63,9 +63,10 @@ print("scenarios:", ", ".join(known_scenarios()))
 # Besides the three of §III (`constrained_configuration`, `workspace_violation`,
 # `balance_perturbation`), the list has the balance perturbation with hard CoP limits (the CoP, centre of
 # pressure, is the point of the ground through which the contact forces act) and the two
-# `conflict_*` cases of lesson 07: a workspace conflict whose two hands the variance weights alike
-# (the package's case, after §V's "our method will not work"), and the same conflict with the
-# hands' timings staggered (lesson 07 shows what each does).
+# `conflict_*` cases of lesson 07: a workspace conflict in which both hands get the same variable
+# weights, so neither can give way to the other (the package's case, after §V's "our method will
+# not work"), and the same conflict with the hands' timings staggered (lesson 07 shows what each
+# does).
 
 # %% [markdown]
 # ## 1. Run a scenario
@@ -95,15 +96,15 @@ assert path.is_file() and recorder.finished
 #
 # Per hand task: whether it came within the goal margin (`goal_reached`, when: `reached_at_s`,
 # and `deactivated_at_s`), its closest and final distances to goal; the balance (`lost` if a foot
-# tilted more than 5° or the waist dropped more than 5 cm; whether the CoP commanded by the QP
+# tilted or the waist dropped more than the thresholds printed below; whether the CoP commanded by the QP
 # left the polygon of support, the region the soles cover, and the smallest CoP margin, how
 # close that CoP came to the polygon's edge over the run; lesson 03a defines both); the left-arm
 # joints' distances to their limits (Fig. 3(c)), the smallest over the run and the last; the QP's
 # failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
 # timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
 # the QP bounds the joints' accelerations so that they stop at their limits within a short horizon
-# (lesson 03a), and a joint driven hard against its limit may end a few hundredths of a degree
-# past it; this lesson does not show which of the two happens here.
+# (lesson 03a), yet a joint driven hard against its limit can still end a few hundredths of a
+# degree past it (a negative distance, printed below for each joint).
 
 # %%
 metrics = result.metrics
@@ -114,12 +115,14 @@ for name, task in metrics["tasks"].items():
           f"{100 * task['final_goal_distance_m']:.1f} cm"
           + (f", deactivated at {deactivated:.2f} s" if deactivated is not None else ""))
 balance = metrics["balance"]
+print(f"a fall: a foot tilted more than {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than"
+      f" {MAX_WAIST_DROP_M * 100:g} cm")
 print(f"balance: {'lost' if balance['lost'] else 'kept'}; commanded CoP left the support: "
       f"{balance['cop_outside_support']}; largest foot tilt {balance['max_foot_tilt_deg']:.2f}°; "
       f"smallest CoP margin {100 * balance['min_cop_margin_m']:.1f} cm")
 for joint, distance in metrics["joints"].items():
-    print(f"{joint}: closest to a limit {distance['min_limit_distance_deg']:.2f}°, at the end "
-          f"{distance['final_limit_distance_deg']:.2f}°")
+    print(f"{joint}: closest to a limit {distance['min_limit_distance_deg']:.2f}°, at the end"
+          f" {distance['final_limit_distance_deg']:.2f}°")
 print(f"QP: {metrics['qp']['failures']} failures in {metrics['qp']['steps']} steps")
 print("keys of the JSON:", ", ".join(metrics))
 off = {name: task for name, task in metrics["tasks"].items() if task["deactivated_at_s"] is not None}
@@ -135,12 +138,14 @@ reasons.say("drift", "A hand that reaches is then deactivated, its weight set to
 closest = {joint: d["min_limit_distance_deg"] for joint, d in metrics["joints"].items()}
 at_limit = [joint for joint, d in closest.items() if d < 1.0]
 kept_off = [joint for joint, d in closest.items() if d >= 1.0]
+past = [joint for joint in at_limit if closest[joint] < 0]
 reasons.say("limits", f"{len(at_limit)} of the {len(closest)} left-arm joints ("
-            + ", ".join(f"`{joint}`" for joint in at_limit) + ") came to their limits, within "
-            "a hair of 0° as said above; "
+            + ", ".join(f"`{joint}`" for joint in at_limit) + ") came to their limits"
+            + (f", {len(past)} of them a hair past it, at most {-min(closest.values()):.2f}°"
+               if past else "") + "; "
             + ", ".join(f"`{joint}` stayed at least {closest[joint]:.0f}° from its own"
                         for joint in kept_off) + " all along.",
-            holds=bool(at_limit) and bool(kept_off))
+            holds=bool(at_limit) and bool(kept_off) and min(closest.values()) > -0.1)
 
 # %% [markdown]
 # ## 3. Its recording
@@ -189,8 +194,9 @@ show_recordings({"variable": path})
 # each
 # a sentence of §IV and a test of the two runs' metrics; `check_claims(runs)` says which hold and
 # `results_table(runs, claims)` writes them as Markdown. With this single run there is no pair to
-# judge yet, so the table has only the run's line: closest distance to goal per hand (with when it
-# was reached), the largest foot tilt, whether the commanded CoP left the support, QP failures.
+# judge yet: the claims table is printed with its header only, and the runs' table has only the
+# run's line: closest distance to goal per hand (with when it was reached), the largest foot tilt,
+# whether the commanded CoP left the support, QP failures.
 
 # %%
 claims = check_claims([result.metrics])
@@ -200,7 +206,8 @@ print(results_table([result.metrics], claims))
 # %% [markdown]
 # `vmwbc reproduce` does the whole job: the four scenarios (the three of §III and the balance
 # perturbation with hard CoP limits), each run static, variable and, beyond the paper, with
-# strict priorities (twelve runs), and writes into `results/` (git-ignored; `--out DIR` to
+# strict priorities (the tasks in ranked levels, each level solved exactly before the next, in
+# [lesson 08](08_strict_or_soft.ipynb); twelve runs), and writes into `results/` (git-ignored; `--out DIR` to
 # change):
 #
 # - `SCENARIO_WEIGHTS.json` and `SCENARIO_WEIGHTS.rrd` (WEIGHTS static, variable or strict):

@@ -131,7 +131,7 @@ print(f"covariance / σ_k² at a distance l_k: {np.exp(-1 / 2):.2f}, at 3 l_k: {
 #
 # $$\sigma_k^2 = \frac{\sum_{i=1}^{N_r} (\mathbf{r}_i - \bar M_\Upsilon)^2}{N_r - 1}, \qquad (12)$$
 #
-# where $\bar M_\Upsilon$ is the mean position of the path in that DoF. A DoF along which the path travels far gets a large $\sigma_k^2$, so it will be allowed to vary more.
+# where $\bar M_\Upsilon$ is the mean position of the path in that DoF. A DoF whose positions are widely spread about their mean gets a large $\sigma_k^2$, so it will be allowed to vary more. It is the spread of the positions, not the distance travelled: the cell below prints each DoF's range beside its $\sigma_k^2$, and their order need not be the same.
 #
 # The length parameter is the same for every DoF:
 #
@@ -148,6 +148,7 @@ l_k = N_lambda / alpha_l                                    # eq. 13
 np.testing.assert_allclose(sigma2_k, np.var(path, axis=0, ddof=1))  # the same, with numpy's var
 for name, s2 in zip(DOF_NAMES, sigma2_k, strict=True):
     print(f"σ_k² ({name}) = {s2:.6f} m²   (σ_k = {np.sqrt(s2):.4f} m)")
+print("range of the positions (max − min) per DoF [m]:", np.round(np.ptp(path, axis=0), 3))
 print(f"l_k = N_λ / α_l = {N_lambda} / {alpha_l:.0f} = {l_k:.2f}")
 
 # %% [markdown]
@@ -216,7 +217,7 @@ ax.legend(fontsize=8, loc="upper right")
 plt.show()
 
 # %% [markdown]
-# All three DoF share the centres $c_j$ and the length $l_k$; they differ only by the factor $\sigma_k^2$. So var$(m^*)/\sigma_k^2$ is the same curve for x, y and z, and the library factorises one unit kernel matrix for all of them. The largest value is reached half-way between every pair of waypoints, almost equally in the three segments (the cell below prints each segment's): with $l_k = 0.4$ the kernels barely overlap, so each segment only feels its two end waypoints.
+# All three DoF share the centres $c_j$ and the length $l_k$; they differ only by the factor $\sigma_k^2$. So var$(m^*)/\sigma_k^2$ is the same curve for x, y and z, and the library factorises one unit kernel matrix for all of them. The largest value is reached half-way between every pair of waypoints, almost equally in the three segments (the cell below prints each segment's largest value and where it lies): with $l_k = 0.4$ the kernels barely overlap, so each segment only feels its two end waypoints.
 
 # %%
 ratio = lib_variance / sigma2_k
@@ -226,6 +227,9 @@ np.testing.assert_allclose(lib_variance, trajectory.variance_profile)  # what th
 print("largest variance per DoF [m²]:", np.round(lib_variance.max(axis=0), 6))
 per_segment = np.array([ratio[a:b + 1, 0].max() for a, b in pairwise(ws)])
 print("largest var/σ_k² in each segment:", np.round(per_segment, 3))
+peak_at = [m[a + np.argmax(ratio[a:b + 1, 0])] for a, b in pairwise(ws)]
+print("where it lies, m =", np.round(peak_at, 2), "(half-way: 1.5, 2.5, 3.5)")
+assert np.allclose(peak_at, np.arange(1.5, N_lambda), atol=0.05)
 assert np.ptp(per_segment) < 0.05 * per_segment.max()   # "almost equally": within 5 %
 
 # %% [markdown]
@@ -344,7 +348,9 @@ for n in (10, 20, 25, 30):
     print(f"{n:4d}  {np.linalg.cond(K_n):9.1e}  {np.linalg.matrix_rank(K_n):4d} of {n}")
 print(f"1/ε of double precision: {1 / np.finfo(float).eps:.1e}")
 
-many = explorer_trajectory(15, 10.0)          # the sliders' trajectory with N_λ = 15, α_l = 10
+# the trajectory the sliders at the end of this lesson draw: waypoints 2 s apart on one smooth
+# 3-D curve (`explorer_trajectory` in vmwbc/views/explore.py)
+many = explorer_trajectory(15, 10.0)          # with N_λ = 15 and α_l = 10
 t_many, w_many = many.sample_times, many.weights(many.sample_times)
 segments = list(zip(many.times[:-1], many.times[1:], strict=True))
 lowest = [w_many[(t_many > a) & (t_many < b)].min() for a, b in segments]
@@ -364,7 +370,7 @@ reasons.say(
                and ends_first))
 
 # %% [markdown]
-# **The method as published suits trajectories with few waypoints**, like the paper's: its Fig. 1 has four, its scenarios two or three (lesson 02 prints their waypoint times). For many waypoints, $l_k$ should not grow with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing); the paper does not discuss this, and `vmwbc` keeps eq. 13 as written.
+# **The method as published suits trajectories with few waypoints**, like the paper's: its Fig. 1 has four, its scenarios two or three (lesson 02 prints their waypoint times). For many waypoints one could keep $l_k$ from growing with $N_\lambda$ (e.g. a fixed $l_k$ below the waypoint spacing): a remedy this lesson does not run; the paper does not discuss it, and `vmwbc` keeps eq. 13 as written.
 #
 # ## 8. Variance from demonstrations (§II-B)
 #
@@ -414,7 +420,7 @@ print("largest variance at the waypoints [m²]: GP", f"{V[ws].max():.1e},",
 assert V_demo[ws].max() < 0.01 * peaks.max()             # "nearly zero": below 1 % of a peak
 
 # %% [markdown]
-# Both are zero or nearly at the waypoints (printed above) and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same $0.05^2$ m² for every DoF and segment; the peaks printed above estimate it from 8 demonstrations, and scatter on both sides of it — while the GP variance is a prior built from a single path, proportional to how far the path travels in each DoF ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
+# Both are zero or nearly at the waypoints (printed above) and high between them, but they measure different things: the demonstration variance reflects how the movement *actually* varied — here the spread we gave the bumps, the same $0.05^2$ m² for every DoF and segment; the peaks printed above estimate it from 8 demonstrations, and scatter on both sides of it — while the GP variance is a prior built from a single path, scaled in each DoF by the spread of its positions ($\sigma_k^2$): the printed ratio to $\sigma_k^2$ is the same for x, y and z. **Use demonstrations when several recordings of the task exist; use the GP of eqs. 7–13 when there is only one trajectory, e.g. from a trajectory generator** — the case the paper targets.
 
 # %% [markdown]
 # A scenario file can take this route too: a hand's table may name a file of time-aligned demonstrations (`demonstrations = "FILE.csv"`, [Conventions](../docs/conventions.md#demonstrations)), and that hand's weights then come from their variance instead of the GP's; the hand still follows its waypoints. One shipped scenario does so; the cell lists, for each of its hands, the demonstrations its file holds.

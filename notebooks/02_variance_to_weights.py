@@ -48,6 +48,7 @@ from vmwbc import (
 )
 from vmwbc.studies.reproduce import FIG1_TIMES, FIG1_WAYPOINTS
 from vmwbc.views.figures import DOF_COLORS, DOF_NAMES
+from vmwbc.wbc.tasks import Regularization
 
 np.set_printoptions(precision=4, suppress=True)
 
@@ -91,13 +92,13 @@ assert V_bar.max() == 1.0 and np.all(V_bar.max(axis=0)[1:] < 1.0)
 # **One scalar per task, not per instant.** A controller asks for the weights one instant at a time, so the variance it passes has 3 entries, $\boldsymbol\sigma^2_\Upsilon(t)$. `variance_to_weights(variance, normalizer=None)` divides by the maximum of *what it is given*: at a single instant that is the largest of the three DoF, which would then always get the smallest weight, whatever the instant. The task's maximum must be passed as `normalizer`; `trajectory.weights(t)` does it (`normalizer=trajectory.max_variance`).
 
 # %%
-t_mid = 0.5                                   # a quarter of the way to the second waypoint
-sigma2_t = trajectory.variance(t_mid)         # σ²_Υ(t), shape (3,)
+t_between = 0.5                                   # a quarter of the way to the second waypoint
+sigma2_t = trajectory.variance(t_between)         # σ²_Υ(t), shape (3,)
 
 right = variance_to_weights(sigma2_t, normalizer=trajectory.max_variance)
 wrong = variance_to_weights(sigma2_t)         # normalised by this instant's own maximum
-np.testing.assert_allclose(right, trajectory.weights(t_mid))
-print(f"σ²_Υ(t = {t_mid} s) [m²]:", sigma2_t)
+np.testing.assert_allclose(right, trajectory.weights(t_between))
+print(f"σ²_Υ(t = {t_between} s) [m²]:", sigma2_t)
 print("weights with the task's max (eq. 5):  ", right)
 print("weights with this instant's max:      ", wrong)
 assert trajectory.max_variance == V.max()
@@ -151,7 +152,9 @@ plt.show()
 # With $w = 0.01$ the task is still executed to within $10^{-5}$: alone in its direction, even a small weight wins against $T_0$. With $w = 0$, $x^* = 0$ whatever $a$: the task has disappeared from the problem, its error costs nothing however large it grows. Against a competing task of weight 1 asking $x = b$, the weight decides the compromise, $x^* = (w a + b)/(w + 1 + w_0)$: the small weight gives way, but it still pulls.
 
 # %%
-a, b, w0 = 1.0, 0.0, 1e-7
+a, b = 1.0, 0.0
+w0 = Regularization().qdd   # the controller's weight on ‖q̈‖², read from the package
+print(f"w_0 = {w0:g}")
 print("  w      alone: x*     against a task of weight 1: x*")
 for w in (1.0, 0.01, 0.0):
     alone = w * a / (w + w0)
@@ -275,7 +278,7 @@ for name in ("constrained_configuration", "workspace_violation"):
           f" right {smallest[1]:.3f}")
 
 # %% [markdown]
-# **Offset timings.** In §III-A the left hand lasts 6.4 s and the right 6.1 s, "through waypoints at the beginning, middle and end of the movements". §IV-A credits the offset with solving the constrained configuration: "the right hand task weight increases approximately 0.25 s prior to the left hand weight, forcing the robot to dedicate more DoF to its execution". The paper does not publish its waypoints: ours are in `data/scenarios/constrained_configuration.toml`, whose comments give the reasons for each choice ([Conventions](../docs/conventions.md#designs)), and the cell after the plot reads the waypoint times from it and says when each hand's weight returns to $1/\beta$. The plot shows the three DoF of both hands; the dotted lines mark the waypoint times.
+# **Offset timings.** In §III-A the left hand lasts 6.4 s and the right 6.1 s, "through waypoints at the beginning, middle and end of the movements". §IV-A credits the offset with solving the constrained configuration: "the right hand task weight increases approximately 0.25 s prior to the left hand weight, forcing the robot to dedicate more DoF to its execution". The paper does not publish its waypoints: ours are in `data/scenarios/constrained_configuration.toml`, whose comments give the reasons for each choice ([Conventions](../docs/conventions.md#designs)), and the cell after the plot reads the waypoint times from it and says when each hand's weight returns to $1/\beta$. The plot shows the three DoF of both hands (left hand solid, right hand dashed); the grey dotted lines mark the left hand's waypoint times, the dash-dotted the right hand's.
 
 # %%
 name = "constrained_configuration"
@@ -296,7 +299,7 @@ plt.show()
 # %% [markdown]
 # What the plot shows, and the cell below checks:
 #
-# - both hands' weights are $1/\beta = 1$ at each of their own waypoints; in between, each DoF dips as far as its variance goes, so a DoF along which the hand hardly moves stays near 1 (the cell below prints each DoF's smallest weight);
+# - both hands' weights are $1/\beta = 1$ at each of their own waypoints; in between, each DoF dips as far as its variance goes, so a DoF in which the hand's positions hardly spread stays near 1 (the cell below prints each DoF's smallest weight);
 # - the right hand's trajectory ends first (§III-A: 6.1 s against 6.4 s), so at its goal its weight is back to 1 while the left hand is still in its last segment, with a weight below 1 (the cell below prints both hands' waypoint times, and the left hand's weight at the right's goal);
 # - after its last waypoint each trajectory is at rest, its variance zero again, and the weights stay at $1/\beta$ ([Conventions](../docs/conventions.md#reached): the static equilibrium comes back).
 
@@ -374,7 +377,7 @@ sliders
 # - **Eq. 5 divides by one scalar**: the largest variance over all DoF and all times of the task — and across both hands in a two-hand scenario — so DoF and hands stay scaled relative to one another. At a single instant, pass the task's maximum as `normalizer`.
 # - **Eq. 6** gives one weight per DoF, $(1 - \bar\sigma^2)/\beta$; the weight decreases monotonically with the variance and equals $1/\beta$ at the waypoints.
 # - **The 0.99 clamp** keeps the weights in $[(1 - 0.99)/\beta,\ 1/\beta]$. A weight of 0 would remove the task from the QP; a small weight still executes it when nothing opposes it, and lets it give way when something does.
-# - **β divides**: the formula (and §III-C's "balance 10× more important" with β = 10) contradicts the sentence after eq. 6; `vmwbc` implements the formula.
+# - **β divides**: the formula (and §IV-C's "balance 10× more important", said of §III-C's β = 10) contradicts the sentence after eq. 6; `vmwbc` implements the formula.
 # - **Static weights** are the same map with zero variance, $W = I/\beta$; variable weights are never above them.
 # - **Two hands with offset timings** peak at different instants: the right hand's weight returns to full slightly before the left's.
 #

@@ -31,7 +31,7 @@
 # 3. write the **equalities** $A\mathbb{X} = \mathbf{b}$: the equations of motion and the rigid contacts of the soles;
 # 4. write the **inequalities** $G\mathbb{X} \preceq \mathbf{h}$: friction cones, the centre of pressure (CoP) inside each sole, torque limits, joint limits.
 #
-# You need: a Jacobian, and the idea of a rigid-body model $M\ddot q + h = \text{forces}$. No simulation runs here: everything happens at one (or two) states of the model.
+# You need: a Jacobian, and the idea of a rigid-body model $M\ddot q + h = \text{forces}$. No simulation runs here: everything happens at a few states of the model, each built in its cell.
 
 # %%
 # %matplotlib inline
@@ -204,11 +204,11 @@ print(f"torque columns in the {FREE_FLYER_NV} base rows:", np.abs(S.T[:FREE_FLYE
 assert not S.T[:FREE_FLYER_NV].any()
 
 # %% [markdown]
-# The first 6 rows — the free-flyer's — have no torque at all: **the robot is under-actuated**. No motor can push the waist; only the contact wrenches can. This is why balance is a matter of the wrenches, and why the CoP task of lesson 03b is written on $\mathbf{w}_e$.
+# The first 6 rows — the free-flyer's — have no torque at all: **the robot is under-actuated**. No motor can push the waist: of the forces on the robot, only gravity and the contact wrenches act on those rows. This is why balance is a matter of the wrenches, and why the CoP task of lesson 03b is written on $\mathbf{w}_e$.
 #
 # ### Rigid contacts
 #
-# A sole in contact does not move: its spatial acceleration is zero, $J_c \ddot q + \dot J_c \dot q = 0$. `vmwbc` adds a damping $-K_c J_c \dot q$ on the right-hand side, so that the small velocity integration leaves behind is brought back to zero instead of accumulating into slip. At rest the right-hand side is zero.
+# A sole in contact does not move: its spatial acceleration is zero, $J_c \ddot q + \dot J_c \dot q = 0$. `vmwbc` adds a damping $-K_c J_c \dot q$ on the right-hand side, so that any small velocity the simulation's integration leaves at a sole is driven back to zero rather than left to accumulate into slip (a design choice; this lesson does not run without it). At rest the right-hand side is zero.
 
 # %%
 contact_rows = constraints.rigid_contacts(state, soles, settings.contact_damping)
@@ -256,9 +256,9 @@ print("straight down: inside; sideways 1.2 μ f_z: outside;"
 #
 # $$p_x = -\frac{\tau_{O,y}}{F_z}, \qquad p_y = \frac{\tau_{O,x}}{F_z}.$$
 #
-# For vertical forces $f_k \ge 0$ at points $p_k$ this is $p = \sum_k f_k p_k / \sum_k f_k$, a weighted mean of the contact points: **the CoP always lies in the convex hull of the points in contact**, the *polygon of support* (for two flat feet, the hull of their soles). The **zero moment point** (ZMP) is the same point seen from the robot's side: the point of the ground about which gravity and the inertial forces of the moving body have no horizontal moment. When the feet stay flat, the Newton–Euler equations make the two coincide, which is why the paper's "ZMP balancing" (§III-C) is a task on the CoP.
+# For vertical forces $f_k \ge 0$ at points $p_k$ this is $p = \sum_k f_k p_k / \sum_k f_k$, a weighted mean of the contact points: **the CoP always lies in the convex hull of the points in contact**, the *polygon of support* (for two flat feet, the hull of their soles). The **zero moment point** (ZMP) is the same point seen from the robot's side: the point of the ground about which gravity and the inertial forces of the moving body have no horizontal moment. When the feet stay flat, the two coincide (a standard result of the Newton–Euler equations, not computed here), which is why the paper's "ZMP balancing" (§III-C) is a task on the CoP.
 #
-# Why it must stay inside: if the motion the robot asks for needs a ZMP outside the polygon of support, no set of pushing forces under the feet can supply it; the feet cannot stay flat, and the robot starts to rotate about an edge of its support — it tips over. Below, the polygon of support of the standing robot, the ground projection of its CoM, and the CoP of 500 random sets of pushing forces at the 8 sole corners, computed from their net wrench by the formula above.
+# Why it must stay inside: if the motion the robot asks for needs a ZMP outside the polygon of support, no set of pushing forces under the feet can supply it; the feet cannot stay flat, and the robot starts to rotate about an edge of its support — it tips over (the standard argument, not simulated here). Below, the polygon of support of the standing robot, the ground projection of its CoM, and the CoP of 500 random sets of pushing forces at the 8 sole corners, computed from their net wrench by the formula above.
 
 # %%
 placements = {sole: state.frames[sole].placement for sole in soles}
@@ -272,6 +272,7 @@ cops = np.column_stack([-moment[:, 1], moment[:, 0]]) / pushes[..., 2].sum(axis=
 margins = np.array([polygon_margin(polygon, p) for p in cops])
 com_margin = polygon_margin(polygon, state.com[:2])
 assert margins.min() >= -1e-12 and com_margin > 0.0
+# a margin: the distance from a point to the polygon's nearest edge, positive inside
 print(f"smallest margin of the 500 CoPs inside the polygon: {margins.min() * 100:.2f} cm;"
       f" the CoM's ground projection: {com_margin * 100:.1f} cm inside")
 
@@ -334,7 +335,7 @@ assert torque_rows.bound.size == 2 * robot.na and len(legs) == 12
 #
 # $$\frac{2(q_- - q - \dot q T)}{T^2} \le \ddot q_j \le \frac{2(q_+ - q - \dot q T)}{T^2}.$$
 #
-# Far from its limits a joint may accelerate freely; close to a limit and moving toward it, the bound forces it to brake. The interval is never empty (its width is $2(q_+ - q_-)/T^2$), so the QP stays feasible even after an overshoot: the cell ends with a joint 1° past its limit. The joint angles are $q$ after the free-flyer's 7 numbers, `q[FREE_FLYER_NQ + j]`, their rates `v[FREE_FLYER_NV + j]`.
+# Far from its limits a joint may accelerate freely; close to a limit and moving toward it, the bound forces it to brake. The interval is never empty (its width is $2(q_+ - q_-)/T^2$), so this bound alone never leaves the QP without a solution, even after an overshoot: the cell ends with a joint 1° past its limit. The joint angles are $q$ after the free-flyer's 7 numbers, `q[FREE_FLYER_NQ + j]`, their rates `v[FREE_FLYER_NV + j]`.
 
 # %%
 T = settings.limit_horizon
@@ -395,7 +396,7 @@ display(Markdown(f"""
 - The variable is $\\mathbb{{X}} = [\\ddot q, \\mathbf{{w}}_e, \\boldsymbol\\tau] \\in \\mathbb{{R}}^{{{layout.size}}}$: {layout.block_size("qdd")} accelerations ({FREE_FLYER_NV} for the base), {layout.block_size("wrench")} wrench entries, {layout.block_size("tau")} torques.
 - **Equalities** ({n_equality} rows): the equations of motion $M\\ddot q + h = S^T\\tau + J_c^T w_e$, whose {FREE_FLYER_NV} base rows have no torque (the robot is under-actuated), and the rigid contacts of the soles.
 - **Inequalities** ({n_inequality} rows): friction pyramids circumscribed about the cones ($\\mu = {mu}$), the CoP inside each sole (optional), torque limits (placeholders of {max(limit[n] for n in upper):.0f} N·m on the upper body in the URDF), joint limits turned into acceleration bounds over a {T * 1000:.0f} ms horizon.
-- The CoP of pushing forces lies in the polygon of support; a motion that needs it outside tips the robot over.
+- The CoP of pushing forces lies in the polygon of support; a motion that would need it outside cannot be made with the feet flat.
 """))
 
 # %% [markdown]

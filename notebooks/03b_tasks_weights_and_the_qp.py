@@ -40,13 +40,18 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
+from scipy.linalg import null_space
 
 from vmwbc import Scenario, build_stack, load_posture, load_robot
 from vmwbc.frames import GRAVITY
 from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
+from vmwbc.views.verdicts import Reasons
 from vmwbc.wbc.tasks import sole_wrench_to_world
 
 np.set_printoptions(precision=4, suppress=True)
+
+
+reasons = Reasons()     # each explanation, shown only if the numbers bear it out
 
 
 def clean(x):
@@ -64,7 +69,7 @@ def clean(x):
 #
 # The gains and the posture task's weight are the authors' later controller code's, not the paper's ([Conventions](../docs/conventions.md#authors-numbers)): the hands' $K_p = 40$, $K_d = 12.6$, a damping ratio $K_d / (2\sqrt{K_p})$ just under 1 (printed in section 2).
 #
-# Of the `Scenario`'s other fields, one matters at one state: `max_scaled_variance` = 0.99, the clamp of §II-C on the scaled variance, which keeps every weight at least $1 - 0.99 = 0.01$ (for β = 1; section 2 prints which axes sit at it). The rest only matter in a run: `control_rate` (how often the QP is solved, 200 Hz), `goal_margin` (a hand is *reached* within 3 cm of its goal), `deactivate_at_goal` (whether a reached hand's weight drops to 0, as in §III-B), `claims` (the scenario of §III whose claims a run would be judged by), `extra_time` (how long a run goes on after the last goal). `via=None` makes each segment a straight line (a `via` point, an extra point a segment must pass through, would bend it).
+# Of the `Scenario`'s other fields, one matters at one state: `max_scaled_variance` = 0.99, the clamp of §II-C on the scaled variance, which keeps every weight at least $1 - 0.99 = 0.01$ (for β = 1; section 2 prints which axes sit at it). The others (the control rate, the goal margin, what happens at a goal…) only matter in a run, and lesson 04 meets them. `via=None` makes each segment a straight line (a `via` point, an extra point a segment must pass through, would bend it).
 #
 # `stack.controller()` builds eq. 4 for them, `WholeBodyQP(robot, stack.tasks, stack.settings)`, with the constraints of lesson 03a (here with the hard sole CoP limits, which this scenario's `BalanceSpec` asks for). Our state is the robot standing still, $q = q_0$, $\dot q = 0$; `qp.dynamics` computes the model there, as in lesson 03a.
 
@@ -227,7 +232,9 @@ p_0, k_xi = cop_task.reference, cop_task.capture_point_gain
 np.testing.assert_allclose(cop_task.cop_reference(state),
                            p_0 + (1 + k_xi / omega) * (cop_task.capture_point(state) - p_0))
 assert cop_term.block == "wrench"
-print(f"p_0 = {clean(p_0)} m (the CoM standing, projected), k_ξ = {k_xi} 1/s")
+standing_com = robot.center_of_mass(q0)[:2]
+np.testing.assert_allclose(p_0, standing_com, atol=1e-9)             # p_0 is where the CoM stands
+print(f"p_0 = {clean(p_0)} m, the standing CoM's (x, y) {clean(standing_com)} m; k_ξ = {k_xi} 1/s")
 
 costs, rows = qp.terms(state, t)
 for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
@@ -250,9 +257,11 @@ for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
 #
 # Tasks constrain few directions of 𝕏 (a hand task has 3 rows), so the task terms alone leave the cost flat along many directions: infinitely many minimisers. §II-A adds "a regularization task, $T_0$, … to ensure a unique optimization solution with $w_0 \ll w_i$". `vmwbc` uses the values of the authors' later controller code (listed in [Conventions](../docs/conventions.md#authors-numbers); the paper gives none), the weights printed above:
 #
-# $$w_0 T_0 = 10^{-7}\lVert\ddot q\rVert^2 + 10^{-9}\lVert\mathbf{w}_e\rVert^2 + 10^{-8}\lVert\boldsymbol\tau\rVert^2.$$
+# $$T_0 = 10^{-7}\lVert\ddot q\rVert^2 + 10^{-9}\lVert\mathbf{w}_e\rVert^2 + 10^{-8}\lVert\boldsymbol\tau\rVert^2,$$
 #
-# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular (τ, for one, appears in no task at all); with it, it is positive definite, and the QP is strictly convex: one minimiser — though along some directions the cost is barely curved (its smallest eigenvalue is printed), which lesson 03c meets.
+# each a weight on one block. Eq. 4 as printed puts $w_0 T_0$ outside its ½; the package puts $T_0$ inside, like every task (lesson 03c's appendix), so these weights are the entries $T_0$ adds to the Hessian.
+#
+# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular; with it, it is positive definite, and the QP is strictly convex: one minimiser — though along some directions the cost is barely curved (its smallest eigenvalue is printed), which lesson 03c meets. Singular over all of 𝕏 is not yet the point: the equality rows of lesson 03a (the equations of motion, the feet held still) fix τ and most of q̈ once the rest is known. The cell then asks which directions the equality rows leave free *and* the tasks leave flat: those are what $T_0$ really settles.
 
 # %%
 def hessian(terms):
@@ -276,6 +285,26 @@ print("X:", " + ".join(f"{layout.block_size(b)} {b}" for b in ("qdd", "wrench", 
       ", ".join(f"{name} {r}" for name, r in ranks.items()),
       f"(sum {sum(ranks.values())}: terms can share directions, so the sum may exceed the rank)")
 assert sum(ranks.values()) >= rank
+
+def equality_matrix(constraint_rows):
+    # the equality rows over all of X, blocks in X's order
+    return np.vstack([np.hstack([r.blocks.get(b, np.zeros((len(r.bound), layout.block_size(b))))
+                                 for b in ("qdd", "wrench", "tau")])
+                      for r in constraint_rows if r.equality])
+
+free = null_space(equality_matrix(rows))             # directions the equality rows leave free
+flat = free @ null_space(free.T @ H_tasks @ free, rcond=1e-9)   # ... and the tasks leave flat
+qdd_part = np.linalg.norm(flat[layout.block("qdd")], axis=0).max()
+wrench_part = np.linalg.norm(flat[layout.block("wrench")], axis=0).min()
+print(f"directions the equality rows leave free: {free.shape[1]}; of them flat for the tasks:"
+      f" {flat.shape[1]}; in these, the largest q̈ part {qdd_part:.0e}, the smallest wrench"
+      f" part {wrench_part:.2f} (unit directions)")
+reasons.say("flat", f"Where the equality rows leave 𝕏 free, the tasks alone leave {flat.shape[1]} "
+            "directions flat, and along none of them does the motion q̈ change: only the soles' "
+            "wrenches change, with the torques that go with them. The feet can push against each "
+            "other more or less without anything moving (the internal forces, [Conventions]"
+            "(../docs/conventions.md#internal-force)); those directions are what $T_0$ settles.",
+            holds=flat.shape[1] > 0 and qdd_part < 1e-8 and wrench_part > 0.1)
 
 # %% [markdown]
 # ## Summary

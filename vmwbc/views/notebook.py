@@ -186,9 +186,11 @@ def show_recordings(recordings: Mapping[str, Path] | Path, height: int = 640) ->
     display(Image(data=png.getvalue(), format="png"))
     commands = "\n".join(f"rerun --serve-web --bind 127.0.0.1 {path}"
                          for path in recordings.values())
+    one = len(recordings) == 1
     display(Markdown(
-        "Above, the live viewers (while the notebook runs) and a picture of the same "
-        "recordings, which stays when the notebook is saved. To replay a recording outside "
+        f"Above, the live {'viewer' if one else 'viewers'} (while the notebook runs) and a "
+        f"picture of the same {'recording' if one else 'recordings'}, which stays when the "
+        "notebook is saved. To replay a recording outside "
         "Jupyter, run this in the notebook's folder (`rerun` is installed beside vmwbc) and "
         "open the address it prints in a browser on this machine:\n\n"
         f"```bash\n{commands}\n```"))
