@@ -25,12 +25,18 @@
 # scenario; the paper does not publish its waypoints, so the scenario's file holds waypoints of
 # our own, designed for this conflict ([Conventions](../docs/conventions.md#designs), design (a)).
 #
-# On this simulator vmwbc adds two tasks that §III-A does not list, the package's choice
-# ([Conventions](../docs/conventions.md#balance)): a balancing task that keeps the CoP (centre of
-# pressure: the point of the soles through which the ground pushes back) inside the feet, and a
-# task that keeps the chest and the waist upright. Eq. 4 also has "a regularization task, $T_0$"
-# with "$w_0 \ll w_i$"; the paper does not say what it is, and vmwbc's is a **posture task**, a
-# pull of every joint towards the standing posture. Section 1 prints every task's weight.
+# On this simulator vmwbc adds three tasks that §III-A does not list, the package's choice
+# ([Conventions](../docs/conventions.md#balance)): a balancing task that holds the CoP (centre of
+# pressure: the point of the soles through which the ground pushes back) near its starting point,
+# a task that keeps the chest and the waist upright, and a **posture task**, a weak pull of every
+# joint towards the standing posture. The scenario also sets hard limits that keep each sole's CoP
+# under that sole (`cop_limits`, lesson 03a), printed in section 1. Eq. 4's "regularization task,
+# $T_0$" with "$w_0 \ll w_i$" is none of these: tiny weights on the accelerations, the contact
+# wrenches and the torques (lesson 03b). Section 1 prints every task's weight.
+#
+# A run keeps its **balance** when the robot does not fall (no foot tilts, nor the waist drops, beyond
+# the thresholds printed in section 2) and the CoP the QP commands never leaves the
+# polygon of support (the soles' hull, lesson 03a); the claims below and the claim maps use this.
 #
 # A **DoF** (degree of freedom) is one joint's angle, or one direction x, y or z of a hand task.
 # A hand **reaches** its goal when it comes within the **goal margin** of it (3.0 cm, §III) at some
@@ -116,7 +122,7 @@ margin = scenario.goal_margin
 print(f"goal margin {margin * 100:.1f} cm; static weights: waist height"
       f" {scenario.balance.waist_height_weight:g}, CoP balancing {scenario.balance.cop_weight:g},"
       f" chest and waist upright {scenario.balance.torso_weight:g},"
-      f" posture {PostureTask.weight:g}")
+      f" posture {PostureTask.weight:g}; hard sole CoP limits: {scenario.balance.cop_limits}")
 standing = robot.standing_configuration(load_posture())
 tasks = {task.name: task for task in hand_tasks(scenario, robot, standing, "variable")}
 for name, task in tasks.items():
@@ -162,7 +168,8 @@ prediction = None   # "left", "right", "both" or "neither"
 # from the waypoints by a Gaussian process (eqs. 7–13, lesson [01](01_gaussian_process_variance.ipynb)) and scaled by eq. 5,
 # $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson [02](02_variance_to_weights.ipynb)).
 # vmwbc takes one maximum for both hands, the package's choice
-# ([one normaliser](../docs/conventions.md#one-normaliser)); section 5 shows what it changes.
+# ([one normaliser](../docs/conventions.md#one-normaliser)); lesson 05 runs each hand with its own
+# maximum and shows what that changes there.
 #
 # A run stops early if the robot falls. The simulator's rates, the fall thresholds, and
 # `AT_LIMIT_DEG`, the distance within which a joint counts as at its limit (sections 5 and 6):
@@ -193,7 +200,7 @@ missed = {name.split("_")[0]: task["min_goal_distance_m"] - margin
 closest = ", ".join(f"{name.split('_')[0]} {task['min_goal_distance_m'] * 100:.2f} cm"
                     for name, task in static["tasks"].items())
 by = "".join(f" The {name} hand misses by {miss * 1000:.1f} mm, {miss / margin:.0%} of the margin:"
-             " a small miss; section 6 moves the goals by 1 cm to see whether it holds." for name, miss in missed.items())
+             " a small miss." for name, miss in missed.items())
 grade_prediction(
     prediction,
     {"left": "the left hand misses", "right": "the right hand misses",
@@ -330,7 +337,7 @@ served, other = ("left_hand", "right_hand") if share > 0.5 else ("right_hand", "
 reasons.say("torso", f"\"Between the two\" holds, but barely: with both hands the yaw turns by "
             f"{yaw['both hands']:+.1f}°, {share:.0%} of the way from the right hand's "
             f"yaw alone ({yaw['right_hand']:+.1f}°) to the left hand's "
-            f"({yaw['left_hand']:+.1f}°). The torso ends where the "
+            f"({yaw['left_hand']:+.1f}°). The torso turns nearly as far as the "
             f"{served.replace('_', ' ')} alone would turn it, and that is the hand that reaches "
             f"under static weights, while the {other.replace('_', ' ')} misses (A1). That the yaw "
             "decides which hand reaches is not shown here, only that the two go together. A3 "
@@ -353,8 +360,9 @@ for name, joint in static["joints"].items():
     print(f"static, {name}: {degrees(joint['final_limit_distance_deg'])}° from its nearer limit"
           f" at the end")
 pinned = joints_at_limit(static)
-print(f"within {AT_LIMIT_DEG:g}° of a limit at the end: {pinned} with both hands,"
-      f" {joints_at_limit(alone['left_hand'].metrics)} with the left hand alone")
+print(f"within {AT_LIMIT_DEG:g}° of a limit at the end of the run: {pinned} with both hands,"
+      f" {joints_at_limit(alone['left_hand'].metrics)} with the left hand alone"
+      " (below: the closest at any time)")
 alone_limits = limit_distances(alone["left_hand"].samples, robot, pinned)
 closest_alone = dict(zip(pinned, alone_limits.nearer().min(axis=0), strict=True))
 for name, closest_deg in closest_alone.items():
