@@ -128,7 +128,9 @@ print("status:", solution.status)
 print(f"max |M q̈ + h − Sᵀτ − J_cᵀ w_e| below 1e-6: {np.abs(residual).max() < 1e-6},"
       f" where the largest term, max |h|, is {np.abs(h).max():.0f} (N or N·m)")
 assert np.abs(residual).max() < 1e-6
-assert np.abs(J_c @ solution.qdd + drift).max() < 1e-6        # the soles do not accelerate
+sole_acceleration = np.abs(J_c @ solution.qdd + drift).max()
+print(f"the soles' largest acceleration, J_c q̈ + J̇_c q̇, below 1e-6: {sole_acceleration < 1e-6}")
+assert sole_acceleration < 1e-6                                  # the soles stay still
 
 # %% [markdown]
 # The soles carry the robot: their normal forces add up to its weight $mg$ plus $m\ddot c_z$, the force the vertical acceleration of its CoM asks for (Newton's law for the whole robot; at rest, $\ddot c = J_{com}\ddot q$).
@@ -155,7 +157,7 @@ no_hands_lift = pin.jacobianCenterOfMass(robot.model, robot.data, q0)[2] @ no_ha
 print("share of c̈_z:", ", ".join(f"{part} {value:+.3f}" for part, value in by_part.items()),
       f"m/s²; waist height error at q0: {waist_error:.1e} m")
 print(f"without the two hand tasks: c̈_z = {no_hands_lift:.1e} m/s²")
-reasons.say("lift", f"The CoM rises although the robot is at rest and the waist is exactly at "
+reasons.say("lift", f"The CoM accelerates upwards although the robot is at rest and the waist is exactly at "
             f"its target height: the hand tasks ask for it (without them c̈_z is "
             f"{no_hands_lift:.1e} m/s²), and the arm joints give {by_part['arms']:.3f} of the "
             f"{com_acceleration[2]:.3f} m/s², the torso {by_part['torso']:+.3f}, the legs and the "
@@ -210,7 +212,8 @@ assert np.abs(J_c @ v_sway).max() < 1e-12
 toe = robot.sole_corners["left_sole"][:, 0].max()
 print(f"lesson 03b's numbers: ω = {cop_task.omega:.2f} 1/s, k_ξ = {cop_task.capture_point_gain} 1/s,"
       f" p_0 = {clean(cop_task.reference)} m")
-print("CoM velocity:", clean(sway.com_velocity), " capture point (x, y):",
+print("CoM (x, y):", clean(sway.com[:2]), " its velocity:", clean(sway.com_velocity),
+      " capture point (x, y):",
       clean(cop_task.capture_point(sway)), " CoP the task asks for:",
       clean(cop_task.cop_reference(sway)))
 

@@ -25,10 +25,12 @@
 # to hold it there to the end of its trajectory.
 #
 # As in lesson 04, vmwbc adds a CoP balancing task (CoP, centre of pressure: the point of the
-# soles through which the ground pushes back), the package's choice
-# ([Conventions](../docs/conventions.md#balance)), and gives eq. 4's "regularization task, $T_0$"
-# a form: a posture task, a weak pull of every joint towards the standing posture. Section 1
-# prints every task's weight.
+# soles through which the ground pushes back) and a posture task, a weak pull of every joint
+# towards the standing posture, the package's choices
+# ([Conventions](../docs/conventions.md#balance)); eq. 4's "regularization task, $T_0$" is neither,
+# but tiny weights on the accelerations, wrenches and torques (lesson 03b). The scenario also sets
+# hard limits that keep each sole's CoP under that sole (`cop_limits`, lesson 03a): balance is not
+# only a task here. Section 1 prints every task's weight and the limits.
 #
 # The paper places the goals "further apart than the maximum workspace of the robot (in this
 # standing configuration)". The paper does not publish its waypoints; the scenario's file holds
@@ -55,6 +57,7 @@
 # %%
 # %matplotlib inline
 from dataclasses import replace
+from itertools import pairwise
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -113,7 +116,8 @@ print(f"goal margin {margin * 100:.1f} cm; the run goes on {scenario.extra_time:
       " longer trajectory ends")
 print(f"static weights: waist height {scenario.balance.waist_height_weight:g}, CoP balancing"
       f" {scenario.balance.cop_weight:g}, posture {PostureTask.weight:g}; chest and waist upright"
-      f" {scenario.balance.torso_weight:g} (0: no such task)")
+      f" {scenario.balance.torso_weight:g} (0: no such task); hard sole CoP limits:"
+      f" {scenario.balance.cop_limits}")
 q0 = robot.standing_configuration(load_posture())   # the standing robot, where every run starts
 for spec in scenario.hands:
     start = robot.frame_position(q0, spec.name)
@@ -259,13 +263,23 @@ for spec in scenario.hands:
           + (f" and stays at that floor until {at_floor[-1]:.2f} s" if len(at_floor) > 1 else "")
           + ("" if t_off is None or t_off > lowest_y[spec.name][1] else
              f" (planned only: the hand is deactivated at {t_off:.2f} s)"))
+peaks = {}
+for spec in scenario.hands:
+    trajectory = hands[spec.name].trajectory
+    unit = trajectory.variance_profile[:, 1] / np.var(trajectory.path[:, 1], ddof=1)  # var / σ_k²
+    ends = trajectory.waypoint_samples
+    peaks[spec.name] = [float(unit[first:last + 1].max()) for first, last in pairwise(ends)]
+    print(f"{spec.name}: largest var/σ_k² (y) from the start to the middle waypoint"
+          f" {peaks[spec.name][0]:.3f}, from the middle waypoint to the goal {peaks[spec.name][1]:.3f}")
 reasons.say("hold", "The weights fall although the reference stands still because the variance "
             "of eqs. 8–13 is a function of the waypoints' *indices*, not of their positions. "
             "Between the middle waypoint and the goal (the same point) it rises and falls as "
-            "between any two waypoints, scaled by the spread of the whole path (eq. 12: "
+            "between any two waypoints (the cell prints the same peak, relative to σ_k², in both "
+            "segments of each hand), scaled by the spread of the whole path (eq. 12: "
             "[Conventions](../docs/conventions.md#gp-variance)).",
             holds=max(held_still.values()) < 1e-6
-            and max(w for w, _ in lowest_y.values()) < 0.5 / scenario.hands[0].beta)
+            and max(w for w, _ in lowest_y.values()) < 0.5 / scenario.hands[0].beta
+            and all(np.isclose(first, second, rtol=1e-3) for first, second in peaks.values()))
 
 # %% [markdown]
 # **After a deactivation.** A goal counts as reached if the hand came within the goal margin at
@@ -388,7 +402,7 @@ verdicts.say("C3", holds,
 #
 # > [...] and then proceeds to finish the left hand task; this is shown in Fig. 4(b).
 #
-# `claims.one_then_the_other`: both hands reach, the first deactivated before the second reaches. The cell also checks the right hand is the first, and prints whether balance is kept (`claims.balanced`: no fall, and the CoP the QP commands never leaves the polygon of support, the hull of the soles' corners).
+# `claims.one_then_the_other`: both hands reach, the first deactivated before the second reaches. The cell also checks the right hand is the first, and prints whether balance is kept (`claims.balanced`: no fall, and the CoP the QP commands never leaves the polygon of support, the hull of the soles' corners); with this scenario's hard sole CoP limits that second part holds by construction, so it is the fall that could fail it).
 
 # %%
 for name, task in variable["tasks"].items():
@@ -448,7 +462,7 @@ if conflict is not None:
 #
 # Under variable weights, the mean $w_y$ of each hand over the second before the first deactivation (or before the last trajectory's end, if none): the right hand's should be the larger, and the right hand the first deactivated.
 #
-# Whether this rests on the package's choice of normaliser is read two cells below.
+# Whether this rests on the package's choice of normaliser is read below, under *Why (shared)*.
 #
 # The window is the last second before the first deactivation, because "dominates" is about the moments that decide which hand gets there. The next cell asks another question, why the right hand's weight is the larger, and so reads the whole conflict, from the goals' time to the first deactivation. The two windows are printed; they give two pairs of mean weights.
 
@@ -528,7 +542,7 @@ print("the run with eq. 5 as written: " + ", ".join(
     for name, task in paper_run.metrics["tasks"].items()) + f"; {paper_run.metrics['status']}")
 if conflict is not None:
     first, other = conflict.first.replace("_", " "), conflict.other.replace("_", " ")
-    reasons.say("wins", f"The {first}'s trajectory has not ended when it is deactivated: it is "
+    reasons.say("wins", f"The {first} does not win by ending its trajectory first: it is "
                 f"deactivated at {conflict.stop:.2f} s, "
                 f"{conflict.ends[conflict.first] - conflict.stop:.2f} s before its own end "
                 f"({conflict.ends[conflict.first]:g} s). Whether the earlier end "
@@ -570,7 +584,7 @@ if conflict is not None:
 #
 # > Once the right hand task is deactivated, all conflicts are removed and the left hand task is able to recuperate its accumulated error and be deactivated as well.
 #
-# At the right hand's deactivation, the left hand is still outside the goal margin (it has accumulated error), and it is deactivated later.
+# At the right hand's deactivation, the left hand is still outside the goal margin (it has accumulated error), and it is deactivated later. The verdict judges that second half of the sentence; its first half, "all conflicts are removed", is not tested (the cell below shows the left hand first drifting farther from its goal).
 #
 # The cell also follows the left hand in between: how far it gets from its goal, how low its y weight falls, and when that weight is back above half of $1/\beta$. Half of $1/\beta$ is the middle of the weight's range (up to $1/\beta$); the paper names no such mark, it is the lesson's way to say "back up".
 
