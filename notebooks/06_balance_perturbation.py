@@ -72,7 +72,7 @@ from vmwbc.course import grade_prediction
 from vmwbc.frames import SOLES
 from vmwbc.model.support import polygon_margin
 from vmwbc.runs.claims import balanced, reached
-from vmwbc.runs.monitor import foot_tilt_deg
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M, foot_tilt_deg
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.recorder import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts
@@ -130,7 +130,9 @@ print(f"physics step {TIME_STEP * 1000:g} ms ({1 / TIME_STEP:g} Hz), the QP (the
 #   $c + \dot c/\omega$ ($c$ the CoM), the point where a CoP would bring the CoM to rest
 #   (Conventions says why). At rest the reference is the initial CoP.
 #
-# The values, from the task the runs build:
+# The paper's $(0, 0)$ is the initial CoP taken as the origin; the package keeps the robot's own
+# frame, where the initial CoP is the standing CoM's ground projection (lesson 03b), so its
+# coordinates are not zero. The values, from the task the runs build:
 
 # %%
 cop_task = balance_tasks(robot, robot.standing_configuration(load_posture())).cop
@@ -169,13 +171,15 @@ prediction = None   # "yes" or "no"
 #
 # The two runs differ only in the hand task's weights: **static** is eq. 6 with the variance
 # forced to zero, $W = I/\beta$; **variable** is eq. 6 with the trajectory's variance
-# (eqs. 5–13). A run stops early if the robot falls (a foot tilted more than 5° or the waist
-# dropped more than 5 cm).
+# (eqs. 5–13). A run stops early if the robot falls (a foot tilted or the waist dropped more than
+# the thresholds the cell prints first).
 #
 # `recorded_runs(scenario, OUT)` makes both runs and records each for section 4. Both take a
 # while: the whole scenario is simulated, step by step.
 
 # %%
+print(f"a fall: a foot tilted more than {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than"
+      f" {MAX_WAIST_DROP_M * 100:g} cm")
 runs = recorded_runs(scenario, OUT)
 for run in runs.values():
     print(run.describe())
@@ -190,12 +194,12 @@ t_static_end = float(static["sim_time_s"])   # where the run stopped: at its fal
 if static["balance"]["lost"]:   # what the answer below says, shown once you predict
     assert t_static_end < t_apex
     fall = (f"under static weights a foot tilted by {static['balance']['max_foot_tilt_deg']:.1f}°"
-            f" (a fall is a tilt over 5°) at {t_static_end:.2f} s, before the sweep's apex at"
+            f" (a fall is a tilt over {MAX_FOOT_TILT_DEG:g}°) at {t_static_end:.2f} s, before the sweep's apex at"
             f" {t_apex:.2f} s, its largest hand error {largest_error * 100:.1f} cm. Section 5 looks"
             " at which foot rolled, and what the hand asked for.")
 else:
     fall = (f"under static weights the largest foot tilt is"
-            f" {static['balance']['max_foot_tilt_deg']:.1f}°, below the 5° of a fall.")
+            f" {static['balance']['max_foot_tilt_deg']:.1f}°, below the {MAX_FOOT_TILT_DEG:g}° of a fall.")
 grade_prediction(
     prediction,
     {"yes": "the robot keeps its balance under static weights",
@@ -230,7 +234,8 @@ plt.show()
 # weighting, as notebook 00 does step by step.
 #
 # Under the viewers, a picture of the same recordings, drawn from the files: it stays when the
-# notebook is saved, where a live viewer does not.
+# notebook is saved, where a live viewer does not. The picture shows the goal, the path and the
+# weights; the variance tubes are drawn only in the live viewer.
 
 # %%
 # NBVAL_IGNORE_OUTPUT
@@ -246,7 +251,7 @@ show_recordings({weights: OUT / f"{scenario.name}_{weights}.rrd" for weights in 
 #
 # > Using static weights for the right hand task results in a loss of balance and ultimately a failure for both tasks; this can be seen in Fig. 5(a).
 #
-# Under static weights the run ends in a fall (a foot tilted more than 5° or the waist dropped more than 5 cm) and the hand misses its goal. The cell also prints how far from its goal the hand starts: if the hand never came nearer, "the hand misses" says only that the run stopped first.
+# Under static weights the run ends in a fall (a foot tilted or the waist dropped beyond the thresholds printed in section 2) and the hand misses its goal. The cell also prints how far from its goal the hand starts: if the hand never came nearer, "the hand misses" says only that the run stopped first.
 
 # %%
 task = static["tasks"]["right_hand"]
@@ -274,8 +279,9 @@ print(f"static: commanded CoP at least {balance['min_cop_margin_m'] * 100:.1f} c
       f" polygon of support; left it: {balance['cop_outside_support']}")
 holds = balance["cop_outside_support"]
 verdicts.say("D2", holds,
-             instead=('the net CoP stays inside the polygon, while a foot tilts past 5° (D1). The '
-                      'cells after this one look at each sole on its own.'))
+             instead=('the net CoP stays inside the polygon, while a foot tilts past '
+                      f'{MAX_FOOT_TILT_DEG:g}° (D1). The cells after this one look at each sole '
+                      'on its own.'))
 
 
 # %% [markdown]
@@ -355,7 +361,7 @@ print(f"static, {SOLES[outside]} at {again.samples[worst_step].t:.2f} s: its com
       " (aligned with the world's when standing: x forward, y to the robot's left),"
       f" the sole spanning x {np.round([sole_min[0] * 1000, sole_max[0] * 1000], 1)} mm,"
       f" y {np.round([sole_min[1] * 1000, sole_max[1] * 1000], 1)} mm: past its {edge} edge")
-reasons.say("which foot", f"The foot that tilts past 5° is the one of {SOLES[rolled]} "
+reasons.say("which foot", f"The foot that tilts past {MAX_FOOT_TILT_DEG:g}° is the one of {SOLES[rolled]} "
             f"({tilts[:, rolled].max():.1f}°, the other {tilts[:, 1 - rolled].max():.1f}°), and "
             f"{SOLES[rolled]} is the sole whose commanded CoP left its edges, past its {edge} "
             f"edge by {-margins[:, outside].min() * 1000:.1f} mm, while the net CoP stayed "

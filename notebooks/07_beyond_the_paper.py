@@ -22,7 +22,7 @@
 #
 # 1. **How sensitive is the balance perturbation (§III-C) to β and to α_l?** The paper uses β = 10 and α_l = 10 and shows one run of each weighting.
 # 2. **Do the claims survive goals moved?** Three hand-picked scenarios could be lucky. We move the goals by 2 cm in four directions, then over claim maps: 9 × 9 grids of goals over ±4 cm.
-# 3. **How does a strict hierarchy differ from a weighting?** Footnote 1 of §II-A mentions it and moves on. This lesson compares the two on a small least-squares example; it runs no scenario under a strict hierarchy.
+# 3. **How does a strict hierarchy differ from a weighting?** Footnote 1 of §II-A mentions it and moves on. This lesson compares the two on a small least-squares example; it runs no scenario under a strict hierarchy ([lesson 08](08_strict_or_soft.ipynb) does).
 # 4. **Where can the method not help?** §V says it will not work when an incompatibility occurs while all tasks require low variance, or high priority. We build a case we can measure: two tasks the variance weights alike.
 #
 # The studies hold hundreds of runs, each a full simulation, so the runs are not made here: this notebook loads their stored results (the first cell prints how long a stored run of the balance perturbation took).
@@ -49,6 +49,7 @@ from IPython.display import Markdown, display
 
 from vmwbc import WaypointTrajectory, hand_tasks, load_posture, load_robot, load_scenario
 from vmwbc.package_data import data_file
+from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M
 from vmwbc.studies.study import load_study
 from vmwbc.studies.summaries import claim_counts, largest_pushes, zone_shares
 from vmwbc.views.conflict import read_conflict
@@ -110,6 +111,9 @@ def table(runs, columns):
               + f"  {run['balance']['lost']!s:5s} {run['balance']['max_foot_tilt_deg']:8.1f}"
               + f" {cm(run['balance']['min_cop_margin_m']):>20s}")
 
+balance_scenario = load_scenario("balance_perturbation")
+print(f"goal margin {balance_scenario.goal_margin * 100:g} cm; a fall: a foot tilted more than"
+      f" {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than {MAX_WAIST_DROP_M * 100:g} cm")
 table(by_beta, ("weights", "beta"))
 
 # what the text below says of this table
@@ -150,7 +154,7 @@ plt.show()
 
 # %% [markdown]
 #
-# **Static weights fall at each β tried up to the paper's 10** (1, 3 and 10) and survive at β = 30. Each of those runs stops at its fall, a foot tilted past 5° (the table's tilt column), while the net CoP is still inside the polygon of support: the margin printed is positive. §IV-C says the CoP moves outside the polygon; on this robot it has not when the robot falls (lesson 06 looks at each sole on its own, after D2). The cell below says when they fall, against the sweep's **apex** (its rightmost point), and how close the hand came before.
+# **Static weights fall at each β tried up to the paper's 10** (1, 3 and 10) and survive at β = 30. Each of those runs stops at its fall, a foot tilted past 5° (the table's tilt column), while the net CoP is still inside the polygon of support: the margin printed is positive. §IV-C says the CoP moves outside the polygon; on this robot it has not when the robot falls (lesson 06 looks at each sole on its own). The cell below says when they fall, against the sweep's **apex** (its rightmost point), and how close the hand came before.
 #
 # Read the right panel with care: a static run that fell stopped at its fall, between 3.0 and 3.5 s in (the cell below prints when), so its smallest CoP margin is taken over a shorter run than that of a variable run, which goes on to the end.
 #
@@ -162,7 +166,6 @@ plt.show()
 # %%
 robot = load_robot()
 q0 = robot.standing_configuration(load_posture())
-balance_scenario = load_scenario("balance_perturbation")
 (sweep_task,) = hand_tasks(balance_scenario, robot, q0, "variable")
 apex = float(sweep_task.trajectory.sample_times[np.argmin(sweep_task.trajectory.path[:, 1])])
 falls = {beta: run["sim_time_s"] for beta, run in static_by_beta.items() if run["balance"]["lost"]}
@@ -204,6 +207,7 @@ ax.set(xlabel="t (s)", ylabel="β · weight, y", title="Right-hand y weight of t
 ax.legend(fontsize=8)
 plt.show()
 sweep = balance_scenario.hands[0].times[-1]   # the text above: low around the middle only at
+print(f"the sweep lasts {sweep:g} s")
 assert low_times[0] < sweep / 4 < sweep / 2 < low_times[-1]   # small α_l, most of the sweep at large
 
 
@@ -493,7 +497,7 @@ plt.show()
 # %% [markdown]
 # As $w_1/w_2 \to \infty$ the weighted solution tends to the hierarchy "1 over 2", as $w_1/w_2 \to 0$ to "2 over 1" (both asserted above), and in between it is a compromise that neither hierarchy gives.
 #
-# What would this mean for the paper's scenarios? None of the following is tested here: they are questions for runs this lesson does not make.
+# What would this mean for the paper's scenarios? None of the following is tested here: they are questions for runs this lesson does not make ([lesson 08](08_strict_or_soft.ipynb) makes strict runs with balance above the hands, and one with the left hand above the right).
 #
 # - A hierarchy needs its order decided in advance. In the workspace violation (§III-B), would "right hand over left hand" let the right hand reach its goal, then, once it is deactivated, the left?
 # - Of the constrained configuration the paper reports (§IV-A) that "the right hand task weight increases approximately 0.25s prior to the left hand weight" (lesson 04 measures it); a fixed order cannot change during the motion. What would switching a hierarchy's order mid-motion do to the robot's torques?
