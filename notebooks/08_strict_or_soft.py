@@ -127,7 +127,7 @@ assert gap < 1e-6
 #
 # Each of the three scenarios of §III (lessons 04, 05, 06) is run with static weights, variable weights (eq. 6) and strict priorities, the default levels above. The balance level holds the package's balance tasks: the paper's waist height, a balancing task on the CoP and, where a scenario asks for it, tasks keeping the chest and the waist **upright** (their axis vertical); some scenarios also have hard sole CoP limits in level 0. Those are the package's choices ([Conventions](../docs/conventions.md#balance)); the cell prints which scenario has which, and the balance tasks' weights.
 #
-# Every run gets a `LevelErrors` **observer** (an object the run calls after every control step, 5 ms at 200 Hz): at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$, stacked, where $A_i$, $b_i$ and $W_i$ are task $i$'s matrix, target and weights in its term of eq. 2 (not the $A\mathbb{X} = \mathbf{b}$ of the equations of motion). A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a hand **deactivated** once it reached its goal, §III-B, as in lesson 05), by $I/\beta$ otherwise, while the balance tasks' weights are the scenario's, whatever the weighting (printed once per scenario). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 when the level is met.
+# Every run gets a `LevelErrors` **observer** (an object the run calls after every control step, 5 ms at 200 Hz): at some control steps (how often is printed), it measures each default level's error at the solution the run applied, the norm of the level's tasks' weighted residuals $\lVert W_i^{1/2}(A_i\mathbb{X} - b_i)\rVert$, stacked, where $A_i$, $b_i$ and $W_i$ are task $i$'s matrix, target and weights in its term of eq. 2 (not the $A\mathbb{X} = \mathbf{b}$ of the equations of motion). A strict run reports that same number for each of its levels; a weighted run has no levels, and the observer measures the same quantity on it. Each residual is weighted by the run's own weights: the hands by eq. 6 under variable weights (0 for a hand **deactivated** once it reached its goal, §III-B, as in lesson 05), by $I/\beta$ otherwise, while the balance tasks' weights are the scenario's, whatever the weighting (printed once per scenario). So the balance column compares the three runs like for like; the hands-and-posture column of a variable run is on its own scale. The tasks' errors are accelerations (eq. 2), so a level's error is a weighted acceleration error, 0 only when the level's tasks are met exactly. A strict level is met as well as the levels above it allow, so its error can stay above 0 (the tables below print it).
 #
 # The workspace violation's three runs are also recorded for the Rerun viewer (section 4; lesson 00 introduced it). The nine runs are full simulations and take a while.
 
@@ -215,7 +215,7 @@ verdicts.say("S1", holds, instead="a strict run loses its balance, or its balanc
              "is not below the static run's.")
 
 # %% [markdown]
-# The variable runs keep their balance in these three scenarios too (the table above): here strictness is not what keeps the robot up against variable weights; section 6 counts the cells where one weighting keeps its balance (no fall, commanded CoP inside the support) and the other does not. In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
+# The variable runs keep their balance in these three scenarios too (the table above): here strictness is not what keeps the robot up against variable weights; section 6 counts the cells where one of the two keeps its balance (no fall, commanded CoP inside the support) and the other does not. In the balance perturbation the static run falls and the strict run does not. What the balance level's error did before the fall, in both:
 
 # %%
 name = "balance_perturbation"
@@ -255,6 +255,14 @@ print(f"against static weights instead: the strict run reaches fewer goals in "
       f"{len(fewer_than_static)} of {len(SCENARIOS)} scenarios ("
       + ", ".join(f"{name} static {static_goals[name]}, strict {goals[name][1]}"
                   for name in SCENARIOS) + ")")
+more_than_static = [name for name in SCENARIOS if goals[name][1] > static_goals[name]]
+display(Markdown(
+    f"Against variable weights the strict runs reach fewer goals in {len(fewer)} of "
+    f"{len(SCENARIOS)} scenarios, against static weights in {len(fewer_than_static)}"
+    + (f"; in {', '.join(more_than_static)} the strict run reaches more goals than the static "
+       "one" if more_than_static else "")
+    + "." + (" The count depends on the weights the strict runs are measured against."
+             if len(fewer) != len(fewer_than_static) else "")))
 
 # %% [markdown]
 # Where the strict runs miss: how close their hands come, against the balance level's error.
