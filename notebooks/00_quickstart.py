@@ -66,7 +66,8 @@ print("scenarios:", ", ".join(known_scenarios()))
 # `conflict_*` cases of lesson 07: a workspace conflict in which both hands get the same variable
 # weights, so neither can give way to the other (the package's case, after §V's "our method will
 # not work"), and the same conflict with the hands' timings staggered (lesson 07 shows what each
-# does).
+# does). Last, `constrained_configuration_demonstrated` is the constrained configuration with its
+# weights taken from recorded demonstrations instead of the Gaussian process (lesson 01, section 8).
 
 # %% [markdown]
 # ## 1. Run a scenario

@@ -131,7 +131,7 @@ print(f"covariance / σ_k² at a distance l_k: {np.exp(-1 / 2):.2f}, at 3 l_k: {
 #
 # $$\sigma_k^2 = \frac{\sum_{i=1}^{N_r} (\mathbf{r}_i - \bar M_\Upsilon)^2}{N_r - 1}, \qquad (12)$$
 #
-# where $\bar M_\Upsilon$ is the mean position of the path in that DoF. A DoF whose positions are widely spread about their mean gets a large $\sigma_k^2$, so it will be allowed to vary more. It is the spread of the positions, not the distance travelled: the cell below prints each DoF's range beside its $\sigma_k^2$, and their order need not be the same.
+# where $\bar M_\Upsilon$ is the mean position of the path in that DoF. A DoF whose positions are widely spread about their mean gets a large $\sigma_k^2$, so it will be allowed to vary more. It is the spread of the positions, not the distance travelled: the cell below prints, for each DoF, the distance the path travels along it and the range of its positions beside its $\sigma_k^2$, and which DoF comes first by each.
 #
 # The length parameter is the same for every DoF:
 #
@@ -148,7 +148,11 @@ l_k = N_lambda / alpha_l                                    # eq. 13
 np.testing.assert_allclose(sigma2_k, np.var(path, axis=0, ddof=1))  # the same, with numpy's var
 for name, s2 in zip(DOF_NAMES, sigma2_k, strict=True):
     print(f"σ_k² ({name}) = {s2:.6f} m²   (σ_k = {np.sqrt(s2):.4f} m)")
+travelled = np.abs(np.diff(path, axis=0)).sum(axis=0)
+print("distance travelled along each DoF [m]:", np.round(travelled, 3))
 print("range of the positions (max − min) per DoF [m]:", np.round(np.ptp(path, axis=0), 3))
+print(f"farthest travelled: {DOF_NAMES[np.argmax(travelled)]}; widest range:"
+      f" {DOF_NAMES[np.argmax(np.ptp(path, axis=0))]}; largest σ_k²: {DOF_NAMES[np.argmax(sigma2_k)]}")
 print(f"l_k = N_λ / α_l = {N_lambda} / {alpha_l:.0f} = {l_k:.2f}")
 
 # %% [markdown]
@@ -338,7 +342,7 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then about $4 \times 10^{-4}\sigma_k^2$ (printed above for 15 waypoints), and as $N_\lambda$ grows $K$ becomes singular in double precision: the cell below prints its condition number against $1/\varepsilon$ of double precision, and where the weights of a 15-waypoint trajectory still dip.
+# The numbers match the [Conventions](../docs/conventions.md#few-waypoints): $0.88$ with 3 waypoints, $0.60$ with 4, $0.014$ with 10 and practically zero with 15. Eq. 5 rescales by the maximum, so a tiny variance still yields weights that dip — but that maximum is then about $4 \times 10^{-4}\sigma_k^2$ (printed above for 15 waypoints), and as $N_\lambda$ grows $K$ becomes singular in double precision: the cell below prints its condition number against $1/\varepsilon$ of double precision, its numerical rank (numpy counts a singular value as zero below $N_\lambda\,\varepsilon$ times the largest, so the rank drops once the condition number passes about $1/(N_\lambda\varepsilon)$, before it reaches $1/\varepsilon$), and where the weights of a 15-waypoint trajectory still dip.
 
 # %%
 print(" N_λ   cond(K)    numerical rank of K")
@@ -365,7 +369,7 @@ reasons.say(
     f"clamp, {min(lowest):.2f}, where it sits: in the first and last segments, whose variance is "
     f"{largest[0] / largest[len(largest) // 2]:.0f}× the middle segment's. An end waypoint has a "
     "neighbour on one side only, so the kernels pin the path least there; inside, the weights "
-    f"stay above {min(lowest[1:-1]):.2f}.",
+    f"stay at {min(lowest[1:-1]):.2f} or above.",
     holds=bool(lowest[0] == lowest[-1] == min(lowest) and min(lowest[1:-1]) > min(lowest)
                and ends_first))
 

@@ -246,7 +246,7 @@ assert np.isclose(own_short[:, 0].min(), 0.01) and shared_short[:, 0].min() > 0.
 #
 # ### The scenarios
 #
-# Now the scenarios' own hand tasks. A scenario's hand trajectory starts at the hand's position in the standing posture and passes through the waypoints of its file (`data/scenarios/*.toml`). The cell prints each trajectory's waypoints (the files say why they were chosen) and their times; the checks that follow hold whatever the positions are.
+# Now the scenarios' own hand tasks. A scenario's hand trajectory starts at the hand's position in the standing posture and passes through the waypoints of its file (`data/scenarios/*.toml`). The cell prints each trajectory's waypoints (the files say why they were chosen) and their times; the checks that follow hold whatever the positions are. In the workspace violation each hand's middle waypoint *is* its goal, so its second segment is a hold, yet its weights dip there too (printed last): eq. 8 never uses the positions, only the waypoints' indices (lesson 01, section 4), and lesson 05 looks at what this does in a run.
 
 # %%
 robot = load_robot()
@@ -261,6 +261,12 @@ for name, sc in scenarios.items():
         tr = task.trajectory
         print(f"    {task.name:10s} β = {task.weighting.beta:4.1f}, waypoint times {tr.times} s,"
               f" waypoints (x, y, z) [m]: {np.round(tr.waypoints, 2).tolist()}")
+for task in tasks["workspace_violation"]:
+    tr = task.trajectory
+    hold = tr.sample_times >= tr.times[1]
+    print(f"workspace violation, {task.name}: from its middle waypoint on the reference moves"
+          f" {np.ptp(tr.path[hold], axis=0).max() * 1000:.1f} mm, and its y weight falls to"
+          f" {task.weights(tr.sample_times[hold])[:, 1].min():.3f}")
 
 # %% [markdown]
 # In both two-hand scenarios the two `VarianceWeights` share one normaliser, the larger of the two hands' maxima. The hand with the larger maximum reaches the clamp somewhere; the other is scaled against it, and reaches the clamp 0.99 only if its own maximum is at least 0.99 times the first's, within 1 % of it (as for two mirror-image movements):
@@ -345,7 +351,7 @@ display(Markdown(
 #
 # ### β = 10 in the balance scenario
 #
-# §III-C runs one right hand task with $\beta = 10$ beside balancing: a task that keeps the centre of pressure (CoP) of the contact forces where it started, which the paper calls ZMP balancing (lesson 03a defines both). The paper gives balancing no weight; the package gives it 1, printed below ([Conventions](../docs/conventions.md#balance)). The hand's variable weights lie in $[0.001, 0.1]$, its static ones are $0.1$: balancing is at least ten times as important at every instant.
+# §III-C runs one right hand task with $\beta = 10$ beside balancing: a task that keeps the centre of pressure (CoP) of the contact forces where it started, which the paper calls ZMP balancing (lesson 03a defines both). The paper gives no value for balancing's weight; the package gives it 1, printed below ([Conventions](../docs/conventions.md#balance)). The hand's variable weights lie in $[0.001, 0.1]$, its static ones are $0.1$: balancing is at least ten times as important at every instant.
 
 # %%
 sc = scenarios["balance_perturbation"]

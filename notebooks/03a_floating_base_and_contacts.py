@@ -22,7 +22,7 @@
 #
 # $$\underset{\mathbb{X}}{\operatorname{argmin}}\ \frac12 \sum_{i=1}^{n_T} w_i T_i + w_0 T_0 \quad\text{subject to}\quad G\mathbb{X} \preceq \mathbf{h},\quad A\mathbb{X} = \mathbf{b} \qquad (4)$$
 #
-# over the dynamic variable $\mathbb{X} = [\ddot{\mathbf{q}}^T, \mathbf{w}_e^T, \boldsymbol\tau^T]^T$: joint-space accelerations, external (contact) wrenches (a wrench is a force and a moment together) and joint torques. The paper ties $A\mathbb{X} = \mathbf{b}$ to the equations of motion and leaves $G$, $\mathbf{h}$ to "considerations such as contacts, joint limits, and actuator limits". This lesson builds every one of those constraints for the iCub standing on its two soles and checks each against the library; lesson 03b adds the cost (the tasks $T_i$, their weights and $T_0$) and solves the problem.
+# over the dynamic variable $\mathbb{X} = [\ddot{\mathbf{q}}^T, \mathbf{w}_e^T, \boldsymbol\tau^T]^T$: joint-space accelerations, external (contact) wrenches (a wrench is a force and a moment together) and joint torques. The paper ties $A\mathbb{X} = \mathbf{b}$ to the equations of motion and leaves $G$, $\mathbf{h}$ to "considerations such as contacts, joint limits, and actuator limits". This lesson builds every one of those constraints for the iCub standing on its two soles and checks each against the library; lesson 03b adds the cost (the tasks $T_i$, their weights and $T_0$), and lesson 03c solves the problem.
 #
 # In this lesson you will:
 #
@@ -208,7 +208,7 @@ assert not S.T[:FREE_FLYER_NV].any()
 #
 # ### Rigid contacts
 #
-# A sole in contact does not move: its spatial acceleration is zero, $J_c \ddot q + \dot J_c \dot q = 0$. `vmwbc` adds a damping $-K_c J_c \dot q$ on the right-hand side, so that any small velocity the simulation's integration leaves at a sole is driven back to zero rather than left to accumulate into slip (a design choice; this lesson does not run without it). At rest the right-hand side is zero.
+# A sole in contact does not move: its spatial acceleration is zero, $J_c \ddot q + \dot J_c \dot q = 0$. `vmwbc` adds a damping $-K_c J_c \dot q$ on the right-hand side, so that any small velocity the simulation's integration leaves at a sole is driven back to zero rather than left to accumulate into slip (a design choice; no run here tries leaving it out). At rest the right-hand side is zero.
 
 # %%
 contact_rows = constraints.rigid_contacts(state, soles, settings.contact_damping)

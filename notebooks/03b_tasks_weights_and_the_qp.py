@@ -261,7 +261,7 @@ for task, c in zip([*tasks, *["T0"] * 3], costs, strict=True):
 #
 # each a weight on one block. Eq. 4 as printed puts $w_0 T_0$ outside its ½; the package puts $T_0$ inside, like every task (lesson 03c's appendix), so these weights are the entries $T_0$ adds to the Hessian.
 #
-# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular; with it, it is positive definite, and the QP is strictly convex: one minimiser — though along some directions the cost is barely curved (its smallest eigenvalue is printed), which lesson 03c meets. Singular over all of 𝕏 is not yet the point: the equality rows of lesson 03a (the equations of motion, the feet held still) fix τ and most of q̈ once the rest is known. The cell then asks which directions the equality rows leave free *and* the tasks leave flat: those are what $T_0$ really settles.
+# We add up $A^T W A$ over the task terms, then over every term: without $T_0$ the Hessian over 𝕏 is singular; with it, it is positive definite, and the QP is strictly convex: one minimiser — though along some directions the cost is barely curved (its smallest eigenvalue is printed), which lesson 03c meets. Singular over all of 𝕏 is not yet the point: the equality rows of lesson 03a fix τ once q̈ and the wrenches are known (the equations of motion) and hold the feet still (conditions on q̈), so only the directions they leave free matter (the cell counts them). The cell then asks which directions the equality rows leave free *and* the tasks leave flat: those are what $T_0$ really settles.
 
 # %%
 def hessian(terms):
@@ -293,12 +293,13 @@ def equality_matrix(constraint_rows):
                       for r in constraint_rows if r.equality])
 
 free = null_space(equality_matrix(rows))             # directions the equality rows leave free
-flat = free @ null_space(free.T @ H_tasks @ free, rcond=1e-9)   # ... and the tasks leave flat
+# ... and the tasks leave flat (a curvature below 1e-9 of the largest counts as none)
+flat = free @ null_space(free.T @ H_tasks @ free, rcond=1e-9)
 qdd_part = np.linalg.norm(flat[layout.block("qdd")], axis=0).max()
 wrench_part = np.linalg.norm(flat[layout.block("wrench")], axis=0).min()
 print(f"directions the equality rows leave free: {free.shape[1]}; of them flat for the tasks:"
-      f" {flat.shape[1]}; in these, the largest q̈ part {qdd_part:.0e}, the smallest wrench"
-      f" part {wrench_part:.2f} (unit directions)")
+      f" {flat.shape[1]}; in each of these unit directions, the q̈ part below 1e-8:"
+      f" {qdd_part < 1e-8}, the wrench part above 0.1: {wrench_part > 0.1}")
 reasons.say("flat", f"Where the equality rows leave 𝕏 free, the tasks alone leave {flat.shape[1]} "
             "directions flat, and along none of them does the motion q̈ change: only the soles' "
             "wrenches change, with the torques that go with them. The feet can push against each "

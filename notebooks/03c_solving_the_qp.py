@@ -230,7 +230,7 @@ assert any(name.startswith("sole_cop") for name in active)
 # %% [markdown]
 # ### Why these rows
 #
-# The x rows and the y rows have different causes. For the x rows, the cell below solves the same QP again without some of the tasks, and counts the toe rows still active. For the y rows, it reads each sole's share of the contact wrench: its normal force, and its CoP across the sole (in the sole's frame, $p_y = M_x / F_z$ for a wrench at the sole's origin).
+# The x rows and the y rows have different causes. For the x rows, the cell below solves the same QP again without some of the tasks, and counts the toe rows still active. For the y rows, it reads each sole's share of the contact wrench: its normal force, and its CoP across the sole (in the sole's frame, $p_y = m_x / f_z$ for a wrench at the sole's origin).
 
 # %%
 def toe_rows_without(dropped):
@@ -419,7 +419,7 @@ reasons.say("posture error", "The posture column is in rad/s², the others in m/
                        and no_hands_joints < 1e-3 * joint_acceleration))
 
 # %% [markdown]
-# Two things follow from the weighted sum alone: scaling one term's weight up never raises that term's own weighted cost, $\tfrac12 r^T W_0 r$ with $W_0$ its weights at β = 1, and never lowers the weighted cost of the rest (the cell asserts both, and prints the first). The table's $\lVert A_i\mathbb{X} - b_i\rVert$ is unweighted; with $W_0$ uneven across the axes (printed), the left hand's unweighted error need not fall, though here it does (asserted too). How the rest of the cost is shared among the other tasks depends on the state, and the line above says, from the table, which of them pay and which do not. This is the lever the paper pulls: with variable weights, a hand whose trajectory has high variance at that moment (small $W$) gives way to the other tasks, and takes its accuracy back at its waypoints.
+# Two things follow from the weighted sum alone: scaling one term's weight up never raises that term's own weighted cost, $\tfrac12 r^T W_0 r$ with $W_0$ its weights at β = 1, and never lowers the weighted cost of the rest (the cell asserts both, and prints the first). The table's $\lVert A_i\mathbb{X} - b_i\rVert$ is unweighted; with $W_0$ uneven across the axes (printed), the left hand's unweighted error need not fall, though here it does (asserted too). How the rest of the cost is shared among the other tasks depends on the state, and the line above says, from the table, which of them pay and which do not. This is the lever the paper pulls: with variable weights, a hand whose trajectory has high variance at that moment (small $W$) gives way to the other tasks, and takes its accuracy back at its waypoints (lessons 04–06 run it).
 #
 # ## Summary
 
