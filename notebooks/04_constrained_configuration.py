@@ -132,7 +132,7 @@ for name, task in tasks.items():
 
 # %% [markdown]
 # The file's comments are design notes (how these waypoints were chosen, and the designs tried
-# before them); this lesson does not rely on them, and reads everything it says from the runs.
+# before them; they also tell the outcome, so read them after section 5); this lesson does not rely on them, and reads everything it says from the runs.
 # What the lesson needs from the file is its data, printed above, and where the two goals lie
 # across the body's midline (y = 0, positive to the robot's left):
 
@@ -207,8 +207,8 @@ grade_prediction(
      "both": "both hands miss", "neither": "both hands reach"},
     outcome=next(iter(missed)) if len(missed) == 1 else {0: "neither", 2: "both"}[len(missed)],
     why=(f"closest approaches under static weights: {closest}, against the {margin * 100:.1f} cm "
-         f"margin.{by} Section 5 (A2) shows which hand the torso serves, and section 6 how the "
-         "outcome changes when the goals are moved by 1 cm or more."))
+         f"margin.{by} Section 5 (A2) shows which hand the torso serves, and section 6 whether "
+         "the outcome changes when the goals are moved by 1 cm or more."))
 
 # %%
 for run in runs.values():
@@ -349,7 +349,7 @@ reasons.say("torso", f"\"Between the two\" holds, but barely: with both hands th
 #
 # > The arm DoF attempt to compensate for this reduction in redundancy by moving to their limits, and forcing the robot into a constrained configuration. This is shown in the left arm DoF plots in Fig. 3(c).
 #
-# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`monitor.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (printed in section 2) of `robot.position_lower` or `robot.position_upper`.
+# `vmwbc.runs.claims.joints_at_limit` lists the left-arm joints of Fig. 3(c) (`vmwbc.frames.LEFT_ARM_JOINTS`) that end the static run within `AT_LIMIT_DEG` (printed in section 2) of `robot.position_lower` or `robot.position_upper`.
 #
 # The sentence says the arm goes to its limits *to compensate* for the torso being shared. So the cell also reads the run with the left hand alone (the run of A2): how close each of those joints comes to its limit at any time of that run. The verdict holds only if some joint ends at its limit with both hands and never comes within `AT_LIMIT_DEG` of it with the left hand alone.
 #
@@ -707,6 +707,10 @@ if not freed and held:
 # The cell prints in how many cells each claim holds, near the design (±2 cm) and over the whole
 # map (±4 cm); in how many cells each run falls; where the design itself sits (the centre cell,
 # goals not moved) among the 8 cells 1 cm around it; and, for x–y, the map of the three claims.
+# "Balance kept" fails in a cell that does not fall too, if the CoP the QP commands left the
+# support: the hard sole CoP limits bound each sole's CoP as the QP sees it, yet the check on the
+# run can find it a hair outside (the cell prints how many such cells and by how much; the
+# figure labels them "CoP left support").
 
 # %%
 shares, falls = {}, {}   # per plane: the claims' shares by zone, the falls by weighting
@@ -745,6 +749,12 @@ for plane in ("xy", "xz"):
             for weights in ("static", "variable")}
     print(f"   the robot falls in {fell['static']}/{len(claim_map['variants'])} cells under static"
           f" weights, {fell['variable']}/{len(claim_map['variants'])} under variable")
+    left_support = [run["balance"]["min_cop_margin_m"] for cell in claim_map["variants"]
+                    for run in cell["runs"] if run["weights"] == "variable"
+                    and run["status"] != "fell" and run["balance"]["cop_outside_support"]]
+    if left_support:
+        print(f"   variable runs that stand but whose commanded CoP left the support:"
+              f" {len(left_support)}, by at most {-min(left_support) * 1000:.1f} mm")
     shares[plane] = zone_shares(claim_map["variants"])
     falls[plane] = fell
     # the static claim holding in a cell where the static run falls

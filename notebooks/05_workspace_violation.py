@@ -127,7 +127,7 @@ for spec in scenario.hands:
 
 # %% [markdown]
 # The file's comments are design notes (how these goals were chosen, from searches and runs not
-# shown here); this lesson does not rely on them. What it uses of the file it prints from the
+# shown here; they also tell the outcome, so read them after section 5); this lesson does not rely on them. What it uses of the file it prints from the
 # loaded scenario: the waypoints above, and below how far apart the goals lie sideways (along y,
 # positive to the robot's left) and how far each hand goes sideways from its start. The goals are
 # not placed symmetrically about the midline; this lesson does not say why the file places them
@@ -241,7 +241,9 @@ plt.show()
 # asked to hold its goal. The cell reads, from the hand tasks the run used (eqs. 5–13 are fixed
 # before the run), how far each reference moves in that hold and how low its y weight falls.
 # These are the *planned* weights: a hand deactivated during the run weighs 0 from then on, so the
-# run never uses its planned weights after that instant (the cell says which).
+# run never uses its planned weights after that instant (the cell says which). It also prints,
+# for each segment, the largest variance along y relative to $\sigma_k^2$, the variance of the
+# path's positions along that DoF (eq. 12, lesson 01).
 
 # %%
 hands = {task.name: task for task in hand_tasks(scenario, robot, q0, "variable")}
@@ -349,7 +351,7 @@ verdicts.say("C1", holds,
 #
 # > As a result, they rest in a local minimum between their two objectives.
 #
-# A **local minimum** here is a posture the QP does not leave: every small move would raise the weighted sum of the task errors that it minimises. The cell cannot test that directly; it tests the signs of one. At the end of the static run the hands are at rest (they move less than 5 mm over the last 0.5 s, a threshold far below the 3.0 cm margin), outside the goal margin, and short of their goals sideways: each hand's error along y points **outwards**, away from the midline (y = 0) towards its own goal, so its task pulls it outwards, and it stays where it is.
+# A **local minimum** here is a posture the QP does not leave: every small move would raise the weighted sum of the task errors that it minimises. The cell cannot test that directly; it tests the signs of one. At the end of the static run the hands are at rest (over the last 0.5 s they are displaced by less than 5 mm, a threshold far below the 3.0 cm margin), outside the goal margin, and short of their goals sideways: each hand's error along y points **outwards**, away from the midline (y = 0) towards its own goal, so its task pulls it outwards, and it stays where it is.
 #
 # "Between their two objectives" would say more: that each hand is held back by the other's task. Any hand stopped short of an outward goal has an outward error, so the cell does not show that. What holds the hands (the other hand, the waist height or the balancing task) is not shown here: the lesson makes no run with one hand alone.
 
@@ -402,7 +404,7 @@ verdicts.say("C3", holds,
 #
 # > [...] and then proceeds to finish the left hand task; this is shown in Fig. 4(b).
 #
-# `claims.one_then_the_other`: both hands reach, the first deactivated before the second reaches. The cell also checks the right hand is the first, and prints whether balance is kept (`claims.balanced`: no fall, and the CoP the QP commands never leaves the polygon of support, the hull of the soles' corners); with this scenario's hard sole CoP limits that second part holds by construction, so it is the fall that could fail it).
+# `claims.one_then_the_other`: both hands reach, the first deactivated before the second reaches. The cell also checks the right hand is the first, and prints whether balance is kept (`claims.balanced`: no fall, and the CoP the QP commands never leaves the polygon of support, the hull of the soles' corners). The scenario's hard sole CoP limits bound each sole's CoP as the QP sees it, yet the check on the run can still find it a hair outside the support: lesson 04's claim maps have such cells.
 
 # %%
 for name, task in variable["tasks"].items():

@@ -27,7 +27,8 @@
 # coordinates at $(0, 0)$, its initial position." The **centre of pressure (CoP)** is the point of
 # the ground through which the ground's push on the soles acts; the **ZMP** is the ground point
 # about which the contact forces have no horizontal moment. On flat ground they are the same
-# point. Section 1 shows how the package builds this task.
+# point. Section 1 shows how the package builds this task. The package also keeps the waist at
+# its height and adds its weak posture task (lessons 03b, 04); section 1 prints their weights.
 #
 # The **polygon of support** is the convex hull of the soles' corners on the ground: the region
 # the CoP of both feet together can lie in.
@@ -76,6 +77,7 @@ from vmwbc.runs.monitor import MAX_FOOT_TILT_DEG, MAX_WAIST_DROP_M, foot_tilt_de
 from vmwbc.sim.world import TIME_STEP
 from vmwbc.views.recorder import sole_contact_arrows
 from vmwbc.views.verdicts import Reasons, Verdicts
+from vmwbc.wbc.tasks.posture import PostureTask
 
 np.set_printoptions(precision=3, suppress=True)
 OUT = Path("results")  # beside this notebook (git-ignored), wherever it is run
@@ -108,6 +110,8 @@ scenario = load_scenario("balance_perturbation")
 print(scenario.describe())
 (spec,) = scenario.hands
 print(f"the sweep's control point (via): {spec.via[0]} m")
+print(f"static weights: waist height {scenario.balance.waist_height_weight:g}, CoP balancing"
+      f" {scenario.balance.cop_weight:g}, posture {PostureTask.weight:g}")
 (sweep,) = hand_tasks(scenario, robot, robot.standing_configuration(load_posture()), "variable")
 print(f"the hand starts at {sweep.trajectory.path[0]} m; the run goes on"
       f" {scenario.duration - sweep.trajectory.end_time:.1f} s after the trajectory's end, the"

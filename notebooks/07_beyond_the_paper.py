@@ -531,7 +531,9 @@ reasons.say("wins", f"The {win} wins, though not by reaching the end of its traj
             f"reach their goals, to that deactivation, the mean y weights are {win} {c.mean_y[c.first]:.3f} "
             f"against {lose} {c.mean_y[c.other]:.3f}. The shared maximum is the {lose}'s "
             f"({c.largest_variance[c.other]:.2e} m² against {c.largest_variance[c.first]:.2e} m²), "
-            f"so the {lose}'s scaled variance is the higher and its weight the lower. Whether "
+            f"so the {lose}'s scaled variance peaks at 1 (clamped to 0.99) and the {win}'s only at "
+            f"{c.largest_variance[c.first] / c.largest_variance[c.other]:.2f}: the {lose}'s "
+            "weight can fall the lower. Whether "
             "that weight difference is what makes the winner win is not run here (lesson 05 runs "
             "each hand with its own maximum).",
             holds=violation.shared_normalizer and c.stop < min(c.ends.values())
