@@ -160,6 +160,16 @@ VARIANCE_WRONG = {
     "the inputs 5 samples ahead": (lambda p, s, a=10.0: variance(
         p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) + 5, s, np.arange(1.0, n + 1.0))),
         "vanishes 5 samples before each waypoint"),
+    "the inputs 1 sample ahead": (lambda p, s, a=10.0: variance(
+        p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) + 1, s, np.arange(1.0, n + 1.0))),
+        "vanishes 1 sample before each waypoint"),
+    "the inputs 1 sample behind": (lambda p, s, a=10.0: variance(
+        p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) - 1, s, np.arange(1.0, n + 1.0))),
+        "vanishes 1 sample after each waypoint"),
+    "the output rolled by 1": (lambda p, s, a=10.0: np.roll(variance(p, s, a), 1, axis=0),
+                               "vanishes 1 sample after each waypoint"),
+    "waypoint_samples + 1": (lambda p, s, a=10.0: variance(p, np.asarray(s) + 1, a),
+                             "vanishes 1 sample after each waypoint"),
     "√ of the unit variance, times σ²": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a, unit=True))
                                          * np.var(p, axis=0, ddof=1), "take no square root"),
 }
@@ -786,6 +796,18 @@ def test_a_grader_refuses_the_librarys_own_function(grader):
     assert not feedback.passed and "the exercise is to write it yourself" in (
         feedback.message), feedback
     assert LIBRARY[grader].__qualname__ in feedback.message, feedback
+
+
+@pytest.mark.parametrize("name", ["the inputs 1 sample ahead", "the inputs 1 sample behind",
+                                  "the output rolled by 1", "waypoint_samples + 1"])
+def test_a_one_sample_offset_of_the_variance_is_not_blamed_on_a_jitter(name):
+    feedback = grade_variance(VARIANCE_WRONG[name][0])
+    assert "jitter" not in feedback.message, feedback
+
+
+def test_the_variance_messages_say_the_trajectory_is_the_graders_shorter_copy():
+    feedback = grade_variance(VARIANCE_WRONG["the prior alone"][0])
+    assert "the grader's Fig. 1-like trajectory (a shorter copy" in feedback.message, feedback
 
 
 def test_the_weight_bounds_messages_never_print_the_formula():

@@ -119,7 +119,8 @@ def variance_cases() -> list[tuple[str, np.ndarray, np.ndarray]]:
         np.array([0.0, 2.0, 4.0, 6.0]), sample_period=0.05)
     uneven = WaypointTrajectory(np.array([[0.0, 0.0], [0.2, 0.1], [0.3, -0.2]]),
                                 np.array([0.0, 1.0, 4.0]), sample_period=0.05)
-    return [("the Fig. 1-like trajectory", fig1.path, fig1.waypoint_samples),
+    return [("the grader's Fig. 1-like trajectory (a shorter copy of the notebook's, sampled "
+             "every 0.05 s instead of 0.01 s)", fig1.path, fig1.waypoint_samples),
             ("a 2-D trajectory with uneven segments", uneven.path, uneven.waypoint_samples)]
 
 
@@ -188,14 +189,16 @@ def _waypoint_hint(case: VarianceCase, value: np.ndarray, prior: np.ndarray) -> 
         shifted = case.samples + shift
         shifted = shifted[(shifted >= 0) & (shifted < n_r)]   # an end waypoint may fall off
         if len(shifted) >= max(2, len(case.samples) - 1) and np.abs(value[shifted]).max() <= tol:
-            return (f" — your variance vanishes {abs(shift)} samples "
+            samples = "1 sample" if abs(shift) == 1 else f"{abs(shift)} samples"
+            return (f" — your variance vanishes {samples} "
                     f"{'after' if shift > 0 else 'before'} each waypoint: the sample "
                     "waypoint_samples[j − 1] itself must map to m = j")
     return ""
 
 
-#: Below this share of σ_k², a variance left at a waypoint is a jitter's (K + εI), not a wrong
-#: map from samples to centres, which leaves a share of order 1 there.
+#: Below this share of σ_k², a variance left at a waypoint is a jitter's (K + εI), unless it
+#: vanishes a few samples off every waypoint instead (a map from samples to centres shifted by
+#: one sample leaves a small share at the waypoints too, checked first).
 JITTER_SHARE = 1e-2
 
 
@@ -236,7 +239,8 @@ def _check_variance(variance: Any) -> str:
             if np.abs(value[sample]).max() > tol:
                 k = int(np.argmax(np.abs(value[sample])))
                 share = abs(value[sample, k]) / prior[k]
-                if share < JITTER_SHARE:
+                hint = _waypoint_hint(case, value, prior)
+                if share < JITTER_SHARE and not hint:
                     raise Failed(
                         f"on {case.name}, at waypoint {j} (sample {sample}) the variance of DoF "
                         f"{k} is {fmt(value[sample, k], 3)}, {share:.2g} of its prior σ_k², "
@@ -246,7 +250,7 @@ def _check_variance(variance: Any) -> str:
                 raise Failed(
                     f"on {case.name}, at waypoint {j} (sample {sample}) the variance of DoF {k} "
                     f"is {fmt(value[sample, k], 3)}, expected 0"
-                    + (_waypoint_hint(case, value, prior) or
+                    + (hint or
                        " — the posterior variance must vanish where the trajectory is certain "
                        "(the kernel centres c_j = j sit on the waypoints, and sample "
                        "waypoint_samples[j − 1] maps to m = j)"))
