@@ -343,6 +343,22 @@ TERM_WRONG = {
                                  "task.reference(t)", "10 ms later, at t + 10 ms"),
     "the reference 10 ms early": (lambda k, s, t: term(k, s, t, late=-0.01, weights_late=0.0),
                                   "task.reference(t)", "10 ms earlier, at t − 10 ms"),
+    "the feedforward one step ahead": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t + 0.005)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 5 ms later, at t + 5 ms", "ξ_des(t + δt)"),
+    "the feedforward 1 ms ahead": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t + 0.001)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 1 ms later, at t + 1 ms"),
+    "the feedforward 10 ms ahead": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t + 0.01)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 10 ms later, at t + 10 ms"),
+    "the feedforward 10 ms behind": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t - 0.01)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 10 ms earlier, at t − 10 ms"),
     "the weights 10 ms late": (lambda k, s, t: term(k, s, t, weights_late=0.01),
                                "task.weights(t)", "10 ms later, at t + 10 ms"),
     "weights squared": (lambda k, s, t: term(k, s, t, change=_set(w=lambda p: p["w"] ** 2)),

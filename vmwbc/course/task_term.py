@@ -133,6 +133,15 @@ def _target_diagnosis(got: np.ndarray, task: HandPositionTask, state: DynamicsSt
     offset = time_offset(got, target_at, t)
     if offset is not None:
         return f" — sample the reference at t itself (task.reference(t)), not {off_by(offset)}"
+
+    def feedforward_at(when: float) -> np.ndarray:
+        return task.reference(when).acceleration + kp * error + kd * error_rate - drift
+
+    offset = time_offset(got, feedforward_at, t)
+    if offset is not None:
+        return (f" — your feedforward r̈_des is taken {off_by(offset)}, the rest of ξ* at t: "
+                "eq. 3 writes ξ_des(t + δt), but this package takes the whole reference at t "
+                "itself, task.reference(t).acceleration included")
     return _gain_diagnosis(got - ff + drift, error, error_rate, kp, kd)
 
 
