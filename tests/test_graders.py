@@ -991,6 +991,9 @@ NUMBERS = {"static": [(0.012, 1.35, 0.071, 0.85, 0.3, 0.018), (0.25, 0.9, 0.43, 
 #: Each branch of the verdict: whether static and variable succeed (reach, no fall), the words.
 BRANCHES = {"static already succeeds": (True, True, "static weights already succeed",
                                         "the tasks do not conflict"),
+            "static succeeds, variable fails": (True, False, "static weights succeed but "
+                                                "variable weights fail", "the opposite of the "
+                                                "paper's claim"),
             "both fail": (False, False, "variable weights fail too",
                           "must stay reachable"),
             "static fails, variable succeeds": (False, True, "correct: static weights fail; "
@@ -1027,6 +1030,15 @@ def test_the_scenario_feedback_gives_both_runs_numbers_in_each_branch(branch, k)
             assert fragment in line, (fragment, line)
         assert ("reached its goal at" in line) == stand_in.metrics["tasks"]["right_hand"][
             "goal_reached"], line
+
+
+def test_a_variable_run_that_falls_where_static_succeeds_is_told_so():
+    run, _ = _runner(static=_run(0.01, 1.2, 0.1, 1.0), variable=_run(0.2, 1.0, 0.1, 1.0,
+                                                                     lost=True))
+    feedback = grade_scenario(TEMPLATE, run=run)
+    assert not feedback.passed and "already succeed" not in feedback.message, feedback
+    assert ("variable weights fail (the right hand did not reach its goal and the tasks "
+            "conflict enough to cost it its balance)") in feedback.message, feedback
 
 
 def test_the_scenario_grader_names_the_run_that_failed():

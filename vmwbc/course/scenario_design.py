@@ -148,6 +148,16 @@ def succeeded(run: Metrics) -> bool:
     return all(reached_after_start(run, hand) for hand in run["tasks"]) and balanced(run)
 
 
+def what_failed(run: Metrics) -> str:
+    """Why a run did not succeed, in words: the hands that missed their goal, a lost balance
+    (the tasks conflicted enough to topple it)."""
+    reasons = [f"the {hand.split('_')[0]} hand did not reach its goal"
+               for hand in run["tasks"] if not reached_after_start(run, hand)]
+    if not balanced(run):
+        reasons.append("the tasks conflict enough to cost it its balance")
+    return " and ".join(reasons)
+
+
 def summary(run: Run) -> str:
     """One run in words and numbers: for each hand whether it reached its goal, its closest
     approach and when, its peak task error ‖ε‖ and when; then the balance."""
@@ -238,6 +248,11 @@ def grade_scenario(answer: Any, run: Runner = simulate) -> Feedback:
                                     f"{100 * start[hand]:.1f} cm from the start: keep every goal "
                                     f"at least {100 * MIN_REACH:g} cm from where its hand starts,"
                                     " so that the hand has somewhere to go")
+    elif succeeded(static) and not succeeded(variable):
+        verdict = not_yet(EXERCISE, f"static weights succeed but variable weights fail "
+                                    f"({what_failed(variable)}): the design shows the opposite "
+                                    "of the paper's claim — static must fail and variable "
+                                    "succeed")
     elif succeeded(static):
         verdict = not_yet(EXERCISE, "static weights already succeed: the tasks do not conflict "
                                     "— make the path between the waypoints demand what the "
