@@ -673,6 +673,16 @@ CASCADE_WRONG = {
         a1, b1, a2, b2, w2, c, np.array([0.4])), "use the d argument"),
     "b1 ignored": (lambda a1, b1, a2, b2, w2, c, d: cascade(a1, np.zeros_like(b1), a2, b2, w2, c,
                                                            d), "use the b1 argument"),
+    "the toy's C and d hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        a1, b1, a2, b2, w2, np.array([[0.0, 1.0]]), np.array([0.4])),
+        "use the C and d arguments: your x is the cascade's with C fixed at the toy's value "
+        "[[0., 1.]] and d fixed at the toy's value [0.4]"),
+    "the toy's A1 hard-coded, b1 ignored": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        np.array([[1.0, 0.3]]), np.zeros(1), a2, b2, w2, c, d),
+        "use the A1 and b1 arguments", "b1 fixed at zero (the toy's value)"),
+    "the toy's w2 and d hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        a1, b1, a2, b2, np.array([1.0, 0.01]), c, np.array([0.4])),
+        "use the w2 and d arguments"),
     "the kept residual's sign flipped": (lambda *a: cascade(*a, keep="residual's sign flipped"),
                                          "returned None", "reported level 2 infeasible",
                                          "its sign first", "A₁x − b₁ = −r₁*"),

@@ -231,19 +231,32 @@ def level_errors(case: CascadeCase, x: np.ndarray) -> tuple[float, float]:
     return float(np.sum((case.A1 @ x - case.b1) ** 2)), float(np.sum((a2 @ x - b2) ** 2))
 
 
-def _with_toy(name: str) -> Callable[[CascadeCase], np.ndarray]:
-    """The slip of an argument fixed at the toy's value (zeros of the case's shape when the
-    toy's value is zero: b1 ignored)."""
+def _with_toy(*names: str) -> Callable[[CascadeCase], np.ndarray]:
+    """The slip of arguments fixed at the toy's values; b1, zero in the toy, is then zeros, one
+    per row of the A1 in use, the case's or the toy's (b1 ignored)."""
     def slip(case: CascadeCase) -> np.ndarray:
-        toy = getattr(TOY, name)
-        value = toy if toy.any() else np.zeros_like(getattr(case, name))
-        return reference_cascade(case._replace(**{name: value}))
+        fixed = case._replace(**{name: getattr(TOY, name) for name in names})
+        if "b1" in names and not TOY.b1.any():
+            fixed = fixed._replace(b1=np.zeros(len(fixed.A1)))
+        return reference_cascade(fixed)
     return slip
 
 
 def _fixed_at(name: str) -> str:
     toy = getattr(TOY, name)
     return f"the toy's value {fmt(toy)}" if toy.any() else "zero (the toy's value)"
+
+
+def _fixed_hint(names: tuple[str, ...]) -> str:
+    """The hint for arguments fixed at the toy's values: 'use the C and d arguments: …'."""
+    arguments = f"the {names[0]} argument" if len(names) == 1 else \
+        f"the {' and '.join(names)} arguments"
+    fixed = " and ".join(f"{name} fixed at {_fixed_at(name)}" for name in names)
+    return f"use {arguments}: your x is the cascade's with {fixed}"
+
+
+#: One argument fixed at the toy's value, then two at once: those a hint names.
+FIXED = (*((name,) for name in ARGUMENTS), *combinations(ARGUMENTS, 2))
 
 
 def _level_1(case: CascadeCase) -> np.ndarray:
@@ -318,8 +331,7 @@ SLIPS: dict[str, Callable[[CascadeCase], np.ndarray]] = {
     "C x ≤ d is not in the solves: x is the cascade without it, then moved onto C x = d. That "
     "moves level 1 off its optimum; put C x ≤ d into both solves (with it, level 1's optimum "
     "is found among the x that meet it)": _clipped,
-    **{f"use the {name} argument: your x is the cascade's with {name} fixed at "
-       f"{_fixed_at(name)}": _with_toy(name) for name in ARGUMENTS},
+    **{_fixed_hint(names): _with_toy(*names) for names in FIXED},
 }
 
 
