@@ -40,8 +40,8 @@ EXERCISE = "Exercise 5"
 #: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).
 MAX_DURATION = 8.0
 #: The shortest reach a design may ask of a hand, m: its goal at least this far from where the
-#: hand starts, so that the exercise's reach is one (a goal a few goal margins away is as good
-#: as reached before the hand has moved).
+#: hand starts, so that the exercise's reach is one (a goal within the goal margin of the start
+#: counts as reached at once, and one a little farther asks for little motion).
 MIN_REACH = 0.10
 #: The paper's settings (§III), which a design must keep: the 3.0 cm goal margin, the 0.99
 #: clamp of eq. 6, and the control rate the scenarios were designed at.
