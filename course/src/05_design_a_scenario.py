@@ -84,7 +84,7 @@ print(f"2√40 = {2 * np.sqrt(40.0):.2f}")
 # - Keep each goal at least 10 cm from where its hand starts, or the grader refuses it: the reach
 #   must be one. (A goal within the 3 cm goal margin of the start would count as reached at once.)
 # - Keep the run short: the grader refuses a scenario longer than 8 s (its longest `times` plus
-#   `extra_time`), and each run costs about as much wall time as it simulates.
+#   `extra_time`).
 
 # %% [markdown]
 # ## Your scenario

@@ -46,8 +46,8 @@ print(f"the balance perturbation simulates {perturbation.duration:g} s")
 # ## Your two functions
 #
 # Paste your `weights` from exercise 2 and your `term` from exercise 3, then set
-# `answer = (weights, term)`, in that order. Each of the two runs takes about as long in wall
-# time as it simulates (printed above).
+# `answer = (weights, term)`, in that order. The grader then runs the balance perturbation twice,
+# for the simulated time printed above.
 
 # %% tags=["solution"]
 def weights(variance, beta, max_scaled_variance=0.99):

@@ -37,7 +37,7 @@ from vmwbc.runs.scenario import Scenario, ScenarioError, load_scenario
 from vmwbc.views.figures import static_vs_variable_figure
 
 EXERCISE = "Exercise 5"
-#: The longest run the grader accepts, simulated seconds (each run costs about as much wall time).
+#: The longest run the grader accepts, simulated seconds: it runs each design twice.
 MAX_DURATION = 8.0
 #: The shortest reach a design may ask of a hand, m: its goal at least this far from where the
 #: hand starts, so that the exercise's reach is one (a goal within the goal margin of the start
