@@ -114,7 +114,7 @@ posture_kp = 10.0
 [tasks.right_hand]
 times = [0.0, 4.0]                  # one segment, 4 s, no waypoint in the middle
 waypoints = [[0.30, -0.02, 0.65]]   # the goal: reachable, in front of the chest
-via = [[0.30, -1.20, 0.65]]         # the sweep's control point: the apex is out of reach
+via = [[0.30, -1.20, 0.65]]         # the sweep's control point, far to the robot's right
 beta = 10.0
 kp = 40.0
 kd = 12.6
@@ -147,14 +147,15 @@ scenario_feedback
 
 # %% [markdown] tags=["solution"]
 # **Why it works** (the solution's design). The sweep's control point is at y = −1.20 m, 1.18 m
-# to the robot's right of the goal (y = −0.02 m): the path's apex, half-way through, is out of the
-# right arm's reach while its end is not. With static weights the hand keeps its weight
-# $1/\beta = 0.1$ all along and its PD term keeps pulling toward the apex: the grader's line for
-# the static run gives its peak task error and says whether and when the robot fell. With
-# variable weights the y variance is high
-# between the start and the goal, and the y weight falls to its floor $(1 - 0.99)/\beta$ (the
-# cell below prints each weight's smallest value and when), so the hand lags the unreachable
-# apex instead of dragging the body; as the variance returns to zero at the goal the weight recovers and the hand gets there.
+# to the robot's right of the goal (y = −0.02 m). It pulls the path's apex, half-way through,
+# far out to the robot's right, while the goal stays in front of the chest: the last cell prints
+# where the apex is and how far each run's hand is from it. With static weights the hand keeps
+# its weight $1/\beta = 0.1$ all along and its PD term keeps pulling toward the apex: the
+# grader's line for the static run gives its peak task error and says whether and when the robot
+# fell. With variable weights the y variance is high between the start and the goal, and the y
+# weight falls to its floor $(1 - 0.99)/\beta$ (the cell below prints each weight's smallest
+# value and when), so the hand lags the apex instead of dragging the body; as the variance
+# returns to zero at the goal the weight recovers and the hand gets there.
 #
 # The CoP margin in the figure is that of the one CoP the QP commands for both feet together
 # (docs/conventions.md, [metrics](../../docs/conventions.md#reached)); it says nothing of one sole
@@ -188,3 +189,23 @@ if scenario_feedback.passed:
                   f"t = {times[w[:, k].argmin()]:.2f} s")
 else:
     print("Make your design pass the grader above to see its weights here.")
+
+# %% tags=["solution"]
+# The apex: the point of the sweep farthest from the straight line between start and goal, where
+# the reference is half-way through the segment (a quadratic Bézier bulges most at its middle).
+sweep = hand_tasks(design, icub, icub.standing_configuration(load_posture()), "variable")[0]
+apex_time = sweep.trajectory.end_time / 2
+apex = sweep.reference(apex_time).position
+start, goal = sweep.reference(0.0).position, sweep.trajectory.goal
+print(f"the apex at t = {apex_time:g} s: (x, y, z) = {apex.round(2)} m, "
+      f"{100 * (start[1] - apex[1]):.0f} cm to the right of the start, "
+      f"{100 * np.linalg.norm(apex - goal):.0f} cm from the goal")
+for weights, run in scenario_feedback.runs.items():
+    series = run.series
+    if series.t[-1] < apex_time:
+        print(f"{weights} weights: the robot fell at {run.metrics['sim_time_s']:.1f} s, before "
+              "the reference reached the apex")
+    else:
+        at = int(np.argmin(np.abs(series.t - apex_time)))
+        print(f"{weights} weights: the hand is {100 * series.task_error[sweep.name][at]:.0f} cm "
+              f"from the apex as the reference passes it (its task error at {series.t[at]:.1f} s)")
