@@ -165,8 +165,10 @@ else:
 # evenly (0.500); at β = 10, the balance perturbation's value, balance's weight is ten times the
 # hand's (1 against 0.100) and the hand gets only 1/11 of the conflict (0.091). β *divides*: the
 # larger it is, the less the task matters. Variable weights then act on top of this: where the
-# variance is high the hand's weight falls a further factor of up to 100 (the clamp 0.99), to
-# $0.01/\beta$, and its share with it (the table's last column).
+# variance peaks the hand's weight falls a further factor of 100 (the clamp 0.99), to
+# $0.01/\beta$. Its share falls less, to $1/(1 + 100\,\beta w_b)$: by a factor of 10 at
+# β = 0.1 (0.909 to 0.0909), about 50 at β = 1 (0.500 to 0.0099), and nearer 100 the larger
+# $\beta w_b$ (at β = 10, 0.091 to 0.0010; the table's last column).
 
 # %% [markdown]
 # **To think about.** The sentence after eq. 6 says "β < 1 means the variable weight task is less
