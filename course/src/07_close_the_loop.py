@@ -100,7 +100,8 @@ loop_feedback
 # sweep and its three weights (x, y, z) over time. Which of them falls, how far (compare with
 # $(1 - 0.99)/\beta$) and when? The recording is `results/closed_loop_yours.rrd` beside this
 # notebook; under the viewer, the cell prints the command that replays it outside Jupyter, and
-# then each weight's range and when it is at its smallest, to check what you read off the picture.
+# then each weight's range and when it is at its smallest, computed with your own `weights` on the
+# scenario's trajectory, to check what you read off the picture.
 
 # %%
 if loop_feedback.passed:
@@ -108,7 +109,8 @@ if loop_feedback.passed:
     icub = load_robot()
     standing = icub.standing_configuration(load_posture())
     times = np.arange(0.0, perturbation.duration, 0.01)
-    for hand in hand_tasks(perturbation, icub, standing, "variable"):
+    your_weights, _ = answer
+    for hand in hand_tasks(perturbation, icub, standing, "variable", weight_map=your_weights):
         w = np.array([hand.weights(t) for t in times])
         for k, name in enumerate("xyz"):
             lowest = times[w[:, k] <= w[:, k].min() + 1e-9]
