@@ -679,7 +679,7 @@ CASCADE_WRONG = {
         "[[0., 1.]] and d fixed at the toy's value [0.4]"),
     "the toy's A1 hard-coded, b1 ignored": (lambda a1, b1, a2, b2, w2, c, d: cascade(
         np.array([[1.0, 0.3]]), np.zeros(1), a2, b2, w2, c, d),
-        "use the A1 and b1 arguments", "b1 fixed at zero (the toy's value)"),
+        "use the A1 and b1 arguments", "b1 fixed at zero (the toy's value)", "its optimum 0:"),
     "the toy's w2 and d hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
         a1, b1, a2, b2, np.array([1.0, 0.01]), c, np.array([0.4])),
         "use the w2 and d arguments"),

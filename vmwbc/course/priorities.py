@@ -356,6 +356,11 @@ def _fixed(case: CascadeCase) -> str:
             "scipy.linalg.null_space(A1), which has no column here.")
 
 
+def _error(value: float) -> str:
+    """A level's error for a message: 0 below :data:`EXACT`, not its rounding noise (1e-35)."""
+    return fmt(value if value > EXACT else 0.0)
+
+
 def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     """Which level the student's x gets wrong, in words."""
     excess = case.C @ x - case.d
@@ -365,12 +370,12 @@ def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     error_1, error_2 = level_errors(case, x)
     best_1, best_2 = level_errors(case, reference_cascade(case))
     if error_1 > best_1 + TOLERANCE:
-        return (f"level 1's error ‖A₁x − b₁‖² is {fmt(error_1)} there, its optimum "
-                f"{fmt(best_1)}: level 1 must keep its optimum whatever level 2 asks, as the "
+        return (f"level 1's error ‖A₁x − b₁‖² is {_error(error_1)} there, its optimum "
+                f"{_error(best_1)}: level 1 must keep its optimum whatever level 2 asks, as the "
                 f"equality A₁x − b₁ = r₁*. {LOOSE}{_fixed(case)}")
     if error_2 > best_2 + TOLERANCE:
-        return (f"level 1 is at its optimum, but level 2's weighted error is {fmt(error_2)}, "
-                f"its best on level 1's optima {fmt(best_2)}")
+        return (f"level 1 is at its optimum, but level 2's weighted error is {_error(error_2)}, "
+                f"its best on level 1's optima {_error(best_2)}")
     return ("both levels' errors are right to within 1e-6 but x is not the cascade's: level 1 "
             f"is held only nearly. {LOOSE}")
 
