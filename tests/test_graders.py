@@ -160,6 +160,16 @@ VARIANCE_WRONG = {
     "the inputs 5 samples ahead": (lambda p, s, a=10.0: variance(
         p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) + 5, s, np.arange(1.0, n + 1.0))),
         "vanishes 5 samples before each waypoint"),
+    "the inputs 1 sample ahead": (lambda p, s, a=10.0: variance(
+        p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) + 1, s, np.arange(1.0, n + 1.0))),
+        "vanishes 1 sample before each waypoint"),
+    "the inputs 1 sample behind": (lambda p, s, a=10.0: variance(
+        p, s, a, m_of=lambda n_r, n: np.interp(np.arange(n_r) - 1, s, np.arange(1.0, n + 1.0))),
+        "vanishes 1 sample after each waypoint"),
+    "the output rolled by 1": (lambda p, s, a=10.0: np.roll(variance(p, s, a), 1, axis=0),
+                               "vanishes 1 sample after each waypoint"),
+    "waypoint_samples + 1": (lambda p, s, a=10.0: variance(p, np.asarray(s) + 1, a),
+                             "vanishes 1 sample after each waypoint"),
     "√ of the unit variance, times σ²": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a, unit=True))
                                          * np.var(p, axis=0, ddof=1), "take no square root"),
 }
@@ -333,6 +343,22 @@ TERM_WRONG = {
                                  "task.reference(t)", "10 ms later, at t + 10 ms"),
     "the reference 10 ms early": (lambda k, s, t: term(k, s, t, late=-0.01, weights_late=0.0),
                                   "task.reference(t)", "10 ms earlier, at t − 10 ms"),
+    "the feedforward one step ahead": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t + 0.005)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 5 ms later, at t + 5 ms", "ξ_des(t + δt)"),
+    "the feedforward 1 ms ahead": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t + 0.001)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 1 ms later, at t + 1 ms"),
+    "the feedforward 10 ms ahead": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t + 0.01)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 10 ms later, at t + 10 ms"),
+    "the feedforward 10 ms behind": (
+        lambda k, s, t: term(k, s, t, change=_set(ff=lambda p: k.reference(t - 0.01)
+                                                  .acceleration)),
+        "your feedforward r̈_des is taken 10 ms earlier, at t − 10 ms"),
     "the weights 10 ms late": (lambda k, s, t: term(k, s, t, weights_late=0.01),
                                "task.weights(t)", "10 ms later, at t + 10 ms"),
     "weights squared": (lambda k, s, t: term(k, s, t, change=_set(w=lambda p: p["w"] ** 2)),
@@ -647,6 +673,16 @@ CASCADE_WRONG = {
         a1, b1, a2, b2, w2, c, np.array([0.4])), "use the d argument"),
     "b1 ignored": (lambda a1, b1, a2, b2, w2, c, d: cascade(a1, np.zeros_like(b1), a2, b2, w2, c,
                                                            d), "use the b1 argument"),
+    "the toy's C and d hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        a1, b1, a2, b2, w2, np.array([[0.0, 1.0]]), np.array([0.4])),
+        "use the C and d arguments: your x is the cascade's with C fixed at the toy's value "
+        "[[0., 1.]] and d fixed at the toy's value [0.4]"),
+    "the toy's A1 hard-coded, b1 ignored": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        np.array([[1.0, 0.3]]), np.zeros(1), a2, b2, w2, c, d),
+        "use the A1 and b1 arguments", "b1 fixed at zero (the toy's value)", "its optimum 0:"),
+    "the toy's w2 and d hard-coded": (lambda a1, b1, a2, b2, w2, c, d: cascade(
+        a1, b1, a2, b2, np.array([1.0, 0.01]), c, np.array([0.4])),
+        "use the w2 and d arguments"),
     "the kept residual's sign flipped": (lambda *a: cascade(*a, keep="residual's sign flipped"),
                                          "returned None", "reported level 2 infeasible",
                                          "its sign first", "A₁x − b₁ = −r₁*"),
@@ -786,6 +822,18 @@ def test_a_grader_refuses_the_librarys_own_function(grader):
     assert not feedback.passed and "the exercise is to write it yourself" in (
         feedback.message), feedback
     assert LIBRARY[grader].__qualname__ in feedback.message, feedback
+
+
+@pytest.mark.parametrize("name", ["the inputs 1 sample ahead", "the inputs 1 sample behind",
+                                  "the output rolled by 1", "waypoint_samples + 1"])
+def test_a_one_sample_offset_of_the_variance_is_not_blamed_on_a_jitter(name):
+    feedback = grade_variance(VARIANCE_WRONG[name][0])
+    assert "jitter" not in feedback.message, feedback
+
+
+def test_the_variance_messages_say_the_trajectory_is_the_graders_shorter_copy():
+    feedback = grade_variance(VARIANCE_WRONG["the prior alone"][0])
+    assert "the grader's Fig. 1-like trajectory (a shorter copy" in feedback.message, feedback
 
 
 def test_the_weight_bounds_messages_never_print_the_formula():
@@ -953,6 +1001,9 @@ NUMBERS = {"static": [(0.012, 1.35, 0.071, 0.85, 0.3, 0.018), (0.25, 0.9, 0.43, 
 #: Each branch of the verdict: whether static and variable succeed (reach, no fall), the words.
 BRANCHES = {"static already succeeds": (True, True, "static weights already succeed",
                                         "the tasks do not conflict"),
+            "static succeeds, variable fails": (True, False, "static weights succeed but "
+                                                "variable weights fail", "the opposite of the "
+                                                "paper's claim"),
             "both fail": (False, False, "variable weights fail too",
                           "must stay reachable"),
             "static fails, variable succeeds": (False, True, "correct: static weights fail; "
@@ -989,6 +1040,15 @@ def test_the_scenario_feedback_gives_both_runs_numbers_in_each_branch(branch, k)
             assert fragment in line, (fragment, line)
         assert ("reached its goal at" in line) == stand_in.metrics["tasks"]["right_hand"][
             "goal_reached"], line
+
+
+def test_a_variable_run_that_falls_where_static_succeeds_is_told_so():
+    run, _ = _runner(static=_run(0.01, 1.2, 0.1, 1.0), variable=_run(0.2, 1.0, 0.1, 1.0,
+                                                                     lost=True))
+    feedback = grade_scenario(TEMPLATE, run=run)
+    assert not feedback.passed and "already succeed" not in feedback.message, feedback
+    assert ("variable weights fail (the right hand did not reach its goal and the tasks "
+            "conflict enough to cost it its balance)") in feedback.message, feedback
 
 
 def test_the_scenario_grader_names_the_run_that_failed():

@@ -231,19 +231,32 @@ def level_errors(case: CascadeCase, x: np.ndarray) -> tuple[float, float]:
     return float(np.sum((case.A1 @ x - case.b1) ** 2)), float(np.sum((a2 @ x - b2) ** 2))
 
 
-def _with_toy(name: str) -> Callable[[CascadeCase], np.ndarray]:
-    """The slip of an argument fixed at the toy's value (zeros of the case's shape when the
-    toy's value is zero: b1 ignored)."""
+def _with_toy(*names: str) -> Callable[[CascadeCase], np.ndarray]:
+    """The slip of arguments fixed at the toy's values; b1, zero in the toy, is then zeros, one
+    per row of the A1 in use, the case's or the toy's (b1 ignored)."""
     def slip(case: CascadeCase) -> np.ndarray:
-        toy = getattr(TOY, name)
-        value = toy if toy.any() else np.zeros_like(getattr(case, name))
-        return reference_cascade(case._replace(**{name: value}))
+        fixed = case._replace(**{name: getattr(TOY, name) for name in names})
+        if "b1" in names and not TOY.b1.any():
+            fixed = fixed._replace(b1=np.zeros(len(fixed.A1)))
+        return reference_cascade(fixed)
     return slip
 
 
 def _fixed_at(name: str) -> str:
     toy = getattr(TOY, name)
     return f"the toy's value {fmt(toy)}" if toy.any() else "zero (the toy's value)"
+
+
+def _fixed_hint(names: tuple[str, ...]) -> str:
+    """The hint for arguments fixed at the toy's values: 'use the C and d arguments: …'."""
+    arguments = f"the {names[0]} argument" if len(names) == 1 else \
+        f"the {' and '.join(names)} arguments"
+    fixed = " and ".join(f"{name} fixed at {_fixed_at(name)}" for name in names)
+    return f"use {arguments}: your x is the cascade's with {fixed}"
+
+
+#: One argument fixed at the toy's value, then two at once: those a hint names.
+FIXED = (*((name,) for name in ARGUMENTS), *combinations(ARGUMENTS, 2))
 
 
 def _level_1(case: CascadeCase) -> np.ndarray:
@@ -318,8 +331,7 @@ SLIPS: dict[str, Callable[[CascadeCase], np.ndarray]] = {
     "C x ≤ d is not in the solves: x is the cascade without it, then moved onto C x = d. That "
     "moves level 1 off its optimum; put C x ≤ d into both solves (with it, level 1's optimum "
     "is found among the x that meet it)": _clipped,
-    **{f"use the {name} argument: your x is the cascade's with {name} fixed at "
-       f"{_fixed_at(name)}": _with_toy(name) for name in ARGUMENTS},
+    **{_fixed_hint(names): _with_toy(*names) for names in FIXED},
 }
 
 
@@ -344,6 +356,11 @@ def _fixed(case: CascadeCase) -> str:
             "scipy.linalg.null_space(A1), which has no column here.")
 
 
+def _error(value: float) -> str:
+    """A level's error for a message: 0 below :data:`EXACT`, not its rounding noise (1e-35)."""
+    return fmt(value if value > EXACT else 0.0)
+
+
 def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     """Which level the student's x gets wrong, in words."""
     excess = case.C @ x - case.d
@@ -353,12 +370,12 @@ def _diagnosis(case: CascadeCase, x: np.ndarray) -> str:
     error_1, error_2 = level_errors(case, x)
     best_1, best_2 = level_errors(case, reference_cascade(case))
     if error_1 > best_1 + TOLERANCE:
-        return (f"level 1's error ‖A₁x − b₁‖² is {fmt(error_1)} there, its optimum "
-                f"{fmt(best_1)}: level 1 must keep its optimum whatever level 2 asks, as the "
+        return (f"level 1's error ‖A₁x − b₁‖² is {_error(error_1)} there, its optimum "
+                f"{_error(best_1)}: level 1 must keep its optimum whatever level 2 asks, as the "
                 f"equality A₁x − b₁ = r₁*. {LOOSE}{_fixed(case)}")
     if error_2 > best_2 + TOLERANCE:
-        return (f"level 1 is at its optimum, but level 2's weighted error is {fmt(error_2)}, "
-                f"its best on level 1's optima {fmt(best_2)}")
+        return (f"level 1 is at its optimum, but level 2's weighted error is {_error(error_2)}, "
+                f"its best on level 1's optima {_error(best_2)}")
     return ("both levels' errors are right to within 1e-6 but x is not the cascade's: level 1 "
             f"is held only nearly. {LOOSE}")
 
