@@ -384,12 +384,23 @@ TERM_WRONG = {
 # --- Exercise 4: the friction rows -----------------------------------------------------------
 
 
+def _faces(mu, f_min, angles):
+    # f_z ≥ f_min and one face touching the cone towards each of the angles
+    faces = np.column_stack([np.cos(angles), np.sin(angles), np.full(len(angles), -mu),
+                             np.zeros((len(angles), 3))])
+    return (np.vstack([[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], faces]),
+            np.concatenate([[-f_min], np.zeros(len(angles))]))
+
+
 def _octagon(mu, f_min):
     # eight faces, each touching the cone: a finer pyramid than the library's, wider nowhere
-    angles = np.arange(8) * np.pi / 4.0
-    faces = np.column_stack([np.cos(angles), np.sin(angles), np.full(8, -mu), np.zeros((8, 3))])
-    return (np.vstack([[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], faces]),
-            np.concatenate([[-f_min], np.zeros(8)]))
+    return _faces(mu, f_min, np.arange(8) * np.pi / 4.0)
+
+
+def _turned(mu, f_min):
+    # the library's square pyramid turned by 45° about the normal: its corners lie on the x and y
+    # axes, where it lets through √2 μ f_z, as the library's does along the diagonals
+    return _faces(mu, f_min, np.pi / 4.0 + np.arange(4) * np.pi / 2.0)
 
 
 def _widen_x(rows, mu, factor):
@@ -434,6 +445,7 @@ FRICTION_RIGHT = {
     "inscribed": lambda mu, f: friction_rows(mu / np.sqrt(2.0), f),
     "lists": lambda mu, f: tuple(np.asarray(x).tolist() for x in friction_rows(mu, f)),
     "a circumscribed octagon": lambda mu, f: _octagon(mu, f),
+    "the square pyramid turned by 45°": lambda mu, f: _turned(mu, f),
 }
 def _constant_friction(mu, f_min):
     # |f_x|, |f_y| ≤ μ f_min: the side rows' bound a number, with no f_z column
@@ -471,7 +483,10 @@ FRICTION_WRONG = {
     "f_min − 2 N": (_bound(lambda f: f - 2.0), "just below f_min = 5"),
     "0.55 f_min": (_bound(lambda f: 0.55 * f), "just below f_min = 5"),
     "f_min + 0.99 N": (_bound(lambda f: f + 0.99), "reject a wrench inside the cone",
-                       "0.002] N"),
+                       "0.002] N", "f_min itself as its bound"),
+    "f_min + 0.01 N": (_bound(lambda f: f + 0.01), "reject a wrench inside the cone",
+                       "just above f_min = 0", "f_min itself as its bound"),
+    "f_min fixed at 5 N": (_bound(lambda f: 5.0), "f_min itself as its bound"),
     "narrower than the inscribed pyramid (0.6 μ)": (lambda mu, f: friction_rows(0.6 * mu, f),
                                                     "too narrow", "0.6 μ f_z", "0.7071 μ f_z"),
     "μ's sign flipped in the side rows": (lambda mu, f: _mu_sign_flipped(friction_rows(mu, f)),

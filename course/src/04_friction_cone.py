@@ -26,7 +26,7 @@
 #
 # $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z.$$
 #
-# This pyramid's faces touch the cone; the grader also accepts narrower pyramids, down to the
+# This pyramid's faces touch the cone; the grader also accepts narrower pyramids, such as the
 # **inscribed** one, whose corners lie on the cone ($\mu$ replaced by $\mu/\sqrt 2$). Both are
 # drawn at the end.
 #
@@ -122,8 +122,10 @@ else:
 # cone: $\mu$ replaced by $\mu/\sqrt 2$) lies inside the cone, safe but letting through less.
 #
 # The grader accepts both, and any pyramid whose faces touch the cone or cut into it, as long as
-# it is nowhere narrower than the inscribed one. It refuses one with a face outside the cone, and
-# one narrower than the inscribed pyramid in some direction. Seen from above at $f_z = 1$:
+# it lets the tangential force reach at least $(\mu/\sqrt 2) f_z$ in every direction, as far as the
+# inscribed pyramid's faces (it reaches farther towards its corners). It refuses one with a face
+# outside the cone, and one that stops the force short of that in some direction. Seen from above
+# at $f_z = 1$:
 
 # %%
 mu = 0.5

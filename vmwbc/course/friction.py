@@ -5,11 +5,13 @@ local wrench :math:`w = [f_x, f_y, f_z, m_x, m_y, m_z]` (the convention of
 :func:`vmwbc.wbc.constraints.friction_cones`). The grader judges the rows by what they do, not by
 their order or scale: they must accept wrenches well inside the cone and reject wrenches that
 pull on the ground, press less than :math:`f_{min}` (just below it: the bound must be f_min
-itself), or slide along any horizontal direction. A pyramid inscribed in the cone is accepted as
-well as the library's circumscribed one, whose faces touch the cone; a pyramid any face of which
-lies outside the cone is refused, since it lets a sole slide in the direction of that face
-(:func:`widest_face`), and so is one narrower than the inscribed pyramid in some direction
-(:func:`narrowest_reach`), since it forbids forces the cone allows.
+itself), or slide along x or y farther than any pyramid whose faces touch the cone reaches.
+A pyramid inscribed in the cone is accepted as well as the library's circumscribed one, whose
+faces touch the cone (or that one turned about the normal); a pyramid any face of which lies
+outside the cone is refused, since it lets a sole slide in the direction of that face
+(:func:`widest_face`), and so is one that in some direction stops the tangential force short
+of μ/√2 f_z, the nearest the inscribed pyramid's faces come (:func:`narrowest_reach`), since it
+forbids forces the cone allows.
 """
 
 from __future__ import annotations
@@ -61,6 +63,13 @@ def inside_wrenches(mu: float, f_min: float) -> list[np.ndarray]:
     return wrenches
 
 
+#: The sliding wrenches' tangential force, over μ f_z: beyond √2, the farthest a square pyramid
+#: whose faces touch the cone reaches (at its corners, wherever they point: a pyramid turned
+#: about the normal is as good as the library's). A face outside the cone is for
+#: :func:`widest_face` to find.
+SLIDE = 1.5
+
+
 def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
     """Wrenches outside the cone, each with what is wrong with it in words."""
     cases = [(np.array([0.0, 0.0, -10.0, 0.0, 0.0, 0.0]),
@@ -72,8 +81,8 @@ def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
     fz = f_min + 100.0
     for sign, axis, label in ((1, 0, "+x"), (-1, 0, "−x"), (1, 1, "+y"), (-1, 1, "−y")):
         f = np.zeros(6)
-        f[2], f[axis] = fz, sign * 1.2 * mu * fz
-        cases.append((f, f"a sole that slides along {label}: |f_{'xy'[axis]}| = 1.2 μ f_z "
+        f[2], f[axis] = fz, sign * SLIDE * mu * fz
+        cases.append((f, f"a sole that slides along {label}: |f_{'xy'[axis]}| = {SLIDE:g} μ f_z "
                          f"with μ = {mu:g}"))
     return cases
 
@@ -134,6 +143,11 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
                 "moment columns of G at zero")
     if all(_accepts(-g, -h, inside) for inside in insides):
         return " — check the signs: every row must read (something) ≤ h"
+    pressing = np.array([0.0, 0.0, f_min + 50.0, 0.0, 0.0, 0.0])
+    if not np.any(w[:2]) and w[2] < f_min + 50.0 and _accepts(g, h, pressing):
+        return (f" — it presses with f_z = {w[2]:.6g} N, just above f_min = {f_min:g} N, and your "
+                "rows ask for more: the unilateral row is f_z ≥ f_min with the argument f_min "
+                "itself as its bound (−f_z ≤ −f_min), not a fixed number nor f_min plus a margin")
     normal = np.all(g[:, [0, 1, 3, 4, 5]] == 0.0, axis=1) & (g[:, 2] != 0.0)
     flip = np.where(normal, -1.0, 1.0)
     if normal.any() and all(_accepts(flip[:, None] * g, flip * h, inside) for inside in insides):
@@ -161,8 +175,8 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
                                                      % (2.0 * np.pi)))]
         return (f" — your cone is too narrow: it stops the tangential force at "
                 f"{reached / w[2]:.3g} f_z in that direction, where μ = {mu:g} allows "
-                f"{mu:g} f_z (the inscribed pyramid reaches {mu * INSCRIBED:.3g} f_z, the "
-                "narrowest accepted)")
+                f"{mu:g} f_z (the inscribed pyramid reaches at least {mu * INSCRIBED:.3g} f_z,"
+                " the nearest reach accepted)")
     return ""
 
 
@@ -190,8 +204,9 @@ def _check_rows(friction_rows: Any) -> str:
             raise
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
             f"pulling, too light (even just below f_min) and sliding ones, for {len(CASES)} pairs "
-            "of μ and f_min; no face of your pyramid lies outside the cone, and in no direction "
-            "is it narrower than the inscribed pyramid")
+            "of μ and f_min; no face of your pyramid lies outside the cone, and in every "
+            "direction it lets the tangential force reach at least μ/√2 f_z, as far as the "
+            "inscribed pyramid's faces")
 
 
 def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
@@ -235,8 +250,8 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:.6g} N your pyramid is too "
                 f"narrow: towards {np.degrees(direction):.1f}° in the sole's x–y plane your rows "
                 f"stop the tangential force at {narrowest:.4g} μ f_z, where the inscribed pyramid "
-                f"(μ/√2 in place of μ) reaches {INSCRIBED:.4g} μ f_z in every direction — the "
-                "narrowest pyramid accepted")
+                f"(μ/√2 in place of μ) reaches at least {INSCRIBED:.4g} μ f_z in every direction"
+                " — the nearest reach accepted")
 
 
 def grade_friction_rows(answer: Any) -> Feedback:
