@@ -100,12 +100,12 @@ assert path.is_file() and recorder.finished
 # tilted or the waist dropped more than the thresholds printed below; whether the CoP commanded by the QP
 # left the polygon of support, the region the soles cover, and the smallest CoP margin, how
 # close that CoP came to the polygon's edge over the run; lesson 03a defines both); the left-arm
-# joints' distances to their limits (Fig. 3(c)), the smallest over the run and the last; the QP's
+# joints' distances to their limits (Fig. 4(c)), the smallest over the run and the last; the QP's
 # failures. The cell prints them in words (the JSON of `vmwbc run --json` holds the same keys, and
 # timings, which depend on the machine). A joint's distance to its limit can be a hair below zero:
 # the QP bounds the joints' accelerations so that they stop at their limits within a short horizon
-# (lesson 03a), yet a joint driven hard against its limit can still end a few hundredths of a
-# degree past it (a negative distance, printed below for each joint).
+# (lesson 03a), yet a joint driven hard against its limit can still overshoot it by a few
+# hundredths of a degree during the run (a negative closest distance, printed below).
 
 # %%
 metrics = result.metrics
@@ -175,7 +175,7 @@ print(help_text)
 # In Jupyter, `show_recordings({"variable": path})` embeds the viewer (titled "variable"), with
 # the recording sent through the notebook's connection; the viewer is installed with `rerun-notebook` and served from this
 # machine, so nothing comes from the network. The live viewer (it runs only in a live session,
-# not in this saved notebook) has the layout of Fig. 3(c): the robot in 3D with its goals, paths
+# not in this saved notebook) has the layout of Figs. 3(c)–5(c): the robot in 3D with its goals, paths
 # and variance tubes (around each desired path, ellipsoids of radii one standard deviation per
 # coordinate, lesson 01) beside the time series of the weights,
 # errors, distances to goal, left-arm joints and CoP; drag the time cursor to replay the run. A

@@ -65,7 +65,7 @@ np.set_printoptions(precision=6, suppress=True)
 #
 # $$\mathbf{r}(t) = \lambda_j + (\lambda_{j+1} - \lambda_j)\, s(\tau), \qquad s(\tau) = 10\tau^3 - 15\tau^4 + 6\tau^5, \qquad \tau = \frac{t - t_j}{T}.$$
 #
-# $s$ goes from 0 to 1 with zero velocity and acceleration at both ends, so the hand passes exactly through each waypoint, pauses there, and the motion is smooth (C²). This is the library's default, `profile = "stop"`, used throughout this lesson; a trajectory with `profile = "through"` passes the middle waypoints without stopping instead ([Conventions](../docs/conventions.md#trajectories)). In space each segment is a straight line: minimum jerk shapes only the timing along it.
+# $s$ goes from 0 to 1 with zero velocity and acceleration at both ends, so the hand passes exactly through each waypoint, at rest there for an instant, and the motion is smooth (C²). This is the library's default, `profile = "stop"`, used throughout this lesson; a trajectory with `profile = "through"` passes the middle waypoints without stopping instead ([Conventions](../docs/conventions.md#trajectories)). In space each segment is a straight line: minimum jerk shapes only the timing along it.
 #
 # We use the same four waypoints, 2 s apart, that `vmwbc reproduce` draws. The path is sampled every 10 ms, with every waypoint on a sample: `trajectory.path` is the $(N_r, 3)$ array of the $\mathbf{r}_i$ and `trajectory.waypoint_samples` the (0-based) sample index of each waypoint.
 
@@ -166,7 +166,7 @@ print(f"l_k = N_λ / α_l = {N_lambda} / {alpha_l:.0f} = {l_k:.2f}")
 #
 # $$K = \begin{bmatrix} k_1(c_1) & \cdots & k_{N_k}(c_1) \\ \vdots & \ddots & \vdots \\ k_1(c_{N_\lambda}) & \cdots & k_{N_k}(c_{N_\lambda}) \end{bmatrix} \ (9), \qquad K_* = [k_1(m^*) \ \cdots \ k_{N_k}(m^*)] \ (10), \qquad K_{**} = k_{m^*}(m^*) = \sigma_k^2 \ (11).$$
 #
-# Here $N_k = N_\lambda$: one kernel per waypoint. Read eq. 8 as *prior variance minus what the observations explain*. $K_{**} = \sigma_k^2$ is the variance before observing anything; $K_* K^{-1} K_*^T$ is the part of it removed by knowing the function at the centres. At a centre, $K_*$ is a row of $K$, so $K_* K^{-1} K_*^T = K_{**}$ and the variance is **exactly zero**. Far from all centres $K_* \to 0$ and the variance returns to $\sigma_k^2$. Note that eq. 8 never uses the observed *values*, only *where* they are: the path itself enters only through $\sigma_k^2$.
+# Here $N_k = N_\lambda$: one kernel per waypoint. Read eq. 8 as *prior variance minus what the observations explain*. $K_{**} = \sigma_k^2$ is the variance before observing anything; $K_* K^{-1} K_*^T$ is the part of it removed by knowing the function at the centres. At a centre, $K_*$ is a row of $K$, so $K_* K^{-1} K_*^T = K_{**}$ and the variance is **exactly zero** in exact arithmetic (in floating point, zero up to round-off: section 8 prints how small). Far from all centres $K_* \to 0$ and the variance returns to $\sigma_k^2$. Note that eq. 8 never uses the observed *values*, only *where* they are: the path itself enters only through $\sigma_k^2$.
 #
 # **The evaluation domain.** Each path sample $\mathbf{r}_i$ needs its input $m^*$. `vmwbc` maps sample indices to $m \in [1, N_\lambda]$ piecewise linearly, so that the sample of waypoint $j$ maps to $m = j$ and the samples between two waypoints are spread evenly between their indices:
 
@@ -397,7 +397,7 @@ t = trajectory.sample_times
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.5), layout="constrained")
 for d in range(n_demos):
     axes[0].plot(t, demos[d, :, 0], color=DOF_COLORS[0], lw=0.7, alpha=0.5)
-axes[0].plot(t, path[:, 0], color="k", lw=1.5, label="path (mean)")
+axes[0].plot(t, path[:, 0], color="k", lw=1.5, label="the GP's path (the bumps added to it)")
 axes[0].plot(trajectory.times, trajectory.waypoints[:, 0], "ko")
 axes[0].set(xlabel="time [s]", ylabel="x [m]", title=f"{n_demos} demonstrations, x DoF")
 axes[0].legend(fontsize=8)
@@ -457,7 +457,7 @@ sliders
 #
 # - The waypoints are the kernel centres $c_j = j$; each path sample is mapped to a real index $m^* \in [1, N_\lambda]$.
 # - Per DoF, $\sigma_k^2$ is the sample variance of the path (eq. 12) and $l_k = N_\lambda/\alpha_l$ (eq. 13).
-# - The posterior variance $K_{**} - K_* K^{-1} K_*^T$ (eq. 8) is exactly zero at the waypoints and rises between them; compute it by `solve` or Cholesky, never with an explicit inverse.
+# - The posterior variance $K_{**} - K_* K^{-1} K_*^T$ (eq. 8) is zero at the waypoints (exactly in exact arithmetic, up to round-off in floating point) and rises between them; compute it by `solve` or Cholesky, never with an explicit inverse.
 # - Eq. 5 scales by one maximum over all DoF and times, clamped at 0.99; eq. 6 gives weights $(1 - \bar V)/\beta$, from $0.01/\beta$ to $1/\beta$ — β divides.
 # - With $\alpha_l = 10$, the variance between waypoints collapses beyond ten or so waypoints: the method as published suits few waypoints.
 #

@@ -89,7 +89,7 @@ print("largest V̄ per DoF, one max per DoF:  ", V_bar_per_dof.max(axis=0))
 assert V_bar.max() == 1.0 and np.all(V_bar.max(axis=0)[1:] < 1.0)
 
 # %% [markdown]
-# **One scalar per task, not per instant.** A controller asks for the weights one instant at a time, so the variance it passes has 3 entries, $\boldsymbol\sigma^2_\Upsilon(t)$. `variance_to_weights(variance, normalizer=None)` divides by the maximum of *what it is given*: at a single instant that is the largest of the three DoF, which would then always get the smallest weight, whatever the instant. The task's maximum must be passed as `normalizer`; `trajectory.weights(t)` does it (`normalizer=trajectory.max_variance`).
+# **One scalar per task, not per instant.** A controller asks for the weights one instant at a time, so the variance it passes has 3 entries, $\boldsymbol\sigma^2_\Upsilon(t)$. `variance_to_weights(variance, normalizer=None)` divides by the maximum of *what it is given*: at a single instant that is the largest of the three DoF, which would then always get the smallest weight, whatever the instant (the cell prints four instants between the waypoints). The task's maximum must be passed as `normalizer`; `trajectory.weights(t)` does it (`normalizer=trajectory.max_variance`).
 
 # %%
 t_between = 0.5                                   # a quarter of the way to the second waypoint
@@ -104,6 +104,11 @@ print("weights with this instant's max:      ", wrong)
 assert trajectory.max_variance == V.max()
 # normalised by the instant's own maximum, one DoF always hits the clamp
 assert np.isclose(wrong.min(), 0.01) and right.min() > 0.4
+for t_k in (1.0, 2.5, 3.0, 5.5):
+    own = variance_to_weights(trajectory.variance(t_k))
+    print(f"t = {t_k} s: with this instant's max {own}, with the task's max"
+          f" {trajectory.weights(t_k)}")
+    assert np.isclose(own.min(), 0.01) and np.argmin(own) == np.argmin(wrong)
 
 # %% [markdown]
 # ## 3. Eq. 6 and the 0.99 clamp
@@ -367,7 +372,7 @@ print(f"hand weights in [{w.min():.4f}, {w.max():.4f}], static {static_hand.weig
 # %% [markdown]
 # ## Explore: the weights under sliders
 #
-# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints at $\alpha_l = 10$ the variance between waypoints collapses: the weights then dip to the clamp only in the first and last segments, where eq. 5's division by the largest variance brings them back, and much less in the segments inside (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
+# The same Fig. 1 as lesson 01, now to watch the weights: $\beta$ scales them all ($1/\beta$ at the waypoints), the clamp sets their floor $(1 - \text{clamp})/\beta$, and with many waypoints at $\alpha_l = 10$ the variance between waypoints collapses: the weights then dip to the clamp only in the first and last segments, whose variance is the trajectory's largest, the one eq. 5 divides by; in the segments inside the variance stays far below it, and the weights dip much less (lesson 01, section 7). Nothing is simulated; the time of a redraw is printed under the cell. The sliders need a live kernel; a saved notebook shows only this text and the time of the one redraw that drew them.
 
 # %%
 # NBVAL_IGNORE_OUTPUT

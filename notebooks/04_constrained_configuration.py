@@ -32,7 +32,8 @@
 # joint towards the standing posture. The scenario also sets hard limits that keep each sole's CoP
 # under that sole (`cop_limits`, lesson 03a), printed in section 1. Eq. 4's "regularization task,
 # $T_0$" with "$w_0 \ll w_i$" is none of these: tiny weights on the accelerations, the contact
-# wrenches and the torques (lesson 03b). Section 1 prints every task's weight.
+# wrenches and the torques (lesson 03b). Section 1 prints the weights of the tasks beside the
+# hands, and the hands' β (their static weight is $1/\beta$).
 #
 # A run keeps its **balance** when the robot does not fall (no foot tilts, nor the waist drops, beyond
 # the thresholds printed in section 2) and the CoP the QP commands never leaves the
@@ -521,7 +522,7 @@ verdicts.say("B1, both at once", together,
 #
 # A **rise** here is an instant at which a hand's weight *increases* back through half of $1/\beta$ (`weight_rises`, on the direction x, y or z whose weight falls lowest). B2 is a claim about timing only. The pair judged is the rises on the way to the middle waypoints: the right hand's last rise before its middle waypoint, and the left hand's next. The lead counts if it is within a factor of two of the paper's, 0.125 s to 0.5 s: the paper reads it off a plot and gives it as "approximately 0.25s".
 #
-# The cell also prints the gap between the middle waypoints (the weights peak there by construction, A5), every later pair (not judged), and how long after the judged rise the right hand reaches. Whether that rise helps the reach is not shown here.
+# The cell also prints the gap between the middle waypoints (the weights peak there by construction, A5), every pair of a right-hand rise and the left hand's next (the first is the one judged), and how long after the judged rise the right hand reaches. Whether that rise helps the reach is not shown here.
 
 # %%
 run, t = runs["variable"], runs["variable"].times()

@@ -30,7 +30,9 @@
 # ([Conventions](../docs/conventions.md#balance)); eq. 4's "regularization task, $T_0$" is neither,
 # but tiny weights on the accelerations, wrenches and torques (lesson 03b). The scenario also sets
 # hard limits that keep each sole's CoP under that sole (`cop_limits`, lesson 03a): balance is not
-# only a task here. Section 1 prints every task's weight and the limits.
+# only a task here. The upright task of lesson 04 is off in this scenario (weight 0). Section 1
+# prints the weights of the tasks beside the hands, the hands' β (their static weight is
+# $1/\beta$), whether both hands share one normaliser, and the limits.
 #
 # The paper places the goals "further apart than the maximum workspace of the robot (in this
 # standing configuration)". The paper does not publish its waypoints; the scenario's file holds
@@ -117,7 +119,7 @@ print(f"goal margin {margin * 100:.1f} cm; the run goes on {scenario.extra_time:
 print(f"static weights: waist height {scenario.balance.waist_height_weight:g}, CoP balancing"
       f" {scenario.balance.cop_weight:g}, posture {PostureTask.weight:g}; chest and waist upright"
       f" {scenario.balance.torso_weight:g} (0: no such task); hard sole CoP limits:"
-      f" {scenario.balance.cop_limits}")
+      f" {scenario.balance.cop_limits}; one normaliser for both hands: {scenario.shared_normalizer}")
 q0 = robot.standing_configuration(load_posture())   # the standing robot, where every run starts
 for spec in scenario.hands:
     start = robot.frame_position(q0, spec.name)
@@ -174,8 +176,8 @@ prediction = None   # "left", "right" or "neither"
 # Eq. 5 scales it by a maximum, $\bar V_\Upsilon = V_\Upsilon / \max(V_\Upsilon)$ (lesson
 # [02](02_variance_to_weights.ipynb)), and the paper bounds the result: "the maximum
 # $\bar{V}_\Upsilon$ can be bounded at a value just less than 1.0 (e.g., 0.99 is used in this
-# study)". So a weight lies between $(1 - 0.99)/\beta$ and $1/\beta$, and is small where the variance
-# is large. Which maximum divides is the package's choice, shown in section 5.
+# study)". So a weight lies between $(1 - 0.99)/\beta$ and $1/\beta$ (until its hand is deactivated,
+# when it drops to 0), and is small where the variance is large. Which maximum divides is the package's choice, shown in section 5.
 #
 # A run stops early if the robot falls. The simulator's rates and the fall thresholds:
 

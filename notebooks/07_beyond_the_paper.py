@@ -112,7 +112,8 @@ def table(runs, columns):
               + f" {cm(run['balance']['min_cop_margin_m']):>20s}")
 
 balance_scenario = load_scenario("balance_perturbation")
-print(f"goal margin {balance_scenario.goal_margin * 100:g} cm; a fall: a foot tilted more than"
+print(f"α_l = {balance_scenario.hands[0].alpha_l:g}; goal margin"
+      f" {balance_scenario.goal_margin * 100:g} cm; a fall: a foot tilted more than"
       f" {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than {MAX_WAIST_DROP_M * 100:g} cm")
 table(by_beta, ("weights", "beta"))
 
@@ -391,7 +392,7 @@ assert {claim for _, claim in at_centre} == {
 # %% [markdown]
 # ### Pushes
 #
-# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways during the balance perturbation (the forces, the push's length and the scenarios' β are printed below). The paper has no pushes. The study runs them in two settings: balance as a task, as in the paper's scenario, and with **hard sole CoP limits**, the package's variant in which a constraint of the QP holds each sole's CoP inside that sole (lesson 06, section 6).
+# `vmwbc pushes` (the study `data/studies/pushes.toml`) pushes the chest sideways during the balance perturbation (`vmwbc.sim.pushes.Push` applies its force at the chest link; the forces, their axis, the push's length and the scenarios' β are printed below). The paper has no pushes. The study runs them in two settings: balance as a task, as in the paper's scenario, and with **hard sole CoP limits**, the package's variant in which a constraint of the QP holds each sole's CoP inside that sole (lesson 06, section 6).
 #
 # A push is **survived** when the run has not fallen by its end. These runs are cut short: the cell prints when the push comes and when the runs end, against the static run's own fall without any push (section 1). The largest push survived is the largest force below which every push of that sign was survived.
 
@@ -405,9 +406,10 @@ if pushes is not None:
               f"{'none' if force is None else f'{force:g}':>8s}")
     (push_time,) = {cell["variant"]["push"]["t"] for cell in pushes["variants"]}
     (push_length,) = {cell["variant"]["push"]["duration"] for cell in pushes["variants"]}
+    (push_axis,) = {cell["variant"]["push"]["axis"] for cell in pushes["variants"]}
     forces = sorted({cell["variant"]["push"]["force"] for cell in pushes["variants"]})
     print(f"forces from {forces[0]:g} N to {forces[-1]:g} N, {np.diff(forces).min():g} N apart,"
-          f" each for {push_length:g} s; β = " + ", ".join(
+          f" along world {push_axis}, each for {push_length:g} s; β = " + ", ".join(
               f"{load_scenario(name).hands[0].beta:g} ({name})"
               for name in sorted({cell["variant"]["scenario"] for cell in pushes["variants"]})))
     print(f"the push at t = {push_time:g} s; every run ends at t = {pushes['duration_s']:g} s; the"
@@ -541,7 +543,7 @@ reasons.say("wins", f"The {win} wins, though not by reaching the end of its traj
             and c.largest_variance[c.other] > c.largest_variance[c.first])
 
 # %% [markdown]
-# §V's case, all tasks needing low variance at once, is not one we can time exactly. A case we can measure: a conflict in which the variance gives neither task priority over the other, two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml`. These have goals and timings of their own (printed below), not the workspace violation's (printed above), fixed in those files independently of the tuning of `workspace_violation.toml`. Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
+# §V's case, all tasks needing low variance at once, is not one we can time exactly. A case we can measure: a conflict in which the variance gives neither task priority over the other, two hands whose weights are the same at every instant, written down in `data/scenarios/conflict_together.toml` and `conflict_staggered.toml`. These have goals and timings of their own (printed below), not the workspace violation's (printed above). Here we time both trajectories **together** (the same waypoint times for both hands, printed below): the two hands' variance profiles, hence their weights, should then be the same at every instant. For contrast, the same goals **staggered**, the right hand's trajectory shorter than the left's.
 
 # %%
 CONFLICTS = {}   # by how much earlier the right hand's trajectory ends, s

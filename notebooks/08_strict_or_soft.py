@@ -120,7 +120,7 @@ assert gap < 1e-6
 # %% [markdown]
 # Two of these choices are the package's, not the paper's (which runs no hierarchy):
 #
-# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach. In a level of its own below the hands it cannot do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own did not end well ([Conventions](../docs/conventions.md#strict-priorities) says how). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
+# - **The posture shares the hands' level.** The posture task (a weak pull of every joint towards the standing posture, weight printed above) is, as we read it, what bounds the hands' least-squares optimum along the joints that barely move a hand, such as the wrists when an arm is stretched out of reach (a reading, not shown here). In a level of its own below the hands it could not do that: in the package's measurements, not repeated here, the strict runs with the posture in a level of its own did not end well ([Conventions](../docs/conventions.md#strict-priorities) says how). Section 5 runs a case of the same kind: a hand's level without the posture, above the posture's.
 # - **The hands keep their static weights**, $W = I/\beta$, inside their level: a strict run is eq. 4's static run with balance lifted strictly above the rest.
 #
 # ## 2. Three scenarios, three kinds of priority
