@@ -42,6 +42,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from vmwbc import (
     Recorder,
     check_claims,
@@ -122,27 +124,34 @@ print(f"balance: {'lost' if balance['lost'] else 'kept'}; commanded CoP left the
       f"{balance['cop_outside_support']}; largest foot tilt {balance['max_foot_tilt_deg']:.2f}°; "
       f"smallest CoP margin {100 * balance['min_cop_margin_m']:.1f} cm")
 for joint, distance in metrics["joints"].items():
-    print(f"{joint}: closest to a limit {distance['min_limit_distance_deg']:.2f}°, at the end"
+    print(f"{joint}: closest to a limit {distance['min_limit_distance_deg']:.3f}°, at the end"
           f" {distance['final_limit_distance_deg']:.2f}°")
 print(f"QP: {metrics['qp']['failures']} failures in {metrics['qp']['steps']} steps")
 print("keys of the JSON:", ", ".join(metrics))
 off = {name: task for name, task in metrics["tasks"].items() if task["deactivated_at_s"] is not None}
+positions = {name: result.hand_series(name, "position") for name in off}
+back = {name: float(np.linalg.norm(p[-1] - p[0])) for name, p in positions.items()}
 reasons.say("drift", "A hand that reaches is then deactivated, its weight set to 0 (the object has "
             "been picked, §III-B; [lesson 05](05_workspace_violation.ipynb) shows why it "
-            "matters): nothing holds it at its goal any more, so its final distance ("
-            + ", ".join(f"{name} {100 * task['final_goal_distance_m']:.1f} cm"
-                        for name, task in off.items())
-            + ") says where it drifted afterwards, not whether it reached.",
+            "matters): no task holds it at its goal any more, so its final distance says where "
+            "it went afterwards, not whether it reached. Here each hand ends back near where it "
+            "started: "
+            + ", ".join(f"{name} {100 * off[name]['final_goal_distance_m']:.1f} cm from its goal,"
+                        f" {100 * back[name]:.1f} cm from its start" for name in off)
+            + ". The tasks left acting on the arm include the weak posture task, a pull of every "
+            "joint towards the standing posture (lesson 03b); that it is what brings the arm back "
+            "is not separated here.",
             holds=bool(off) and all(task["deactivated_at_s"] == task["reached_at_s"]
                                     and task["final_goal_distance_m"] > scenario.goal_margin
-                                    for task in off.values()))
+                                    and back[name] < task["final_goal_distance_m"] / 2
+                                    for name, task in off.items()))
 closest = {joint: d["min_limit_distance_deg"] for joint, d in metrics["joints"].items()}
 at_limit = [joint for joint, d in closest.items() if d < 1.0]
 kept_off = [joint for joint, d in closest.items() if d >= 1.0]
 past = [joint for joint in at_limit if closest[joint] < 0]
 reasons.say("limits", f"{len(at_limit)} of the {len(closest)} left-arm joints ("
             + ", ".join(f"`{joint}`" for joint in at_limit) + ") came to their limits"
-            + (f", {len(past)} of them a hair past it, at most {-min(closest.values()):.2f}°"
+            + (f", {len(past)} of them a hair past it, at most {-min(closest.values()):.3f}°"
                if past else "") + "; "
             + ", ".join(f"`{joint}` stayed at least {closest[joint]:.0f}° from its own"
                         for joint in kept_off) + " all along.",

@@ -205,7 +205,7 @@ assert np.isclose((1 / 10) / (1 / 10 + 1), 1 / 11)   # β = 10: the hand gets 1/
 #
 # ## 5. Static weights: $W = I/\beta$
 #
-# The paper compares every scenario run "with both static and variable task weights" (§III). The static weights are the *same* task with its variance forced to zero ([Conventions](../docs/conventions.md#static-weights)): $\bar V_\Upsilon = 0$ in eq. 6, so $W = I/\beta$ at every instant — the weight the variable task has only at its waypoints. `VarianceWeights(trajectory, beta, variable=False)` gives them.
+# The paper compares every scenario run "with both static and variable task weights" (§III). The static weights are the *same* task with its variance forced to zero ([Conventions](../docs/conventions.md#static-weights)): $\bar V_\Upsilon = 0$ in eq. 6, so $W = I/\beta$ at every instant — the weight the variable task has only at its waypoints (and after its last one). `VarianceWeights(trajectory, beta, variable=False)` gives them.
 
 # %%
 variable = VarianceWeights(trajectory, beta=1.0)
@@ -352,7 +352,7 @@ display(Markdown(
        f"not one of our offsets ({offsets[0]:.2f} and {offsets[1]:.2f} s).")))
 
 # %% [markdown]
-# In §III-B (workspace violation) the offset is smaller, and only at the goals: the middle waypoints coincide and the trajectories end 0.1 s apart (the waypoint times printed in "The scenarios" above). There a hand that reaches within 3 cm of its goal is deactivated, its weight set to 0 (§III-B) — the one place where a weight *is* 0, on purpose, because the task is over (`HandPositionTask.deactivate`).
+# In §III-B (workspace violation) the offset is smaller, and only at the ends: the middle waypoints, which are the goals, coincide in time, and the holds at the goals end 0.1 s apart (the waypoint times printed in "The scenarios" above). There a hand that reaches within 3 cm of its goal is deactivated, its weight set to 0 (§III-B) — the one place where a weight *is* 0, on purpose, because the task is over (`HandPositionTask.deactivate`).
 #
 # ### β = 10 in the balance scenario
 #

@@ -208,8 +208,8 @@ grade_prediction(
      "both": "both hands miss", "neither": "both hands reach"},
     outcome=next(iter(missed)) if len(missed) == 1 else {0: "neither", 2: "both"}[len(missed)],
     why=(f"closest approaches under static weights: {closest}, against the {margin * 100:.1f} cm "
-         f"margin.{by} Section 5 (A2) shows which hand the torso serves, and section 6 whether "
-         "the outcome changes when the goals are moved by 1 cm or more."))
+         f"margin.{by} Section 5 (A2) compares the torso's turn with each hand's alone, and section 6 how "
+         "often the static run still misses a goal when the goals are moved by 1 cm or more."))
 
 # %%
 for run in runs.values():
@@ -643,7 +643,9 @@ verdicts.say("B4", joints_move_away(static, variable),
 # joint and limit that some run comes within `AT_LIMIT_DEG` of (the others are left out): the
 # share of each run spent there (and when), and the distance to that limit at the instants the
 # left hand's weight rises back through half of $1/\beta$ (`weight_rises`, from the variable run).
-# The figure below it shows all four left-arm joints.
+# The figure below it shows all four left-arm joints, each as its distance to the *nearer* of its
+# two limits; the table gives the distance to the limit it names, so where a joint is nearer its
+# other limit the two differ.
 
 # %%
 distances = {weights: limit_distances(run.samples, robot) for weights, run in runs.items()}

@@ -112,7 +112,8 @@ def table(runs, columns):
               + f" {cm(run['balance']['min_cop_margin_m']):>20s}")
 
 balance_scenario = load_scenario("balance_perturbation")
-print(f"α_l = {balance_scenario.hands[0].alpha_l:g}; goal margin"
+print(f"α_l = {balance_scenario.hands[0].alpha_l:g}; balancing's weight"
+      f" {balance_scenario.balance.cop_weight:g}; goal margin"
       f" {balance_scenario.goal_margin * 100:g} cm; a fall: a foot tilted more than"
       f" {MAX_FOOT_TILT_DEG:g}° or the waist dropped more than {MAX_WAIST_DROP_M * 100:g} cm")
 table(by_beta, ("weights", "beta"))
@@ -527,7 +528,7 @@ for spec in violation.hands:
     print(f"{spec.name}: waypoints at {spec.times} s, the last two {spec.waypoints.tolist()} m")
 c = read_conflict(violation, robot, q0, design_run["tasks"])
 win, lose = c.first.replace("_", " "), c.other.replace("_", " ")
-reasons.say("wins", f"The {win} wins, though not by reaching the end of its trajectory first: it "
+reasons.say("wins", f"The {win} wins, not because its trajectory ends first: it "
             f"is deactivated at {c.stop:.2f} s, before either trajectory ends (the {win}'s at "
             f"{c.ends[c.first]:g} s, the {lose}'s at {c.ends[c.other]:g} s). From {c.start:g} s, when both references "
             f"reach their goals, to that deactivation, the mean y weights are {win} {c.mean_y[c.first]:.3f} "
@@ -631,7 +632,7 @@ assert (together["variable"]["balance"]["min_cop_margin_m"]
 # - **Perturbed goals**: with the goals moved by 2 cm every claim of §IV holds in every variant but the joint claim of the constrained configuration, which holds in none, nor at the claim maps' centre. Over the maps, some claims that held in all four variants fail at some goals within ±2 cm. Over ±4 cm the maps are not all in the method's favour: in the workspace violation's x–y map the variable run falls in more cells than the static one (section 3).
 # - **Pushes**: the push runs end before the static run's own fall; static and variable weights survive the same largest push, and hard sole CoP limits a larger one (section 3).
 # - **A strict hierarchy**, on a toy least-squares example, is the limit of the weighting as the weight ratio goes to infinity; its order is fixed in advance and its solution jumps when the order is switched, where weights move continuously between orders. What a hierarchy does on the robot is not run here.
-# - **Where the weights cannot tell two tasks apart, variable weights change nothing**: two hands timed together have weights within $10^{-3}$ of each other (every 10 ms); static and variable weights then give the same failure, the kind of case §V admits. Re-timing the plan resolves it, for both weightings.
+# - **Where the weights cannot tell two tasks apart, variable weights change neither hand's outcome**: two hands timed together have weights within $10^{-3}$ of each other (every 10 ms); static and variable weights then give the same failure, the kind of case §V admits. Re-timing the plan resolves it, for both weightings.
 #
 
 # %%

@@ -277,8 +277,8 @@ for name in fewer:
                 f"the closest, {worst * 100:.1f} cm for the farther, more than the "
                 f"{scenarios[name].goal_margin * 100:.1f} cm goal margin, while the balance "
                 f"level above is met to a mean error of {summary['balance']['mean_error']:.2e}. "
-                "Which of the balance level's demands holds the hands back is not separated "
-                "here.", holds=worst > scenarios[name].goal_margin)
+                "Whether the balance level, and which of its demands, holds the hands back is "
+                "not separated here.", holds=worst > scenarios[name].goal_margin)
 
 # %% [markdown]
 # **The workspace violation, strictly and statically.** Its two hands sit in one level with the same static weight, as in eq. 4's static run, but below balance. Compare the closest approaches:

@@ -403,6 +403,29 @@ def _turned(mu, f_min):
     return _faces(mu, f_min, np.pi / 4.0 + np.arange(4) * np.pi / 2.0)
 
 
+def _cut_face(mu, f_min):
+    # the library's pyramid with its +x face moved out to 1.2 μ f_z and a face at −30° that cuts
+    # off that face's nearest point: the face is outside the cone where nothing reaches it
+    g, h = _faces(mu, f_min, np.radians([90.0, 180.0, 270.0, -30.0]))
+    return np.vstack([g, [1.0, 0.0, -1.2 * mu, 0.0, 0.0, 0.0]]), np.append(h, 0.0)
+
+
+def _unilateral_on_x(rows):
+    # f_x ≥ f_min in place of f_z ≥ f_min: the unilateral row in the wrong column
+    g, h = rows
+    g = g.copy()
+    g[0] = [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    return g, h
+
+
+def _moments_bounded(rows, limit):
+    # the cone, plus |m_i| ≤ limit for each moment: rows a friction cone does not have
+    g, h = rows
+    bounds = np.kron(np.eye(3), [[1.0], [-1.0]])
+    extra = np.hstack([np.zeros((6, 3)), bounds])
+    return np.vstack([g, extra]), np.concatenate([h, np.full(6, limit)])
+
+
 def _widen_x(rows, mu, factor):
     # the library's pyramid with its two f_x faces moved out to |f_x| <= factor μ f_z
     g, h = rows
@@ -446,6 +469,11 @@ FRICTION_RIGHT = {
     "lists": lambda mu, f: tuple(np.asarray(x).tolist() for x in friction_rows(mu, f)),
     "a circumscribed octagon": lambda mu, f: _octagon(mu, f),
     "the square pyramid turned by 45°": lambda mu, f: _turned(mu, f),
+    "a triangle whose faces touch the cone": lambda mu, f: _faces(mu, f, np.radians([0, 120, 240])),
+    "the same triangle turned by 45°": lambda mu, f: _faces(mu, f, np.radians([45, 165, 285])),
+    "a redundant row": lambda mu, f: (
+        np.vstack([friction_rows(mu, f)[0], [1.0, 0.0, -100.0 * mu, 0.0, 0.0, 0.0]]),
+        np.append(friction_rows(mu, f)[1], 0.0)),
 }
 def _constant_friction(mu, f_min):
     # |f_x|, |f_y| ≤ μ f_min: the side rows' bound a number, with no f_z column
@@ -459,7 +487,9 @@ def _constant_friction(mu, f_min):
 FRICTION_WRONG = {
     "signs flipped": (lambda mu, f: tuple(-x for x in friction_rows(mu, f)), "check the signs"),
     "no y rows": (lambda mu, f: (friction_rows(mu, f)[0][:3], friction_rows(mu, f)[1][:3]),
-                  "slides along +y"),
+                  "towards 90.0° (along +y)", "a face of the pyramid is missing"),
+    "one face missing": (lambda mu, f: (friction_rows(mu, f)[0][:4], friction_rows(mu, f)[1][:4]),
+                         "(along −y)", "a face of the pyramid is missing"),
     "f_min ignored": (lambda mu, f: friction_rows(mu, 0.0), "below f_min"),
     "μ ignored": (lambda mu, f: friction_rows(0.5, f), "μ = 1, f_min = 5"),
     "a moment column": (lambda mu, f: (friction_rows(mu, f)[0] + [0, 0, 0, 0.1, 0, 0],
@@ -479,7 +509,14 @@ FRICTION_WRONG = {
     "slightly wider than the cone": (lambda mu, f: friction_rows(1.05 * mu, f),
                                      "outside the cone", "1.05 μ f_z"),
     "wider along x only": (lambda mu, f: _widen_x(friction_rows(mu, f), mu, 1.1),
-                           "outside the cone", "towards 0.0°", "1.1 μ f_z"),
+                           "outside the cone", "towards 0.0° (along +x)", "1.1 μ f_z"),
+    "a face outside the cone, cut short by another": (lambda mu, f: _cut_face(mu, f),
+                                                      "outside the cone", "1.2 μ f_z"),
+    "the unilateral row on f_x": (lambda mu, f: _unilateral_on_x(friction_rows(mu, f)),
+                                  "bounds a tangential force by a number",
+                                  "the third entry of the wrench"),
+    "moments bounded too": (lambda mu, f: _moments_bounded(friction_rows(mu, f), 25.0),
+                            "because of its moment"),
     "f_min − 2 N": (_bound(lambda f: f - 2.0), "just below f_min = 5"),
     "0.55 f_min": (_bound(lambda f: 0.55 * f), "just below f_min = 5"),
     "f_min + 0.99 N": (_bound(lambda f: f + 0.99), "reject a wrench inside the cone",

@@ -122,9 +122,11 @@ else:
 # cone: $\mu$ replaced by $\mu/\sqrt 2$) lies inside the cone, safe but letting through less.
 #
 # The grader accepts both, and any pyramid whose faces touch the cone or cut into it, as long as
-# it lets the tangential force reach at least $(\mu/\sqrt 2) f_z$ in every direction, as far as the
-# inscribed pyramid's faces (it reaches farther towards its corners). It refuses one with a face
-# outside the cone, and one that stops the force short of that in some direction. Seen from above
+# it lets the tangential force reach at least $(\mu/\sqrt 2) f_z$ in every direction: as far as the
+# inscribed pyramid reaches at its faces (towards its corners it reaches farther). Turned about
+# the normal, or with more or fewer faces, it is still accepted. It refuses one with a face
+# outside the cone, one with a face missing, and one that stops the force short of
+# $(\mu/\sqrt 2) f_z$ in some direction. Seen from above
 # at $f_z = 1$:
 
 # %%

@@ -5,13 +5,12 @@ local wrench :math:`w = [f_x, f_y, f_z, m_x, m_y, m_z]` (the convention of
 :func:`vmwbc.wbc.constraints.friction_cones`). The grader judges the rows by what they do, not by
 their order or scale: they must accept wrenches well inside the cone and reject wrenches that
 pull on the ground, press less than :math:`f_{min}` (just below it: the bound must be f_min
-itself), or slide along x or y farther than any pyramid whose faces touch the cone reaches.
-A pyramid inscribed in the cone is accepted as well as the library's circumscribed one, whose
-faces touch the cone (or that one turned about the normal); a pyramid any face of which lies
-outside the cone is refused, since it lets a sole slide in the direction of that face
-(:func:`widest_face`), and so is one that in some direction stops the tangential force short
-of μ/√2 f_z, the nearest the inscribed pyramid's faces come (:func:`narrowest_reach`), since it
-forbids forces the cone allows.
+itself), and a tangential force no face stops (:func:`open_direction`). Every face must touch
+the cone or cut into it: the library's circumscribed pyramid, that pyramid turned about the
+normal, an octagon or a triangle whose faces touch the cone, and the inscribed pyramid are all
+accepted; a pyramid with a face outside the cone is refused (:func:`widest_face`), and so is one
+that in some direction stops the tangential force short of μ/√2 f_z, the nearest the inscribed
+pyramid's faces come (:func:`narrowest_reach`), since it forbids forces the cone allows.
 """
 
 from __future__ import annotations
@@ -20,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from vmwbc.course.feedback import Failed, Feedback, as_array, call, describe_type, fmt, grade
+from vmwbc.course.feedback import Failed, Feedback, as_array, call, describe_type, grade
 from vmwbc.wbc.constraints import friction_cones
 
 EXERCISE = "Exercise 4"
@@ -31,12 +30,27 @@ CASES = ((0.5, 0.0), (1.0, 5.0), (0.3, 20.0), (0.7, 2.5))
 NEAR_F_MIN = (1e-3, 2e-3)
 #: The inscribed pyramid's reach, over μ f_z, in the direction of a face: the narrowest allowed.
 INSCRIBED = 1.0 / np.sqrt(2.0)
-#: The moments the inside wrenches carry: the cone must not depend on them.
-MOMENTS = (np.zeros(3), np.array([4.0, -3.0, 1.5]), np.array([-20.0, 15.0, -8.0]))
+#: The moments the inside wrenches carry: the cone must not depend on them, however large.
+MOMENTS = (np.zeros(3), np.array([4.0, -3.0, 1.5]), np.array([-20.0, 15.0, -8.0]),
+           np.array([1e4, -1e4, 5e3]))
+#: The axes' names, for a direction (°) that lies along one.
+AXES = {0: "+x", 90: "+y", 180: "−x", 270: "−y"}
+
+
+def _numbers(values: np.ndarray) -> str:
+    """Numbers to four significant digits, so that a small one still shows."""
+    return "[" + ", ".join(f"{x + 0.0:.4g}" for x in values) + "]"
 
 
 def _show(w: np.ndarray) -> str:
-    return f"f = {fmt(w[:3], 3)} N, m = {fmt(w[3:], 3)} N·m"
+    return f"f = {_numbers(w[:3])} N, m = {_numbers(w[3:])} N·m"
+
+
+def _towards(direction: float) -> str:
+    """A direction of the sole's x–y plane in words, with its axis if it lies along one."""
+    degrees = float(np.degrees(direction)) % 360.0
+    axis = AXES.get(round(degrees), "") if abs(degrees - round(degrees)) < 1e-6 else ""
+    return f"towards {degrees:.1f}°" + (f" (along {axis})" if axis else "")
 
 
 def _just_above(f_min: float) -> float:
@@ -63,13 +77,6 @@ def inside_wrenches(mu: float, f_min: float) -> list[np.ndarray]:
     return wrenches
 
 
-#: The sliding wrenches' tangential force, over μ f_z: beyond √2, the farthest a square pyramid
-#: whose faces touch the cone reaches (at its corners, wherever they point: a pyramid turned
-#: about the normal is as good as the library's). A face outside the cone is for
-#: :func:`widest_face` to find.
-SLIDE = 1.5
-
-
 def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
     """Wrenches outside the cone, each with what is wrong with it in words."""
     cases = [(np.array([0.0, 0.0, -10.0, 0.0, 0.0, 0.0]),
@@ -78,12 +85,6 @@ def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
     cases.append((np.array([0.0, 0.0, below, 0.0, 0.0, 0.0]),
                   f"f_z = {below:.6g} N, just below f_min = {f_min:g} N: the unilateral row "
                   "is f_z ≥ f_min, with f_min itself as the bound"))
-    fz = f_min + 100.0
-    for sign, axis, label in ((1, 0, "+x"), (-1, 0, "−x"), (1, 1, "+y"), (-1, 1, "−y")):
-        f = np.zeros(6)
-        f[2], f[axis] = fz, sign * SLIDE * mu * fz
-        cases.append((f, f"a sole that slides along {label}: |f_{'xy'[axis]}| = {SLIDE:g} μ f_z "
-                         f"with μ = {mu:g}"))
     return cases
 
 
@@ -98,31 +99,48 @@ def _accepts(g: np.ndarray, h: np.ndarray, w: np.ndarray) -> bool:
     return bool(np.all(g @ w <= h + 1e-9 * max(1.0, float(np.abs(w).max()))))
 
 
+def _limits(g: np.ndarray, h: np.ndarray, fz: float) -> np.ndarray:
+    """(rows, directions): how far each row lets the tangential force go in each of
+    :data:`DIRECTIONS` at normal force ``fz`` and no moment, inf where the row does not stop it
+    (a row that leans that way by less than 1e-9 of its length does not)."""
+    along = g[:, :2] @ np.vstack([np.cos(DIRECTIONS), np.sin(DIRECTIONS)])   # (rows, θ)
+    stops = along > 1e-9 * np.hypot(g[:, 0], g[:, 1])[:, None]
+    room = (h - g[:, 2] * fz)[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(stops, room / along, np.inf)
+
+
 def reach(g: np.ndarray, h: np.ndarray, fz: float) -> np.ndarray:
     """How far the rows let the tangential force go in each of :data:`DIRECTIONS`, at normal
     force ``fz`` and no moment (inf where nothing stops it): the boundary of the pyramid's
     section, the largest r with ``g @ [r cos θ, r sin θ, fz, 0, 0, 0] <= h``."""
-    along = g[:, :2] @ np.vstack([np.cos(DIRECTIONS), np.sin(DIRECTIONS)])   # (rows, θ)
-    room = (h - g[:, 2] * fz)[:, None]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        limits = np.where(along > 0, room / along, np.inf)
-    return limits.min(axis=0)
+    return _limits(g, h, fz).min(axis=0)
+
+
+def open_direction(g: np.ndarray, h: np.ndarray, fz: float) -> float | None:
+    """A direction (rad) in which no row stops the tangential force, or None: a missing face."""
+    unstopped = ~np.isfinite(reach(g, h, fz))
+    return float(DIRECTIONS[np.flatnonzero(unstopped)[0]]) if unstopped.any() else None
 
 
 def widest_face(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
-    """The direction (rad) and the reach, over μ f_z, of the face farthest from the cone.
+    """The normal's direction (rad) of the face farthest from the normal axis, and that
+    distance over μ f_z.
 
-    Each face of a pyramid is nearest the normal axis along its own normal: there the reach has a
-    local minimum. A face of the library's pyramid touches the cone, its minimum is μ f_z; an
-    inscribed one lies inside, below it; a face whose minimum is above μ f_z lies outside the cone
-    in every direction near its normal, and accepts wrenches that slide there.
+    A face is a row that bounds the pyramid's section in some direction. Its distance from the
+    axis, (h − g_z f_z)/‖(g_x, g_y)‖, is what it lets the tangential force reach along its own
+    normal: μ f_z for a face that touches the cone, as the library's four do, less for one that
+    cuts into it, more for one outside the cone (whether or not another face cuts that part off).
     """
-    r = reach(g, h, fz) / (mu * fz)
-    local = (r <= np.roll(r, 1)) & (r <= np.roll(r, -1)) & np.isfinite(r)
-    if not local.any():
-        return 0.0, float(r.min())
-    k = np.flatnonzero(local)[np.argmax(r[local])]
-    return float(DIRECTIONS[k]), float(r[k])
+    limits = _limits(g, h, fz)
+    bounded = np.isfinite(limits.min(axis=0))
+    faces = np.unique(np.argmin(limits[:, bounded], axis=0))
+    if faces.size == 0:
+        return 0.0, 0.0
+    normals = g[faces, :2]
+    distance = (h[faces] - g[faces, 2] * fz) / np.hypot(normals[:, 0], normals[:, 1]) / (mu * fz)
+    k = int(np.argmax(distance))
+    return float(np.arctan2(normals[k, 1], normals[k, 0])), float(distance[k])
 
 
 def narrowest_reach(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
@@ -169,6 +187,13 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
         if all(_accepts(g, h, inside) for inside in turned):
             return (f" — your cone's normal is {name}: in the sole's frame the normal force is "
                     "f_z, the third entry of the wrench, and the rows bound f_x and f_y by μ f_z")
+    misplaced = side & (g[:, 2] == 0.0)
+    if misplaced.any():
+        k = int(np.flatnonzero(misplaced)[0])
+        return (f" — your row {k}, {_numbers(g[k, :3])} on the forces with bound "
+                f"{h[k]:.4g}, bounds a tangential force by a number: the unilateral row acts on "
+                "f_z, the third entry of the wrench (−f_z ≤ −f_min), and a friction row has −μ in "
+                "the f_z column with bound 0")
     tangential = float(np.hypot(w[0], w[1]))
     if tangential > 0 and _accepts(g, h, np.concatenate([[0.0, 0.0], w[2:]])):
         reached = reach(g, h, w[2])[np.argmin(np.abs(DIRECTIONS - np.arctan2(w[1], w[0])
@@ -236,19 +261,25 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
             raise Failed(f"with μ = {mu:g}, f_min = {f_min:g} your rows accept {why} "
                          f"({_show(w)})")
     for fz in (f_min + 1.0, 300.0):
+        unstopped = open_direction(g, h, fz)
+        if unstopped is not None:
+            raise Failed(
+                f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N no row of yours stops "
+                f"the tangential force {_towards(unstopped)} in the sole's x–y plane, so a sole "
+                "slides there however hard it presses: a face of the pyramid is missing")
         direction, widest = widest_face(g, h, mu, fz)
         if widest > 1.0 + FACE_TOLERANCE:
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N a face of your "
-                f"pyramid lies outside the cone: towards {np.degrees(direction):.1f}° in the "
-                f"sole's x–y plane your rows let the tangential force reach {widest:.4g} μ f_z,"
-                " so a sole slides there — each face must touch the cone (|f_x| ≤ μ f_z, as "
-                "the library's) or cut into it")
+                f"pyramid lies outside the cone: its normal points {_towards(direction)} in the "
+                f"sole's x–y plane and it stands {widest:.4g} μ f_z from the normal axis, where "
+                "the cone's edge is at μ f_z — each face must touch the cone (as the library's "
+                "four do, |f_x| ≤ μ f_z and |f_y| ≤ μ f_z) or cut into it")
         direction, narrowest = narrowest_reach(g, h, mu, fz)
         if narrowest < INSCRIBED - FACE_TOLERANCE:
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:.6g} N your pyramid is too "
-                f"narrow: towards {np.degrees(direction):.1f}° in the sole's x–y plane your rows "
+                f"narrow: {_towards(direction)} in the sole's x–y plane your rows "
                 f"stop the tangential force at {narrowest:.4g} μ f_z, where the inscribed pyramid "
                 f"(μ/√2 in place of μ) reaches at least {INSCRIBED:.4g} μ f_z in every direction"
                 " — the nearest reach accepted")
