@@ -153,7 +153,7 @@ reasons.say("limits", f"{len(at_limit)} of the {len(closest)} left-arm joints ("
             + ", ".join(f"`{joint}`" for joint in at_limit) + ") came to their limits"
             + (f", {len(past)} of them a hair past it, at most {-min(closest.values()):.3f}°"
                if past else "") + "; "
-            + ", ".join(f"`{joint}` stayed at least {closest[joint]:.0f}° from its own"
+            + ", ".join(f"`{joint}` stayed at least {closest[joint]:.3f}° from its own"
                         for joint in kept_off) + " all along.",
             holds=bool(at_limit) and bool(kept_off) and min(closest.values()) > -0.1)
 

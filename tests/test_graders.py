@@ -410,6 +410,14 @@ def _cut_face(mu, f_min):
     return np.vstack([g, [1.0, 0.0, -1.2 * mu, 0.0, 0.0, 0.0]]), np.append(h, 0.0)
 
 
+def _through_corners(mu, f_min):
+    # |f_x| + |f_y| ≤ 2 μ f_z, which meets the library's pyramid only at its corners, listed before
+    # the library's rows: the same pyramid, whatever the order
+    g, h = friction_rows(mu, f_min)
+    corners = np.array([[sx, sy, -2.0 * mu, 0.0, 0.0, 0.0] for sx in (1, -1) for sy in (1, -1)])
+    return np.vstack([corners, g]), np.concatenate([np.zeros(4), h])
+
+
 def _unilateral_on_x(rows):
     # f_x ≥ f_min in place of f_z ≥ f_min: the unilateral row in the wrong column
     g, h = rows
@@ -469,8 +477,7 @@ FRICTION_RIGHT = {
     "lists": lambda mu, f: tuple(np.asarray(x).tolist() for x in friction_rows(mu, f)),
     "a circumscribed octagon": lambda mu, f: _octagon(mu, f),
     "the square pyramid turned by 45°": lambda mu, f: _turned(mu, f),
-    "a triangle whose faces touch the cone": lambda mu, f: _faces(mu, f, np.radians([0, 120, 240])),
-    "the same triangle turned by 45°": lambda mu, f: _faces(mu, f, np.radians([45, 165, 285])),
+    "redundant rows through the corners, listed first": lambda mu, f: _through_corners(mu, f),
     "a redundant row": lambda mu, f: (
         np.vstack([friction_rows(mu, f)[0], [1.0, 0.0, -100.0 * mu, 0.0, 0.0, 0.0]]),
         np.append(friction_rows(mu, f)[1], 0.0)),
@@ -517,6 +524,11 @@ FRICTION_WRONG = {
                                   "the third entry of the wrench"),
     "moments bounded too": (lambda mu, f: _moments_bounded(friction_rows(mu, f), 25.0),
                             "because of its moment"),
+    "a triangle whose faces touch the cone": (
+        lambda mu, f: _faces(mu, f, np.radians([0, 120, 240])),
+        "too coarse", "2 μ f_z", "four faces or more"),
+    "a slender triangle": (lambda mu, f: _faces(mu, f, np.radians([0, 170, 190])),
+                           "too coarse", "11.47 μ f_z"),
     "f_min − 2 N": (_bound(lambda f: f - 2.0), "just below f_min = 5"),
     "0.55 f_min": (_bound(lambda f: 0.55 * f), "just below f_min = 5"),
     "f_min + 0.99 N": (_bound(lambda f: f + 0.99), "reject a wrench inside the cone",

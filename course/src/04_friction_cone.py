@@ -26,9 +26,9 @@
 #
 # $$f_z \ge f_{min}, \qquad |f_x| \le \mu f_z, \qquad |f_y| \le \mu f_z.$$
 #
-# This pyramid's faces touch the cone; the grader also accepts narrower pyramids, such as the
+# This pyramid's faces touch the cone; the grader also accepts others, such as the
 # **inscribed** one, whose corners lie on the cone ($\mu$ replaced by $\mu/\sqrt 2$). Both are
-# drawn at the end.
+# drawn at the end, where the section "Pyramid or cone?" says exactly which pyramids pass.
 #
 # Write these as rows $G w \le h$: every row reads *(something linear in $w$) ≤ (a number)*, so
 # $f_z \ge f_{min}$ becomes $-f_z \le -f_{min}$, and $|f_x| \le \mu f_z$ is two rows. The grader
@@ -122,12 +122,12 @@ else:
 # cone: $\mu$ replaced by $\mu/\sqrt 2$) lies inside the cone, safe but letting through less.
 #
 # The grader accepts both, and any pyramid whose faces touch the cone or cut into it, as long as
-# it lets the tangential force reach at least $(\mu/\sqrt 2) f_z$ in every direction: as far as the
-# inscribed pyramid reaches at its faces (towards its corners it reaches farther). Turned about
-# the normal, or with more or fewer faces, it is still accepted. It refuses one with a face
-# outside the cone, one with a face missing, and one that stops the force short of
-# $(\mu/\sqrt 2) f_z$ in some direction. Seen from above
-# at $f_z = 1$:
+# in every direction it lets the tangential force reach at least $(\mu/\sqrt 2) f_z$, as far as the
+# inscribed pyramid reaches at its faces, and at most $\sqrt 2\,\mu f_z$, as far as the library's
+# reaches at its corners. Turned about the normal, or with more faces, it is still accepted; a
+# triangle is too coarse. It refuses one with a face outside the cone, one with a face missing,
+# and one that reaches short of $(\mu/\sqrt 2) f_z$ or beyond $\sqrt 2\,\mu f_z$ in some
+# direction (the solution notebook grades a few such pyramids). Seen from above at $f_z = 1$:
 
 # %%
 mu = 0.5
@@ -144,3 +144,21 @@ plt.show()
 print(f"along the diagonal the circumscribed pyramid reaches {np.hypot(mu, mu) / mu:.3f} μ f_z, "
       f"{100 * (np.hypot(mu, mu) / mu - 1):.0f} % beyond the cone; the inscribed one reaches "
       f"{inner / mu:.3f} μ f_z along the axes")
+
+# %% tags=["solution"]
+def touching_faces(degrees):
+    # rows with f_z ≥ f_min and one face touching the cone towards each angle (°)
+    def rows(mu, f_min):
+        a = np.radians(degrees)
+        sides = np.column_stack([np.cos(a), np.sin(a), np.full(len(a), -mu), np.zeros((len(a), 3))])
+        return (np.vstack([[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], sides]),
+                np.concatenate([[-f_min], np.zeros(len(a))]))
+    return rows
+
+
+for name, degrees in (("the library's square turned by 45°", [45, 135, 225, 315]),
+                      ("an octagon", np.arange(0, 360, 45)),
+                      ("a triangle", [0, 120, 240])):
+    verdict = grade_friction_rows(touching_faces(degrees))
+    print(f"{name}, every face touching the cone:", "accepted" if verdict.passed else
+          f"refused, {verdict.message}")

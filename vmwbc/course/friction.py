@@ -6,11 +6,13 @@ local wrench :math:`w = [f_x, f_y, f_z, m_x, m_y, m_z]` (the convention of
 their order or scale: they must accept wrenches well inside the cone and reject wrenches that
 pull on the ground, press less than :math:`f_{min}` (just below it: the bound must be f_min
 itself), and a tangential force no face stops (:func:`open_direction`). Every face must touch
-the cone or cut into it: the library's circumscribed pyramid, that pyramid turned about the
-normal, an octagon or a triangle whose faces touch the cone, and the inscribed pyramid are all
-accepted; a pyramid with a face outside the cone is refused (:func:`widest_face`), and so is one
-that in some direction stops the tangential force short of μ/√2 f_z, the nearest the inscribed
-pyramid's faces come (:func:`narrowest_reach`), since it forbids forces the cone allows.
+the cone or cut into it (:func:`widest_face`), and in every direction the tangential force must
+be let through at least as far as the inscribed pyramid's faces, μ/√2 f_z
+(:func:`narrowest_reach`: a narrower pyramid forbids forces the cone allows), and at most as far
+as the library's corners, √2 μ f_z (:func:`widest_reach`: a coarser one lets a sole slide far
+outside the cone). The library's circumscribed pyramid, that pyramid turned about the normal,
+an octagon whose faces touch the cone and the inscribed pyramid are all accepted; a triangle is
+too coarse.
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ CASES = ((0.5, 0.0), (1.0, 5.0), (0.3, 20.0), (0.7, 2.5))
 NEAR_F_MIN = (1e-3, 2e-3)
 #: The inscribed pyramid's reach, over μ f_z, in the direction of a face: the narrowest allowed.
 INSCRIBED = 1.0 / np.sqrt(2.0)
+#: The library's pyramid's reach, over μ f_z, at its corners: the widest allowed anywhere.
+CIRCUMSCRIBED = np.sqrt(2.0)
 #: The moments the inside wrenches carry: the cone must not depend on them, however large.
 MOMENTS = (np.zeros(3), np.array([4.0, -3.0, 1.5]), np.array([-20.0, 15.0, -8.0]),
            np.array([1e4, -1e4, 5e3]))
@@ -127,20 +131,31 @@ def widest_face(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[flo
     """The normal's direction (rad) of the face farthest from the normal axis, and that
     distance over μ f_z.
 
-    A face is a row that bounds the pyramid's section in some direction. Its distance from the
+    A face is a row that alone bounds the pyramid's section in some direction (a row that only
+    ever ties with others, such as one through the corners, is not one). Its distance from the
     axis, (h − g_z f_z)/‖(g_x, g_y)‖, is what it lets the tangential force reach along its own
     normal: μ f_z for a face that touches the cone, as the library's four do, less for one that
     cuts into it, more for one outside the cone (whether or not another face cuts that part off).
     """
     limits = _limits(g, h, fz)
-    bounded = np.isfinite(limits.min(axis=0))
-    faces = np.unique(np.argmin(limits[:, bounded], axis=0))
+    nearest = limits.min(axis=0)
+    ties = limits <= nearest + 1e-9 * np.maximum(1.0, np.abs(nearest))        # (rows, θ)
+    alone = np.isfinite(nearest) & (ties.sum(axis=0) == 1)
+    faces = np.unique(np.argmax(ties[:, alone], axis=0))
     if faces.size == 0:
         return 0.0, 0.0
     normals = g[faces, :2]
     distance = (h[faces] - g[faces, 2] * fz) / np.hypot(normals[:, 0], normals[:, 1]) / (mu * fz)
     k = int(np.argmax(distance))
     return float(np.arctan2(normals[k, 1], normals[k, 0])), float(distance[k])
+
+
+def widest_reach(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
+    """The direction (rad) and the reach, over μ f_z, where the rows let the tangential force go
+    farthest: at most :data:`CIRCUMSCRIBED`, the library's pyramid at its corners."""
+    r = reach(g, h, fz) / (mu * fz)
+    k = int(np.argmax(r))
+    return float(DIRECTIONS[k]), float(r[k])
 
 
 def narrowest_reach(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
@@ -231,7 +246,7 @@ def _check_rows(friction_rows: Any) -> str:
             f"pulling, too light (even just below f_min) and sliding ones, for {len(CASES)} pairs "
             "of μ and f_min; no face of your pyramid lies outside the cone, and in every "
             "direction it lets the tangential force reach at least μ/√2 f_z, as far as the "
-            "inscribed pyramid's faces")
+            "inscribed pyramid's faces, and at most √2 μ f_z, as far as the library's corners")
 
 
 def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
@@ -275,6 +290,14 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
                 f"sole's x–y plane and it stands {widest:.4g} μ f_z from the normal axis, where "
                 "the cone's edge is at μ f_z — each face must touch the cone (as the library's "
                 "four do, |f_x| ≤ μ f_z and |f_y| ≤ μ f_z) or cut into it")
+        direction, widest = widest_reach(g, h, mu, fz)
+        if widest > CIRCUMSCRIBED + FACE_TOLERANCE:
+            raise Failed(
+                f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N your pyramid is too "
+                f"coarse: {_towards(direction)} in the sole's x–y plane your rows let the "
+                f"tangential force reach {widest:.4g} μ f_z, beyond the {CIRCUMSCRIBED:.4g} μ f_z "
+                "the library's pyramid allows at its corners, so a sole slides far outside the "
+                "cone there — use four faces or more, each touching the cone or cutting into it")
         direction, narrowest = narrowest_reach(g, h, mu, fz)
         if narrowest < INSCRIBED - FACE_TOLERANCE:
             raise Failed(
