@@ -191,7 +191,8 @@ print(help_text)
 # saved notebook keeps no live viewer: what it keeps is the picture under it, drawn from the file,
 # which shows less: the hands seen from in front of the robot (y to the robot's left, z up), with
 # their desired paths, waypoints, goals and the paths they took, and below it each hand's task
-# weights over the run, one line per coordinate x, y, z of the hand.
+# weights over the run, one line per coordinate x, y, z of the hand (a coordinate along which the
+# hand's path hardly spreads keeps a weight near 1: the two hands share one normaliser, lesson 02).
 
 # %%
 # NBVAL_IGNORE_OUTPUT
@@ -224,7 +225,7 @@ print(results_table([result.metrics], claims))
 #   each run's metrics and recording;
 # - `SCENARIO.png`: each scenario's figure in the layout of Figs. 3(c)–5(c);
 # - `fig1_variance_and_weights.png`: Fig. 1;
-# - `results.md`: the claims table, each claim marked holds or **no**, the runs' table, and
+# - `results.md`: the claims table, each claim marked yes or **no**, the runs' table, and
 #   what the strict runs measured.
 #
 # ```bash
