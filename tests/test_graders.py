@@ -418,6 +418,12 @@ def _through_corners(mu, f_min):
     return np.vstack([corners, g]), np.concatenate([np.zeros(4), h])
 
 
+def _twice(rows):
+    # every row written twice, the copy scaled by 2: the same pyramid
+    g, h = rows
+    return np.vstack([g, 2.0 * g]), np.concatenate([h, 2.0 * h])
+
+
 def _unilateral_on_x(rows):
     # f_x ≥ f_min in place of f_z ≥ f_min: the unilateral row in the wrong column
     g, h = rows
@@ -478,6 +484,7 @@ FRICTION_RIGHT = {
     "a circumscribed octagon": lambda mu, f: _octagon(mu, f),
     "the square pyramid turned by 45°": lambda mu, f: _turned(mu, f),
     "redundant rows through the corners, listed first": lambda mu, f: _through_corners(mu, f),
+    "every row written twice": lambda mu, f: _twice(friction_rows(mu, f)),
     "a redundant row": lambda mu, f: (
         np.vstack([friction_rows(mu, f)[0], [1.0, 0.0, -100.0 * mu, 0.0, 0.0, 0.0]]),
         np.append(friction_rows(mu, f)[1], 0.0)),
@@ -516,7 +523,7 @@ FRICTION_WRONG = {
     "slightly wider than the cone": (lambda mu, f: friction_rows(1.05 * mu, f),
                                      "outside the cone", "1.05 μ f_z"),
     "wider along x only": (lambda mu, f: _widen_x(friction_rows(mu, f), mu, 1.1),
-                           "outside the cone", "towards 0.0° (along +x)", "1.1 μ f_z"),
+                           "outside the cone", "towards 180.0° (along −x)", "1.1 μ f_z"),
     "a face outside the cone, cut short by another": (lambda mu, f: _cut_face(mu, f),
                                                       "outside the cone", "1.2 μ f_z"),
     "the unilateral row on f_x": (lambda mu, f: _unilateral_on_x(friction_rows(mu, f)),
@@ -529,6 +536,8 @@ FRICTION_WRONG = {
         "too coarse", "2 μ f_z", "four faces or more"),
     "a slender triangle": (lambda mu, f: _faces(mu, f, np.radians([0, 170, 190])),
                            "too coarse", "11.47 μ f_z"),
+    "an octagon outside the cone, every face written twice": (lambda mu, f: _twice(_faces(
+        mu / np.cos(np.pi / 8), f, np.arange(8) * np.pi / 4)), "outside the cone", "1.082 μ f_z"),
     "f_min − 2 N": (_bound(lambda f: f - 2.0), "just below f_min = 5"),
     "0.55 f_min": (_bound(lambda f: 0.55 * f), "just below f_min = 5"),
     "f_min + 0.99 N": (_bound(lambda f: f + 0.99), "reject a wrench inside the cone",

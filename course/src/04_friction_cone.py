@@ -146,19 +146,25 @@ print(f"along the diagonal the circumscribed pyramid reaches {np.hypot(mu, mu) /
       f"{inner / mu:.3f} μ f_z along the axes")
 
 # %% tags=["solution"]
-def touching_faces(degrees):
-    # rows with f_z ≥ f_min and one face touching the cone towards each angle (°)
+def faces(degrees, distance=1.0):
+    # rows with f_z ≥ f_min and one face towards each angle (°), at `distance` μ f_z from the
+    # normal axis: 1 touches the cone, less cuts into it, more lies outside it
     def rows(mu, f_min):
         a = np.radians(degrees)
-        sides = np.column_stack([np.cos(a), np.sin(a), np.full(len(a), -mu), np.zeros((len(a), 3))])
+        sides = np.column_stack([np.cos(a), np.sin(a), np.full(len(a), -distance * mu),
+                                 np.zeros((len(a), 3))])
         return (np.vstack([[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], sides]),
                 np.concatenate([[-f_min], np.zeros(len(a))]))
     return rows
 
 
-for name, degrees in (("the library's square turned by 45°", [45, 135, 225, 315]),
-                      ("an octagon", np.arange(0, 360, 45)),
-                      ("a triangle", [0, 120, 240])):
-    verdict = grade_friction_rows(touching_faces(degrees))
-    print(f"{name}, every face touching the cone:", "accepted" if verdict.passed else
-          f"refused, {verdict.message}")
+square = [0, 90, 180, 270]
+for name, rows in (("the library's square turned by 45°", faces([45, 135, 225, 315])),
+                   ("an octagon touching the cone", faces(np.arange(0, 360, 45))),
+                   ("the inscribed square", faces(square, 1 / np.sqrt(2))),
+                   ("a square at μ/2", faces(square, 0.5)),
+                   ("a square 20 % wider than the cone", faces(square, 1.2)),
+                   ("the square without its −y face", faces(square[:3])),
+                   ("a triangle touching the cone", faces([0, 120, 240]))):
+    verdict = grade_friction_rows(rows)
+    print(f"{name}:", "accepted" if verdict.passed else f"refused, {verdict.message}")

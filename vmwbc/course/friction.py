@@ -127,6 +127,16 @@ def open_direction(g: np.ndarray, h: np.ndarray, fz: float) -> float | None:
     return float(DIRECTIONS[np.flatnonzero(unstopped)[0]]) if unstopped.any() else None
 
 
+def _distinct_side_rows(g: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows with a tangential part, each scaled to a unit tangential normal, written once: a
+    face written twice (or scaled) is still one face."""
+    length = np.hypot(g[:, 0], g[:, 1])
+    side = length > 0.0
+    rows = np.column_stack([g[side], h[side]]) / length[side, None]
+    rows = np.unique(np.round(rows, 12), axis=0)
+    return rows[:, :-1], rows[:, -1]
+
+
 def widest_face(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[float, float]:
     """The normal's direction (rad) of the face farthest from the normal axis, and that
     distance over μ f_z.
@@ -137,6 +147,7 @@ def widest_face(g: np.ndarray, h: np.ndarray, mu: float, fz: float) -> tuple[flo
     normal: μ f_z for a face that touches the cone, as the library's four do, less for one that
     cuts into it, more for one outside the cone (whether or not another face cuts that part off).
     """
+    g, h = _distinct_side_rows(g, h)
     limits = _limits(g, h, fz)
     nearest = limits.min(axis=0)
     ties = limits <= nearest + 1e-9 * np.maximum(1.0, np.abs(nearest))        # (rows, θ)
