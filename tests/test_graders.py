@@ -274,6 +274,13 @@ WEIGHTS_WRONG = {
                         "one sample late"),
     "one sample early": (lambda v, b, c=0.99: np.roll(weights(v, b, c), -1, axis=0),
                          "one sample early"),
+    "V̄ clamped at 1 − c": (lambda v, b, c=0.99: (1 - _scaled(v, 1 - c)) / b,
+                           "not at 1 − max_scaled_variance"),
+    "the weights capped at 1 − c": (
+        lambda v, b, c=0.99: np.minimum((1 - _scaled(v, np.inf)) / b, 1 - c),
+        "floors the weights, it does not cap them"),
+    "min(1 − V̄, 1 − c)": (lambda v, b, c=0.99: np.minimum(1 - _scaled(v, np.inf), 1 - c) / b,
+                          "np.maximum lifts", "np.minimum(1 − V̄, 1 − clamp), the same formula"),
 }
 
 # --- Exercise 3: the task term ---------------------------------------------------------------

@@ -90,9 +90,17 @@ SLIPS = {
         lambda c: np.maximum((1.0 - _scaled(c.variance, c.variance.max(), None)) / c.beta,
                              1.0 - c.clamp),
     "clamp V̄ from above, np.minimum(V̄, max_scaled_variance): np.maximum lifts every scaled "
-    "variance up to the clamp":
+    "variance up to the clamp (and np.minimum(1 − V̄, 1 − clamp), the same formula, caps every "
+    "weight at (1 − clamp)/β: the floor is np.maximum(1 − V̄, 1 − clamp))":
         lambda c: (1.0 - np.maximum(_scaled(c.variance, c.variance.max(), None), c.clamp))
         / c.beta,
+    "the clamp is max_scaled_variance itself: V̄ is clamped at it, min(V̄, max_scaled_variance), "
+    "not at 1 − max_scaled_variance":
+        lambda c: (1.0 - _scaled(c.variance, c.variance.max(), 1.0 - c.clamp)) / c.beta,
+    "the clamp floors the weights, it does not cap them: np.minimum(..., 1 − clamp) keeps every "
+    "weight at or below 1 − clamp — W = (1 − min(V̄, clamp))/β never falls below (1 − clamp)/β":
+        lambda c: np.minimum((1.0 - _scaled(c.variance, c.variance.max(), None)) / c.beta,
+                             1.0 - c.clamp),
     "eq. 5 divides by the largest variance, max(V), not by the sum of the variances":
         lambda c: (1.0 - _scaled(c.variance, c.variance.sum(), c.clamp)) / c.beta,
     "normalise the variance by its largest value first (eq. 5), then clamp":
