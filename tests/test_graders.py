@@ -172,6 +172,8 @@ VARIANCE_WRONG = {
                              "vanishes 1 sample after each waypoint"),
     "√ of the unit variance, times σ²": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a, unit=True))
                                          * np.var(p, axis=0, ddof=1), "take no square root"),
+    "N_λ fixed at 4": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: 4 / a),
+                       "uneven segments", "not a fixed 4"),
 }
 
 # --- Exercise 2: the weights -----------------------------------------------------------------

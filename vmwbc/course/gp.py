@@ -165,6 +165,9 @@ VARIANCE_SLIPS = {
     "l_k = N_λ / α_l (eq. 13) with N_λ the number of waypoints, len(waypoint_samples), not "
     "N_r the number of path samples": lambda c: waypoint_variance(
         c.path, c.samples, alpha_l=c.alpha_l * c.samples.size / len(c.path)),
+    "l_k = N_λ / α_l (eq. 13) with N_λ the number of waypoints of the trajectory given, "
+    "len(waypoint_samples), not a fixed 4 (the notebook's trajectory)": lambda c:
+        waypoint_variance(c.path, c.samples, alpha_l=c.alpha_l * c.samples.size / 4),
     "each DoF has its own σ_k², the variance of its own column of the path (eq. 12: "
     "np.var(path, axis=0, ddof=1)), not one σ² over every DoF":
         lambda c: _unit_variance(c) * np.var(c.path, ddof=1),
