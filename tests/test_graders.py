@@ -172,6 +172,14 @@ VARIANCE_WRONG = {
                              "vanishes 1 sample after each waypoint"),
     "√ of the unit variance, times σ²": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a, unit=True))
                                          * np.var(p, axis=0, ddof=1), "take no square root"),
+    "K** = 1.05 σ²": (lambda p, s, a=10.0: variance(p, s, a) + 0.05 * np.var(p, axis=0, ddof=1),
+                      "expected 0", "off by the same", "as if K** were", "K** = k(m, m) = σ_k²"),
+    "K** = 1, the explained part times σ²": (
+        lambda p, s, a=10.0: 1.0 + variance(p, s, a) - np.var(p, axis=0, ddof=1),
+        "off by the same", "as if K** were 1", "K** = k(m, m) = σ_k²"),
+    "K** = σ², the explained part unscaled": (
+        lambda p, s, a=10.0: np.var(p, axis=0, ddof=1) - (1.0 - variance(p, s, a, unit=True)),
+        "never negative", "the explained part", "scaled by σ_k² too"),
     "N_λ fixed at 4": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: 4 / a),
                        "uneven segments", "not a fixed 4"),
 }

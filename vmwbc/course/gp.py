@@ -177,6 +177,18 @@ VARIANCE_SLIPS = {
         lambda c: np.sqrt(_unit_variance(c)) * np.var(c.path, axis=0, ddof=1),
 }
 
+#: The slips that make a variance negative, each as the variance it gives on a case.
+NEGATIVE_SLIPS = {
+    "K** is missing: eq. 8 is K** − k*ᵀ K⁻¹ k*, with K** = k(m, m) = σ_k² (eq. 11), the prior "
+    "variance the waypoints reduce":
+        lambda c: waypoint_variance(c.path, c.samples, c.alpha_l)
+        - np.var(c.path, axis=0, ddof=1),
+    "K** = σ_k² is right, but the explained part K_* K⁻¹ K_*ᵀ is a unit kernel's: it must be "
+    "scaled by σ_k² too (kernels of height σ_k², eq. 7), so that var = σ_k² (1 − K_* K⁻¹ K_*ᵀ) "
+    "with unit kernels":
+        lambda c: np.var(c.path, axis=0, ddof=1) - (1.0 - _unit_variance(c)),
+}
+
 
 def _waypoint_hint(case: VarianceCase, value: np.ndarray, prior: np.ndarray) -> str:
     """Why a variance does not vanish at the waypoints: eq. 8's sign flipped, or the map from
@@ -187,6 +199,12 @@ def _waypoint_hint(case: VarianceCase, value: np.ndarray, prior: np.ndarray) -> 
                    rtol=1e-5, atol=tol):
         return (" — check the sign in eq. 8: the waypoints' kernels reduce the prior variance "
                 "K**, they do not add to it")
+    offset = value - waypoint_variance(case.path, case.samples, case.alpha_l)
+    if np.allclose(offset, offset[0], rtol=1e-5, atol=tol):   # the same at every sample
+        k = int(np.argmax(np.abs(offset[0])))
+        return (f" — your variance is off by the same {fmt(offset[0, k], 3)} at every sample of "
+                f"DoF {k}, as if K** were {fmt(prior[k] + offset[0, k], 3)}: K** = k(m, m) = "
+                f"σ_k² (eq. 11), the prior variance of the DoF itself, here {fmt(prior[k], 3)}")
     n_r, shortest = len(value), int(np.diff(case.samples).min())
     for shift in sorted(range(1 - shortest, shortest), key=abs)[1:]:   # within a segment
         shifted = case.samples + shift
@@ -228,11 +246,9 @@ def _check_variance(variance: Any) -> str:
         expected = waypoint_variance(case.path, case.samples, case.alpha_l)
         if value.min() < -tol:
             i, k = np.unravel_index(np.argmin(value), value.shape)
-            hint = (" — K** is missing: eq. 8 is K** − k*ᵀ K⁻¹ k*, with K** = k(m, m) = σ_k² "
-                    "(eq. 11), the prior variance the waypoints reduce"
-                    if np.allclose(value + prior, expected, rtol=1e-5, atol=tol) else "")
             raise Failed(f"on {case.name}, at sample {i} DoF {k} the variance is "
-                         f"{fmt(value[i, k])}: a variance is never negative{hint}")
+                         f"{fmt(value[i, k])}: a variance is never negative"
+                         + named_slip([value], [case], NEGATIVE_SLIPS, rtol=1e-5, atol=tol))
         if (np.allclose(value**2, expected, rtol=1e-5, atol=tol)
                 and not np.allclose(value, expected, rtol=1e-5, atol=tol)):
             raise Failed(f"on {case.name} your result, squared, is the variance: it looks like "
