@@ -172,6 +172,16 @@ VARIANCE_WRONG = {
                              "vanishes 1 sample after each waypoint"),
     "√ of the unit variance, times σ²": (lambda p, s, a=10.0: np.sqrt(variance(p, s, a, unit=True))
                                          * np.var(p, axis=0, ddof=1), "take no square root"),
+    "K** = 1.05 σ²": (lambda p, s, a=10.0: variance(p, s, a) + 0.05 * np.var(p, axis=0, ddof=1),
+                      "expected 0", "off by the same", "as if K** were", "K** = k(m, m) = σ_k²"),
+    "K** = 1, the explained part times σ²": (
+        lambda p, s, a=10.0: 1.0 + variance(p, s, a) - np.var(p, axis=0, ddof=1),
+        "off by the same", "as if K** were 1", "K** = k(m, m) = σ_k²"),
+    "K** = σ², the explained part unscaled": (
+        lambda p, s, a=10.0: np.var(p, axis=0, ddof=1) - (1.0 - variance(p, s, a, unit=True)),
+        "never negative", "the explained part", "scaled by σ_k² too"),
+    "N_λ fixed at 4": (lambda p, s, a=10.0: variance(p, s, a, length_of=lambda n, a: 4 / a),
+                       "uneven segments", "not a fixed 4"),
 }
 
 # --- Exercise 2: the weights -----------------------------------------------------------------
@@ -274,6 +284,13 @@ WEIGHTS_WRONG = {
                         "one sample late"),
     "one sample early": (lambda v, b, c=0.99: np.roll(weights(v, b, c), -1, axis=0),
                          "one sample early"),
+    "V̄ clamped at 1 − c": (lambda v, b, c=0.99: (1 - _scaled(v, 1 - c)) / b,
+                           "not at 1 − max_scaled_variance"),
+    "the weights capped at 1 − c": (
+        lambda v, b, c=0.99: np.minimum((1 - _scaled(v, np.inf)) / b, 1 - c),
+        "floors the weights, it does not cap them"),
+    "min(1 − V̄, 1 − c)": (lambda v, b, c=0.99: np.minimum(1 - _scaled(v, np.inf), 1 - c) / b,
+                          "np.maximum lifts", "np.minimum(1 − V̄, 1 − clamp), the same formula"),
 }
 
 # --- Exercise 3: the task term ---------------------------------------------------------------
