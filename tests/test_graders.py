@@ -52,7 +52,17 @@ KERNEL_RIGHT = {
     "a loop": lambda m, c, s2, ell: np.array([[s2 * np.exp(-(x - y) ** 2 / 2 / ell / ell)
                                                for y in c] for x in m]),
 }
+def _scaling_in_place(m, c, s2, ell):
+    # divides the arrays it is given by l_k in place, then takes the kernel of unit length
+    m, c = np.asarray(m, float), np.asarray(c, float)
+    m /= ell
+    c /= ell
+    return s2 * np.exp(-_d2(m, c) / 2.0)
+
+
 KERNEL_WRONG = {
+    "the inputs scaled in place": (_scaling_in_place, "changed the m and centers it was given",
+                                   "kernel(centers, centers"),
     "/l²": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / ell**2), "2 l_k², not l_k²"),
     "/2*l² (precedence)": (lambda m, c, s2, ell: s2 * np.exp(-_d2(m, c) / 2 * ell**2),
                            "operator precedence", "/ (2 * l**2)"),
@@ -441,6 +451,12 @@ def _twice(rows):
     return np.vstack([g, 2.0 * g]), np.concatenate([h, 2.0 * h])
 
 
+def _rounded(rows):
+    # G's entries rounded to three digits, as a student writes 0.707 for 1/√2
+    g, h = rows
+    return np.round(g, 3), h
+
+
 def _unilateral_on_x(rows):
     # f_x ≥ f_min in place of f_z ≥ f_min: the unilateral row in the wrong column
     g, h = rows
@@ -502,6 +518,8 @@ FRICTION_RIGHT = {
     "the square pyramid turned by 45°": lambda mu, f: _turned(mu, f),
     "redundant rows through the corners, listed first": lambda mu, f: _through_corners(mu, f),
     "every row written twice": lambda mu, f: _twice(friction_rows(mu, f)),
+    "rows scaled by 1e-7": lambda mu, f: tuple(1e-7 * x for x in friction_rows(mu, f)),
+    "the turned square with 0.707 for 1/√2": lambda mu, f: _rounded(_turned(mu, f)),
     "a redundant row": lambda mu, f: (
         np.vstack([friction_rows(mu, f)[0], [1.0, 0.0, -100.0 * mu, 0.0, 0.0, 0.0]]),
         np.append(friction_rows(mu, f)[1], 0.0)),
@@ -548,13 +566,17 @@ FRICTION_WRONG = {
                                   "the third entry of the wrench"),
     "moments bounded too": (lambda mu, f: _moments_bounded(friction_rows(mu, f), 25.0),
                             "because of its moment"),
+    "f_z capped at 300 N": (lambda mu, f: (np.vstack([friction_rows(mu, f)[0],
+                                                      [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]]),
+                                           np.append(friction_rows(mu, f)[1], 300.0)),
+                            "reject a wrench inside the cone", "1e+05"),
     "a triangle whose faces touch the cone": (
         lambda mu, f: _faces(mu, f, np.radians([0, 120, 240])),
         "too coarse", "2 μ f_z", "four faces or more"),
     "a slender triangle": (lambda mu, f: _faces(mu, f, np.radians([0, 170, 190])),
-                           "too coarse", "11.47 μ f_z"),
+                           "too coarse", "11.47"),
     "an octagon outside the cone, every face written twice": (lambda mu, f: _twice(_faces(
-        mu / np.cos(np.pi / 8), f, np.arange(8) * np.pi / 4)), "outside the cone", "1.082 μ f_z"),
+        mu / np.cos(np.pi / 8), f, np.arange(8) * np.pi / 4)), "outside the cone", "1.0824 μ f_z"),
     "f_min − 2 N": (_bound(lambda f: f - 2.0), "just below f_min = 5"),
     "0.55 f_min": (_bound(lambda f: 0.55 * f), "just below f_min = 5"),
     "f_min + 0.99 N": (_bound(lambda f: f + 0.99), "reject a wrench inside the cone",

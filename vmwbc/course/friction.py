@@ -69,9 +69,9 @@ def _just_below(f_min: float) -> float:
 
 def inside_wrenches(mu: float, f_min: float) -> list[np.ndarray]:
     """Wrenches well inside the cone (``|f_xy|`` ≤ 0.6 μ f_z), with f_z from just above f_min
-    (:data:`NEAR_F_MIN`) to 300 N, any moment."""
+    (:data:`NEAR_F_MIN`) to 100 kN (no cap on f_z belongs in the cone), any moment."""
     wrenches = []
-    for fz in (_just_above(f_min), f_min + 50.0, 300.0):
+    for fz in (_just_above(f_min), f_min + 50.0, 300.0, 1e5):
         for angle in np.arange(8) * np.pi / 4.0:
             for radius in (0.0, 0.6):
                 f = np.array([radius * mu * fz * np.cos(angle), radius * mu * fz * np.sin(angle),
@@ -94,13 +94,18 @@ def outside_wrenches(mu: float, f_min: float) -> list[tuple[np.ndarray, str]]:
 
 #: The horizontal directions in which the rows' reach is measured (every 0.25°).
 DIRECTIONS = np.arange(1440) * 2.0 * np.pi / 1440
-#: How far beyond μ f_z a face may reach before it lets a sole slide: the measurement's own error
-#: (a face between two directions is seen up to 1/cos(0.125°) − 1 = 2.4e-6 too far out), with room.
-FACE_TOLERANCE = 1e-4
+#: How far (relative) a face or a reach may pass its bound before the grader refuses it: room for
+#: constants rounded to three digits, such as 0.707 for 1/√2 (a face 1.5e-4 outside the cone),
+#: well below any pyramid meant to be wider (1 % and more).
+FACE_TOLERANCE = 1e-3
 
 
 def _accepts(g: np.ndarray, h: np.ndarray, w: np.ndarray) -> bool:
-    return bool(np.all(g @ w <= h + 1e-9 * max(1.0, float(np.abs(w).max()))))
+    """Whether ``g @ w <= h``, each row measured on its own scale: rows scaled by any factor
+    describe the same pyramid."""
+    scale = np.maximum(np.abs(g).max(axis=1), np.abs(h))
+    scale[scale == 0.0] = 1.0
+    return bool(np.all((g @ w - h) / scale <= 1e-9 * max(1.0, float(np.abs(w).max()))))
 
 
 def _limits(g: np.ndarray, h: np.ndarray, fz: float) -> np.ndarray:
@@ -298,7 +303,7 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N a face of your "
                 f"pyramid lies outside the cone: its normal points {_towards(direction)} in the "
-                f"sole's x–y plane and it stands {widest:.4g} μ f_z from the normal axis, where "
+                f"sole's x–y plane and it stands {widest:.5g} μ f_z from the normal axis, where "
                 "the cone's edge is at μ f_z — each face must touch the cone (as the library's "
                 "four do, |f_x| ≤ μ f_z and |f_y| ≤ μ f_z) or cut into it")
         direction, widest = widest_reach(g, h, mu, fz)
@@ -306,7 +311,7 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N your pyramid is too "
                 f"coarse: {_towards(direction)} in the sole's x–y plane your rows let the "
-                f"tangential force reach {widest:.4g} μ f_z, beyond the {CIRCUMSCRIBED:.4g} μ f_z "
+                f"tangential force reach {widest:.5g} μ f_z, beyond the {CIRCUMSCRIBED:.4g} μ f_z "
                 "the library's pyramid allows at its corners, so a sole slides far outside the "
                 "cone there — use four faces or more, each touching the cone or cutting into it")
         direction, narrowest = narrowest_reach(g, h, mu, fz)
@@ -314,7 +319,7 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:.6g} N your pyramid is too "
                 f"narrow: {_towards(direction)} in the sole's x–y plane your rows "
-                f"stop the tangential force at {narrowest:.4g} μ f_z, where the inscribed pyramid "
+                f"stop the tangential force at {narrowest:.5g} μ f_z, where the inscribed pyramid "
                 f"(μ/√2 in place of μ) reaches at least {INSCRIBED:.4g} μ f_z in every direction"
                 " — the nearest reach accepted")
 

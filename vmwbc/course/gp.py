@@ -12,7 +12,15 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from vmwbc.course.feedback import Failed, Feedback, as_array, call, fmt, grade, named_slip
+from vmwbc.course.feedback import (
+    Failed,
+    Feedback,
+    as_array,
+    call_on_copies,
+    fmt,
+    grade,
+    named_slip,
+)
 from vmwbc.method.trajectory import WaypointTrajectory
 from vmwbc.method.variance import squared_exponential, waypoint_variance
 
@@ -83,9 +91,14 @@ def _check_kernel(kernel: Any) -> str:
     for case in KERNEL_CASES:
         what = f"kernel(m, centers, {case.sigma2:g}, {case.length:g}) with {case.m.size} " \
                f"inputs and {case.centers.size} centres"
-        got.append(as_array(call(kernel, what, case.m.copy(), case.centers.copy(), case.sigma2,
-                                 case.length), f"the result of {what}",
-                            (case.m.size, case.centers.size),
+        raw, changed = call_on_copies(kernel, what, {"m": case.m, "centers": case.centers,
+                                                     "sigma2": case.sigma2, "length": case.length})
+        if changed:
+            raise Failed(f"{what}: your kernel changed the {' and '.join(changed)} it was given "
+                         "(`m /= length` on `m = np.asarray(m)` writes into the caller's array): "
+                         "exercise 1b calls kernel(centers, centers, …) and would find its centres "
+                         "moved — compute new arrays instead, `(m - c) / length`")
+        got.append(as_array(raw, f"the result of {what}", (case.m.size, case.centers.size),
                             "one row per input m, one column per centre"))
     for case, value in zip(KERNEL_CASES, got, strict=True):
         expected = squared_exponential(case.m, case.centers, case.sigma2, case.length)
@@ -228,16 +241,15 @@ def _check_variance(variance: Any) -> str:
     got = []
     for case in cases:
         what = f"variance(path, waypoint_samples, alpha_l={case.alpha_l:g}) on {case.name}"
-        path, samples = case.path.copy(), case.samples.copy()
-        raw = call(variance, what, path, samples, case.alpha_l)
-        for name, given, original in (("path", path, case.path),
-                                      ("waypoint_samples", samples, case.samples)):
-            if not np.array_equal(given, original):
-                raise Failed(f"on {case.name} your function changed the {name} it was given: it "
-                             "is the trajectory itself (trajectory.path), which the robot then "
-                             "follows — `path -= path.mean(axis=0)` on `path = np.asarray(path)` "
-                             "writes into the caller's array; compute a new one instead, "
-                             "`centred = path - path.mean(axis=0)`")
+        raw, changed = call_on_copies(variance, what, {"path": case.path,
+                                                       "waypoint_samples": case.samples,
+                                                       "alpha_l": case.alpha_l})
+        if changed:
+            raise Failed(f"on {case.name} your function changed the {changed[0]} it was given: it "
+                         "is the trajectory itself (trajectory.path), which the robot then "
+                         "follows — `path -= path.mean(axis=0)` on `path = np.asarray(path)` "
+                         "writes into the caller's array; compute a new one instead, "
+                         "`centred = path - path.mean(axis=0)`")
         got.append(as_array(raw, f"the result on {case.name}", case.path.shape,
                             "the shape of path: (N_r, D)"))
     for case, value in zip(cases, got, strict=True):

@@ -191,9 +191,12 @@ def _check_weights(weights: Any) -> str:
         except Failed as failure:
             raise Failed(f"{failure}{SHAPE_HINT}") from None
         _compare([value], [case], SHAPE_HINT)
-    return ("W = (1 − min(V / max V, clamp)) / β on 5 variance profiles, 4 values of β and 3 "
-            "clamps: 1/β at the waypoints, falling with the variance, never below (1 − clamp)/β; "
-            "and on variances of shape (3,) and (2, N, 3)")
+    profiles = {case.variance.tobytes() for case in cases}
+    return (f"W = (1 − min(V / max V, clamp)) / β on {len(cases)} cases ({len(profiles)} variance "
+            f"profiles, {len({case.beta for case in cases})} values of β, "
+            f"{len({case.clamp for case in cases})} clamps): 1/β at the waypoints, falling with "
+            "the variance, never below (1 − clamp)/β; and on variances of shape (3,) and "
+            "(2, N, 3)")
 
 
 def grade_weights(answer: Any) -> Feedback:
