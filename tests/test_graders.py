@@ -111,6 +111,14 @@ def _centring_in_place(path, samples, alpha_l):
     return variance(path, samples, alpha_l)
 
 
+def _samples_shifted_in_place(path, samples, alpha_l):
+    # the right variance, but the caller's waypoint_samples are shifted in place and back
+    samples = np.asarray(samples)
+    samples -= samples[0]
+    samples += 1
+    return variance(path, samples - 1, alpha_l)
+
+
 def _variance_without_half(path, samples, alpha_l):
     # the right variance but for the kernel exp(−d² / l²), written out as a student would
     path = np.asarray(path, dtype=float)
@@ -160,6 +168,9 @@ VARIANCE_WRONG = {
                                "standard deviation", "without a square root"),
     "the path centred in place": (lambda p, s, a=10.0: _centring_in_place(p, s, a),
                                   "changed the path", "path -= path.mean"),
+    "the waypoint samples changed in place": (
+        lambda p, s, a=10.0: _samples_shifted_in_place(p, s, a),
+        "changed the waypoint_samples", "ws -= ws[0]"),
     "K** missing": (lambda p, s, a=10.0: variance(p, s, a) - np.var(p, axis=0, ddof=1),
                     "never negative", "K** is missing"),
     "a jitter 1e-3 on K": (lambda p, s, a=10.0: variance(p, s, a, jitter=1e-3),
@@ -569,7 +580,7 @@ FRICTION_WRONG = {
     "f_z capped at 300 N": (lambda mu, f: (np.vstack([friction_rows(mu, f)[0],
                                                       [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]]),
                                            np.append(friction_rows(mu, f)[1], 300.0)),
-                            "reject a wrench inside the cone", "1e+05"),
+                            "reject a wrench inside the cone", "1e+05", "no upper bound on the normal force"),
     "a triangle whose faces touch the cone": (
         lambda mu, f: _faces(mu, f, np.radians([0, 120, 240])),
         "too coarse", "2 μ f_z", "four faces or more"),

@@ -197,6 +197,10 @@ def _inside_hint(g: np.ndarray, h: np.ndarray, mu: float, f_min: float, w: np.nd
         return (f" — it presses with f_z = {w[2]:.6g} N, just above f_min = {f_min:g} N, and your "
                 "rows ask for more: the unilateral row is f_z ≥ f_min with the argument f_min "
                 "itself as its bound (−f_z ≤ −f_min), not a fixed number nor f_min plus a margin")
+    if not np.any(w[:2]) and w[2] > f_min + 50.0 and _accepts(g, h, pressing):
+        return (f" — it presses with f_z = {w[2]:.6g} N, and your rows refuse so hard a push "
+                "though they accept a lighter one: no upper bound on the normal force belongs in "
+                "the friction cone")
     normal = np.all(g[:, [0, 1, 3, 4, 5]] == 0.0, axis=1) & (g[:, 2] != 0.0)
     flip = np.where(normal, -1.0, 1.0)
     if normal.any() and all(_accepts(flip[:, None] * g, flip * h, inside) for inside in insides):
@@ -307,7 +311,7 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
                 "the cone's edge is at μ f_z — each face must touch the cone (as the library's "
                 "four do, |f_x| ≤ μ f_z and |f_y| ≤ μ f_z) or cut into it")
         direction, widest = widest_reach(g, h, mu, fz)
-        if widest > CIRCUMSCRIBED + FACE_TOLERANCE:
+        if widest > CIRCUMSCRIBED * (1.0 + FACE_TOLERANCE):
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:g} N your pyramid is too "
                 f"coarse: {_towards(direction)} in the sole's x–y plane your rows let the "
@@ -315,7 +319,7 @@ def _check_case(result: Any, what: str, mu: float, f_min: float) -> None:
                 "the library's pyramid allows at its corners, so a sole slides far outside the "
                 "cone there — use four faces or more, each touching the cone or cutting into it")
         direction, narrowest = narrowest_reach(g, h, mu, fz)
-        if narrowest < INSCRIBED - FACE_TOLERANCE:
+        if narrowest < INSCRIBED * (1.0 - FACE_TOLERANCE):
             raise Failed(
                 f"with μ = {mu:g}, f_min = {f_min:g} and f_z = {fz:.6g} N your pyramid is too "
                 f"narrow: {_towards(direction)} in the sole's x–y plane your rows "

@@ -236,6 +236,18 @@ def _waypoint_hint(case: VarianceCase, value: np.ndarray, prior: np.ndarray) -> 
 JITTER_SHARE = 1e-2
 
 
+#: Why an argument of the variance must stay as it was given, and how to leave it so.
+CHANGED_IN_PLACE = {
+    "path": "it is the trajectory itself (trajectory.path), which the robot then follows — "
+            "`path -= path.mean(axis=0)` on `path = np.asarray(path)` writes into the caller's "
+            "array; compute a new one instead, `centred = path - path.mean(axis=0)`",
+    "waypoint_samples": "they are the trajectory's own (trajectory.waypoint_samples), which the "
+                        "weights are read against — `ws -= ws[0]` on `ws = np.asarray(ws)` "
+                        "writes into the caller's array; compute a new one instead, "
+                        "`shifted = ws - ws[0]`",
+}
+
+
 def _check_variance(variance: Any) -> str:
     cases = _variance_cases()
     got = []
@@ -245,11 +257,8 @@ def _check_variance(variance: Any) -> str:
                                                        "waypoint_samples": case.samples,
                                                        "alpha_l": case.alpha_l})
         if changed:
-            raise Failed(f"on {case.name} your function changed the {changed[0]} it was given: it "
-                         "is the trajectory itself (trajectory.path), which the robot then "
-                         "follows — `path -= path.mean(axis=0)` on `path = np.asarray(path)` "
-                         "writes into the caller's array; compute a new one instead, "
-                         "`centred = path - path.mean(axis=0)`")
+            raise Failed(f"on {case.name} your function changed the {changed[0]} it was given: "
+                         + CHANGED_IN_PLACE[changed[0]])
         got.append(as_array(raw, f"the result on {case.name}", case.path.shape,
                             "the shape of path: (N_r, D)"))
     for case, value in zip(cases, got, strict=True):
