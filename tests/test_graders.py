@@ -580,7 +580,8 @@ FRICTION_WRONG = {
     "f_z capped at 300 N": (lambda mu, f: (np.vstack([friction_rows(mu, f)[0],
                                                       [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]]),
                                            np.append(friction_rows(mu, f)[1], 300.0)),
-                            "reject a wrench inside the cone", "1e+05", "no upper bound on the normal force"),
+                            "reject a wrench inside the cone", "1e+05",
+                            "no upper bound on the normal force"),
     "a triangle whose faces touch the cone": (
         lambda mu, f: _faces(mu, f, np.radians([0, 120, 240])),
         "too coarse", "2 μ f_z", "four faces or more"),
