@@ -263,8 +263,9 @@ def _check_rows(friction_rows: Any) -> str:
                 raise Failed(f"{failed}{_integer_cast(result)}") from None
             raise
     return ("your rows accept wrenches inside the cone, whatever their moment, and reject "
-            f"pulling, too light (even just below f_min) and sliding ones, for {len(CASES)} pairs "
-            "of μ and f_min; no face of your pyramid lies outside the cone, and in every "
+            f"pulling and too light (even just below f_min) ones, for {len(CASES)} pairs of μ and "
+            "f_min; a row stops the tangential force in every direction, no face of your "
+            "pyramid lies outside the cone, and in every "
             "direction it lets the tangential force reach at least μ/√2 f_z, as far as the "
             "inscribed pyramid's faces, and at most √2 μ f_z, as far as the library's corners")
 
