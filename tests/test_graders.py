@@ -577,6 +577,7 @@ FRICTION_WRONG = {
                                   "the third entry of the wrench"),
     "moments bounded too": (lambda mu, f: _moments_bounded(friction_rows(mu, f), 25.0),
                             "because of its moment"),
+    "μ rounded to one digit": (lambda mu, f: friction_rows(round(mu, 1), f), "μ = 0.45"),
     "f_z capped at 300 N": (lambda mu, f: (np.vstack([friction_rows(mu, f)[0],
                                                       [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]]),
                                            np.append(friction_rows(mu, f)[1], 300.0)),

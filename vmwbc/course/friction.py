@@ -26,8 +26,9 @@ from vmwbc.wbc.constraints import friction_cones
 
 EXERCISE = "Exercise 4"
 
-#: (μ, f_min) of the checks: several f_min, so that a bound that is not f_min itself shows.
-CASES = ((0.5, 0.0), (1.0, 5.0), (0.3, 20.0), (0.7, 2.5))
+#: (μ, f_min) of the checks: several f_min, so that a bound that is not f_min itself shows, and
+#: a μ of two digits, so that μ rounded (to 0.5, say) shows too.
+CASES = ((0.5, 0.0), (1.0, 5.0), (0.3, 20.0), (0.7, 2.5), (0.45, 1.0))
 #: How near f_min the normal force is tested, on either side: relative and absolute (N).
 NEAR_F_MIN = (1e-3, 2e-3)
 #: The inscribed pyramid's reach, over μ f_z, in the direction of a face: the narrowest allowed.
