@@ -191,8 +191,8 @@ print(help_text)
 # saved notebook keeps no live viewer: what it keeps is the picture under it, drawn from the file,
 # which shows less: the hands seen from in front of the robot (y to the robot's left, z up), with
 # their desired paths, waypoints, goals and the paths they took, and below it each hand's task
-# weights over the run, one line per coordinate x, y, z of the hand (a coordinate along which the
-# hand's path hardly spreads keeps a weight near 1: the two hands share one normaliser, lesson 02).
+# weights over the run, one line per coordinate x, y, z of the hand (why a coordinate along which
+# the hand's path hardly spreads keeps a weight near 1 is lesson 02's).
 
 # %%
 # NBVAL_IGNORE_OUTPUT

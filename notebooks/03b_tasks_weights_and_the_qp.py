@@ -46,6 +46,7 @@ from vmwbc import Scenario, build_stack, load_posture, load_robot
 from vmwbc.frames import GRAVITY
 from vmwbc.runs.scenario import BalanceSpec, HandTaskSpec
 from vmwbc.views.verdicts import Reasons
+from vmwbc.wbc.layout import BLOCKS
 from vmwbc.wbc.tasks import sole_wrench_to_world
 
 np.set_printoptions(precision=4, suppress=True)
@@ -289,7 +290,7 @@ assert sum(ranks.values()) >= rank
 def equality_matrix(constraint_rows):
     # the equality rows over all of X, blocks in X's order
     return np.vstack([np.hstack([r.blocks.get(b, np.zeros((len(r.bound), layout.block_size(b))))
-                                 for b in ("qdd", "wrench", "tau")])
+                                 for b in BLOCKS])
                       for r in constraint_rows if r.equality])
 
 free = null_space(equality_matrix(rows))             # directions the equality rows leave free

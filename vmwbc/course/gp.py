@@ -94,8 +94,10 @@ def _check_kernel(kernel: Any) -> str:
         raw, changed = call_on_copies(kernel, what, {"m": case.m, "centers": case.centers,
                                                      "sigma2": case.sigma2, "length": case.length})
         if changed:
+            first = changed[0]
             raise Failed(f"{what}: your kernel changed the {' and '.join(changed)} it was given "
-                         "(`m /= length` on `m = np.asarray(m)` writes into the caller's array): "
+                         f"(`{first} /= length` on `{first} = np.asarray({first})` writes into "
+                         "the caller's array): "
                          "exercise 1b calls kernel(centers, centers, …) and would find its centres "
                          "moved — compute new arrays instead, `(m - c) / length`")
         got.append(as_array(raw, f"the result of {what}", (case.m.size, case.centers.size),
